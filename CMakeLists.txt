@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(castaway VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Bayesian search planning for a lost target")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_library(castaway_warnings INTERFACE)
+target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+
+add_library(castaway
+  src/grid.cpp
+  src/belief.cpp
+  src/prior.cpp
+  src/sensor.cpp
+  src/vehicle.cpp
+  src/filter.cpp
+  src/objective.cpp
+  src/planner.cpp
+  src/greedy_planner.cpp
+  src/piecewise_constant_planner.cpp
+  src/mission.cpp
+  src/scenario.cpp
+  src/report.cpp
+  src/figures.cpp
+)
+add_library(castaway::castaway ALIAS castaway)
+target_include_directories(castaway PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(castaway
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO)
+
+# The paper's scenario, embedded in the library (paper_scenario_text()).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
+configure_file(cmake/paper_scenario.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/castaway/paper_scenario.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/paper-static-greedy.yaml)
+target_include_directories(castaway PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_executable(castaway_cli apps/castaway/main.cpp)
+set_target_properties(castaway_cli PROPERTIES OUTPUT_NAME castaway)
+target_link_libraries(castaway_cli PRIVATE castaway::castaway castaway_warnings CLI11::CLI11)
+
+if(CASTAWAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(CASTAWAY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,77 @@
+// Google Benchmark programs for the paper's static scenario (never run by the tests).
+// Run: build/bench/castaway_bench  (docs/performance.md records the figures)
+#include <benchmark/benchmark.h>
+
+#include "castaway/mission.hpp"
+#include "castaway/scenario.hpp"
+
+using namespace castaway;
+
+namespace {
+
+struct PaperSetup {
+  Scenario scenario = paper_scenario();
+  PreparedScenario prepared = prepare(scenario);
+};
+
+const PaperSetup& paper() {
+  static const PaperSetup setup;
+  return setup;
+}
+
+}  // namespace
+
+static void BM_DetectedMassOneScan(benchmark::State& state) {
+  const auto& p = paper().prepared;
+  double x = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.detection->detected_mass(p.prior.grid(), p.prior.cell_mass(), x, 100.0));
+    x = x > 500.0 ? 0.0 : x + 7.0;
+  }
+}
+BENCHMARK(BM_DetectedMassOneScan);
+
+static void BM_GreedyStep(benchmark::State& state) {
+  const auto& s = paper();
+  GreedyPlanner greedy;
+  const PlanningProblem problem{s.prepared.prior, *s.prepared.motion, *s.prepared.detection, s.scenario.vehicle,
+                                s.scenario.start, s.scenario.dt,     300,                   {}};
+  int evaluations = 0;
+  for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_GreedyStep)->Unit(benchmark::kMicrosecond);
+
+static void BM_GreedyMission300s(benchmark::State& state) {
+  const auto& s = paper();
+  double pod = 0.0;
+  for (auto _ : state) {
+    GreedyPlanner greedy;
+    MissionOptions o;
+    o.duration = 300.0;
+    const auto r = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection, s.scenario.vehicle,
+                               s.scenario.start, greedy, o);
+    pod = r.steps.back().cumulative_pod;
+  }
+  state.counters["P300"] = pod;
+}
+BENCHMARK(BM_GreedyMission300s)->Unit(benchmark::kMillisecond);
+
+static void BM_PiecewiseConstant12x10(benchmark::State& state) {
+  const auto& s = paper();
+  const PlanningProblem problem{s.prepared.prior, *s.prepared.motion, *s.prepared.detection, s.scenario.vehicle,
+                                s.scenario.start, s.scenario.dt,     120,                   {}};
+  double utility = 0.0;
+  int evaluations = 0;
+  for (auto _ : state) {
+    PiecewiseConstantPlanner planner;  // defaults: 12 parameters × 10 s, 6000 evaluations
+    const Plan plan = planner.plan(problem);
+    utility = plan.utility;
+    evaluations = plan.evaluations;
+  }
+  state.counters["J_P"] = utility;
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_PiecewiseConstant12x10)->Unit(benchmark::kSecond)->Iterations(3);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,39 @@
+#pragma once
+//! Mission outputs: JSON summary, CSV trajectory, PNG figures.
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "castaway/mission.hpp"
+#include "castaway/scenario.hpp"
+
+namespace castaway {
+
+[[nodiscard]] nlohmann::json summary_json(const Scenario& scenario, const MissionResult& result);
+[[nodiscard]] std::string trajectory_csv(const MissionResult& result);
+//! A short human-readable summary: P at the report times, MTTD, timings.
+[[nodiscard]] std::string brief_report(const Scenario& scenario, const MissionResult& result);
+
+//! Writes `content` to `path` atomically: a temporary file beside it, then a rename.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+//! Belief heat map with the path flown up to the snapshot (like the paper's Fig. 4a–d).
+void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& snapshot,
+                        const MissionResult& result, const std::string& title);
+//! 1 − q_k and p_k against time (Fig. 4e), and P_k against time (Fig. 4f), in one figure.
+void draw_detection_curves(const std::filesystem::path& png, const MissionResult& result,
+                           const std::string& title);
+//! P_k of several named runs on one axis (like the paper's Fig. 5c and Fig. 8). No run may be null.
+void draw_pod_comparison(const std::filesystem::path& png,
+                         const std::vector<std::pair<std::string, const MissionResult*>>& runs,
+                         const std::string& title);
+
+//! Writes summary.json, trajectory.csv and the figures into `dir` (created if missing).
+void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario,
+                           const MissionResult& result);
+
+}  // namespace castaway

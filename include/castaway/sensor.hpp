@@ -1,0 +1,142 @@
+#pragma once
+//! Sensor detection likelihood models and their tabulated, windowed evaluation on a grid.
+
+#include <algorithm>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "castaway/grid.hpp"
+
+namespace castaway {
+
+//! A sensor whose detection likelihood depends only on the ground range to the target.
+class SensorModel {
+ public:
+  virtual ~SensorModel() = default;
+  //! P(D | r): probability of detecting a target at ground range r [m] in one scan.
+  [[nodiscard]] virtual double detection_probability(double ground_range) const = 0;
+  //! No-detection likelihood P(D̄ | r) = 1 − P(D | r). See Eq. (4).
+  [[nodiscard]] double no_detection_likelihood(double ground_range) const {
+    return 1.0 - detection_probability(ground_range);
+  }
+  //! Smallest range beyond which P(D | r) stays below `threshold`, found by bisection on a
+  //! decreasing tail [m].
+  [[nodiscard]] virtual double range_below(double threshold) const;
+  [[nodiscard]] virtual std::string name() const = 0;
+  [[nodiscard]] virtual std::unique_ptr<SensorModel> clone() const = 0;
+};
+
+//! The paper's downward-looking millimetre-wave radar, Eq. (19)–(21):
+//! P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
+struct RadarParameters {
+  double p_std = 0.8;          //!< detection probability at the reference distance
+  double d_std = 250.0;        //!< reference slant distance [m]
+  double altitude = 250.0;     //!< sensor height above the sea, h [m]
+  double alpha = 1.0 / 250.0;  //!< transmission attenuation α [1/m]
+  double alpha_std = 1.0 / 250.0;  //!< attenuation at the reference conditions α_std [1/m]
+  void validate() const;
+};
+
+class RadarSensor final : public SensorModel {
+ public:
+  explicit RadarSensor(RadarParameters parameters = {});
+  [[nodiscard]] double detection_probability(double ground_range) const override;
+  [[nodiscard]] std::string name() const override { return "radar"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override;
+  [[nodiscard]] const RadarParameters& parameters() const { return p_; }
+
+ private:
+  RadarParameters p_;
+};
+
+//! A simple alternative: constant probability inside a radius, falling to zero over an edge of
+//! given width with a raised-cosine taper (continuous with a continuous derivative).
+struct DiscParameters {
+  double p_max = 0.9;         //!< detection probability inside the radius
+  double radius = 200.0;      //!< range of full detection probability [m]
+  double edge_width = 100.0;  //!< width of the smooth fall to zero [m]
+  void validate() const;
+};
+
+class DiscSensor final : public SensorModel {
+ public:
+  explicit DiscSensor(DiscParameters parameters = {});
+  [[nodiscard]] double detection_probability(double ground_range) const override;
+  [[nodiscard]] double range_below(double threshold) const override;
+  [[nodiscard]] std::string name() const override { return "disc"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override;
+  [[nodiscard]] const DiscParameters& parameters() const { return p_; }
+
+ private:
+  DiscParameters p_;
+};
+
+//! Detection likelihood tabulated against squared ground range, evaluated on the grid cells
+//! whose centres lie within `window_radius()` of the sensor. Beyond that radius the likelihood
+//! is below `threshold` and is taken as zero; `neglected_fraction()` states how much of the
+//! sensor's sweep integral ∫ P(D | r) dA that discards.
+class DetectionTable {
+ public:
+  //! Default threshold below which the likelihood is neglected.
+  static constexpr double kDefaultThreshold = 1e-5;
+  static constexpr int kDefaultSamples = 4096;
+
+  DetectionTable(const SensorModel& sensor, double threshold = kDefaultThreshold,
+                 int samples = kDefaultSamples);
+
+  //! A cheaper copy for planning: the same likelihood, neglected below a larger `threshold` (the
+  //! window shrinks to the last node at or above it). Returns a copy of this table if `threshold`
+  //! is not larger than threshold().
+  [[nodiscard]] DetectionTable truncated(double threshold) const;
+
+  [[nodiscard]] double window_radius() const { return radius_; }
+  [[nodiscard]] double threshold() const { return threshold_; }
+  [[nodiscard]] double neglected_fraction() const { return neglected_fraction_; }
+  //! Sweep integral ∫ P(D | r) dA over the window [m²]: the effective detection area per scan.
+  [[nodiscard]] double sweep_area() const { return sweep_area_; }
+
+  //! Tabulated P(D | r) for r² = squared_range [m²]; zero outside the window.
+  [[nodiscard]] double detection_probability_sq(double squared_range) const {
+    return squared_range < radius_sq_ ? in_window(squared_range) : 0.0;
+  }
+
+  //! Σ_cells mass · P(D | cell) for a sensor at (x, y): the probability mass that one scan
+  //! would detect (Eq. (5): 1 − q_k for a normalised belief).
+  [[nodiscard]] double detected_mass(const Grid& grid, std::span<const double> mass, double x,
+                                     double y) const;
+  //! Multiplies every cell's mass by P(D̄ | cell) (the unnormalised no-detection update of
+  //! Eq. (2)) and returns the mass removed, Σ mass · P(D | cell).
+  double apply_no_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+  //! Multiplies every cell's mass by P(D | cell) (the unnormalised detection update); cells
+  //! outside the window become zero. Returns the remaining mass.
+  double apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+
+ private:
+  //! Linear interpolation in the table, for r² ≤ window_radius()² (a rounding overshoot of the
+  //! last node reads its zero slope).
+  [[nodiscard]] double in_window(double squared_range) const {
+    const double t = squared_range * inv_step_;
+    const std::size_t k = std::min(static_cast<std::size_t>(t), last_);
+    const Node& n = table_[k];
+    return n.value + (t - static_cast<double>(k)) * n.slope;
+  }
+  template <class F>
+  void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
+
+  struct Node {
+    double value;  //!< P(D | r) at the node
+    double slope;  //!< difference to the next node
+  };
+  double threshold_;
+  double radius_;
+  double radius_sq_;
+  double inv_step_;
+  double neglected_fraction_ = 0.0;
+  double sweep_area_ = 0.0;
+  std::size_t last_ = 0;
+  std::vector<Node> table_;
+};
+
+}  // namespace castaway

@@ -1,0 +1,37 @@
+#pragma once
+//! Constant-speed, turn-rate-limited vehicle, Eq. (13)–(17).
+
+#include <cmath>
+
+namespace castaway {
+
+struct Pose {
+  double x = 0.0;        //!< east [m]
+  double y = 0.0;        //!< north [m]
+  double heading = 0.0;  //!< direction of travel, counter-clockwise from east [rad]
+};
+
+struct VehicleParameters {
+  double speed = 50.0;  //!< constant ground speed V [m/s]
+  //! Largest turn-rate magnitude [rad/s]. The paper's 1.1607 rad/s is a 6 g coordinated turn at
+  //! 50 m/s: g √(n² − 1) / V with n = 6.
+  double max_turn_rate = 1.1607;
+  double min_speed = 0.0;    //!< lower speed limit of the airframe [m/s]; 0 = none
+  double max_speed = 1e9;    //!< upper speed limit of the airframe [m/s]
+  void validate() const;
+};
+
+//! Pose after holding the turn rate `turn_rate` [rad/s] for `dt` [s] at speed `speed` [m/s].
+//! Eq. (13)–(15), written with sin(a)/a so that it is exact and continuous as u → 0 (Eq. (16)–(17)).
+[[nodiscard]] Pose advance(const Pose& pose, double turn_rate, double speed, double dt);
+
+//! sin(a)/a, exact near zero by its Taylor series.
+[[nodiscard]] inline double sinc(double a) {
+  if (std::abs(a) < 1e-4) {
+    const double a2 = a * a;
+    return 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0);
+  }
+  return std::sin(a) / a;
+}
+
+}  // namespace castaway

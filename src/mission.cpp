@@ -1,0 +1,83 @@
+#include "castaway/mission.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace castaway {
+
+void MissionOptions::validate() const {
+  if (!(duration > 0.0) || !std::isfinite(duration)) throw std::invalid_argument("mission.duration: must be a finite number > 0 [s]");
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("mission.dt: must be a finite number > 0 [s]");
+  for (double t : snapshot_times)
+    if (!(t > 0.0) || !(t <= duration)) throw std::invalid_argument("mission.snapshot_times: each must lie in (0, duration]");
+}
+
+double MissionResult::cumulative_pod_at(double time) const {
+  double p = 0.0;
+  for (const auto& s : steps) {
+    if (s.time > time + 1e-9) break;
+    p = s.cumulative_pod;
+  }
+  return p;
+}
+
+MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel> motion,
+                          std::shared_ptr<const DetectionTable> detection, const VehicleParameters& vehicle,
+                          const Pose& start, Planner& planner, const MissionOptions& options) {
+  using clock = std::chrono::steady_clock;
+  options.validate();
+  vehicle.validate();
+  const auto started = clock::now();
+  const int total_steps = static_cast<int>(std::llround(options.duration / options.dt));
+  SearchFilter filter(prior, std::move(motion), std::move(detection));
+
+  MissionResult result;
+  result.steps.reserve(total_steps);
+  result.poses.reserve(total_steps + 1);
+  result.turn_rates.reserve(total_steps);
+  result.poses.push_back(start);
+
+  std::vector<long long> snapshot_steps;
+  for (double t : options.snapshot_times) snapshot_steps.push_back(std::llround(t / options.dt));
+
+  Pose pose = start;
+  std::vector<double> plan;
+  std::size_t next_command = 0;
+  int executed_since_plan = 0;
+  for (int k = 1; k <= total_steps; ++k) {
+    if (next_command >= plan.size() || executed_since_plan >= planner.replan_period()) {
+      std::vector<double> remaining(plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
+      PlanningProblem problem{filter.belief(), filter.motion(), filter.detection(), vehicle, pose,
+                              options.dt,      total_steps - k + 1, std::move(remaining)};
+      Plan p = planner.plan(problem);
+      if (p.turn_rates.empty()) throw std::logic_error("planner " + planner.name() + " returned an empty plan");
+      ++result.plans;
+      result.evaluations += p.evaluations;
+      result.planning_seconds += p.compute_seconds;
+      plan = std::move(p.turn_rates);
+      next_command = 0;
+      executed_since_plan = 0;
+    }
+    const double u = std::clamp(plan[next_command++], -vehicle.max_turn_rate, vehicle.max_turn_rate);
+    ++executed_since_plan;
+    const auto filter_started = clock::now();
+    pose = advance(pose, u, vehicle.speed, options.dt);
+    filter.predict(options.dt);
+    result.steps.push_back(filter.observe_no_detection(pose.x, pose.y, k * options.dt));
+    result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
+    result.poses.push_back(pose);
+    result.turn_rates.push_back(u);
+    if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
+      result.snapshots.push_back({k * options.dt, k, filter.belief()});
+    if (options.progress)
+      options.progress({k, total_steps, result.steps.back().cumulative_pod,
+                        std::chrono::duration<double>(clock::now() - started).count()});
+  }
+  result.mttd = mean_time_to_detection(result.steps, options.dt);
+  result.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
+  return result;
+}
+
+}  // namespace castaway

@@ -1,0 +1,980 @@
+#include "castaway/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include "castaway/motion.hpp"
+#include "castaway/paper_scenario.hpp"  // generated from examples/paper-static-greedy.yaml
+
+namespace castaway {
+
+namespace {
+
+std::string compose_message(const std::string& file, int line, const std::string& key,
+                            const std::string& constraint) {
+  std::string message = file;
+  if (line > 0) message += ":" + std::to_string(line);
+  message += ": ";
+  if (!key.empty()) message += key + ": ";
+  message += constraint;
+  return message;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string constraint)
+    : std::runtime_error(compose_message(file, line, key, constraint)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      constraint_(std::move(constraint)) {}
+
+namespace {
+
+//! Largest grid accepted: one belief then takes 800 MB, and planners copy beliefs.
+constexpr double kMaxGridCells = 1e8;
+
+// ---------------------------------------------------------------------------------------------
+// Text helpers
+
+//! Shortest text that reads back as the same double.
+std::string format_number(double value) {
+  std::array<char, 32> buffer{};
+  if (value == std::trunc(value) && std::abs(value) < 1e15) {  // whole numbers without an exponent
+    const auto result =
+        std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::fixed);
+    return {buffer.data(), result.ptr};
+  }
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return {buffer.data(), result.ptr};
+}
+
+std::string join(std::initializer_list<std::string_view> words) {
+  std::string text;
+  for (const auto word : words) {
+    if (!text.empty()) text += ", ";
+    text += word;
+  }
+  return text;
+}
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; });
+  return out;
+}
+
+//! YAML 1.2 core-schema decimal: [-+]? ( \.[0-9]+ | [0-9]+ (\.[0-9]*)? ) ([eE][-+]?[0-9]+)?
+bool looks_like_decimal(std::string_view s) {
+  std::size_t k = 0;
+  if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+  std::size_t digits = 0;
+  while (k < s.size() && is_digit(s[k])) ++k, ++digits;
+  if (k < s.size() && s[k] == '.') {
+    ++k;
+    while (k < s.size() && is_digit(s[k])) ++k, ++digits;
+  }
+  if (digits == 0) return false;
+  if (k < s.size() && (s[k] == 'e' || s[k] == 'E')) {
+    ++k;
+    if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+    std::size_t exponent_digits = 0;
+    while (k < s.size() && is_digit(s[k])) ++k, ++exponent_digits;
+    if (exponent_digits == 0) return false;
+  }
+  return k == s.size();
+}
+
+//! [-+]? [0-9]+
+bool looks_like_integer(std::string_view s) {
+  std::size_t k = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (k == s.size()) return false;
+  for (; k < s.size(); ++k)
+    if (!is_digit(s[k])) return false;
+  return true;
+}
+
+//! .inf, -.inf, .nan and the spellings without the dot that strtod would take.
+bool looks_like_non_finite(std::string_view s) {
+  std::string t = lower(s);
+  if (!t.empty() && (t[0] == '+' || t[0] == '-')) t.erase(0, 1);
+  if (!t.empty() && t[0] == '.') t.erase(0, 1);
+  return t == "inf" || t == "infinity" || t == "nan";
+}
+
+enum class ScalarKind { number, non_finite, other };
+
+struct ParsedNumber {
+  ScalarKind kind = ScalarKind::other;
+  double value = 0.0;
+};
+
+ParsedNumber parse_number(std::string_view s) {
+  if (looks_like_non_finite(s)) return {ScalarKind::non_finite, std::numeric_limits<double>::quiet_NaN()};
+  if (!looks_like_decimal(s)) return {};
+  if (s.front() == '+') s.remove_prefix(1);
+  double value = 0.0;
+  const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (result.ec == std::errc::result_out_of_range) {
+    // Too small for a double reads as zero; too large is not finite.
+    const auto e = s.find_first_of("eE");
+    const std::string_view mantissa = s.substr(0, std::min(e, s.find('.')));
+    const bool tiny = (e != std::string_view::npos && e + 1 < s.size() && s[e + 1] == '-') ||
+                      mantissa.find_first_not_of("-0") == std::string_view::npos;
+    if (tiny) return {ScalarKind::number, 0.0};
+    return {ScalarKind::non_finite, std::numeric_limits<double>::infinity()};
+  }
+  if (result.ec != std::errc{} || result.ptr != s.data() + s.size()) return {};
+  return {ScalarKind::number, value};
+}
+
+//! A quoted scalar, or one with an explicit non-numeric tag, is a string even if it looks numeric.
+bool tagged_as_string(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  return tag != "?" && tag != "tag:yaml.org,2002:float" && tag != "tag:yaml.org,2002:int";
+}
+
+//! How a value reads in a message: `(got X)`.
+std::string got(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      return " (got an empty value)";
+    case YAML::NodeType::Sequence:
+      return " (got a list)";
+    case YAML::NodeType::Map:
+      return " (got a mapping)";
+    case YAML::NodeType::Scalar:
+      break;
+  }
+  std::string text = node.Scalar();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  const bool numeric = !tagged_as_string(node) && parse_number(text).kind != ScalarKind::other;
+  return numeric ? " (got " + text + ")" : " (got \"" + text + "\")";
+}
+
+//! The validate() methods of the option structs write "section.key: constraint": split that into
+//! key and constraint when the key lies within `section` (or names any key, with `any_section`),
+//! else keep the message whole under `section`.
+std::pair<std::string, std::string> split_message(const std::string& message, const std::string& section,
+                                                  bool any_section = false) {
+  const auto colon = message.find(": ");
+  if (colon != std::string::npos && colon > 0) {
+    const std::string key = message.substr(0, colon);
+    const bool key_like =
+        key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_./[]") == std::string::npos;
+    if (key_like && (any_section || key == section || key.starts_with(section + "."))) {
+      return {key, message.substr(colon + 2)};
+    }
+  }
+  return {section, message};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ranges, as used in messages
+
+struct Bound {
+  double value = 0.0;
+  bool inclusive = true;
+};
+
+struct Range {
+  std::optional<Bound> lo;
+  std::optional<Bound> hi;
+
+  [[nodiscard]] bool contains(double v) const {
+    if (lo && (lo->inclusive ? v < lo->value : v <= lo->value)) return false;
+    if (hi && (hi->inclusive ? v > hi->value : v >= hi->value)) return false;
+    return true;
+  }
+  //! " > 0", " in (0, 1]", or "" for any finite number.
+  [[nodiscard]] std::string describe() const {
+    if (lo && hi) {
+      return std::string(" in ") + (lo->inclusive ? "[" : "(") + format_number(lo->value) + ", " +
+             format_number(hi->value) + (hi->inclusive ? "]" : ")");
+    }
+    if (lo) return (lo->inclusive ? " >= " : " > ") + format_number(lo->value);
+    if (hi) return (hi->inclusive ? " <= " : " < ") + format_number(hi->value);
+    return "";
+  }
+};
+
+const Range kAnyNumber{};
+const Range kPositive{Bound{0.0, false}, std::nullopt};
+const Range kNonNegative{Bound{0.0, true}, std::nullopt};
+const Range kProbability{Bound{0.0, false}, Bound{1.0, true}};  // (0, 1]
+const Range kOpenUnit{Bound{0.0, false}, Bound{1.0, false}};    // (0, 1)
+const Range kClosedUnit{Bound{0.0, true}, Bound{1.0, true}};    // [0, 1]
+const Range kThreshold{Bound{0.0, false}, Bound{0.1, false}};   // (0, 0.1)
+
+// ---------------------------------------------------------------------------------------------
+// Located values and mappings
+
+int line_of(const YAML::Mark& mark) { return mark.is_null() ? 0 : mark.line + 1; }
+
+//! A value in the input: the node, its dotted key path, and where it sits.
+struct Located {
+  YAML::Node node;
+  std::string key;   //!< dotted path, e.g. "sensor.altitude" or "mission.report_times[2]"
+  int line = 0;      //!< line of the value (that of its key when the value is empty)
+  int key_line = 0;  //!< line of the key naming it: where a section's own errors point
+};
+
+Located at_value(YAML::Node node, std::string key, int key_line) {
+  int line = key_line;
+  if (!node.IsNull()) {
+    const int value_line = line_of(node.Mark());
+    if (value_line > 0) line = value_line;
+  }
+  return {std::move(node), std::move(key), line, key_line};
+}
+
+struct Entry {
+  std::string name;
+  Located value;
+};
+
+struct Mapping {
+  Located self;
+  std::vector<Entry> entries;  //!< in the order written
+
+  [[nodiscard]] const Located* get(std::string_view name) const {
+    for (const auto& entry : entries)
+      if (entry.name == name) return &entry.value;
+    return nullptr;
+  }
+  //! Position of a key in the input, or npos.
+  [[nodiscard]] std::size_t position(std::string_view name) const {
+    for (std::size_t k = 0; k < entries.size(); ++k)
+      if (entries[k].name == name) return k;
+    return std::string::npos;
+  }
+};
+
+std::string child_key(const std::string& parent, std::string_view name) {
+  return parent.empty() ? std::string(name) : parent + "." + std::string(name);
+}
+
+std::string element_key(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reader: typed access with located errors
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[nodiscard]] const std::string& source() const { return source_; }
+
+  [[noreturn]] void fail(int line, const std::string& key, const std::string& constraint) const {
+    throw ScenarioError(source_, line, key, constraint);
+  }
+  [[noreturn]] void fail(const Located& at, const std::string& constraint) const {
+    fail(at.line, at.key, constraint);
+  }
+
+  //! Runs a struct's own validate() as a backstop behind the per-key checks. Its message, when it
+  //! reads "section.key: constraint", is reported at that key if the section wrote it, else at
+  //! the section.
+  void backstop(int line, const std::string& section, const std::function<void()>& validate,
+                const Mapping* map = nullptr) const {
+    try {
+      validate();
+    } catch (const std::logic_error& e) {
+      const auto [key, constraint] = split_message(e.what(), section);
+      int key_line = line;
+      if (map && key.size() > section.size()) {
+        if (const Located* v = map->get(std::string_view(key).substr(section.size() + 1))) key_line = v->line;
+      }
+      fail(key_line, key, constraint);
+    }
+  }
+
+  [[nodiscard]] Mapping mapping(const Located& at) const {
+    if (!at.node.IsMap()) fail(at, "must be a mapping of keys" + got(at.node));
+    Mapping map{at, {}};
+    std::set<std::string> seen;
+    for (auto it = at.node.begin(); it != at.node.end(); ++it) {
+      const YAML::Node key = it->first;  // copies: `it->` yields a temporary proxy
+      const YAML::Node value = it->second;
+      const int key_line = line_of(key.Mark()) > 0 ? line_of(key.Mark()) : at.line;
+      if (!key.IsScalar()) fail(key_line, at.key, "keys must be plain words" + got(key));
+      const std::string name = key.Scalar();
+      if (!seen.insert(name).second) {
+        const Located* first = map.get(name);
+        fail(key_line, child_key(at.key, name),
+             "duplicate key (first given on line " + std::to_string(first->key_line) + ")");
+      }
+      map.entries.push_back({name, at_value(value, child_key(at.key, name), key_line)});
+    }
+    return map;
+  }
+
+  //! Rejects keys outside `allowed`. `what` qualifies the message ("for a disc sensor").
+  void allow(const Mapping& map, std::initializer_list<std::string_view> allowed,
+             const std::string& what = "") const {
+    for (const auto& entry : map.entries) {
+      if (std::find(allowed.begin(), allowed.end(), entry.name) == allowed.end()) {
+        fail(entry.value.key_line, entry.value.key,
+             "unknown key" + (what.empty() ? "" : " " + what) + " (allowed: " + join(allowed) + ")");
+      }
+    }
+  }
+
+  [[nodiscard]] double number(const Located& at, const Range& range = kAnyNumber) const {
+    const std::string constraint = "must be a number" + range.describe();
+    if (!at.node.IsScalar() || tagged_as_string(at.node)) fail(at, constraint + got(at.node));
+    const ParsedNumber parsed = parse_number(at.node.Scalar());
+    if (parsed.kind == ScalarKind::other) fail(at, constraint + got(at.node));
+    if (parsed.kind == ScalarKind::non_finite) {
+      fail(at, "must be a finite number" + range.describe() + got(at.node));
+    }
+    if (!range.contains(parsed.value)) fail(at, constraint + got(at.node));
+    return parsed.value;
+  }
+
+  [[nodiscard]] int integer(const Located& at, int min) const {
+    const std::string constraint = "must be an integer >= " + std::to_string(min);
+    if (!at.node.IsScalar() || tagged_as_string(at.node)) fail(at, constraint + got(at.node));
+    std::string_view text = at.node.Scalar();
+    if (!looks_like_integer(text)) fail(at, constraint + got(at.node));
+    if (text.front() == '+') text.remove_prefix(1);
+    long long value = 0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec != std::errc{} || value > INT_MAX) {
+      fail(at, constraint + " and <= " + std::to_string(INT_MAX) + got(at.node));
+    }
+    if (value < min) fail(at, constraint + got(at.node));
+    return static_cast<int>(value);
+  }
+
+  [[nodiscard]] std::uint64_t unsigned_integer(const Located& at) const {
+    const std::string constraint = "must be a non-negative integer";
+    if (!at.node.IsScalar() || tagged_as_string(at.node)) fail(at, constraint + got(at.node));
+    std::string_view text = at.node.Scalar();
+    if (!looks_like_integer(text) || text.front() == '-') fail(at, constraint + got(at.node));
+    if (text.front() == '+') text.remove_prefix(1);
+    std::uint64_t value = 0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec != std::errc{}) {
+      fail(at,
+           constraint + " <= " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + got(at.node));
+    }
+    return value;
+  }
+
+  [[nodiscard]] std::string string(const Located& at) const {
+    if (!at.node.IsScalar()) fail(at, "must be a string" + got(at.node));
+    return at.node.Scalar();
+  }
+
+  template <class Choice>
+  [[nodiscard]] Choice choice(const Located& at,
+                              std::initializer_list<std::pair<std::string_view, Choice>> options) const {
+    std::string names;
+    for (const auto& [name, value] : options) names += (names.empty() ? "" : ", ") + std::string(name);
+    if (at.node.IsScalar()) {
+      for (const auto& [name, value] : options)
+        if (at.node.Scalar() == name) return value;
+    }
+    fail(at, "must be one of: " + names + got(at.node));
+  }
+
+  [[nodiscard]] std::vector<Located> list(const Located& at, const std::string& constraint) const {
+    if (!at.node.IsSequence()) fail(at, constraint + got(at.node));
+    std::vector<Located> items;
+    std::size_t index = 0;
+    for (auto it = at.node.begin(); it != at.node.end(); ++it) {
+      const YAML::Node item = *it;
+      items.push_back(at_value(item, element_key(at.key, index), at.line));
+      ++index;
+    }
+    return items;
+  }
+
+  //! [x, y] [m]
+  [[nodiscard]] std::array<double, 2> point(const Located& at) const {
+    const std::string constraint = "must be a list of 2 numbers [x, y]";
+    const auto items = list(at, constraint);
+    if (items.size() != 2) {
+      fail(at, constraint + " (got " + std::to_string(items.size()) + " items)");
+    }
+    return {number(items[0]), number(items[1])};
+  }
+
+ private:
+  std::string source_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+
+Grid parse_grid(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, {"x_min", "y_min", "cell_size", "columns", "rows", "center", "width", "height"});
+
+  // The two forms: which one the first form-specific key picks, and no key of the other.
+  const auto is_corner = [](const std::string& k) {
+    return k == "x_min" || k == "y_min" || k == "columns" || k == "rows";
+  };
+  const auto is_centred = [](const std::string& k) { return k == "center" || k == "width" || k == "height"; };
+  std::optional<bool> centred;
+  for (const auto& entry : map.entries) {
+    const bool corner_key = is_corner(entry.name);
+    const bool centred_key = is_centred(entry.name);
+    if (!corner_key && !centred_key) continue;
+    if (!centred) {
+      centred = centred_key;
+    } else if (*centred != centred_key) {
+      reader.fail(entry.value.key_line, entry.value.key,
+                  "the corner form (x_min, y_min, columns, rows) and the centred form (center, width, "
+                  "height) cannot be mixed");
+    }
+  }
+
+  Grid grid;
+  if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v, kPositive);
+  const std::string too_many = "must have at most " + format_number(kMaxGridCells) + " cells";
+  if (centred.value_or(false)) {
+    std::array<double, 2> center{0.0, 0.0};
+    const Grid paper;  // the default extent, 4 km x 4 km, whatever the cell size
+    double width = paper.x_max() - paper.x_min;
+    double height = paper.y_max() - paper.y_min;
+    if (const auto* v = map.get("center")) center = reader.point(*v);
+    if (const auto* v = map.get("width")) width = reader.number(*v, kPositive);
+    if (const auto* v = map.get("height")) height = reader.number(*v, kPositive);
+    const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
+    if (!(cells <= kMaxGridCells)) {
+      reader.fail(at.key_line, at.key, too_many + " (got about " + format_number(cells) + ")");
+    }
+    grid = Grid::centered(center[0], center[1], width, height, grid.cell_size);
+  } else {
+    if (const auto* v = map.get("x_min")) grid.x_min = reader.number(*v);
+    if (const auto* v = map.get("y_min")) grid.y_min = reader.number(*v);
+    if (const auto* v = map.get("columns")) grid.nx = reader.integer(*v, 1);
+    if (const auto* v = map.get("rows")) grid.ny = reader.integer(*v, 1);
+    const double cells = static_cast<double>(grid.nx) * grid.ny;
+    if (cells > kMaxGridCells) {
+      reader.fail(at.key_line, at.key, too_many + " (got " + format_number(cells) + ")");
+    }
+    if (!std::isfinite(grid.x_max()) || !std::isfinite(grid.y_max())) {
+      reader.fail(at.key_line, at.key, "must have finite edges");
+    }
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { grid.validate(); }, &map);
+  return grid;
+}
+
+//! mean, and sigma or covariance, of a Gaussian (the prior itself or a mixture component).
+GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
+  GaussianPrior gaussian;
+  if (const auto* v = map.get("mean")) gaussian.mean = reader.point(*v);
+
+  const Located* sigma = map.get("sigma");
+  const Located* covariance = map.get("covariance");
+  if (sigma && covariance) {
+    const Located* second = map.position("sigma") > map.position("covariance") ? sigma : covariance;
+    reader.fail(second->key_line, second->key, "give either sigma or covariance, not both");
+  }
+  if (sigma) {
+    const double s = reader.number(*sigma, kPositive);
+    const double variance = s * s;
+    if (!std::isfinite(variance) || variance <= 0.0) {
+      reader.fail(*sigma,
+                  "must be a number > 0 whose square is a finite, non-zero double" + got(sigma->node));
+    }
+    gaussian.covariance = {variance, 0.0, variance};
+  }
+  if (covariance) {
+    const std::string constraint = "must be a 2x2 matrix [[xx, xy], [xy, yy]] in m^2";
+    const auto rows = reader.list(*covariance, constraint);
+    if (rows.size() != 2)
+      reader.fail(*covariance, constraint + " (got " + std::to_string(rows.size()) + " rows)");
+    std::array<std::array<double, 2>, 2> c{};
+    for (std::size_t r = 0; r < 2; ++r) {
+      const auto row = reader.list(rows[r], constraint);
+      if (row.size() != 2) {
+        reader.fail(rows[r], constraint + " (got a row of " + std::to_string(row.size()) + ")");
+      }
+      c[r] = {reader.number(row[0]), reader.number(row[1])};
+    }
+    const double xx = c[0][0];
+    const double yy = c[1][1];
+    const double xy = c[0][1];
+    const double yx = c[1][0];
+    const std::string written = " (got [[" + format_number(xx) + ", " + format_number(xy) + "], [" +
+                                format_number(yx) + ", " + format_number(yy) + "]])";
+    if (std::abs(xy - yx) > 1e-12 * std::max({std::abs(xx), std::abs(yy), std::abs(xy), std::abs(yx)})) {
+      reader.fail(*covariance, "must be symmetric" + written);
+    }
+    const double determinant = xx * yy - xy * yx;
+    if (!(xx > 0.0 && yy > 0.0 && determinant > 0.0) || !std::isfinite(determinant)) {
+      reader.fail(*covariance, "must be positive definite (xx > 0, yy > 0, xx*yy - xy^2 > 0)" + written);
+    }
+    gaussian.covariance = {xx, 0.5 * (xy + yx), yy};
+  }
+  return gaussian;
+}
+
+Prior parse_prior(const Reader& reader, const Located& at) {
+  enum class Kind { gaussian, mixture, rectangle, polygon };
+  const Mapping map = reader.mapping(at);
+  Kind kind = Kind::gaussian;
+  if (const auto* v = map.get("type")) {
+    kind = reader.choice<Kind>(*v, {{"gaussian", Kind::gaussian},
+                                    {"mixture", Kind::mixture},
+                                    {"rectangle", Kind::rectangle},
+                                    {"polygon", Kind::polygon}});
+  }
+
+  Prior prior;
+  switch (kind) {
+    case Kind::gaussian: {
+      reader.allow(map, {"type", "mean", "sigma", "covariance"}, "for a gaussian prior");
+      prior = parse_gaussian(reader, map);
+      break;
+    }
+    case Kind::mixture: {
+      reader.allow(map, {"type", "components"}, "for a mixture prior");
+      const Located* components = map.get("components");
+      if (!components) reader.fail(at.key_line, at.key, "a mixture prior needs components: [...]");
+      const auto items =
+          reader.list(*components, "must be a non-empty list of {weight, mean, sigma | covariance}");
+      if (items.empty())
+        reader.fail(*components, "must be a non-empty list of {weight, mean, sigma | covariance}");
+      GaussianMixturePrior mixture;
+      for (const auto& item : items) {
+        const Mapping component = reader.mapping(item);
+        reader.allow(component, {"weight", "mean", "sigma", "covariance"}, "for a mixture component");
+        MixtureComponent c;
+        if (const auto* v = component.get("weight")) c.weight = reader.number(*v, kPositive);
+        c.gaussian = parse_gaussian(reader, component);
+        mixture.components.push_back(c);
+      }
+      prior = std::move(mixture);
+      break;
+    }
+    case Kind::rectangle: {
+      reader.allow(map, {"type", "min", "max"}, "for a rectangle prior");
+      RectanglePrior rectangle;
+      const Located* min = map.get("min");
+      const Located* max = map.get("max");
+      if (min) rectangle.min = reader.point(*min);
+      if (max) rectangle.max = reader.point(*max);
+      if (!(rectangle.max[0] > rectangle.min[0] && rectangle.max[1] > rectangle.min[1])) {
+        const Located& where = max ? *max : (min ? *min : at);
+        reader.fail(where.key_line, child_key(at.key, "max"),
+                    "must exceed min in both coordinates (got min [" + format_number(rectangle.min[0]) +
+                        ", " + format_number(rectangle.min[1]) + "], max [" +
+                        format_number(rectangle.max[0]) + ", " + format_number(rectangle.max[1]) + "])");
+      }
+      prior = rectangle;
+      break;
+    }
+    case Kind::polygon: {
+      reader.allow(map, {"type", "vertices"}, "for a polygon prior");
+      const Located* vertices = map.get("vertices");
+      if (!vertices) reader.fail(at.key_line, at.key, "a polygon prior needs vertices: [[x, y], ...]");
+      const std::string constraint = "must be a list of at least 3 vertices [[x, y], ...]";
+      const auto items = reader.list(*vertices, constraint);
+      if (items.size() < 3) {
+        reader.fail(*vertices, constraint + " (got " + std::to_string(items.size()) + ")");
+      }
+      PolygonPrior polygon;
+      for (const auto& item : items) polygon.vertices.push_back(reader.point(item));
+      const double area = polygon_area(polygon.vertices);
+      if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
+        reader.fail(*vertices, "must enclose a non-zero, finite area (got " + format_number(area) + " m^2)");
+      }
+      prior = std::move(polygon);
+      break;
+    }
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { std::visit([](const auto& p) { p.validate(); }, prior); }, &map);
+  return prior;
+}
+
+SensorSpec parse_sensor(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  bool disc = false;
+  if (const auto* v = map.get("type")) disc = reader.choice<bool>(*v, {{"radar", false}, {"disc", true}});
+
+  SensorSpec spec;
+  if (disc) {
+    reader.allow(map, {"type", "p_max", "radius", "edge_width", "threshold"}, "for a disc sensor");
+    DiscParameters p;
+    if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v, kProbability);
+    if (const auto* v = map.get("radius")) p.radius = reader.number(*v, kNonNegative);
+    if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v, kPositive);
+    reader.backstop(
+        at.key_line, at.key, [&] { p.validate(); }, &map);
+    spec.model = p;
+  } else {
+    reader.allow(map, {"type", "p_std", "d_std", "altitude", "alpha", "alpha_std", "threshold"},
+                 "for a radar sensor");
+    RadarParameters p;
+    if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v, kProbability);
+    if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v, kPositive);
+    // > 0, not >= 0: at zero altitude Eq. (21) is infinite directly below the sensor.
+    if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v, kPositive);
+    if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v, kNonNegative);
+    if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v, kNonNegative);
+    reader.backstop(
+        at.key_line, at.key, [&] { p.validate(); }, &map);
+    spec.model = p;
+  }
+  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v, kThreshold);
+  return spec;
+}
+
+TargetMotion parse_target(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, {"motion"});
+  TargetMotion motion = TargetMotion::stationary;
+  if (const auto* v = map.get("motion")) {
+    motion = reader.choice<TargetMotion>(*v, {{"static", TargetMotion::stationary}});
+  }
+  return motion;
+}
+
+void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
+                   int& start_line) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, {"speed", "max_turn_rate", "start"});
+  if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v, kPositive);
+  if (const auto* v = map.get("max_turn_rate")) vehicle.max_turn_rate = reader.number(*v, kPositive);
+  reader.backstop(
+      at.key_line, at.key, [&] { vehicle.validate(); }, &map);
+  if (const auto* s = map.get("start")) {
+    const Mapping pose = reader.mapping(*s);
+    reader.allow(pose, {"x", "y", "heading_deg"});
+    if (const auto* v = pose.get("x")) start.x = reader.number(*v);
+    if (const auto* v = pose.get("y")) start.y = reader.number(*v);
+    if (const auto* v = pose.get("heading_deg")) start.heading = reader.number(*v) * std::numbers::pi / 180.0;
+    start_line = s->key_line;
+  }
+}
+
+PlanningBudget parse_budget(const Reader& reader, const Mapping& map, PlanningBudget budget) {
+  if (const auto* v = map.get("max_evaluations")) budget.max_evaluations = reader.integer(*v, 0);
+  if (const auto* v = map.get("max_seconds")) budget.max_seconds = reader.number(*v, kNonNegative);
+  return budget;
+}
+
+//! 0 (the filter's table) or in (0, 1).
+double parse_planning_threshold(const Reader& reader, const Mapping& map, double threshold) {
+  if (const auto* v = map.get("planning_threshold")) {
+    threshold = reader.number(*v, Range{Bound{0.0, true}, Bound{1.0, false}});
+  }
+  return threshold;
+}
+
+PlannerSpec parse_planner(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  bool piecewise = false;
+  if (const auto* v = map.get("type")) {
+    piecewise = reader.choice<bool>(*v, {{"greedy", false}, {"piecewise_constant", true}});
+  }
+
+  PlannerSpec spec;
+  if (!piecewise) {
+    reader.allow(map,
+                 {"type", "coarse_samples", "turn_rate_tolerance", "planning_threshold", "max_evaluations",
+                  "max_seconds"},
+                 "for the greedy planner");
+    GreedyOptions o;
+    if (const auto* v = map.get("coarse_samples")) o.coarse_samples = reader.integer(*v, 3);
+    if (const auto* v = map.get("turn_rate_tolerance")) o.turn_rate_tolerance = reader.number(*v, kPositive);
+    o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
+    o.budget = parse_budget(reader, map, o.budget);
+    reader.backstop(
+        at.key_line, at.key, [&] { o.validate(); }, &map);
+    spec.options = o;
+    return spec;
+  }
+
+  reader.allow(map,
+               {"type", "parameters", "steps_per_parameter", "objective", "replan_period", "global",
+                "population", "elite_fraction", "global_share", "restarts", "local_tolerance",
+                "planning_threshold", "seed", "max_evaluations", "max_seconds"},
+               "for the piecewise_constant planner");
+  PiecewiseConstantOptions o;
+  if (const auto* v = map.get("parameters")) o.parameters = reader.integer(*v, 1);
+  if (const auto* v = map.get("steps_per_parameter")) o.steps_per_parameter = reader.integer(*v, 1);
+  const long long horizon = static_cast<long long>(o.parameters) * o.steps_per_parameter;
+  if (horizon > INT_MAX) {
+    reader.fail(at.key_line, at.key,
+                "parameters x steps_per_parameter must be at most " + std::to_string(INT_MAX) +
+                    " steps (got " + std::to_string(horizon) + ")");
+  }
+  if (const auto* v = map.get("objective")) {
+    o.objective =
+        reader.choice<Objective>(*v, {{"detection_probability", Objective::detection_probability},
+                                      {"mean_time_to_detection", Objective::mean_time_to_detection}});
+  }
+  if (const auto* v = map.get("replan_period")) {
+    o.replan_period = reader.integer(*v, 0);
+    if (o.replan_period > horizon) {
+      reader.fail(*v, "must be at most the horizon, parameters x steps_per_parameter = " +
+                          std::to_string(horizon) + " steps" + got(v->node));
+    }
+  }
+  if (const auto* v = map.get("global")) {
+    o.global = reader.choice<GlobalOptimizer>(*v, {{"cross_entropy", GlobalOptimizer::cross_entropy},
+                                                   {"crs2", GlobalOptimizer::crs2},
+                                                   {"none", GlobalOptimizer::none}});
+  }
+  if (const auto* v = map.get("population")) o.population = reader.integer(*v, 4);
+  if (const auto* v = map.get("elite_fraction")) o.elite_fraction = reader.number(*v, kOpenUnit);
+  if (const auto* v = map.get("global_share")) o.global_share = reader.number(*v, kClosedUnit);
+  if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v, 0);
+  if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v, kPositive);
+  o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
+  if (const auto* v = map.get("seed")) o.seed = reader.unsigned_integer(*v);
+  o.budget = parse_budget(reader, map, o.budget);
+  reader.backstop(
+      at.key_line, at.key, [&] { o.validate(); }, &map);
+  spec.options = o;
+  return spec;
+}
+
+//! Times in (0, duration], sorted, duplicates dropped [s].
+std::vector<double> parse_times(const Reader& reader, const Located& at, double duration) {
+  const auto items = reader.list(at, "must be a list of times [s]");
+  const Range range{Bound{0.0, false}, Bound{duration, true}};
+  std::vector<double> times;
+  for (const auto& item : items) times.push_back(reader.number(item, range));
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+//! The default times that fall within a shorter mission, closed by the mission's end.
+std::vector<double> clip_times(std::vector<double> times, double duration) {
+  std::erase_if(times, [duration](double t) { return t > duration; });
+  if (times.empty() || times.back() < duration) times.push_back(duration);
+  return times;
+}
+
+void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, {"duration", "dt", "report_times", "snapshot_times"});
+  if (const auto* v = map.get("duration")) s.duration = reader.number(*v, kPositive);
+  const Located* dt = map.get("dt");
+  if (dt) s.dt = reader.number(*dt, kPositive);
+  if (s.dt > s.duration) {
+    if (dt)
+      reader.fail(*dt, "must be at most the duration, " + format_number(s.duration) + " s" + got(dt->node));
+    const Located& duration = *map.get("duration");  // only a given duration can be below the default dt
+    reader.fail(duration, "must be at least dt, " + format_number(s.dt) + " s" + got(duration.node));
+  }
+  if (const auto* v = map.get("report_times")) {
+    s.report_times = parse_times(reader, *v, s.duration);
+  } else {
+    s.report_times = clip_times(s.report_times, s.duration);
+  }
+  if (const auto* v = map.get("snapshot_times")) {
+    s.snapshot_times = parse_times(reader, *v, s.duration);
+  } else {
+    s.snapshot_times = clip_times(s.snapshot_times, s.duration);
+  }
+  reader.backstop(
+      at.key_line, at.key,
+      [&] {
+        MissionOptions options;
+        options.duration = s.duration;
+        options.dt = s.dt;
+        options.snapshot_times = s.snapshot_times;
+        options.validate();
+      },
+      &map);
+}
+
+int first_positive(std::initializer_list<int> lines) {
+  for (const int line : lines)
+    if (line > 0) return line;
+  return 0;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  const Reader reader(source);
+
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    reader.fail(line_of(e.mark), "", "YAML syntax error: " + e.msg);
+  }
+  if (documents.empty() || documents.front().IsNull()) {
+    reader.fail(0, "", "the file is empty: expected a mapping of scenario keys (see docs/scenario.md)");
+  }
+  if (documents.size() > 1) {
+    reader.fail(line_of(documents[1].Mark()), "",
+                "expected a single YAML document (got " + std::to_string(documents.size()) + ")");
+  }
+  const YAML::Node& root_node = documents.front();
+  if (!root_node.IsMap()) {
+    reader.fail(line_of(root_node.Mark()), "",
+                "the top level must be a mapping of scenario keys" + got(root_node));
+  }
+  const Mapping root = reader.mapping(at_value(root_node, "", line_of(root_node.Mark())));
+  reader.allow(root,
+               {"name", "description", "grid", "prior", "sensor", "target", "vehicle", "planner", "mission"});
+
+  Scenario s;
+  s.source = source;
+  s.text = text;
+  if (const auto* v = root.get("name")) s.name = reader.string(*v);
+  if (const auto* v = root.get("description")) s.description = reader.string(*v);
+
+  const auto section_line = [&](std::string_view name) {
+    const Located* v = root.get(name);
+    return v ? v->key_line : 0;
+  };
+
+  if (const auto* v = root.get("grid")) s.grid = parse_grid(reader, *v);
+  if (const auto* v = root.get("prior")) s.prior = parse_prior(reader, *v);
+  if (const auto* v = root.get("sensor")) s.sensor = parse_sensor(reader, *v);
+  if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v);
+  int start_line = 0;
+  if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
+  if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v);
+  if (const auto* v = root.get("mission")) {
+    parse_mission(reader, *v, s);
+  } else {
+    reader.backstop(0, "mission", [&] {
+      MissionOptions options;
+      options.duration = s.duration;
+      options.dt = s.dt;
+      options.snapshot_times = s.snapshot_times;
+      options.validate();
+    });
+  }
+
+  // Checks across sections. A default value that clashes with a given one is reported where the
+  // given one was written.
+  if (!s.grid.contains(s.start.x, s.start.y)) {
+    reader.fail(first_positive({start_line, section_line("vehicle"), section_line("grid")}), "vehicle.start",
+                "must lie inside the grid, x in [" + format_number(s.grid.x_min) + ", " +
+                    format_number(s.grid.x_max()) + ") m and y in [" + format_number(s.grid.y_min) + ", " +
+                    format_number(s.grid.y_max()) + ") m (got x " + format_number(s.start.x) + ", y " +
+                    format_number(s.start.y) + ")");
+  }
+  reader.backstop(first_positive({section_line("prior"), section_line("grid")}), "prior",
+                  [&] { (void)make_prior_belief(s.grid, s.prior); });
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::error_code ignored;
+  // A directory opens as a stream on Linux, and then reads as empty.
+  if (std::filesystem::is_directory(path, ignored)) throw ScenarioError(path, 0, "", "cannot read file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, "", "cannot read file");
+  std::ostringstream text;
+  text << in.rdbuf();  // sets failbit on `text` for an empty file, which then parses as empty
+  if (in.bad()) throw ScenarioError(path, 0, "", "cannot read file");
+  return parse_scenario(text.str(), path);
+}
+
+const std::string& paper_scenario_text() {
+  static const std::string text{generated::kPaperScenarioText};
+  return text;
+}
+
+Scenario paper_scenario() { return parse_scenario(paper_scenario_text(), "<embedded paper scenario>"); }
+
+std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) {
+  return std::visit(
+      [](const auto& parameters) -> std::unique_ptr<SensorModel> {
+        using P = std::decay_t<decltype(parameters)>;
+        if constexpr (std::is_same_v<P, RadarParameters>) {
+          return std::make_unique<RadarSensor>(parameters);
+        } else {
+          return std::make_unique<DiscSensor>(parameters);
+        }
+      },
+      scenario.sensor.model);
+}
+
+std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
+  switch (scenario.motion) {
+    case TargetMotion::stationary:
+      break;
+  }
+  return std::make_unique<StationaryTarget>();
+}
+
+std::unique_ptr<Planner> make_planner(const Scenario& scenario) {
+  return std::visit(
+      [](const auto& options) -> std::unique_ptr<Planner> {
+        using O = std::decay_t<decltype(options)>;
+        if constexpr (std::is_same_v<O, GreedyOptions>) {
+          return std::make_unique<GreedyPlanner>(options);
+        } else {
+          return std::make_unique<PiecewiseConstantPlanner>(options);
+        }
+      },
+      scenario.planner.options);
+}
+
+PreparedScenario prepare(const Scenario& scenario) {
+  // A Scenario built in code carries no line numbers: errors here point at the key only.
+  const auto at_key = [&](const std::string& key, const auto& build) {
+    try {
+      return build();
+    } catch (const std::invalid_argument& e) {
+      auto [named, constraint] = split_message(e.what(), key, /*any_section=*/true);
+      throw ScenarioError(scenario.source, 0, std::move(named), std::move(constraint));
+    }
+  };
+  PreparedScenario prepared;
+  prepared.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
+  prepared.motion = make_motion(scenario);
+  prepared.sensor =
+      at_key("sensor", [&] { return std::shared_ptr<const SensorModel>(make_sensor(scenario)); });
+  prepared.detection = at_key("sensor", [&] {
+    return std::make_shared<const DetectionTable>(*prepared.sensor, scenario.sensor.threshold);
+  });
+  prepared.planner = at_key("planner", [&] { return make_planner(scenario); });
+  return prepared;
+}
+
+MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress) {
+  PreparedScenario prepared = prepare(scenario);
+  MissionOptions options;
+  options.duration = scenario.duration;
+  options.dt = scenario.dt;
+  options.snapshot_times = scenario.snapshot_times;
+  options.progress = std::move(progress);
+  return run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle, scenario.start,
+                     *prepared.planner, options);
+}
+
+}  // namespace castaway

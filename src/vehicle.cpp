@@ -1,0 +1,29 @@
+#include "castaway/vehicle.hpp"
+
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace castaway {
+
+void VehicleParameters::validate() const {
+  if (!(speed > 0.0) || !std::isfinite(speed)) throw std::invalid_argument("vehicle.speed: must be a finite number > 0 [m/s]");
+  if (!(max_turn_rate > 0.0) || !std::isfinite(max_turn_rate))
+    throw std::invalid_argument("vehicle.max_turn_rate: must be a finite number > 0 [rad/s]");
+  if (!(min_speed >= 0.0)) throw std::invalid_argument("vehicle.min_speed: must be >= 0 [m/s]");
+  if (!(max_speed >= min_speed)) throw std::invalid_argument("vehicle.max_speed: must be >= vehicle.min_speed [m/s]");
+  if (speed < min_speed || speed > max_speed)
+    throw std::invalid_argument("vehicle.speed: must lie within [min_speed, max_speed] = [" +
+                                std::to_string(min_speed) + ", " + std::to_string(max_speed) + "] m/s");
+}
+
+Pose advance(const Pose& pose, double turn_rate, double speed, double dt) {
+  // Eq. (13)–(15): chord of length 2V/u sin(u dt/2) along the mean heading θ + u dt/2.
+  const double half_turn = 0.5 * turn_rate * dt;
+  const double chord = speed * dt * sinc(half_turn);
+  const double mid_heading = pose.heading + half_turn;
+  return Pose{pose.x + chord * std::cos(mid_heading), pose.y + chord * std::sin(mid_heading),
+              std::remainder(pose.heading + turn_rate * dt, 2.0 * std::numbers::pi)};
+}
+
+}  // namespace castaway

@@ -1,0 +1,246 @@
+// PNG figures: files are written, sized as promised, and the heat map shows the belief the
+// right way up with the colour scale's ends where they belong.
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "castaway/report.hpp"
+
+namespace castaway {
+namespace {
+
+namespace fs = std::filesystem;
+
+using Rgb = std::array<int, 3>;
+constexpr Rgb kColormapTop{0xfd, 0xe7, 0x25};     // viridis at 1
+constexpr Rgb kColormapBottom{0x44, 0x01, 0x54};  // viridis at 0
+
+bool near(const Rgb& a, const Rgb& b, int tolerance = 3) {
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (std::abs(a[c] - b[c]) > tolerance) return false;
+  }
+  return true;
+}
+
+class Image {
+ public:
+  explicit Image(const fs::path& png)
+      : surface_(cairo_image_surface_create_from_png(png.c_str()), cairo_surface_destroy) {}
+  [[nodiscard]] bool ok() const { return cairo_surface_status(surface_.get()) == CAIRO_STATUS_SUCCESS; }
+  [[nodiscard]] int width() const { return cairo_image_surface_get_width(surface_.get()); }
+  [[nodiscard]] int height() const { return cairo_image_surface_get_height(surface_.get()); }
+  //! Opaque figures: premultiplied ARGB equals plain RGB.
+  [[nodiscard]] Rgb pixel(int x, int y) const {
+    const unsigned char* row =
+        cairo_image_surface_get_data(surface_.get()) +
+        static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
+    const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[x];
+    return {static_cast<int>((v >> 16) & 0xff), static_cast<int>((v >> 8) & 0xff),
+            static_cast<int>(v & 0xff)};
+  }
+
+ private:
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface_;
+};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("castaway_figures_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+bool has_png_signature(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::array<char, 8> head{};
+  in.read(head.data(), head.size());
+  return in && std::string(head.data(), head.size()) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+constexpr Grid kGrid{.x_min = -1000.0, .y_min = -800.0, .cell_size = 50.0, .nx = 40, .ny = 32};
+constexpr int kPeakI = 24, kPeakJ = 18;  // off centre both ways, so a flipped image fails
+
+//! A Gaussian blob (σ = 4 cells) cut to zero beyond 10 cells: the outer cells are exactly zero.
+Belief blob_belief() {
+  std::vector<double> mass(kGrid.cell_count(), 0.0);
+  double total = 0.0;
+  for (int j = 0; j < kGrid.ny; ++j) {
+    for (int i = 0; i < kGrid.nx; ++i) {
+      const double r2 = std::pow(i - kPeakI, 2) + std::pow(j - kPeakJ, 2);
+      if (r2 <= 100.0) total += mass[kGrid.index(i, j)] = std::exp(-r2 / 32.0);
+    }
+  }
+  for (double& m : mass) m /= total;
+  return Belief(kGrid, mass, 0.0);
+}
+
+//! K scans along a straight leg, away from the peak and the map's west column and top row, with
+//! q_k, p_k and P_k related as in Eq. (5)–(9).
+MissionResult straight_leg_mission(int scans, double hazard_scale) {
+  MissionResult result;
+  double q_product = 1.0;
+  result.poses.push_back({-600.0, -500.0, 0.2});
+  for (int k = 1; k <= scans; ++k) {
+    result.poses.push_back({-600.0 + 15.0 * k, -500.0 + 3.0 * k, 0.2});
+    StepRecord r;
+    r.step = k;
+    r.time = k;
+    r.no_detection = 1.0 - hazard_scale * (1.0 + std::sin(0.1 * k));
+    r.first_detection = q_product * (1.0 - r.no_detection);
+    q_product *= r.no_detection;
+    r.cumulative_pod = 1.0 - q_product;
+    r.log_no_detection = std::log(q_product);
+    result.steps.push_back(r);
+  }
+  return result;
+}
+
+//! Inclusive pixel bounds of the heat map, found from its zero cells: the leftmost pixel of the
+//! bottom colour lies in the map's west column (the colour bar is further east), and that column
+//! and the top row of cells are all zero.
+struct PixelBox {
+  int left = 0, top = 0, right = 0, bottom = 0;
+};
+
+PixelBox find_heat_map(const Image& img) {
+  PixelBox b{img.width(), 0, 0, 0};
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < b.left; ++x) {
+      if (near(img.pixel(x, y), kColormapBottom, 0)) b.left = x;
+    }
+  }
+  const int column = b.left + 2;
+  while (b.top < img.height() && !near(img.pixel(column, b.top), kColormapBottom, 0)) ++b.top;
+  b.bottom = b.top;
+  while (b.bottom + 1 < img.height() && near(img.pixel(column, b.bottom + 1), kColormapBottom, 0)) ++b.bottom;
+  b.right = b.left;
+  while (b.right + 1 < img.width() && near(img.pixel(b.right + 1, b.top + 2), kColormapBottom, 0)) ++b.right;
+  return b;
+}
+
+//! Pixel at the centre of cell (i, j), row 0 at the bottom.
+std::array<int, 2> cell_centre(const PixelBox& b, int i, int j) {
+  const double cw = (b.right - b.left + 1.0) / kGrid.nx, ch = (b.bottom - b.top + 1.0) / kGrid.ny;
+  return {static_cast<int>(b.left + (i + 0.5) * cw), static_cast<int>(b.bottom + 1 - (j + 0.5) * ch)};
+}
+
+TEST(BeliefFigure, WritesPngOfPromisedSize) {
+  const fs::path png = fresh_dir("size") / "belief.png";
+  const MissionResult result = straight_leg_mission(60, 0.01);
+  draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob");
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_TRUE(has_png_signature(png));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img.width(), 800);
+  EXPECT_EQ(img.height(), 700);
+}
+
+TEST(BeliefFigure, HottestCellHasTopColourAndZeroCellsBottomColourRightWayUp) {
+  const fs::path png = fresh_dir("colours") / "belief.png";
+  const MissionResult result = straight_leg_mission(60, 0.01);
+  draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob");
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  const PixelBox box = find_heat_map(img);
+  ASSERT_LT(box.left, img.width() / 2);
+  ASSERT_GT(box.right - box.left, 200);
+
+  // Equal aspect ratio: the 2000 m × 1600 m grid keeps its shape.
+  const double aspect = (box.right - box.left + 1.0) / (box.bottom - box.top + 1.0);
+  EXPECT_NEAR(aspect, 40.0 / 32.0, 0.01);
+
+  const auto [px, py] = cell_centre(box, kPeakI, kPeakJ);
+  EXPECT_TRUE(near(img.pixel(px, py), kColormapTop)) << "hottest cell at pixel " << px << ", " << py;
+  // The same column, mirrored north–south, is a different (cooler) cell: the map is not upside down.
+  const auto [mx, my] = cell_centre(box, kPeakI, kGrid.ny - 1 - kPeakJ);
+  EXPECT_FALSE(near(img.pixel(mx, my), kColormapTop, 30));
+
+  const auto [zx, zy] = cell_centre(box, kGrid.nx - 2, 2);
+  EXPECT_TRUE(near(img.pixel(zx, zy), kColormapBottom));
+}
+
+TEST(BeliefFigure, AllZeroBeliefAndEmptyMissionDrawAtBottomColour) {
+  const fs::path png = fresh_dir("zero") / "belief.png";
+  const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
+  ASSERT_NO_THROW(draw_belief_figure(png, BeliefSnapshot{0.0, 0, zero}, MissionResult{}, "nothing"));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  const PixelBox box = find_heat_map(img);
+  const auto [cx, cy] = cell_centre(box, kGrid.nx / 2, kGrid.ny / 2);
+  EXPECT_TRUE(near(img.pixel(cx, cy), kColormapBottom));
+}
+
+TEST(BeliefFigure, BeliefWithoutMatchingMassesIsRejected) {
+  const fs::path png = fresh_dir("invalid") / "belief.png";
+  EXPECT_THROW(draw_belief_figure(png, BeliefSnapshot{}, MissionResult{}, "no cells"), std::invalid_argument);
+}
+
+TEST(BeliefFigure, UnwritablePathThrowsNamingTheFile) {
+  const fs::path png = fresh_dir("unwritable") / "no_such_directory" / "belief.png";
+  try {
+    draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, straight_leg_mission(60, 0.01), "x");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(png.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(png));
+}
+
+TEST(DetectionCurves, WritesPngOfPromisedSizeWithTheCumulativeCurve) {
+  const fs::path png = fresh_dir("curves") / "detection.png";
+  draw_detection_curves(png, straight_leg_mission(120, 0.01), "test curves");
+  ASSERT_TRUE(has_png_signature(png));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img.width(), 900);
+  EXPECT_EQ(img.height(), 700);
+  // The P_k line (tab10 green) is drawn somewhere in the lower half.
+  int green = 0;
+  for (int y = img.height() / 2; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) green += near(img.pixel(x, y), {0x2c, 0xa0, 0x2c}, 2) ? 1 : 0;
+  }
+  EXPECT_GT(green, 100);
+}
+
+TEST(DetectionCurves, EmptyMissionDraws) {
+  const fs::path png = fresh_dir("curves_empty") / "detection.png";
+  ASSERT_NO_THROW(draw_detection_curves(png, MissionResult{}, "no scans"));
+  EXPECT_TRUE(has_png_signature(png));
+}
+
+TEST(DetectionCurves, UnwritablePathThrowsNamingTheFile) {
+  const fs::path png = fresh_dir("curves_unwritable") / "missing" / "detection.png";
+  try {
+    draw_detection_curves(png, straight_leg_mission(10, 0.01), "x");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(png.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(PodComparison, WritesPngOfPromisedSizeAndRejectsNullRuns) {
+  const fs::path png = fresh_dir("comparison") / "pod.png";
+  const MissionResult slow = straight_leg_mission(120, 0.005), fast = straight_leg_mission(90, 0.012);
+  draw_pod_comparison(png, {{"greedy", &slow}, {"piecewise constant", &fast}}, "test comparison");
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img.width(), 900);
+  EXPECT_EQ(img.height(), 600);
+  EXPECT_THROW(draw_pod_comparison(png, {{"missing", nullptr}}, "x"), std::invalid_argument);
+  EXPECT_NO_THROW(draw_pod_comparison(png, {}, "no runs"));
+}
+
+}  // namespace
+}  // namespace castaway

@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "castaway/filter.hpp"
+#include "castaway/prior.hpp"
+
+using namespace castaway;
+
+namespace {
+std::shared_ptr<const DetectionTable> radar_table() { return std::make_shared<DetectionTable>(RadarSensor{}); }
+std::shared_ptr<const MotionModel> stationary() { return std::make_shared<StationaryTarget>(); }
+}  // namespace
+
+TEST(SearchFilter, NoDetectionUpdateConservesMassAndStaysNonNegative) {
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  SearchFilter f(make_prior_belief(g, GaussianPrior{}), stationary(), radar_table());
+  double log_q = 0.0;
+  double previous_pod = 0.0;
+  double sum_p = 0.0;
+  for (int k = 1; k <= 150; ++k) {
+    const double x = -900.0 + 12.0 * k, y = -900.0 + 9.0 * k;
+    const StepRecord r = f.observe_no_detection(x, y, k);
+    ASSERT_NEAR(f.belief().total_mass(), 1.0, 1e-12) << "step " << k;
+    for (double m : f.belief().cell_mass()) ASSERT_GE(m, 0.0);
+    ASSERT_GT(r.no_detection, 0.0);
+    ASSERT_LE(r.no_detection, 1.0);
+    log_q += std::log(r.no_detection);
+    // Eq. (6)–(9): P_k = 1 − Π q_i, p_k = Q_{k−1} (1 − q_k), P_k = P_{k−1} + p_k, monotone.
+    ASSERT_NEAR(r.cumulative_pod, 1.0 - std::exp(log_q), 1e-12);
+    ASSERT_NEAR(r.first_detection, std::exp(log_q - std::log(r.no_detection)) * (1.0 - r.no_detection), 1e-12);
+    sum_p += r.first_detection;
+    ASSERT_NEAR(r.cumulative_pod, sum_p, 1e-12);
+    ASSERT_GE(r.cumulative_pod, previous_pod);
+    previous_pod = r.cumulative_pod;
+  }
+  EXPECT_GT(previous_pod, 0.3);
+}
+
+TEST(SearchFilter, OutsideMassIsCarriedNotRenormalisedAway) {
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);  // holds only part of the prior
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  ASSERT_GT(prior.outside_mass(), 0.3);
+  SearchFilter f(prior, stationary(), radar_table());
+  const StepRecord r = f.observe_no_detection(0.0, 0.0, 1.0);
+  EXPECT_NEAR(r.outside_mass, prior.outside_mass() / r.no_detection, 1e-12);
+  EXPECT_GT(r.outside_mass, prior.outside_mass());
+}
+
+TEST(SearchFilter, LogSpaceBookkeepingSurvivesPastTheSmallestDouble) {
+  // All mass in one cell right under a disc sensor of p = 0.9: q_k = 0.1 every scan, so
+  // Q_400 = 1e-400, far below the smallest double.
+  const Grid g{0.0, 0.0, 10.0, 1, 1};
+  SearchFilter f(Belief(g, {1.0}, 0.0), stationary(),
+                 std::make_shared<DetectionTable>(DiscSensor(DiscParameters{0.9, 50.0, 10.0})));
+  std::vector<StepRecord> log;
+  for (int k = 1; k <= 400; ++k) log.push_back(f.observe_no_detection(5.0, 5.0, k));
+  EXPECT_NEAR(f.log_no_detection(), 400.0 * std::log(0.1), 1e-9);
+  EXPECT_FALSE(std::isnan(log.back().first_detection));
+  EXPECT_EQ(log.back().cumulative_pod, 1.0);
+  EXPECT_NEAR(f.belief().total_mass(), 1.0, 1e-12);
+  // Geometric first-detection times: MTTD = dt / (1 − q) exactly, and the tail model is exact.
+  const auto m = mean_time_to_detection(log, 1.0);
+  EXPECT_NEAR(m.estimate, 1.0 / 0.9, 1e-12);
+  EXPECT_NEAR(m.tail_hazard, 0.9, 1e-12);
+}
+
+TEST(SearchFilter, MeanTimeToDetectionTailModel) {
+  // q = 0.99 for 50 scans: the sum within the search plus a geometric tail equals 1/(1 − q).
+  const Grid g{0.0, 0.0, 10.0, 1, 1};
+  SearchFilter f(Belief(g, {1.0}, 0.0), stationary(),
+                 std::make_shared<DetectionTable>(DiscSensor(DiscParameters{0.01, 50.0, 10.0})));
+  std::vector<StepRecord> log;
+  for (int k = 1; k <= 50; ++k) log.push_back(f.observe_no_detection(5.0, 5.0, 2.0 * k));
+  const auto m = mean_time_to_detection(log, 2.0);
+  EXPECT_NEAR(m.estimate, 2.0 / 0.01, 1e-9);
+  EXPECT_LT(m.lower_bound, m.estimate);
+  EXPECT_NEAR(m.undetected, std::pow(0.99, 50), 1e-12);
+  EXPECT_NEAR(m.lower_bound, m.within_search + m.undetected * 102.0, 1e-9);
+}
+
+TEST(SearchFilter, CertainDetectionGivesZeroQWithoutNaN) {
+  const Grid g{0.0, 0.0, 10.0, 2, 1};
+  SearchFilter f(Belief(g, {0.5, 0.5}, 0.0), stationary(),
+                 std::make_shared<DetectionTable>(DiscSensor(DiscParameters{1.0, 100.0, 10.0})));
+  const StepRecord r = f.observe_no_detection(10.0, 5.0, 1.0);
+  EXPECT_EQ(r.no_detection, 0.0);
+  EXPECT_EQ(r.cumulative_pod, 1.0);
+  EXPECT_EQ(r.first_detection, 1.0);
+  EXPECT_FALSE(std::isnan(f.log_no_detection()));
+}
+
+TEST(SearchFilter, DetectionUpdateIsPriorTimesLikelihood) {
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 50.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  const RadarSensor radar;
+  SearchFilter f(prior, stationary(), std::make_shared<DetectionTable>(radar, 1e-9));
+  const double p = f.observe_detection(200.0, 100.0);
+  double z = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      z += prior.mass(i, j) * radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0));
+  EXPECT_NEAR(p, z / prior.total_mass(), 2e-4 * z);  // tabulated likelihood: linear in r²
+  const int i = 30, j = 25;
+  const double expected =
+      prior.mass(i, j) * radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0)) / z;
+  EXPECT_NEAR(f.belief().mass(i, j), expected, 2e-4 * expected);
+  EXPECT_NEAR(f.belief().total_mass(), 1.0, 1e-12);
+  EXPECT_EQ(f.belief().outside_mass(), 0.0);
+}

@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "castaway/prior.hpp"
+
+using namespace castaway;
+
+TEST(Grid, GeometryAndLookup) {
+  const Grid g = Grid::centered(100.0, -50.0, 4000.0, 2000.0, 25.0);
+  EXPECT_EQ(g.nx, 160);
+  EXPECT_EQ(g.ny, 80);
+  EXPECT_DOUBLE_EQ(g.x_min, 100.0 - 2000.0);
+  EXPECT_DOUBLE_EQ(g.center_x(0), g.x_min + 12.5);
+  const auto c = g.cell_of(g.x_min + 30.0, g.y_min + 60.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->i, 1);
+  EXPECT_EQ(c->j, 2);
+  EXPECT_FALSE(g.cell_of(g.x_max(), 0.0).has_value());
+  EXPECT_FALSE(g.cell_of(0.0, g.y_min - 1.0).has_value());
+}
+
+TEST(Grid, ValidateNamesTheField) {
+  Grid g;
+  g.cell_size = -1.0;
+  try {
+    g.validate();
+    FAIL() << "negative cell size accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.cell_size"), std::string::npos);
+  }
+  g = Grid{};
+  g.nx = 0;
+  EXPECT_THROW(g.validate(), std::invalid_argument);
+}
+
+TEST(Prior, GaussianCellIntegralsAreExact) {
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  const Belief b = make_prior_belief(g, GaussianPrior{});
+  // Mass on a ±2000 m square of a σ = 500 m Gaussian: erf(2000 / (500 √2))².
+  const double inside = std::pow(std::erf(2000.0 / (500.0 * std::numbers::sqrt2)), 2);
+  EXPECT_NEAR(b.grid_mass(), inside, 1e-12);
+  EXPECT_NEAR(b.outside_mass(), 1.0 - inside, 1e-12);
+  EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+  EXPECT_GE(b.grid_mass(), 0.999);  // the paper's default grid holds ≥ 99.9 % of the prior
+  // One cell, by hand: the cell [0, 25) × [0, 25).
+  const double fx = 0.5 * (std::erf(25.0 / (500.0 * std::numbers::sqrt2)));
+  EXPECT_NEAR(b.mass(80, 80), fx * fx, 1e-15);
+  const auto mean = b.grid_mean();
+  EXPECT_NEAR(mean[0], 0.0, 1e-9);
+  EXPECT_NEAR(mean[1], 0.0, 1e-9);
+  for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
+}
+
+TEST(Prior, CorrelatedGaussianKeepsItsCovariance) {
+  const Grid g = Grid::centered(200.0, -100.0, 6000.0, 6000.0, 25.0);
+  GaussianPrior p;
+  p.mean = {200.0, -100.0};
+  p.covariance = {400.0 * 400.0, 0.6 * 400.0 * 300.0, 300.0 * 300.0};
+  const Belief b = make_prior_belief(g, p);
+  EXPECT_NEAR(b.total_mass(), 1.0, 1e-9);
+  const auto mean = b.grid_mean();
+  EXPECT_NEAR(mean[0], 200.0, 1e-3);
+  EXPECT_NEAR(mean[1], -100.0, 1e-3);
+  const auto cov = b.grid_covariance();
+  // Cell-centre moments of cell integrals: Sheppard's correction h²/12 on the variances.
+  const double sheppard = 25.0 * 25.0 / 12.0;
+  EXPECT_NEAR(cov[0], p.covariance[0] + sheppard, 0.5);
+  EXPECT_NEAR(cov[1], p.covariance[1], 0.5);
+  EXPECT_NEAR(cov[2], p.covariance[2] + sheppard, 0.5);
+}
+
+TEST(Prior, MixtureIsTheWeightedSumOfItsComponents) {
+  const Grid g = Grid::centered(0.0, 0.0, 3000.0, 3000.0, 50.0);
+  GaussianPrior a, c;
+  a.mean = {-500.0, 0.0};
+  a.covariance = {200.0 * 200.0, 0.0, 300.0 * 300.0};
+  c.mean = {600.0, 400.0};
+  c.covariance = {250.0 * 250.0, 0.0, 250.0 * 250.0};
+  const Belief ba = make_prior_belief(g, a), bc = make_prior_belief(g, c);
+  const Belief mix = make_prior_belief(g, GaussianMixturePrior{{{3.0, a}, {1.0, c}}});
+  for (std::size_t k = 0; k < g.cell_count(); ++k)
+    ASSERT_NEAR(mix.cell_mass()[k], 0.75 * ba.cell_mass()[k] + 0.25 * bc.cell_mass()[k], 1e-15);
+  EXPECT_NEAR(mix.total_mass(), 1.0, 1e-12);
+}
+
+TEST(Prior, RectangleIsExactAndCountsWhatFallsOffTheGrid) {
+  const Grid g{0.0, 0.0, 10.0, 10, 10};  // 100 m × 100 m
+  const Belief inside = make_prior_belief(g, RectanglePrior{{20.0, 20.0}, {60.0, 40.0}});
+  EXPECT_NEAR(inside.mass(2, 2), 1.0 / 8.0, 1e-15);
+  EXPECT_NEAR(inside.mass(5, 3), 1.0 / 8.0, 1e-15);
+  EXPECT_DOUBLE_EQ(inside.mass(6, 2), 0.0);
+  EXPECT_NEAR(inside.outside_mass(), 0.0, 1e-15);
+  // Half of [50, 150) × [0, 100) lies east of the grid; a partially covered cell gets its share.
+  const Belief half = make_prior_belief(g, RectanglePrior{{50.0, 0.0}, {150.0, 100.0}});
+  EXPECT_NEAR(half.outside_mass(), 0.5, 1e-12);
+  const Belief part = make_prior_belief(g, RectanglePrior{{15.0, 0.0}, {25.0, 10.0}});
+  EXPECT_NEAR(part.mass(1, 0), 0.5, 1e-12);
+  EXPECT_NEAR(part.mass(2, 0), 0.5, 1e-12);
+}
+
+TEST(Prior, PolygonOverlapAreas) {
+  const std::vector<std::array<double, 2>> tri{{0.0, 0.0}, {10.0, 0.0}, {0.0, 10.0}};
+  EXPECT_NEAR(polygon_area(tri), 50.0, 1e-12);
+  EXPECT_NEAR(polygon_rectangle_overlap(tri, 0.0, 0.0, 5.0, 5.0), 25.0, 1e-12);
+  EXPECT_NEAR(polygon_rectangle_overlap(tri, 5.0, 5.0, 10.0, 10.0), 0.0, 1e-12);
+  EXPECT_NEAR(polygon_rectangle_overlap(tri, -5.0, -5.0, 20.0, 20.0), 50.0, 1e-12);
+  // A non-convex (L-shaped) polygon, clockwise.
+  const std::vector<std::array<double, 2>> ell{{0, 0}, {0, 20}, {10, 20}, {10, 10}, {20, 10}, {20, 0}};
+  EXPECT_NEAR(std::abs(polygon_area(ell)), 300.0, 1e-12);
+  EXPECT_NEAR(polygon_rectangle_overlap(ell, 10.0, 10.0, 20.0, 20.0), 0.0, 1e-12);
+  EXPECT_NEAR(polygon_rectangle_overlap(ell, 5.0, 5.0, 15.0, 15.0), 75.0, 1e-12);
+}
+
+TEST(Prior, PolygonPriorIntegratesToOne) {
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 20.0);
+  const Belief b = make_prior_belief(g, PolygonPrior{{{-700, -300}, {800, -500}, {300, 600}, {-200, 200}}});
+  EXPECT_NEAR(b.grid_mass(), 1.0, 1e-12);
+  for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
+  const Belief sq = make_prior_belief(g, PolygonPrior{{{-100, -100}, {100, -100}, {100, 100}, {-100, 100}}});
+  const Belief rect = make_prior_belief(g, RectanglePrior{{-100, -100}, {100, 100}});
+  for (std::size_t k = 0; k < g.cell_count(); ++k) ASSERT_NEAR(sq.cell_mass()[k], rect.cell_mass()[k], 1e-15);
+}
+
+TEST(Prior, NoMassOnTheGridIsAnError) {
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  GaussianPrior far;
+  far.mean = {50000.0, 0.0};
+  far.covariance = {100.0, 0.0, 100.0};
+  EXPECT_THROW((void)make_prior_belief(g, far), std::invalid_argument);
+  EXPECT_THROW((void)make_prior_belief(g, RectanglePrior{{5000, 5000}, {6000, 6000}}), std::invalid_argument);
+}

@@ -1,0 +1,46 @@
+// The paper's published numbers (Sect. 4.4), through the same scenario files a user runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "castaway/scenario.hpp"
+
+using namespace castaway;
+
+namespace {
+std::string example(const std::string& name) { return std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + name; }
+}  // namespace
+
+TEST(Paper, StaticTargetGreedy300s) {
+  const Scenario s = load_scenario_file(example("paper-static-greedy.yaml"));
+  const MissionResult r = run_scenario(s);
+  ASSERT_EQ(r.steps.size(), 300u);
+  // Paper: P_120 = 0.59, P_300 = 0.91; accepted bands 0.57–0.65 and 0.89–0.95.
+  EXPECT_GE(r.cumulative_pod_at(120), 0.57);
+  EXPECT_LE(r.cumulative_pod_at(120), 0.65);
+  EXPECT_GE(r.cumulative_pod_at(300), 0.89);
+  EXPECT_LE(r.cumulative_pod_at(300), 0.95);
+  // The myopic search spirals out (the "scattering effect"): late in the mission the vehicle is
+  // farther from the prior mode than it was on its first pass over it.
+  double closest = 1e9;
+  for (int k = 0; k <= 60; ++k) closest = std::min(closest, std::hypot(r.poses[k].x, r.poses[k].y));
+  EXPECT_GT(std::hypot(r.poses[300].x, r.poses[300].y), 3.0 * closest);
+}
+
+TEST(Paper, StaticTarget120sPiecewiseConstantBeatsGreedy) {
+  const Scenario greedy_s = load_scenario_file(example("paper-static-120s-greedy.yaml"));
+  const Scenario pwc_s = load_scenario_file(example("paper-static-120s-piecewise.yaml"));
+  const MissionResult greedy = run_scenario(greedy_s);
+  const MissionResult pwc = run_scenario(pwc_s);
+  ASSERT_EQ(pwc.steps.size(), 120u);
+  EXPECT_EQ(pwc.plans, 1);  // 12 parameters × 10 s cover the whole search: one open-loop plan
+  // Paper: greedy 0.59, 12 × 10 s piecewise-constant 0.77 (+29 %).
+  EXPECT_GE(pwc.cumulative_pod_at(120), 0.77);
+  EXPECT_GT(pwc.cumulative_pod_at(120), 1.2 * greedy.cumulative_pod_at(120));
+  for (std::size_t k = 1; k < pwc.turn_rates.size(); ++k)
+    if (k % 10 != 0) {
+      ASSERT_EQ(pwc.turn_rates[k], pwc.turn_rates[k - 1]);
+    }
+  // The optimised plan keeps circling the mode instead of scattering: it ends within 1 km of it.
+  EXPECT_LT(std::hypot(pwc.poses.back().x, pwc.poses.back().y), 1000.0);
+}

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "castaway/mission.hpp"
+#include "castaway/prior.hpp"
+
+using namespace castaway;
+
+namespace {
+
+struct Paper {
+  Grid grid = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  Belief prior = make_prior_belief(grid, GaussianPrior{});
+  std::shared_ptr<const StationaryTarget> motion = std::make_shared<StationaryTarget>();
+  std::shared_ptr<const DetectionTable> table = std::make_shared<DetectionTable>(RadarSensor{});
+  VehicleParameters vehicle;
+  Pose start{-900.0, -900.0, 0.0};
+  PlanningProblem problem(int steps, std::vector<double> previous = {}) const {
+    return PlanningProblem{prior, *motion, *table, vehicle, start, 1.0, steps, std::move(previous)};
+  }
+};
+
+//! 1 − q for one step with turn rate u, scored as greedy scores it (its planning window).
+double one_step_detection(const Paper& p, const Pose& from, double u) {
+  static const DetectionTable planning = p.table->truncated(GreedyOptions{}.planning_threshold);
+  const Pose next = advance(from, u, p.vehicle.speed, 1.0);
+  return planning.detected_mass(p.grid, p.prior.cell_mass(), next.x, next.y);
+}
+
+}  // namespace
+
+TEST(GreedyPlanner, FindsTheBestTurnRateOfADenseScan) {
+  const Paper p;
+  for (const Pose from : {Pose{-900, -900, 0.0}, Pose{-300, 200, 2.0}, Pose{100, -50, -1.0}, Pose{600, 600, 3.0}}) {
+    GreedyPlanner greedy;
+    auto problem = p.problem(10);
+    problem.pose = from;
+    const Plan plan = greedy.plan(problem);
+    ASSERT_EQ(plan.turn_rates.size(), 1u);
+    const double u = plan.turn_rates[0];
+    EXPECT_LE(std::abs(u), p.vehicle.max_turn_rate);
+    double dense_best = 0.0;
+    for (int k = 0; k <= 2000; ++k)
+      dense_best = std::max(dense_best, one_step_detection(p, from, -p.vehicle.max_turn_rate + k * p.vehicle.max_turn_rate / 1000.0));
+    EXPECT_GE(one_step_detection(p, from, u), dense_best * (1.0 - 1e-6)) << "from " << from.x << ", " << from.y;
+    EXPECT_NEAR(plan.utility, one_step_detection(p, from, u), 1e-12);
+  }
+}
+
+TEST(GreedyPlanner, RespectsItsEvaluationBudget) {
+  const Paper p;
+  GreedyOptions o;
+  o.budget.max_evaluations = 5;
+  GreedyPlanner greedy(o);
+  const Plan plan = greedy.plan(p.problem(10));
+  EXPECT_LE(plan.evaluations, 5);
+  EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
+  EXPECT_EQ(plan.turn_rates.size(), 1u);
+}
+
+TEST(PiecewiseConstantPlanner, PlanIsPiecewiseConstantWithinLimitsAndReproducible) {
+  const Paper p;
+  PiecewiseConstantOptions o;
+  o.parameters = 4;
+  o.steps_per_parameter = 10;
+  o.budget.max_evaluations = 600;
+  PiecewiseConstantPlanner a(o), b(o);
+  const Plan pa = a.plan(p.problem(300)), pb = b.plan(p.problem(300));
+  ASSERT_EQ(pa.turn_rates.size(), 40u);
+  EXPECT_EQ(pa.turn_rates, pb.turn_rates);  // same seed, same plan
+  EXPECT_LE(pa.evaluations, 600);
+  for (std::size_t k = 0; k < pa.turn_rates.size(); ++k) {
+    EXPECT_LE(std::abs(pa.turn_rates[k]), p.vehicle.max_turn_rate);
+    if (k % 10 != 0) {
+      EXPECT_EQ(pa.turn_rates[k], pa.turn_rates[k - 1]);
+    }
+  }
+  // The reported utility is the rollout of the returned plan (with the planner's own window).
+  RolloutWorkspace w;
+  const DetectionTable planning = p.table->truncated(o.planning_threshold);
+  const auto out = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, pa.turn_rates, 1.0, w);
+  EXPECT_NEAR(out.detection_probability, pa.utility, 1e-12);
+}
+
+TEST(PiecewiseConstantPlanner, IsAtLeastAsGoodAsGreedyAndStraight) {
+  const Paper p;
+  PiecewiseConstantOptions o;
+  o.parameters = 6;
+  o.steps_per_parameter = 10;
+  o.budget.max_evaluations = 1500;
+  PiecewiseConstantPlanner planner(o);
+  const Plan plan = planner.plan(p.problem(60));
+  const DetectionTable planning = p.table->truncated(o.planning_threshold);
+  RolloutWorkspace w;
+  // Greedy over the same 60 s, flown on its own copy.
+  std::vector<double> greedy_u;
+  {
+    Belief b = p.prior;
+    Pose pose = p.start;
+    GreedyPlanner greedy;
+    for (int k = 0; k < 60; ++k) {
+      PlanningProblem step{b, *p.motion, *p.table, p.vehicle, pose, 1.0, 60 - k, {}};
+      greedy_u.push_back(greedy.plan(step).turn_rates[0]);
+      pose = advance(pose, greedy_u.back(), p.vehicle.speed, 1.0);
+      p.table->apply_no_detection(p.grid, b.cell_mass(), pose.x, pose.y);
+    }
+  }
+  const double greedy_j = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, greedy_u, 1.0, w).detection_probability;
+  const double straight_j =
+      rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w).detection_probability;
+  EXPECT_GE(plan.utility, straight_j);
+  EXPECT_GE(plan.utility, greedy_j * 0.995);  // the greedy seed is block-averaged, hence not exact
+}
+
+TEST(PiecewiseConstantPlanner, MeanTimeObjectiveShortensTheExpectedSearch) {
+  const Paper p;
+  PiecewiseConstantOptions o;
+  o.parameters = 4;
+  o.steps_per_parameter = 15;
+  o.objective = Objective::mean_time_to_detection;
+  o.budget.max_evaluations = 800;
+  PiecewiseConstantPlanner planner(o);
+  const Plan plan = planner.plan(p.problem(60));
+  const DetectionTable planning = p.table->truncated(o.planning_threshold);
+  RolloutWorkspace w;
+  const auto chosen = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, plan.turn_rates, 1.0, w);
+  const auto straight = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w);
+  EXPECT_NEAR(plan.utility, -chosen.expected_undetected_time, 1e-9);
+  EXPECT_LT(chosen.expected_undetected_time, straight.expected_undetected_time);
+  // E[min(T, N)] = Σ_{i<N} Q_i lies between the horizon discounted by the detection and N.
+  EXPECT_LE(chosen.expected_undetected_time, 60.0);
+  EXPECT_GE(chosen.expected_undetected_time, 60.0 * (1.0 - chosen.detection_probability));
+}
+
+TEST(PiecewiseConstantPlanner, RecedingHorizonReplansOnSchedule) {
+  const Paper p;
+  PiecewiseConstantOptions o;
+  o.parameters = 3;
+  o.steps_per_parameter = 10;
+  o.replan_period = 10;
+  o.budget.max_evaluations = 200;
+  PiecewiseConstantPlanner planner(o);
+  MissionOptions m;
+  m.duration = 60.0;
+  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, planner, m);
+  EXPECT_EQ(r.plans, 6);
+  EXPECT_EQ(r.steps.size(), 60u);
+  EXPECT_LE(r.evaluations, 6 * 200);
+  for (std::size_t k = 1; k < r.turn_rates.size(); ++k)
+    if (k % 10 != 0) {
+      EXPECT_EQ(r.turn_rates[k], r.turn_rates[k - 1]) << "command changed mid-block at step " << k;
+    }
+}
+
+TEST(PiecewiseConstantPlanner, TimeBudgetStopsTheSearch) {
+  const Paper p;
+  PiecewiseConstantOptions o;
+  o.budget = PlanningBudget{0, 0.05};
+  PiecewiseConstantPlanner planner(o);
+  const Plan plan = planner.plan(p.problem(120));
+  EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
+  EXPECT_LT(plan.compute_seconds, 1.0);
+  EXPECT_EQ(plan.turn_rates.size(), 120u);
+}
+
+TEST(PlannerOptions, DefaultsAreValidAndBadValuesNamed) {
+  EXPECT_NO_THROW(GreedyOptions{}.validate());
+  EXPECT_NO_THROW(PiecewiseConstantOptions{}.validate());
+  PiecewiseConstantOptions o;
+  o.replan_period = 500;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.replan_period"), std::string::npos);
+  }
+  GreedyOptions g;
+  g.coarse_samples = 2;
+  EXPECT_THROW(g.validate(), std::invalid_argument);
+}

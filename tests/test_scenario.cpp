@@ -1,0 +1,544 @@
+// Scenario files: every bad input is reported at its file, line and key; the examples and the
+// embedded paper scenario parse to the documented values.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "castaway/scenario.hpp"
+
+namespace castaway {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Bad inputs, one case each
+
+struct BadInput {
+  const char* name;
+  const char* yaml;
+  int line;         //!< expected ScenarioError::line(), 0 = unknown
+  const char* key;  //!< expected ScenarioError::key()
+};
+
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.name; }
+
+class ScenarioBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(ScenarioBadInput, IsReportedAtItsLineAndKey) {
+  const BadInput& input = GetParam();
+  try {
+    (void)parse_scenario(input.yaml, "bad.yaml");
+    FAIL() << "no ScenarioError for:\n" << input.yaml;
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.line(), input.line) << what;
+    EXPECT_EQ(e.key(), input.key) << what;
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_FALSE(e.constraint().empty());
+    const std::string location =
+        input.line > 0 ? "bad.yaml:" + std::to_string(input.line) + ": " : "bad.yaml: ";
+    EXPECT_EQ(what.rfind(location, 0), 0u) << what;
+    if (*input.key != '\0') {
+      EXPECT_NE(what.find(std::string(input.key) + ": "), std::string::npos) << what;
+    }
+  }
+}
+
+const BadInput kBadInputs[] = {
+    // Unknown keys, at every level.
+    {"UnknownTopLevelKey", "name: x\ncolour: red\n", 2, "colour"},
+    {"UnknownNestedKey", "sensor:\n  type: radar\n  altitud: 250\n", 3, "sensor.altitud"},
+    {"UnknownKeyForPriorType", "prior:\n  type: rectangle\n  sigma: 5\n", 3, "prior.sigma"},
+    {"UnknownKeyForDiscSensor", "sensor:\n  type: disc\n  altitude: 250\n", 3, "sensor.altitude"},
+    {"UnknownStartKey", "vehicle:\n  start: {x: 0, y: 0, heading: 0}\n", 2, "vehicle.start.heading"},
+    {"UnknownMixtureComponentKey",
+     "prior:\n  type: mixture\n  components:\n    - {weight: 1, sigma: 100, spread: 2}\n", 4,
+     "prior.components[0].spread"},
+    {"PiecewiseKeyForGreedyPlanner", "planner:\n  type: greedy\n  parameters: 12\n", 3, "planner.parameters"},
+    {"DuplicateKey", "sensor:\n  altitude: 250\n  altitude: 300\n", 3, "sensor.altitude"},
+    // Wrong types.
+    {"StringForNumber", "sensor:\n  altitude: abc\n", 2, "sensor.altitude"},
+    {"QuotedNumber", "vehicle:\n  speed: \"50\"\n", 2, "vehicle.speed"},
+    {"MappingForNumber", "vehicle:\n  speed: {value: 50}\n", 2, "vehicle.speed"},
+    {"EmptyValueForNumber", "sensor:\n  altitude:\n", 2, "sensor.altitude"},
+    {"ScalarWhereListExpected", "mission:\n  report_times: 30\n", 2, "mission.report_times"},
+    {"MappingWhereListExpected", "prior:\n  mean: {x: 0, y: 0}\n", 2, "prior.mean"},
+    {"PointOfThreeNumbers", "prior:\n  mean: [0, 0, 0]\n", 2, "prior.mean"},
+    {"ListWhereMappingExpected", "grid: [1, 2]\n", 1, "grid"},
+    {"ListForName", "name: [a, b]\n", 1, "name"},
+    {"NonIntegerColumns", "grid:\n  columns: 160.5\n", 2, "grid.columns"},
+    {"ExponentForRows", "grid:\n  rows: 1e2\n", 2, "grid.rows"},
+    {"IntegerTooLarge", "grid:\n  columns: 99999999999\n", 2, "grid.columns"},
+    // NaN and infinity, anywhere a number goes.
+    {"NaN", "sensor:\n  alpha: .nan\n", 2, "sensor.alpha"},
+    {"PlainNan", "vehicle:\n  speed: nan\n", 2, "vehicle.speed"},
+    {"InfinityInList", "mission:\n  report_times: [30, .inf]\n", 2, "mission.report_times[1]"},
+    {"InfinityInPoint", "prior:\n  mean: [-.inf, 0]\n", 2, "prior.mean[0]"},
+    {"OverflowingNumber", "grid:\n  x_min: 1e999\n", 2, "grid.x_min"},
+    // Out of range.
+    {"NegativeCellSize", "grid:\n  cell_size: -25\n", 2, "grid.cell_size"},
+    {"ZeroCellSize", "grid:\n  cell_size: 0\n", 2, "grid.cell_size"},
+    {"ZeroColumns", "grid:\n  columns: 0\n", 2, "grid.columns"},
+    {"TooManyCells", "grid:\n  columns: 100000\n  rows: 100000\n", 1, "grid"},
+    {"ZeroTurnRate", "vehicle:\n  max_turn_rate: 0\n", 2, "vehicle.max_turn_rate"},
+    {"NegativeTurnRate", "vehicle:\n  max_turn_rate: -1.1607\n", 2, "vehicle.max_turn_rate"},
+    {"ZeroSpeed", "vehicle:\n  speed: 0\n", 2, "vehicle.speed"},
+    {"PStdAboveOne", "sensor:\n  p_std: 1.5\n", 2, "sensor.p_std"},
+    {"ThresholdTooLarge", "sensor:\n  threshold: 0.1\n", 2, "sensor.threshold"},
+    {"ZeroRadarAltitude", "sensor:\n  altitude: 0\n", 2, "sensor.altitude"},
+    {"RadarTooLowForItsReference", "sensor:\n  altitude: 10\n", 1, "sensor"},
+    {"NegativeSeed", "planner:\n  type: piecewise_constant\n  seed: -1\n", 3, "planner.seed"},
+    {"EliteFractionOne", "planner:\n  type: piecewise_constant\n  elite_fraction: 1\n", 3,
+     "planner.elite_fraction"},
+    {"ReplanBeyondHorizon",
+     "planner:\n  type: piecewise_constant\n  parameters: 2\n  steps_per_parameter: 5\n  replan_period: 11\n",
+     5, "planner.replan_period"},
+    {"PlanningThresholdOne", "planner:\n  type: piecewise_constant\n  planning_threshold: 1\n", 3,
+     "planner.planning_threshold"},
+    {"NegativeRestarts", "planner:\n  type: piecewise_constant\n  restarts: -1\n", 3, "planner.restarts"},
+    {"CoarseSamplesTwo", "planner:\n  coarse_samples: 2\n", 2, "planner.coarse_samples"},
+    {"UnknownPlannerType", "planner:\n  type: exhaustive\n", 2, "planner.type"},
+    {"UnknownObjective", "planner:\n  type: piecewise_constant\n  objective: fastest\n", 3,
+     "planner.objective"},
+    {"DriftingTarget", "target:\n  motion: drifting\n", 2, "target.motion"},
+    {"ReportTimeBeyondDuration", "mission:\n  duration: 120\n  report_times: [30, 60, 150]\n", 3,
+     "mission.report_times[2]"},
+    {"SnapshotTimeZero", "mission:\n  snapshot_times: [0, 60]\n", 2, "mission.snapshot_times[0]"},
+    {"DtBeyondDuration", "mission:\n  duration: 10\n  dt: 20\n", 3, "mission.dt"},
+    {"NegativeDuration", "mission:\n  duration: -300\n", 2, "mission.duration"},
+    // The start pose and the grid.
+    {"StartOutsideGrid", "vehicle:\n  start: {x: 2500, y: 0, heading_deg: 0}\n", 2, "vehicle.start"},
+    {"StartOnEastEdge", "vehicle:\n  start:\n    x: 2000\n    y: 0\n", 2, "vehicle.start"},
+    {"DefaultStartOutsideMovedGrid", "grid:\n  x_min: 0\n  y_min: 0\n", 1, "vehicle.start"},
+    {"MixedGridForms", "grid:\n  x_min: -2000\n  cell_size: 25\n  center: [0, 0]\n", 4, "grid.center"},
+    {"MixedGridFormsCentredFirst", "grid:\n  width: 4000\n  rows: 160\n", 3, "grid.rows"},
+    // Priors.
+    {"UnknownPriorType", "prior:\n  type: cauchy\n", 2, "prior.type"},
+    {"SigmaAndCovariance", "prior:\n  sigma: 500\n  covariance: [[250000, 0], [0, 250000]]\n", 3,
+     "prior.covariance"},
+    {"NegativeSigma", "prior:\n  sigma: -500\n", 2, "prior.sigma"},
+    {"NonPositiveDefiniteCovariance", "prior:\n  covariance: [[1, 2], [2, 1]]\n", 2, "prior.covariance"},
+    {"AsymmetricCovariance", "prior:\n  covariance: [[1, 0.5], [0, 1]]\n", 2, "prior.covariance"},
+    {"CovarianceRowTooShort", "prior:\n  covariance: [[1, 0], [0]]\n", 2, "prior.covariance[1]"},
+    {"PolygonWithTwoVertices", "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0]]\n", 3,
+     "prior.vertices"},
+    {"PolygonWithZeroArea", "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0], [200, 0]]\n", 3,
+     "prior.vertices"},
+    {"PolygonWithoutVertices", "prior:\n  type: polygon\n", 1, "prior"},
+    {"MixtureWithZeroWeight",
+     "prior:\n  type: mixture\n  components:\n    - {weight: 0, mean: [0, 0], sigma: 100}\n", 4,
+     "prior.components[0].weight"},
+    {"MixtureWithoutComponents", "prior:\n  type: mixture\n  components: []\n", 3, "prior.components"},
+    {"RectangleInverted", "prior:\n  type: rectangle\n  min: [0, 0]\n  max: [0, 10]\n", 4, "prior.max"},
+    {"PriorWithNoMassOnGrid", "name: far\nprior:\n  mean: [100000, 0]\n  sigma: 10\n", 2, "prior"},
+    // The file as a whole.
+    {"EmptyFile", "", 0, ""},
+    {"CommentOnlyFile", "# nothing here\n", 0, ""},
+    {"TopLevelList", "- name\n- grid\n", 1, ""},
+    {"TopLevelScalar", "just words\n", 1, ""},
+    {"YamlSyntaxError", "name: x\nsensor:\n  altitude: 250: 3\n", 3, ""},
+    {"UnclosedFlowSequence", "mission:\n  report_times: [30, 60\n  dt: 1\n", 3, ""},
+    {"TwoDocuments", "name: a\n---\nname: b\n", 3, ""},
+};
+
+INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),
+                         [](const ::testing::TestParamInfo<BadInput>& param) {
+                           return std::string(param.param.name);
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// Messages
+
+TEST(ScenarioError, BuildsWhatFromItsParts) {
+  const ScenarioError e("paper.yaml", 12, "sensor.altitude", "must be a number >= 0 (got \"abc\")");
+  EXPECT_STREQ(e.what(), "paper.yaml:12: sensor.altitude: must be a number >= 0 (got \"abc\")");
+  EXPECT_EQ(e.file(), "paper.yaml");
+  EXPECT_EQ(e.line(), 12);
+  EXPECT_EQ(e.key(), "sensor.altitude");
+  EXPECT_EQ(e.constraint(), "must be a number >= 0 (got \"abc\")");
+  EXPECT_STREQ(ScenarioError("x.yaml", 0, "", "cannot read file").what(), "x.yaml: cannot read file");
+  EXPECT_STREQ(ScenarioError("x.yaml", 3, "", "YAML syntax error").what(), "x.yaml:3: YAML syntax error");
+}
+
+TEST(ScenarioParse, MessageNamesFileLineKeyAndConstraint) {
+  try {
+    (void)parse_scenario("name: x\nsensor:\n  altitude: abc\n", "paper.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "paper.yaml:3: sensor.altitude: must be a number > 0 (got \"abc\")");
+  }
+}
+
+TEST(ScenarioParse, UnknownKeyListsTheAllowedKeys) {
+  try {
+    (void)parse_scenario("grid:\n  colums: 10\n", "g.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(e.constraint().find("x_min, y_min, cell_size, columns, rows, center, width, height"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ScenarioParse, NonFiniteNumbersAreCalledNonFinite) {
+  try {
+    (void)parse_scenario("sensor:\n  alpha: .nan\n", "n.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(e.constraint().find("finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioPrepare, PriorWithNoMassOnTheGridIsAScenarioError) {
+  Scenario scenario = paper_scenario();
+  scenario.prior = GaussianPrior{{100000.0, 0.0}, {100.0, 0.0, 100.0}};
+  try {
+    (void)prepare(scenario);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.key(), "prior");
+    EXPECT_EQ(e.file(), "<embedded paper scenario>");
+    EXPECT_NE(std::string(e.what()).find("<embedded paper scenario>"), std::string::npos);
+  }
+}
+
+TEST(ScenarioPrepare, InvalidValuesSetInCodeAreScenarioErrors) {
+  Scenario scenario = paper_scenario();
+  scenario.grid.nx = 0;
+  try {
+    (void)prepare(scenario);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.key().rfind("grid", 0), 0u) << e.what();
+  }
+}
+
+TEST(ScenarioLoad, MissingFileCannotBeRead) {
+  const std::string path = "/nonexistent/castaway/missing.yaml";
+  try {
+    (void)load_scenario_file(path);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.key(), "");
+    EXPECT_EQ(e.constraint(), "cannot read file");
+    EXPECT_EQ(std::string(e.what()), path + ": cannot read file");
+  }
+}
+
+TEST(ScenarioLoad, DirectoryCannotBeRead) {
+  const std::string path = std::filesystem::temp_directory_path().string();
+  EXPECT_THROW((void)load_scenario_file(path), ScenarioError);
+}
+
+TEST(ScenarioLoad, ErrorsNameTheFileAsGiven) {
+  const auto path = std::filesystem::temp_directory_path() / "castaway_test_scenario_bad.yaml";
+  {
+    std::ofstream out(path);
+    out << "name: x\nvehicle:\n  speed: -1\n";
+  }
+  try {
+    (void)load_scenario_file(path.string());
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "vehicle.speed");
+  }
+  std::filesystem::remove(path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Good inputs
+
+TEST(ScenarioParse, EmbeddedScenarioHasThePaperDefaults) {
+  const Scenario s = paper_scenario();
+  const Scenario defaults;
+  EXPECT_EQ(s.name, "paper-static-greedy");
+  EXPECT_EQ(s.source, "<embedded paper scenario>");
+  EXPECT_EQ(s.text, paper_scenario_text());
+  EXPECT_FALSE(s.description.empty());
+
+  EXPECT_EQ(s.grid.nx, 160);
+  EXPECT_EQ(s.grid.ny, 160);
+  EXPECT_EQ(s.grid.cell_size, 25.0);
+  EXPECT_EQ(s.grid.x_min, -2000.0);
+  EXPECT_EQ(s.grid.y_min, -2000.0);
+  EXPECT_EQ(s.grid.x_min, defaults.grid.x_min);
+  EXPECT_EQ(s.grid.nx, defaults.grid.nx);
+
+  const auto* prior = std::get_if<GaussianPrior>(&s.prior);
+  ASSERT_NE(prior, nullptr);
+  EXPECT_EQ(prior->mean, (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_EQ(prior->covariance, GaussianPrior{}.covariance);
+
+  const auto* radar = std::get_if<RadarParameters>(&s.sensor.model);
+  ASSERT_NE(radar, nullptr);
+  const RadarParameters paper_radar;
+  EXPECT_EQ(radar->p_std, paper_radar.p_std);
+  EXPECT_EQ(radar->d_std, paper_radar.d_std);
+  EXPECT_EQ(radar->altitude, paper_radar.altitude);
+  EXPECT_EQ(radar->alpha, paper_radar.alpha);
+  EXPECT_EQ(radar->alpha_std, paper_radar.alpha_std);
+  EXPECT_EQ(s.sensor.threshold, DetectionTable::kDefaultThreshold);
+
+  EXPECT_EQ(s.motion, TargetMotion::stationary);
+  EXPECT_EQ(s.vehicle.speed, 50.0);
+  EXPECT_EQ(s.vehicle.max_turn_rate, 1.1607);
+  EXPECT_EQ(s.start.x, -900.0);
+  EXPECT_EQ(s.start.y, -900.0);
+  EXPECT_EQ(s.start.heading, 0.0);
+
+  const auto* greedy = std::get_if<GreedyOptions>(&s.planner.options);
+  ASSERT_NE(greedy, nullptr);
+  const GreedyOptions default_greedy;
+  EXPECT_EQ(greedy->coarse_samples, default_greedy.coarse_samples);
+  EXPECT_EQ(greedy->turn_rate_tolerance, default_greedy.turn_rate_tolerance);
+  EXPECT_EQ(greedy->planning_threshold, default_greedy.planning_threshold);
+  EXPECT_EQ(greedy->budget.max_evaluations, default_greedy.budget.max_evaluations);
+  EXPECT_EQ(greedy->budget.max_seconds, default_greedy.budget.max_seconds);
+
+  EXPECT_EQ(s.duration, 300.0);
+  EXPECT_EQ(s.dt, 1.0);
+  EXPECT_EQ(s.report_times, defaults.report_times);
+  EXPECT_EQ(s.snapshot_times, defaults.snapshot_times);
+}
+
+TEST(ScenarioParse, MinimalFileTakesTheDefaults) {
+  const Scenario s = parse_scenario("name: minimal\n", "minimal.yaml");
+  const Scenario paper = paper_scenario();
+  EXPECT_EQ(s.name, "minimal");
+  EXPECT_EQ(s.source, "minimal.yaml");
+  EXPECT_EQ(s.text, "name: minimal\n");
+  EXPECT_EQ(s.grid.nx, paper.grid.nx);
+  EXPECT_EQ(s.start.x, paper.start.x);
+  EXPECT_EQ(s.duration, paper.duration);
+  EXPECT_EQ(s.report_times, paper.report_times);
+  EXPECT_TRUE(std::holds_alternative<GreedyOptions>(s.planner.options));
+}
+
+TEST(ScenarioParse, HeadingDegreesBecomeRadians) {
+  const Scenario s = parse_scenario("vehicle:\n  start: {x: 0, y: 0, heading_deg: 90}\n", "h.yaml");
+  EXPECT_DOUBLE_EQ(s.start.heading, std::numbers::pi / 2.0);
+  const Scenario t = parse_scenario("vehicle:\n  start: {x: 0, y: 0, heading_deg: -180}\n", "h.yaml");
+  EXPECT_DOUBLE_EQ(t.start.heading, -std::numbers::pi);
+}
+
+TEST(ScenarioParse, CentredGridUsesGridCentered) {
+  const Scenario s = parse_scenario(
+      "grid:\n  center: [100, -50]\n  width: 1000\n  height: 500\n  cell_size: 50\n"
+      "vehicle:\n  start: {x: 0, y: 0, heading_deg: 0}\n",
+      "c.yaml");
+  const Grid expected = Grid::centered(100.0, -50.0, 1000.0, 500.0, 50.0);
+  EXPECT_EQ(s.grid.nx, expected.nx);
+  EXPECT_EQ(s.grid.ny, expected.ny);
+  EXPECT_EQ(s.grid.x_min, expected.x_min);
+  EXPECT_EQ(s.grid.y_min, expected.y_min);
+  EXPECT_EQ(s.grid.cell_size, 50.0);
+  EXPECT_EQ(s.grid.nx, 20);
+  EXPECT_EQ(s.grid.ny, 10);
+}
+
+TEST(ScenarioParse, CentredFormDefaultsToThePaperExtent) {
+  const Scenario s = parse_scenario("grid:\n  center: [0, 0]\n", "c.yaml");
+  EXPECT_EQ(s.grid.nx, 160);
+  EXPECT_EQ(s.grid.ny, 160);
+  EXPECT_DOUBLE_EQ(s.grid.x_min, -2000.0);
+  EXPECT_DOUBLE_EQ(s.grid.y_min, -2000.0);
+}
+
+TEST(ScenarioParse, CovarianceSigmaAndOtherPriors) {
+  const Scenario c =
+      parse_scenario("prior:\n  mean: [10, 20]\n  covariance: [[40000, 1000], [1000, 90000]]\n", "p.yaml");
+  const auto& g = std::get<GaussianPrior>(c.prior);
+  EXPECT_EQ(g.mean, (std::array<double, 2>{10.0, 20.0}));
+  EXPECT_EQ(g.covariance, (std::array<double, 3>{40000.0, 1000.0, 90000.0}));
+
+  const Scenario m = parse_scenario(
+      "prior:\n  type: mixture\n  components:\n    - {weight: 0.7, mean: [0, 0], sigma: 300}\n"
+      "    - {weight: 0.3, mean: [500, 0], covariance: [[10000, 0], [0, 40000]]}\n",
+      "m.yaml");
+  const auto& mixture = std::get<GaussianMixturePrior>(m.prior);
+  ASSERT_EQ(mixture.components.size(), 2u);
+  EXPECT_EQ(mixture.components[0].weight, 0.7);
+  EXPECT_EQ(mixture.components[0].gaussian.covariance, (std::array<double, 3>{90000.0, 0.0, 90000.0}));
+  EXPECT_EQ(mixture.components[1].gaussian.mean, (std::array<double, 2>{500.0, 0.0}));
+
+  const Scenario r =
+      parse_scenario("prior:\n  type: rectangle\n  min: [-300, -200]\n  max: [300, 400]\n", "r.yaml");
+  const auto& rectangle = std::get<RectanglePrior>(r.prior);
+  EXPECT_EQ(rectangle.min, (std::array<double, 2>{-300.0, -200.0}));
+  EXPECT_EQ(rectangle.max, (std::array<double, 2>{300.0, 400.0}));
+
+  const Scenario p =
+      parse_scenario("prior:\n  type: polygon\n  vertices: [[0, 0], [500, 0], [0, 500]]\n", "p.yaml");
+  EXPECT_EQ(std::get<PolygonPrior>(p.prior).vertices.size(), 3u);
+}
+
+TEST(ScenarioParse, DiscSensorAndPiecewisePlanner) {
+  const Scenario s = parse_scenario(
+      "sensor:\n  type: disc\n  p_max: 0.7\n  radius: 150\n  edge_width: 50\n  threshold: 1.0e-4\n"
+      "planner:\n  type: piecewise_constant\n  parameters: 3\n  steps_per_parameter: 10\n"
+      "  objective: mean_time_to_detection\n  replan_period: 10\n  global: crs2\n  population: 20\n"
+      "  elite_fraction: 0.2\n  global_share: 0.5\n  restarts: 4\n  local_tolerance: 1.0e-3\n  "
+      "planning_threshold: 0\n  seed: 18446744073709551615\n"
+      "  max_evaluations: 500\n  max_seconds: 2.5\n",
+      "d.yaml");
+  const auto& disc = std::get<DiscParameters>(s.sensor.model);
+  EXPECT_EQ(disc.p_max, 0.7);
+  EXPECT_EQ(disc.radius, 150.0);
+  EXPECT_EQ(disc.edge_width, 50.0);
+  EXPECT_EQ(s.sensor.threshold, 1e-4);
+  const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
+  EXPECT_EQ(o.parameters, 3);
+  EXPECT_EQ(o.steps_per_parameter, 10);
+  EXPECT_EQ(o.objective, Objective::mean_time_to_detection);
+  EXPECT_EQ(o.replan_period, 10);
+  EXPECT_EQ(o.global, GlobalOptimizer::crs2);
+  EXPECT_EQ(o.population, 20);
+  EXPECT_EQ(o.elite_fraction, 0.2);
+  EXPECT_EQ(o.global_share, 0.5);
+  EXPECT_EQ(o.restarts, 4);
+  EXPECT_EQ(o.planning_threshold, 0.0);
+  EXPECT_EQ(o.local_tolerance, 1e-3);
+  EXPECT_EQ(o.seed, 18446744073709551615ull);
+  EXPECT_EQ(o.budget.max_evaluations, 500);
+  EXPECT_EQ(o.budget.max_seconds, 2.5);
+
+  EXPECT_NE(dynamic_cast<DiscSensor*>(make_sensor(s).get()), nullptr);
+  EXPECT_NE(dynamic_cast<PiecewiseConstantPlanner*>(make_planner(s).get()), nullptr);
+}
+
+TEST(ScenarioParse, UnsetPiecewiseOptionsKeepTheirDefaults) {
+  const Scenario s = parse_scenario("planner:\n  type: piecewise_constant\n", "d.yaml");
+  const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
+  const PiecewiseConstantOptions defaults;
+  EXPECT_EQ(o.parameters, defaults.parameters);
+  EXPECT_EQ(o.budget.max_evaluations, defaults.budget.max_evaluations);
+  EXPECT_EQ(o.seed, defaults.seed);
+}
+
+TEST(ScenarioParse, DefaultTimesFollowAShorterDuration) {
+  const Scenario s = parse_scenario("mission:\n  duration: 100\n", "t.yaml");
+  EXPECT_EQ(s.report_times, (std::vector<double>{25, 60, 100}));
+  EXPECT_EQ(s.snapshot_times, (std::vector<double>{25, 60, 100}));
+}
+
+TEST(ScenarioParse, TimesAreSortedWithoutDuplicates) {
+  const Scenario s = parse_scenario("mission:\n  report_times: [60, 30, 60, 300]\n", "t.yaml");
+  EXPECT_EQ(s.report_times, (std::vector<double>{30, 60, 300}));
+}
+
+TEST(ScenarioParse, NumbersInYamlSpellings) {
+  const Scenario s = parse_scenario(
+      "sensor:\n  alpha: 4e-3\n  alpha_std: .004\n  d_std: +250.\n  threshold: !!float 1e-5\n", "n.yaml");
+  const auto& radar = std::get<RadarParameters>(s.sensor.model);
+  EXPECT_EQ(radar.alpha, 0.004);
+  EXPECT_EQ(radar.alpha_std, 0.004);
+  EXPECT_EQ(radar.d_std, 250.0);
+  EXPECT_EQ(s.sensor.threshold, 1e-5);
+}
+
+TEST(ScenarioMake, ModelsAndPlannerMatchTheScenario) {
+  const Scenario s = paper_scenario();
+  const auto sensor = make_sensor(s);
+  const auto* radar = dynamic_cast<const RadarSensor*>(sensor.get());
+  ASSERT_NE(radar, nullptr);
+  EXPECT_EQ(radar->parameters().altitude, 250.0);
+  EXPECT_TRUE(make_motion(s)->is_stationary());
+  EXPECT_NE(dynamic_cast<GreedyPlanner*>(make_planner(s).get()), nullptr);
+}
+
+TEST(ScenarioPrepare, PaperGridHoldsTheStatedShareOfThePrior) {
+  const PreparedScenario prepared = prepare(paper_scenario());
+  ASSERT_NE(prepared.motion, nullptr);
+  ASSERT_NE(prepared.sensor, nullptr);
+  ASSERT_NE(prepared.detection, nullptr);
+  ASSERT_NE(prepared.planner, nullptr);
+  EXPECT_EQ(prepared.prior.grid().nx, 160);
+  EXPECT_EQ(prepared.detection->threshold(), DetectionTable::kDefaultThreshold);
+  // erf(2000 / (500 √2))² = 0.999873: docs/scenario.md states 99.987 %.
+  const double on_grid = std::pow(std::erf(2000.0 / (500.0 * std::numbers::sqrt2)), 2);
+  EXPECT_NEAR(on_grid, 0.999873, 1e-6);
+  EXPECT_NEAR(prepared.prior.grid_mass(), on_grid, 1e-6);
+  EXPECT_NEAR(prepared.prior.total_mass(), 1.0, 1e-9);
+}
+
+TEST(ScenarioRun, ShortMissionRunsEveryStep) {
+  const Scenario s = parse_scenario("mission:\n  duration: 5\n", "short.yaml");
+  int calls = 0;
+  const MissionResult result = run_scenario(s, [&](const MissionProgress&) { ++calls; });
+  EXPECT_EQ(result.steps.size(), 5u);
+  EXPECT_EQ(result.poses.size(), 6u);
+  EXPECT_EQ(calls, 5);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The files under examples/
+
+#ifdef CASTAWAY_SOURCE_DIR
+const std::filesystem::path kExamples = std::filesystem::path(CASTAWAY_SOURCE_DIR) / "examples";
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ScenarioExamples, EmbeddedTextIsThePaperExampleFile) {
+  EXPECT_EQ(paper_scenario_text(), read_file(kExamples / "paper-static-greedy.yaml"));
+}
+
+TEST(ScenarioExamples, EveryExampleParses) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kExamples)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++count;
+    const Scenario s = load_scenario_file(entry.path().string());
+    EXPECT_EQ(s.source, entry.path().string());
+    EXPECT_EQ(s.text, read_file(entry.path()));
+    EXPECT_FALSE(s.name.empty());
+  }
+  EXPECT_GE(count, 3);
+}
+
+TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
+  const Scenario piecewise = load_scenario_file((kExamples / "paper-static-120s-piecewise.yaml").string());
+  const Scenario greedy = load_scenario_file((kExamples / "paper-static-120s-greedy.yaml").string());
+  const Scenario paper = paper_scenario();
+  for (const Scenario* s : {&piecewise, &greedy}) {
+    EXPECT_EQ(s->duration, 120.0);
+    EXPECT_EQ(s->report_times, (std::vector<double>{30, 60, 90, 120}));
+    EXPECT_EQ(s->snapshot_times, (std::vector<double>{60, 120}));
+    EXPECT_EQ(s->start.x, paper.start.x);
+    EXPECT_EQ(s->start.y, paper.start.y);
+    EXPECT_EQ(s->start.heading, paper.start.heading);
+    EXPECT_EQ(std::get<GaussianPrior>(s->prior).covariance, std::get<GaussianPrior>(paper.prior).covariance);
+    EXPECT_EQ(std::get<RadarParameters>(s->sensor.model).altitude, 250.0);
+  }
+  EXPECT_TRUE(std::holds_alternative<GreedyOptions>(greedy.planner.options));
+  const auto& o = std::get<PiecewiseConstantOptions>(piecewise.planner.options);
+  EXPECT_EQ(o.parameters, 12);
+  EXPECT_EQ(o.steps_per_parameter, 10);
+  EXPECT_EQ(o.horizon_steps(), 120);
+  EXPECT_EQ(o.objective, Objective::detection_probability);
+  EXPECT_EQ(o.replan_period, 0);
+  EXPECT_EQ(o.global, GlobalOptimizer::cross_entropy);
+  EXPECT_EQ(o.seed, 1u);
+  EXPECT_GT(o.budget.max_evaluations, 0);  // a bounded search, whatever its size
+}
+#endif
+
+}  // namespace
+}  // namespace castaway

@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "castaway/prior.hpp"
+#include "castaway/sensor.hpp"
+
+using namespace castaway;
+
+TEST(RadarSensor, PaperValuesAtKnownRanges) {
+  const RadarSensor radar;
+  // Eq. (21) with P_std = 0.8, d_std = h = 250 m, α = α_std = 1/250 m⁻¹.
+  EXPECT_NEAR(radar.detection_probability(0.0), 0.8, 1e-15);
+  // r = 250 m: d = 250√2, (1/√2)^4 = 1/4, exp(−2(√2 − 1)).
+  EXPECT_NEAR(radar.detection_probability(250.0), 0.8 * 0.25 * std::exp(-2.0 * (std::sqrt(2.0) - 1.0)), 1e-15);
+  EXPECT_NEAR(radar.detection_probability(250.0), 0.0873471, 1e-7);
+  // "falls to about 0.01 at r = 400 m" (NOTES.md)
+  EXPECT_NEAR(radar.detection_probability(400.0), 0.0107, 5e-4);
+  EXPECT_NEAR(radar.no_detection_likelihood(400.0), 1.0 - radar.detection_probability(400.0), 1e-15);
+  double previous = 1.0;
+  for (double r = 0.0; r < 3000.0; r += 10.0) {
+    const double p = radar.detection_probability(r);
+    ASSERT_LT(p, previous) << "not decreasing at r = " << r;
+    ASSERT_GT(p, 0.0);
+    previous = p;
+  }
+}
+
+TEST(RadarSensor, ValidationRejectsALikelihoodAboveOne) {
+  RadarParameters p;
+  p.altitude = 100.0;  // closer than the reference distance: P(0) = 0.8 · 2.5⁴ · e^{1.2} > 1
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = RadarParameters{};
+  p.p_std = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(RadarParameters{}.validate());
+}
+
+TEST(DiscSensor, FlatInsideSmoothEdgeZeroOutside) {
+  const DiscSensor disc(DiscParameters{0.9, 200.0, 100.0});
+  EXPECT_DOUBLE_EQ(disc.detection_probability(0.0), 0.9);
+  EXPECT_DOUBLE_EQ(disc.detection_probability(200.0), 0.9);
+  EXPECT_NEAR(disc.detection_probability(250.0), 0.45, 1e-12);
+  EXPECT_DOUBLE_EQ(disc.detection_probability(300.0), 0.0);
+  // Continuous, with a continuous derivative at both ends of the edge.
+  const double e = 1e-6;
+  EXPECT_NEAR(disc.detection_probability(200.0 + e), 0.9, 1e-9);
+  EXPECT_NEAR(disc.detection_probability(300.0 - e), 0.0, 1e-9);
+  EXPECT_NEAR((disc.detection_probability(300.0 - e) - disc.detection_probability(300.0 - 2 * e)) / e, 0.0, 1e-5);
+  EXPECT_NEAR(disc.range_below(0.45), 250.0, 1e-9);
+}
+
+TEST(DetectionTable, MatchesTheModelInsideItsWindow) {
+  const RadarSensor radar;
+  const DetectionTable table(radar);
+  EXPECT_NEAR(radar.detection_probability(table.window_radius()), DetectionTable::kDefaultThreshold, 1e-8);
+  EXPECT_LT(table.neglected_fraction(), 1e-3);
+  EXPECT_GT(table.sweep_area(), 0.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> r(0.0, table.window_radius());
+  for (int k = 0; k < 2000; ++k) {
+    const double range = r(rng);
+    ASSERT_NEAR(table.detection_probability_sq(range * range), radar.detection_probability(range), 2e-5)
+        << "at r = " << range;
+  }
+  EXPECT_DOUBLE_EQ(table.detection_probability_sq(std::pow(table.window_radius() + 1.0, 2)), 0.0);
+}
+
+TEST(DetectionTable, SweepAreaOfTheDiscIsItsClosedForm) {
+  // ∫ P dA for the raised-cosine disc: p (π R² + ∫_R^{R+w} (1 + cos(π(r−R)/w)) π r dr).
+  const DiscParameters p{0.5, 150.0, 60.0};
+  const DetectionTable table(DiscSensor{p}, 1e-12);
+  const double R = p.radius, w = p.edge_width;
+  const double edge = std::numbers::pi * ((R + w) * (R + w) - R * R) / 2.0 - 2.0 * w * w / std::numbers::pi;
+  EXPECT_NEAR(table.sweep_area(), p.p_max * (std::numbers::pi * R * R + edge), 1e-3);
+}
+
+TEST(DetectionTable, WindowedSumsEqualTheBruteForceSum) {
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  Belief b = make_prior_belief(g, GaussianPrior{});
+  const RadarSensor radar;
+  const DetectionTable table(radar);
+  const double sx = 137.0, sy = -221.0;
+  double brute = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      brute += b.mass(i, j) * radar.detection_probability(std::hypot(g.center_x(i) - sx, g.center_y(j) - sy));
+  const double windowed = table.detected_mass(g, b.cell_mass(), sx, sy);
+  EXPECT_NEAR(windowed, brute, 1e-5 * brute);
+  // The update removes exactly the mass it reports and leaves no negative mass.
+  const double before = b.grid_mass();
+  const double removed = table.apply_no_detection(g, b.cell_mass(), sx, sy);
+  EXPECT_NEAR(removed, windowed, 1e-15);
+  EXPECT_NEAR(b.grid_mass(), before - removed, 1e-12);
+  for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
+}
+
+TEST(DetectionTable, WindowAtTheGridEdgeIsClipped) {
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  Belief b(g, std::vector<double>(g.cell_count(), 1.0 / static_cast<double>(g.cell_count())), 0.0);
+  const DetectionTable table(RadarSensor{});
+  const double corner = table.detected_mass(g, b.cell_mass(), g.x_min, g.y_min);
+  const double centre = table.detected_mass(g, b.cell_mass(), 0.0, 0.0);
+  EXPECT_GT(corner, 0.0);
+  EXPECT_LT(corner, centre);
+  EXPECT_DOUBLE_EQ(table.detected_mass(g, b.cell_mass(), 1e5, 1e5), 0.0);
+}
+
+TEST(DetectionTable, TruncatedTableKeepsTheValuesAndShrinksTheWindow) {
+  const DetectionTable full(RadarSensor{});
+  const DetectionTable planning = full.truncated(1e-3);
+  EXPECT_LT(planning.window_radius(), full.window_radius());
+  EXPECT_NEAR(RadarSensor{}.detection_probability(planning.window_radius()), 1e-3, 2e-5);
+  EXPECT_GT(planning.neglected_fraction(), full.neglected_fraction());
+  EXPECT_LT(planning.neglected_fraction(), 0.01);
+  for (double r = 0.0; r < planning.window_radius(); r += 7.0)
+    ASSERT_DOUBLE_EQ(planning.detection_probability_sq(r * r), full.detection_probability_sq(r * r));
+}
