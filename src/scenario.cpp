@@ -780,6 +780,14 @@ std::vector<double> clip_times(std::vector<double> times, double duration) {
   return times;
 }
 
+MissionOptions mission_options(const Scenario& s) {
+  MissionOptions options;
+  options.duration = s.duration;
+  options.dt = s.dt;
+  options.snapshot_times = s.snapshot_times;
+  return options;
+}
+
 void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
   const Mapping map = reader.mapping(at);
   reader.allow(map, {"duration", "dt", "report_times", "snapshot_times"});
@@ -803,15 +811,7 @@ void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
     s.snapshot_times = clip_times(s.snapshot_times, s.duration);
   }
   reader.backstop(
-      at.key_line, at.key,
-      [&] {
-        MissionOptions options;
-        options.duration = s.duration;
-        options.dt = s.dt;
-        options.snapshot_times = s.snapshot_times;
-        options.validate();
-      },
-      &map);
+      at.key_line, at.key, [&] { mission_options(s).validate(); }, &map);
 }
 
 int first_positive(std::initializer_list<int> lines) {
@@ -868,13 +868,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (const auto* v = root.get("mission")) {
     parse_mission(reader, *v, s);
   } else {
-    reader.backstop(0, "mission", [&] {
-      MissionOptions options;
-      options.duration = s.duration;
-      options.dt = s.dt;
-      options.snapshot_times = s.snapshot_times;
-      options.validate();
-    });
+    reader.backstop(0, "mission", [&] { mission_options(s).validate(); });
   }
 
   // Checks across sections. A default value that clashes with a given one is reported where the
@@ -968,10 +962,7 @@ PreparedScenario prepare(const Scenario& scenario) {
 
 MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress) {
   PreparedScenario prepared = prepare(scenario);
-  MissionOptions options;
-  options.duration = scenario.duration;
-  options.dt = scenario.dt;
-  options.snapshot_times = scenario.snapshot_times;
+  MissionOptions options = mission_options(scenario);
   options.progress = std::move(progress);
   return run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle, scenario.start,
                      *prepared.planner, options);

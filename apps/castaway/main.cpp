@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
 
   castaway::Scenario scenario;
   try {
+    // Parsing validates everything, the prior's mass on the grid included, before any output.
     scenario = scenario_path.empty() ? castaway::paper_scenario() : castaway::load_scenario_file(scenario_path);
-    (void)castaway::prepare(scenario);  // every check that needs the models, before any output
   } catch (const castaway::ScenarioError& e) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;

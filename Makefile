@@ -1,0 +1,37 @@
+# castaway — one-command entry points for a Debian 12 machine.
+#   make demo    install what is missing, build, run the paper's scenario (outputs in out/)
+#   make test    install what is missing, build, run the whole test suite
+#   make bench   install what is missing, build, run the Google Benchmark programs
+BUILD    ?= build
+JOBS     ?= $(shell nproc)
+PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
+            libnlopt-dev libnlopt-cxx-dev libcairo2-dev fonts-dejavu-core libgtest-dev libgmock-dev \
+            libbenchmark-dev
+SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: deps configure build demo test bench clean
+
+deps:
+	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/castaway run --out out/paper-static-greedy
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD)/bench/castaway_bench
+
+clean:
+	rm -rf $(BUILD) out
