@@ -100,7 +100,7 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   else s << "unbounded (no detection hazard at the end)\n";
   s << std::setprecision(3);
   s << "wall time  " << r.wall_seconds << " s (planning " << r.planning_seconds << " s in " << r.plans
-    << " plans, " << r.evaluations << " objective evaluations)\n";
+    << (r.plans == 1 ? " plan, " : " plans, ") << r.evaluations << " objective evaluations)\n";
   return s.str();
 }
 

@@ -5,7 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <filesystem>
 #include <optional>
+#include <vector>
 
 #include "castaway/report.hpp"
 #include "castaway/scenario.hpp"
@@ -44,14 +46,15 @@ int main(int argc, char** argv) {
   CLI::App app{"castaway: Bayesian search planning for a lost target (Bourgault, Furukawa & Durrant-Whyte 2003)"};
   app.require_subcommand(1);
 
-  auto* run = app.add_subcommand("run", "Fly a search mission and write its results");
-  std::string scenario_path;
+  auto* run = app.add_subcommand("run", "Fly search missions and write their results");
+  std::vector<std::string> scenario_paths;
   std::string out_dir;
   bool quiet = false;
-  run->add_option("scenario", scenario_path,
-                  "Scenario YAML file (docs/scenario.md); without one, the paper's static-target greedy "
-                  "search of 300 s");
-  run->add_option("--out,-o", out_dir, "Output directory (default: out/<scenario name>)");
+  run->add_option("scenarios", scenario_paths,
+                  "Scenario YAML files (docs/scenario.md); without one, the paper's static-target greedy "
+                  "search of 300 s. With several, each writes to DIR/<name>/ and DIR/pod_comparison.png "
+                  "plots their P_k together");
+  run->add_option("--out,-o", out_dir, "Output directory (default: out/<scenario name>, or out/ for several)");
   run->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
 
   auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
@@ -63,22 +66,37 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  castaway::Scenario scenario;
+  // Parsing validates everything, the prior's mass on the grid included, before any run or output.
+  std::vector<castaway::Scenario> scenarios;
   try {
-    // Parsing validates everything, the prior's mass on the grid included, before any output.
-    scenario = scenario_path.empty() ? castaway::paper_scenario() : castaway::load_scenario_file(scenario_path);
+    if (scenario_paths.empty()) scenarios.push_back(castaway::paper_scenario());
+    for (const auto& path : scenario_paths) scenarios.push_back(castaway::load_scenario_file(path));
   } catch (const castaway::ScenarioError& e) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;
   }
-  if (out_dir.empty()) out_dir = "out/" + scenario.name;
+  const bool several = scenarios.size() > 1;
+  if (out_dir.empty()) out_dir = several ? "out" : "out/" + scenarios.front().name;
 
   try {
-    ProgressPrinter progress(!quiet);
-    if (!quiet) std::cerr << "castaway: running " << scenario.name << " (" << scenario.source << ")\n";
-    const auto result = castaway::run_scenario(scenario, std::ref(progress));
-    castaway::write_mission_outputs(out_dir, scenario, result);
-    if (!quiet) std::cout << castaway::brief_report(scenario, result) << "outputs    " << out_dir << "/\n";
+    std::vector<castaway::MissionResult> results;
+    for (const auto& scenario : scenarios) {
+      ProgressPrinter progress(!quiet);
+      if (!quiet) std::cerr << "castaway: running " << scenario.name << " (" << scenario.source << ")\n";
+      results.push_back(castaway::run_scenario(scenario, std::ref(progress)));
+    }
+    std::vector<std::pair<std::string, const castaway::MissionResult*>> runs;
+    for (std::size_t k = 0; k < scenarios.size(); ++k) {
+      const auto dir = several ? std::filesystem::path(out_dir) / scenarios[k].name : std::filesystem::path(out_dir);
+      castaway::write_mission_outputs(dir, scenarios[k], results[k]);
+      runs.emplace_back(scenarios[k].name, &results[k]);
+      if (!quiet) std::cout << castaway::brief_report(scenarios[k], results[k]) << "outputs    " << dir.string() << "/\n";
+    }
+    if (several) {
+      castaway::draw_pod_comparison(std::filesystem::path(out_dir) / "pod_comparison.png", runs,
+                                    std::to_string(runs.size()) + " searches compared");
+      if (!quiet) std::cout << "comparison " << out_dir << "/pod_comparison.png\n";
+    }
   } catch (const castaway::ScenarioError& e) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;

@@ -1,0 +1,56 @@
+# A sensitivity case of examples/paper-static-120s-piecewise.yaml: the same search on 50 m cells.
+# With seed 1 the optimiser lands in the paper's spiral-in basin (Fig. 5a-b; P_120 = 0.789);
+# with seeds 2 and 3 it returns a worse plan (P_120 = 0.773). On 25 m cells every seed tried
+# returns a plan that crosses the mode and then orbits it (P_120 = 0.790). Both basins are worth
+# the same within 1e-3: docs/results.md. Format: docs/scenario.md.
+name: paper-static-120s-piecewise-50m
+description: >-
+  Paper Sect. 4.4, stationary target, 120 s, 12 piecewise-constant turn rates held 10 s each,
+  on 50 m cells (a sensitivity case of paper-static-120s-piecewise).
+
+grid:
+  x_min: -2000         # west edge [m]
+  y_min: -2000         # south edge [m]
+  cell_size: 50        # [m]
+  columns: 80
+  rows: 80
+
+prior:
+  type: gaussian
+  mean: [0, 0]         # [m]
+  sigma: 500           # [m]
+
+sensor:
+  type: radar
+  p_std: 0.8
+  d_std: 250           # [m]
+  altitude: 250        # [m]
+  alpha: 0.004         # [1/m]
+  alpha_std: 0.004     # [1/m]
+  threshold: 1.0e-5
+
+target:
+  motion: static
+
+vehicle:
+  speed: 50            # [m/s]
+  max_turn_rate: 1.1607  # [rad/s]
+  start: {x: -900, y: -900, heading_deg: 0}   # [m], [m], [deg] counter-clockwise from east
+
+planner:
+  type: piecewise_constant   # Sect. 3.1
+  parameters: 12             # turn rates in the plan
+  steps_per_parameter: 10    # scans each turn rate is held (10 s at dt = 1 s)
+  objective: detection_probability   # J_P of Eq. (11)
+  replan_period: 0           # 0 = fly the whole 120-step plan without re-optimising
+  global: cross_entropy      # global stage before the BOBYQA refinement
+  seed: 1                    # random seed: the same seed gives the same plan
+  max_evaluations: 6000      # objective evaluations per plan
+  # population, elite_fraction, global_share, restarts, local_tolerance, planning_threshold
+  # and max_seconds keep their defaults (docs/scenario.md).
+
+mission:
+  duration: 120        # [s]
+  dt: 1                # [s]
+  report_times: [30, 60, 90, 120]   # [s]
+  snapshot_times: [60, 120]         # [s]
