@@ -664,8 +664,10 @@ TargetMotion parse_target(const Reader& reader, const Located& at) {
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
                    int& start_line) {
   const Mapping map = reader.mapping(at);
-  reader.allow(map, {"speed", "max_turn_rate", "start"});
+  reader.allow(map, {"speed", "max_turn_rate", "min_speed", "max_speed", "start"});
   if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v, kPositive);
+  if (const auto* v = map.get("min_speed")) vehicle.min_speed = reader.number(*v, kNonNegative);
+  if (const auto* v = map.get("max_speed")) vehicle.max_speed = reader.number(*v, kPositive);
   if (const auto* v = map.get("max_turn_rate")) vehicle.max_turn_rate = reader.number(*v, kPositive);
   reader.backstop(
       at.key_line, at.key, [&] { vehicle.validate(); }, &map);

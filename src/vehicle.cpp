@@ -1,20 +1,33 @@
 #include "castaway/vehicle.hpp"
 
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace castaway {
+namespace {
+std::string format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
 
 void VehicleParameters::validate() const {
   if (!(speed > 0.0) || !std::isfinite(speed)) throw std::invalid_argument("vehicle.speed: must be a finite number > 0 [m/s]");
   if (!(max_turn_rate > 0.0) || !std::isfinite(max_turn_rate))
     throw std::invalid_argument("vehicle.max_turn_rate: must be a finite number > 0 [rad/s]");
-  if (!(min_speed >= 0.0)) throw std::invalid_argument("vehicle.min_speed: must be >= 0 [m/s]");
-  if (!(max_speed >= min_speed)) throw std::invalid_argument("vehicle.max_speed: must be >= vehicle.min_speed [m/s]");
-  if (speed < min_speed || speed > max_speed)
-    throw std::invalid_argument("vehicle.speed: must lie within [min_speed, max_speed] = [" +
-                                std::to_string(min_speed) + ", " + std::to_string(max_speed) + "] m/s");
+  if (min_speed && (!(*min_speed >= 0.0) || !std::isfinite(*min_speed)))
+    throw std::invalid_argument("vehicle.min_speed: must be a finite number >= 0 [m/s]");
+  if (max_speed && (!(*max_speed > 0.0) || !std::isfinite(*max_speed)))
+    throw std::invalid_argument("vehicle.max_speed: must be a finite number > 0 [m/s]");
+  if (min_speed && max_speed && *max_speed < *min_speed)
+    throw std::invalid_argument("vehicle.max_speed: must be >= vehicle.min_speed [m/s]");
+  if (min_speed && speed < *min_speed)
+    throw std::invalid_argument("vehicle.speed: must be >= vehicle.min_speed (" + format(*min_speed) + " m/s)");
+  if (max_speed && speed > *max_speed)
+    throw std::invalid_argument("vehicle.speed: must be <= vehicle.max_speed (" + format(*max_speed) + " m/s)");
 }
 
 Pose advance(const Pose& pose, double turn_rate, double speed, double dt) {

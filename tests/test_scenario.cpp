@@ -89,6 +89,8 @@ const BadInput kBadInputs[] = {
     {"ZeroTurnRate", "vehicle:\n  max_turn_rate: 0\n", 2, "vehicle.max_turn_rate"},
     {"NegativeTurnRate", "vehicle:\n  max_turn_rate: -1.1607\n", 2, "vehicle.max_turn_rate"},
     {"ZeroSpeed", "vehicle:\n  speed: 0\n", 2, "vehicle.speed"},
+    {"SpeedAboveAirframeLimit", "vehicle:\n  speed: 50\n  max_speed: 40\n", 2, "vehicle.speed"},
+    {"SpeedBelowAirframeLimit", "vehicle:\n  min_speed: 60\n", 1, "vehicle.speed"},
     {"PStdAboveOne", "sensor:\n  p_std: 1.5\n", 2, "sensor.p_std"},
     {"ThresholdTooLarge", "sensor:\n  threshold: 0.1\n", 2, "sensor.threshold"},
     {"ZeroRadarAltitude", "sensor:\n  altitude: 0\n", 2, "sensor.altitude"},

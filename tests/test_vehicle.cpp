@@ -70,5 +70,11 @@ TEST(Vehicle, ValidateNamesTheField) {
   v.speed = 60.0;
   v.max_speed = 55.0;
   EXPECT_THROW(v.validate(), std::invalid_argument);
+  v.max_speed.reset();
+  v.min_speed = 65.0;
+  EXPECT_THROW(v.validate(), std::invalid_argument);
+  v.min_speed = 40.0;
+  v.max_speed = 80.0;
+  EXPECT_NO_THROW(v.validate());
   EXPECT_NO_THROW(VehicleParameters{}.validate());
 }

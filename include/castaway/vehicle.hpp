@@ -2,6 +2,7 @@
 //! Constant-speed, turn-rate-limited vehicle, Eq. (13)–(17).
 
 #include <cmath>
+#include <optional>
 
 namespace castaway {
 
@@ -16,8 +17,8 @@ struct VehicleParameters {
   //! Largest turn-rate magnitude [rad/s]. The paper's 1.1607 rad/s is a 6 g coordinated turn at
   //! 50 m/s: g √(n² − 1) / V with n = 6.
   double max_turn_rate = 1.1607;
-  double min_speed = 0.0;    //!< lower speed limit of the airframe [m/s]; 0 = none
-  double max_speed = 1e9;    //!< upper speed limit of the airframe [m/s]
+  std::optional<double> min_speed;  //!< stall-side limit of the airframe [m/s], if known
+  std::optional<double> max_speed;  //!< upper limit of the airframe [m/s], if known
   void validate() const;
 };
 
