@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 
 add_library(castaway_warnings INTERFACE)
 target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -36,6 +37,8 @@ add_library(castaway
   src/planner.cpp
   src/greedy_planner.cpp
   src/piecewise_constant_planner.cpp
+  src/kernel.cpp
+  src/predict.cpp
   src/mission.cpp
   src/scenario.cpp
   src/report.cpp
@@ -47,7 +50,7 @@ target_include_directories(castaway PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(castaway
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO)
+  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO PkgConfig::FFTW)
 
 # The paper's scenario, embedded in the library (paper_scenario_text()).
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)

@@ -5,7 +5,7 @@
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-            libnlopt-dev libnlopt-cxx-dev libcairo2-dev fonts-dejavu-core libgtest-dev libgmock-dev \
+            libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
             libbenchmark-dev
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

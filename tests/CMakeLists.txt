@@ -9,6 +9,8 @@ add_executable(castaway_tests
   test_monte_carlo.cpp
   test_planner.cpp
   test_paper.cpp
+  test_kernel.cpp
+  test_predict.cpp
   test_report.cpp
   test_scenario.cpp
   test_figures.cpp

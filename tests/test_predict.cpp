@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "castaway/predict.hpp"
+#include "castaway/prior.hpp"
+
+using namespace castaway;
+
+namespace {
+
+Belief gaussian_belief(const Grid& g, double mx, double my, double sigma) {
+  GaussianPrior p;
+  p.mean = {mx, my};
+  p.covariance = {sigma * sigma, 0.0, sigma * sigma};
+  return make_prior_belief(g, p);
+}
+
+double max_difference(const Belief& a, const Belief& b) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.cell_mass().size(); ++k) d = std::max(d, std::abs(a.cell_mass()[k] - b.cell_mass()[k]));
+  return d;
+}
+
+WindDrift test_drift() {
+  WindDrift d;
+  d.direction_mean = 0.9;
+  d.direction_sd = 0.5;
+  d.leeway = 0.5;
+  d.max_wind_speed = 40.0;
+  return d;
+}
+
+}  // namespace
+
+TEST(Convolver, FftEqualsDirect) {
+  const Grid g = Grid::centered(0.0, 0.0, 3000.0, 2500.0, 25.0);
+  const DisplacementKernel k = wind_drift_kernel(test_drift(), 10.0, g.cell_size);
+  ASSERT_GT(k.width() * k.height(), Convolver::kDirectLimit);
+  EXPECT_FALSE(k.separable());
+  EXPECT_EQ(Convolver::choose(k), ConvolutionMethod::fft);
+  Belief direct = gaussian_belief(g, 800.0, -300.0, 400.0), fft = direct;  // mass runs off the east edge
+  Convolver c;
+  c.apply(direct, k, ConvolutionMethod::direct);
+  c.apply(fft, k, ConvolutionMethod::fft);
+  EXPECT_LT(max_difference(direct, fft), 1e-12);
+  EXPECT_NEAR(direct.outside_mass(), fft.outside_mass(), 1e-12);
+  // Again with the plan and kernel spectrum reused.
+  c.apply(direct, k, ConvolutionMethod::direct);
+  c.apply(fft, k, ConvolutionMethod::fft);
+  EXPECT_LT(max_difference(direct, fft), 1e-12);
+}
+
+TEST(Convolver, SeparableEqualsDirect) {
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 20.0);
+  const DisplacementKernel k = gaussian_displacement_kernel({4.0, 2.0}, {300.0, 0.0, 150.0}, 10.0, g.cell_size);
+  ASSERT_TRUE(k.separable());
+  Belief direct = gaussian_belief(g, 0.0, 0.0, 300.0), separable = direct, fft = direct;
+  Convolver c;
+  c.apply(direct, k, ConvolutionMethod::direct);
+  c.apply(separable, k, ConvolutionMethod::separable);
+  c.apply(fft, k, ConvolutionMethod::fft);
+  EXPECT_LT(max_difference(direct, separable), 1e-12);
+  EXPECT_LT(max_difference(direct, fft), 1e-12);
+}
+
+TEST(Convolver, ConservesMassAndAccountsForWhatLeavesTheGrid) {
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  Belief b = gaussian_belief(g, 300.0, 0.0, 150.0);
+  const double outside0 = b.outside_mass();
+  KernelMotion drift(std::array<double, 2>{20.0, 0.0}, std::array<double, 3>{50.0, 0.0, 50.0});
+  for (int k = 0; k < 30; ++k) drift.predict(b, 1.0);
+  EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+  for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
+  EXPECT_GT(b.outside_mass(), outside0 + 0.2);  // the mass pushed past the east edge is kept
+}
+
+TEST(Convolver, TranslationMovesTheMeanExactly) {
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  for (double speed : {50.0, 10.0, 3.3}) {  // whole cells, and sub-cell moves
+    Belief b = gaussian_belief(g, -500.0, 200.0, 200.0);
+    const auto m0 = b.grid_mean();
+    KernelMotion translate(std::array<double, 2>{speed, -0.5 * speed}, std::array<double, 3>{0.0, 0.0, 0.0});
+    for (int k = 0; k < 20; ++k) translate.predict(b, 1.0);
+    const auto m1 = b.grid_mean();
+    EXPECT_NEAR(m1[0] - m0[0], 20.0 * speed, 1e-6) << "speed " << speed;
+    EXPECT_NEAR(m1[1] - m0[1], -10.0 * speed, 1e-6);
+  }
+}
+
+// Sample targets from the prior, drift each with its own wind (Eq. (18)) for 20 s, and compare
+// the histogram over 200 m blocks with the predicted belief: every block's count within 5
+// standard errors of N × its predicted mass.
+TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
+  const Grid g = Grid::centered(0.0, 0.0, 3200.0, 3200.0, 25.0);
+  const double sigma = 300.0, dt = 20.0;
+  Belief b = gaussian_belief(g, -200.0, -100.0, sigma);
+  const WindDrift d = test_drift();
+  KernelMotion motion(d);
+  motion.predict(b, dt);
+
+  std::mt19937_64 rng(1959);
+  std::normal_distribution<double> nx(-200.0, sigma), ny(-100.0, sigma), dir(d.direction_mean, d.direction_sd);
+  std::gamma_distribution<double> ga(d.speed_shape_a, 1.0), gb(d.speed_shape_b, 1.0);
+  constexpr int kBlock = 8, kTrials = 200000;
+  const int bx = g.nx / kBlock, by = g.ny / kBlock;
+  std::vector<double> count(static_cast<std::size_t>(bx) * by, 0.0);
+  for (int t = 0; t < kTrials; ++t) {
+    const double x = ga(rng), y = gb(rng);
+    const double v = d.leeway * d.max_wind_speed * x / (x + y), th = dir(rng);
+    const double px = nx(rng) + v * dt * std::cos(th), py = ny(rng) + v * dt * std::sin(th);
+    if (const auto c = g.cell_of(px, py)) count[static_cast<std::size_t>(c->j / kBlock) * bx + c->i / kBlock] += 1.0;
+  }
+  int checked = 0;
+  for (int J = 0; J < by; ++J)
+    for (int I = 0; I < bx; ++I) {
+      double p = 0.0;
+      for (int j = J * kBlock; j < (J + 1) * kBlock; ++j)
+        for (int i = I * kBlock; i < (I + 1) * kBlock; ++i) p += b.mass(i, j);
+      const double expected = kTrials * p;
+      if (expected < 20.0) continue;
+      ++checked;
+      EXPECT_NEAR(count[static_cast<std::size_t>(J) * bx + I], expected, 5.0 * std::sqrt(expected))
+          << "block " << I << ", " << J;
+    }
+  EXPECT_GT(checked, 50);
+}
