@@ -181,7 +181,8 @@ std::array<double, 3> DisplacementKernel::covariance() const {
   return {xx, xy, yy};
 }
 
-DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_size, double truncation) {
+DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_size, double truncation,
+                                     std::array<double, 2> frame_velocity) {
   d.validate();
   if (!(dt > 0.0) || !(cell_size > 0.0)) throw std::invalid_argument("wind_drift_kernel: dt and cell_size must be > 0");
   const double reach = d.leeway * d.max_wind_speed * dt / cell_size;  // longest displacement [cells]
@@ -197,11 +198,13 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
     for (const auto& [x, w] : composite_rule(-8.0, 8.0, direction_panels))
       directions.emplace_back(d.direction_mean + d.direction_sd * x, w * normal_pdf(x));
   }
+  const double fu = frame_velocity[0] * dt / cell_size, fv = frame_velocity[1] * dt / cell_size;
   TentDeposit deposit;
   for (const auto& [s, ws] : composite_rule(0.0, 1.0, speed_panels)) {
     const double density = std::exp(log_norm + (a - 1.0) * std::log(s) + (b - 1.0) * std::log1p(-s));
     const double r = reach * s;
-    for (const auto& [theta, wt] : directions) deposit.add(r * std::cos(theta), r * std::sin(theta), ws * density * wt);
+    for (const auto& [theta, wt] : directions)
+      deposit.add(r * std::cos(theta) - fu, r * std::sin(theta) - fv, ws * density * wt);
   }
   return deposit.finish(truncation);
 }

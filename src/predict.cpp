@@ -193,16 +193,19 @@ void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, Convolut
   settle(belief, before);
 }
 
-KernelMotion::KernelMotion(WindDrift drift, ConvolutionMethod method)
-    : kind_(Kind::wind_drift), drift_(drift), method_(method) {
+KernelMotion::KernelMotion(WindDrift drift, ConvolutionMethod method, bool follow_drift)
+    : kind_(Kind::wind_drift), drift_(drift), method_(method), follow_(follow_drift) {
   drift_.validate();
+  if (follow_) frame_velocity_ = drift_.mean_velocity();
 }
 
-KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3> diffusion, ConvolutionMethod method)
-    : kind_(Kind::gaussian), velocity_(velocity), diffusion_(diffusion), method_(method) {
+KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3> diffusion, ConvolutionMethod method,
+                           bool follow_drift)
+    : kind_(Kind::gaussian), velocity_(velocity), diffusion_(diffusion), method_(method), follow_(follow_drift) {
   if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1]))
     throw std::invalid_argument("target.velocity: must be finite [m/s]");
   (void)gaussian_displacement_kernel(velocity, diffusion, 1.0, 1e6);  // validates the covariance
+  if (follow_) frame_velocity_ = velocity_;
 }
 
 const DisplacementKernel& KernelMotion::kernel(double dt, double cell_size) const {
@@ -211,8 +214,11 @@ const DisplacementKernel& KernelMotion::kernel(double dt, double cell_size) cons
   auto it = kernels_.find(key);
   if (it == kernels_.end()) {
     it = kernels_
-             .emplace(key, kind_ == Kind::wind_drift ? wind_drift_kernel(drift_, dt, cell_size)
-                                                     : gaussian_displacement_kernel(velocity_, diffusion_, dt, cell_size))
+             .emplace(key, kind_ == Kind::wind_drift
+                               ? wind_drift_kernel(drift_, dt, cell_size, kKernelTruncation, frame_velocity_)
+                               : gaussian_displacement_kernel({velocity_[0] - frame_velocity_[0],
+                                                               velocity_[1] - frame_velocity_[1]},
+                                                              diffusion_, dt, cell_size))
              .first;
   }
   return it->second;
@@ -220,6 +226,7 @@ const DisplacementKernel& KernelMotion::kernel(double dt, double cell_size) cons
 
 void KernelMotion::predict(Belief& belief, double dt) const {
   const DisplacementKernel& k = kernel(dt, belief.grid().cell_size);
+  belief.shift_frame(frame_velocity_[0] * dt, frame_velocity_[1] * dt);
   std::lock_guard lock(mutex_);
   if (!convolver_) convolver_ = std::make_unique<Convolver>();
   convolver_->apply(belief, k, method_);
@@ -228,8 +235,8 @@ void KernelMotion::predict(Belief& belief, double dt) const {
 std::string KernelMotion::name() const { return kind_ == Kind::wind_drift ? "wind_drift" : "drift_diffusion"; }
 
 std::unique_ptr<MotionModel> KernelMotion::clone() const {
-  return kind_ == Kind::wind_drift ? std::make_unique<KernelMotion>(drift_, method_)
-                                   : std::make_unique<KernelMotion>(velocity_, diffusion_, method_);
+  return kind_ == Kind::wind_drift ? std::make_unique<KernelMotion>(drift_, method_, follow_)
+                                   : std::make_unique<KernelMotion>(velocity_, diffusion_, method_, follow_);
 }
 
 }  // namespace castaway

@@ -69,7 +69,8 @@ TEST(Convolver, ConservesMassAndAccountsForWhatLeavesTheGrid) {
   const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
   Belief b = gaussian_belief(g, 300.0, 0.0, 150.0);
   const double outside0 = b.outside_mass();
-  KernelMotion drift(std::array<double, 2>{20.0, 0.0}, std::array<double, 3>{50.0, 0.0, 50.0});
+  KernelMotion drift(std::array<double, 2>{20.0, 0.0}, std::array<double, 3>{50.0, 0.0, 50.0},
+                     ConvolutionMethod::automatic, /*follow_drift=*/false);
   for (int k = 0; k < 30; ++k) drift.predict(b, 1.0);
   EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
   for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
@@ -78,20 +79,40 @@ TEST(Convolver, ConservesMassAndAccountsForWhatLeavesTheGrid) {
 
 TEST(Convolver, TranslationMovesTheMeanExactly) {
   const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
-  for (double speed : {50.0, 10.0, 3.3}) {  // whole cells, and sub-cell moves
-    Belief b = gaussian_belief(g, -500.0, 200.0, 200.0);
-    const auto m0 = b.grid_mean();
-    KernelMotion translate(std::array<double, 2>{speed, -0.5 * speed}, std::array<double, 3>{0.0, 0.0, 0.0});
-    for (int k = 0; k < 20; ++k) translate.predict(b, 1.0);
-    const auto m1 = b.grid_mean();
-    EXPECT_NEAR(m1[0] - m0[0], 20.0 * speed, 1e-6) << "speed " << speed;
-    EXPECT_NEAR(m1[1] - m0[1], -10.0 * speed, 1e-6);
+  for (bool follow : {false, true})  // mass moving over a fixed grid, or the grid moving with it
+    for (double speed : {50.0, 10.0, 3.3}) {  // whole cells, and sub-cell moves
+      Belief b = gaussian_belief(g, -500.0, 200.0, 200.0);
+      const auto m0 = b.grid_mean();
+      KernelMotion translate(std::array<double, 2>{speed, -0.5 * speed}, std::array<double, 3>{0.0, 0.0, 0.0},
+                             ConvolutionMethod::automatic, follow);
+      for (int k = 0; k < 20; ++k) translate.predict(b, 1.0);
+      const auto m1 = b.grid_mean();
+      EXPECT_NEAR(m1[0] - m0[0], 20.0 * speed, 1e-6) << "speed " << speed << " follow " << follow;
+      EXPECT_NEAR(m1[1] - m0[1], -10.0 * speed, 1e-6);
+      EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+    }
+}
+
+TEST(Convolver, FollowingTheDriftGivesTheSameBeliefAsAFixedGrid) {
+  // Whole-cell mean drift per step: both frames discretise the same motion, so the moved grid's
+  // cells hold exactly the masses the fixed grid has at the same places.
+  const Grid g = Grid::centered(0.0, 0.0, 3000.0, 3000.0, 25.0);
+  Belief fixed = gaussian_belief(g, -300.0, 0.0, 250.0), moving = fixed;
+  KernelMotion a(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0}, ConvolutionMethod::automatic, false);
+  KernelMotion b(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0}, ConvolutionMethod::automatic, true);
+  for (int k = 0; k < 12; ++k) {
+    a.predict(fixed, 1.0);
+    b.predict(moving, 1.0);
   }
+  EXPECT_NEAR(moving.grid().x_min - fixed.grid().x_min, 300.0, 1e-9);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 30; i + 12 < g.nx; ++i)  // away from the trailing edge, where the moving grid drops mass
+      ASSERT_NEAR(moving.mass(i, j), fixed.mass(i + 12, j), 1e-15);
 }
 
 // Sample targets from the prior, drift each with its own wind (Eq. (18)) for 20 s, and compare
-// the histogram over 200 m blocks with the predicted belief: every block's count within 5
-// standard errors of N × its predicted mass.
+// the histogram over 200 m blocks with the predicted belief (on its grid, which has moved with the
+// mean drift): every block's count within 5 standard errors of N × its predicted mass.
 TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
   const Grid g = Grid::centered(0.0, 0.0, 3200.0, 3200.0, 25.0);
   const double sigma = 300.0, dt = 20.0;
@@ -110,7 +131,7 @@ TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
     const double x = ga(rng), y = gb(rng);
     const double v = d.leeway * d.max_wind_speed * x / (x + y), th = dir(rng);
     const double px = nx(rng) + v * dt * std::cos(th), py = ny(rng) + v * dt * std::sin(th);
-    if (const auto c = g.cell_of(px, py)) count[static_cast<std::size_t>(c->j / kBlock) * bx + c->i / kBlock] += 1.0;
+    if (const auto c = b.grid().cell_of(px, py)) count[static_cast<std::size_t>(c->j / kBlock) * bx + c->i / kBlock] += 1.0;
   }
   int checked = 0;
   for (int J = 0; J < by; ++J)

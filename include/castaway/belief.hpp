@@ -24,6 +24,13 @@ class Belief {
   [[nodiscard]] double outside_mass() const { return outside_mass_; }
   void set_outside_mass(double m) { outside_mass_ = m; }
 
+  //! Moves the grid (the belief's frame) by (dx, dy) [m] without moving any mass relative to it:
+  //! the prediction of a target model whose mean drift the grid follows.
+  void shift_frame(double dx, double dy) {
+    grid_.x_min += dx;
+    grid_.y_min += dy;
+  }
+
   [[nodiscard]] double grid_mass() const;                       //!< Σ cell masses
   [[nodiscard]] double total_mass() const { return grid_mass() + outside_mass_; }
   //! Scales every mass (inside and outside) so that the total is one.

@@ -67,8 +67,11 @@ inline constexpr double kKernelTruncation = 1e-12;
 //! The kernel of Eq. (18) for a step of dt [s] on cells of `cell_size` [m], by Gauss–Legendre
 //! quadrature over wind speed (on [0, v_max]) and Gauss–Hermite over direction, each node spread
 //! over its four neighbouring cell offsets by the tent weights.
+//! `frame_velocity` [m/s] is subtracted from every displacement: the kernel relative to a frame
+//! moving at that velocity (the mean drift, to have the grid follow the target).
 [[nodiscard]] DisplacementKernel wind_drift_kernel(const WindDrift& drift, double dt, double cell_size,
-                                                   double truncation = kKernelTruncation);
+                                                   double truncation = kKernelTruncation,
+                                                   std::array<double, 2> frame_velocity = {0.0, 0.0});
 
 //! A Gaussian displacement N(velocity dt, covariance dt) — diffusion about a constant drift. With a
 //! diagonal covariance the tent integrals are exact in closed form (and the kernel separable);

@@ -1,10 +1,12 @@
 #pragma once
 //! Target motion models: the prediction stage of the filter, Eq. (1).
 
+#include <array>
 #include <memory>
 #include <string>
 
 #include "castaway/belief.hpp"
+#include "castaway/kernel.hpp"
 
 namespace castaway {
 
@@ -17,6 +19,14 @@ class MotionModel {
   [[nodiscard]] virtual bool is_stationary() const { return false; }
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual std::unique_ptr<MotionModel> clone() const = 0;
+  //! For models that predict by convolution: the kernel of one step of dt on cells of
+  //! cell_size, applied after moving the frame by frame_velocity() · dt. Planners use it to roll
+  //! out only what a candidate path changes. nullptr for other models.
+  [[nodiscard]] virtual const DisplacementKernel* step_kernel(double /*dt*/, double /*cell_size*/) const {
+    return nullptr;
+  }
+  //! Velocity of the belief's frame [m/s] (zero unless the grid follows the mean drift).
+  [[nodiscard]] virtual std::array<double, 2> frame_velocity() const { return {0.0, 0.0}; }
 };
 
 //! A target that does not move (the paper's stationary case).

@@ -50,15 +50,24 @@ class Convolver {
 class KernelMotion final : public MotionModel {
  public:
   enum class Kind { wind_drift, gaussian };
-  explicit KernelMotion(WindDrift drift, ConvolutionMethod method = ConvolutionMethod::automatic);
+  //! With `follow_drift` the grid moves with the mean drift velocity and the kernel only spreads
+  //! the mass about it: a search that lasts while the target drifts kilometres keeps a grid sized
+  //! to the uncertainty, and the mean motion is exact instead of diffusing over the cells.
+  explicit KernelMotion(WindDrift drift, ConvolutionMethod method = ConvolutionMethod::automatic,
+                        bool follow_drift = true);
   KernelMotion(std::array<double, 2> velocity, std::array<double, 3> diffusion,
-               ConvolutionMethod method = ConvolutionMethod::automatic);
+               ConvolutionMethod method = ConvolutionMethod::automatic, bool follow_drift = true);
 
   void predict(Belief& belief, double dt) const override;
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override;
-  //! The kernel this model uses for a step of dt on cells of cell_size.
+  //! The kernel this model uses for a step of dt on cells of cell_size (relative to the frame).
   [[nodiscard]] const DisplacementKernel& kernel(double dt, double cell_size) const;
+  [[nodiscard]] const DisplacementKernel* step_kernel(double dt, double cell_size) const override {
+    return &kernel(dt, cell_size);
+  }
+  [[nodiscard]] std::array<double, 2> frame_velocity() const override { return frame_velocity_; }
+  [[nodiscard]] bool follows_drift() const { return follow_; }
 
  private:
   Kind kind_;
@@ -66,6 +75,8 @@ class KernelMotion final : public MotionModel {
   std::array<double, 2> velocity_{0.0, 0.0};
   std::array<double, 3> diffusion_{0.0, 0.0, 0.0};
   ConvolutionMethod method_;
+  bool follow_;
+  std::array<double, 2> frame_velocity_{0.0, 0.0};
   mutable std::mutex mutex_;
   mutable std::map<std::pair<double, double>, DisplacementKernel> kernels_;
   mutable std::unique_ptr<Convolver> convolver_;
