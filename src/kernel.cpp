@@ -158,6 +158,24 @@ void DisplacementKernel::find_factors() {
       }
 }
 
+DisplacementKernel DisplacementKernel::truncated(double threshold) const {
+  int rx = 0, ry = 0;
+  double kept = 0.0;
+  for (int dj = -ry_; dj <= ry_; ++dj)
+    for (int di = -rx_; di <= rx_; ++di)
+      if (weight(di, dj) >= threshold) {
+        rx = std::max(rx, std::abs(di));
+        ry = std::max(ry, std::abs(dj));
+        kept += weight(di, dj);
+      }
+  if (!(kept > 0.0)) return *this;
+  std::vector<double> w(static_cast<std::size_t>(2 * rx + 1) * (2 * ry + 1), 0.0);
+  for (int dj = -ry; dj <= ry; ++dj)
+    for (int di = -rx; di <= rx; ++di)
+      if (weight(di, dj) >= threshold) w[static_cast<std::size_t>(dj + ry) * (2 * rx + 1) + (di + rx)] = weight(di, dj) / kept;
+  return DisplacementKernel(rx, ry, std::move(w), truncated_ + (1.0 - kept));
+}
+
 std::array<double, 2> DisplacementKernel::mean() const {
   double mx = 0.0, my = 0.0;
   for (int dj = -ry_; dj <= ry_; ++dj)

@@ -19,10 +19,11 @@ struct BudgetExhausted {};
 //! The optimisation problem in normalised coordinates x ∈ [−1, 1]^n, u = x · u_max.
 class PlanObjective {
  public:
-  PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options,
-                RolloutWorkspace& workspace, int horizon)
-      : problem_(problem), options_(options), workspace_(workspace), horizon_(horizon),
-        started_(clock_type::now()), controls_(horizon) {}
+  PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon)
+      : problem_(problem), options_(options), horizon_(horizon), started_(clock_type::now()),
+        engine_(problem.belief, problem.motion, problem.detection, problem.vehicle, problem.pose, problem.dt,
+                horizon, options.planning_kernel_threshold),
+        controls_(horizon) {}
 
   [[nodiscard]] int dimension() const {
     return (horizon_ + options_.steps_per_parameter - 1) / options_.steps_per_parameter;
@@ -40,9 +41,7 @@ class PlanObjective {
     if (!best_x_.empty() && exhausted()) throw BudgetExhausted{};  // the first one is always granted
     expand(x, controls_);
     ++evaluations_;
-    const double j = utility(options_.objective,
-                             rollout(problem_.belief, problem_.motion, problem_.detection, problem_.vehicle,
-                                     problem_.pose, controls_, problem_.dt, workspace_));
+    const double j = utility(options_.objective, engine_.evaluate(controls_));
     if (j > best_value_) {
       best_value_ = j;
       best_x_ = x;
@@ -65,9 +64,9 @@ class PlanObjective {
  private:
   const PlanningProblem& problem_;
   const PiecewiseConstantOptions& options_;
-  RolloutWorkspace& workspace_;
   int horizon_;
   clock_type::time_point started_;
+  RolloutEngine engine_;
   std::vector<double> controls_;
   int evaluations_ = 0;
   double best_value_ = -std::numeric_limits<double>::infinity();
@@ -257,7 +256,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
                                 full_problem.vehicle, full_problem.pose,       full_problem.dt,
                                 full_problem.steps_remaining, full_problem.previous_plan};
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
-  PlanObjective f(problem, options_, workspace_, horizon);
+  PlanObjective f(problem, options_, horizon);
   const int n = f.dimension();
   const double u_max = problem.vehicle.max_turn_rate;
   std::mt19937_64 rng(options_.seed + 0x9E3779B97F4A7C15ULL * plans_made_++);

@@ -63,6 +63,8 @@ void PiecewiseConstantOptions::validate() const {
   if (!(local_tolerance > 0.0) || !std::isfinite(local_tolerance))
     throw std::invalid_argument("planner.local_tolerance: must be a finite number > 0 [rad/s]");
   validate_planning_threshold(planning_threshold);
+  if (!(planning_kernel_threshold >= 0.0 && planning_kernel_threshold < 0.1))
+    throw std::invalid_argument("planner.planning_kernel_threshold: must be in [0, 0.1)");
   validate_budget(budget);
 }
 

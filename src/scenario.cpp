@@ -390,6 +390,17 @@ class Reader {
     return at.node.Scalar();
   }
 
+  //! YAML 1.2 core-schema booleans only: yes, no, on and off are not booleans here.
+  [[nodiscard]] bool boolean(const Located& at) const {
+    const std::string& tag = at.node.Tag();
+    if (at.node.IsScalar() && (tag == "?" || tag == "tag:yaml.org,2002:bool")) {
+      const std::string& text = at.node.Scalar();
+      if (text == "true" || text == "True" || text == "TRUE") return true;
+      if (text == "false" || text == "False" || text == "FALSE") return false;
+    }
+    fail(at, "must be true or false" + got(at.node));
+  }
+
   template <class Choice>
   [[nodiscard]] Choice choice(const Located& at,
                               std::initializer_list<std::pair<std::string_view, Choice>> options) const {
@@ -488,6 +499,38 @@ Grid parse_grid(const Reader& reader, const Located& at) {
   return grid;
 }
 
+struct SymmetricMatrix {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  std::string written;  //!< " (got [[xx, xy], [yx, yy]])", as given
+};
+
+//! A 2 x 2 matrix [[xx, xy], [xy, yy]] in `unit`, symmetric to rounding (xy is then the mean of
+//! the two off-diagonal entries). Definiteness is the caller's to check.
+SymmetricMatrix read_symmetric_matrix(const Reader& reader, const Located& at, const std::string& unit) {
+  const std::string constraint = "must be a 2x2 matrix [[xx, xy], [xy, yy]] in " + unit;
+  const auto rows = reader.list(at, constraint);
+  if (rows.size() != 2) reader.fail(at, constraint + " (got " + std::to_string(rows.size()) + " rows)");
+  std::array<std::array<double, 2>, 2> c{};
+  for (std::size_t r = 0; r < 2; ++r) {
+    const auto row = reader.list(rows[r], constraint);
+    if (row.size() != 2) {
+      reader.fail(rows[r], constraint + " (got a row of " + std::to_string(row.size()) + ")");
+    }
+    c[r] = {reader.number(row[0]), reader.number(row[1])};
+  }
+  const double xx = c[0][0];
+  const double yy = c[1][1];
+  const double xy = c[0][1];
+  const double yx = c[1][0];
+  SymmetricMatrix m{xx, 0.5 * (xy + yx), yy,
+                    " (got [[" + format_number(xx) + ", " + format_number(xy) + "], [" + format_number(yx) +
+                        ", " + format_number(yy) + "]])"};
+  if (std::abs(xy - yx) > 1e-12 * std::max({std::abs(xx), std::abs(yy), std::abs(xy), std::abs(yx)})) {
+    reader.fail(at, "must be symmetric" + m.written);
+  }
+  return m;
+}
+
 //! mean, and sigma or covariance, of a Gaussian (the prior itself or a mixture component).
 GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
   GaussianPrior gaussian;
@@ -509,32 +552,12 @@ GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
     gaussian.covariance = {variance, 0.0, variance};
   }
   if (covariance) {
-    const std::string constraint = "must be a 2x2 matrix [[xx, xy], [xy, yy]] in m^2";
-    const auto rows = reader.list(*covariance, constraint);
-    if (rows.size() != 2)
-      reader.fail(*covariance, constraint + " (got " + std::to_string(rows.size()) + " rows)");
-    std::array<std::array<double, 2>, 2> c{};
-    for (std::size_t r = 0; r < 2; ++r) {
-      const auto row = reader.list(rows[r], constraint);
-      if (row.size() != 2) {
-        reader.fail(rows[r], constraint + " (got a row of " + std::to_string(row.size()) + ")");
-      }
-      c[r] = {reader.number(row[0]), reader.number(row[1])};
+    const SymmetricMatrix c = read_symmetric_matrix(reader, *covariance, "m^2");
+    const double determinant = c.xx * c.yy - c.xy * c.xy;
+    if (!(c.xx > 0.0 && c.yy > 0.0 && determinant > 0.0) || !std::isfinite(determinant)) {
+      reader.fail(*covariance, "must be positive definite (xx > 0, yy > 0, xx*yy - xy^2 > 0)" + c.written);
     }
-    const double xx = c[0][0];
-    const double yy = c[1][1];
-    const double xy = c[0][1];
-    const double yx = c[1][0];
-    const std::string written = " (got [[" + format_number(xx) + ", " + format_number(xy) + "], [" +
-                                format_number(yx) + ", " + format_number(yy) + "]])";
-    if (std::abs(xy - yx) > 1e-12 * std::max({std::abs(xx), std::abs(yy), std::abs(xy), std::abs(yx)})) {
-      reader.fail(*covariance, "must be symmetric" + written);
-    }
-    const double determinant = xx * yy - xy * yx;
-    if (!(xx > 0.0 && yy > 0.0 && determinant > 0.0) || !std::isfinite(determinant)) {
-      reader.fail(*covariance, "must be positive definite (xx > 0, yy > 0, xx*yy - xy^2 > 0)" + written);
-    }
-    gaussian.covariance = {xx, 0.5 * (xy + yx), yy};
+    gaussian.covariance = {c.xx, c.xy, c.yy};
   }
   return gaussian;
 }
@@ -651,14 +674,181 @@ SensorSpec parse_sensor(const Reader& reader, const Located& at) {
   return spec;
 }
 
-TargetMotion parse_target(const Reader& reader, const Located& at) {
-  const Mapping map = reader.mapping(at);
-  reader.allow(map, {"motion"});
-  TargetMotion motion = TargetMotion::stationary;
-  if (const auto* v = map.get("motion")) {
-    motion = reader.choice<TargetMotion>(*v, {{"static", TargetMotion::stationary}});
+double degrees_to_radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+
+//! Of two keys that exclude each other, the one written second (where the error is reported).
+const Located& second_of(const Mapping& map, std::string_view a, std::string_view b) {
+  return map.position(a) > map.position(b) ? *map.get(a) : *map.get(b);
+}
+
+//! direction_sd_deg: beyond 180° the wrapped direction is uniform to within 1 %.
+const Range kDirectionSd{Bound{0.0, true}, Bound{180.0, true}};
+//! The scenario's σθ when none is given [deg]: the paper's value was lost (docs/scenario.md).
+constexpr double kDefaultDirectionSdDeg = 15.0;
+
+WindDrift parse_wind_drift(const Reader& reader, const Located& at, const Mapping& map) {
+  WindDrift drift;  // a, b, v_max and leeway default to the paper's values
+  drift.direction_sd = degrees_to_radians(kDefaultDirectionSdDeg);
+  const Located* from = map.get("wind_from_deg");
+  const Located* towards = map.get("drift_towards_deg");
+  if (from && towards) {
+    const Located& second = second_of(map, "wind_from_deg", "drift_towards_deg");
+    reader.fail(second.key_line, second.key,
+                "give either wind_from_deg (where the wind blows from) or drift_towards_deg (where the "
+                "target drifts to), not both");
   }
-  return motion;
+  if (!from && !towards) {
+    reader.fail(at.key_line, at.key,
+                "a wind_drift target needs its direction: wind_from_deg (where the wind blows from) or "
+                "drift_towards_deg (where the target drifts to), a compass bearing in degrees clockwise "
+                "from north");
+  }
+  drift.direction_mean =
+      from ? drift_direction_from_bearing(reader.number(*from), BearingConvention::wind_from)
+           : drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
+  if (const auto* v = map.get("direction_sd_deg")) {
+    drift.direction_sd = degrees_to_radians(reader.number(*v, kDirectionSd));
+  }
+  if (const auto* v = map.get("speed_shape_a")) drift.speed_shape_a = reader.number(*v, kPositive);
+  if (const auto* v = map.get("speed_shape_b")) drift.speed_shape_b = reader.number(*v, kPositive);
+  if (const auto* v = map.get("max_wind_speed")) drift.max_wind_speed = reader.number(*v, kPositive);
+  if (const auto* v = map.get("leeway")) drift.leeway = reader.number(*v, kPositive);
+  reader.backstop(
+      at.key_line, at.key, [&] { drift.validate(); }, &map);
+  return drift;
+}
+
+DriftDiffusionSpec parse_drift_diffusion(const Reader& reader, const Located& at, const Mapping& map) {
+  DriftDiffusionSpec spec;
+  const Located* velocity = map.get("velocity");
+  const Located* towards = map.get("drift_towards_deg");
+  const Located* speed = map.get("drift_speed");
+  if (velocity && (towards || speed)) {
+    const Located& second = second_of(map, "velocity", towards ? "drift_towards_deg" : "drift_speed");
+    reader.fail(second.key_line, second.key,
+                "give the drift either as velocity: [vx, vy] or as drift_towards_deg with drift_speed, "
+                "not both");
+  }
+  if (!velocity && !towards && !speed) {
+    reader.fail(at.key_line, at.key,
+                "a drift_diffusion target needs a drift: velocity: [vx, vy] in m/s, or drift_towards_deg "
+                "(compass degrees) with drift_speed (m/s); velocity: [0, 0] for none");
+  }
+  if (velocity) {
+    spec.velocity = reader.point(*velocity);
+  } else {
+    if (!towards)
+      reader.fail(speed->key_line, speed->key, "needs drift_towards_deg, the direction of the drift");
+    if (!speed)
+      reader.fail(towards->key_line, towards->key, "needs drift_speed, the speed of the drift [m/s]");
+    const double direction =
+        drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
+    const double v = reader.number(*speed, kNonNegative);
+    spec.velocity = {v * std::cos(direction), v * std::sin(direction)};
+  }
+
+  const Located* isotropic = map.get("diffusion");
+  const Located* covariance = map.get("diffusion_covariance");
+  if (isotropic && covariance) {
+    const Located& second = second_of(map, "diffusion", "diffusion_covariance");
+    reader.fail(second.key_line, second.key, "give either diffusion or diffusion_covariance, not both");
+  }
+  if (!isotropic && !covariance) {
+    reader.fail(at.key_line, at.key,
+                "a drift_diffusion target needs a diffusion: diffusion (isotropic, m^2/s) or "
+                "diffusion_covariance [[xx, xy], [xy, yy]] (m^2/s); diffusion: 0 for none");
+  }
+  if (isotropic) {
+    const double d = reader.number(*isotropic, kNonNegative);
+    spec.diffusion = {d, 0.0, d};
+  } else {
+    const SymmetricMatrix c = read_symmetric_matrix(reader, *covariance, "m^2/s");
+    const double determinant = c.xx * c.yy - c.xy * c.xy;
+    if (!(c.xx >= 0.0 && c.yy >= 0.0 && determinant >= 0.0) || !std::isfinite(determinant)) {
+      reader.fail(*covariance,
+                  "must be positive semi-definite (xx >= 0, yy >= 0, xx*yy - xy^2 >= 0)" + c.written);
+    }
+    spec.diffusion = {c.xx, c.xy, c.yy};
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { spec.validate(); }, &map);
+  return spec;
+}
+
+//! `convolution_line`: where target.convolution was written (0 when not), for the check across
+//! sections.
+MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line) {
+  enum class Kind { stationary, wind_drift, drift_diffusion };
+  const Mapping map = reader.mapping(at);
+  Kind kind = Kind::stationary;
+  if (const auto* v = map.get("motion")) {
+    kind = reader.choice<Kind>(*v, {{"static", Kind::stationary},
+                                    {"wind_drift", Kind::wind_drift},
+                                    {"drift_diffusion", Kind::drift_diffusion}});
+  }
+
+  MotionSpec spec;
+  switch (kind) {
+    case Kind::stationary:
+      reader.allow(map, {"motion"}, "for a static target");
+      return spec;
+    case Kind::wind_drift:
+      reader.allow(map,
+                   {"motion", "wind_from_deg", "drift_towards_deg", "direction_sd_deg", "speed_shape_a",
+                    "speed_shape_b", "max_wind_speed", "leeway", "convolution", "follow_drift"},
+                   "for a wind_drift target");
+      spec.model = parse_wind_drift(reader, at, map);
+      break;
+    case Kind::drift_diffusion:
+      reader.allow(map,
+                   {"motion", "drift_towards_deg", "drift_speed", "velocity", "diffusion",
+                    "diffusion_covariance", "convolution", "follow_drift"},
+                   "for a drift_diffusion target");
+      spec.model = parse_drift_diffusion(reader, at, map);
+      break;
+  }
+  if (const auto* v = map.get("convolution")) {
+    spec.convolution = reader.choice<ConvolutionMethod>(*v, {{"automatic", ConvolutionMethod::automatic},
+                                                             {"direct", ConvolutionMethod::direct},
+                                                             {"separable", ConvolutionMethod::separable},
+                                                             {"fft", ConvolutionMethod::fft}});
+    convolution_line = v->line;
+  }
+  if (const auto* v = map.get("follow_drift")) spec.follow_drift = reader.boolean(*v);
+  return spec;
+}
+
+//! The kernel model of a drifting target; nullptr for a stationary one. Throws
+//! std::invalid_argument for invalid parameters.
+std::unique_ptr<KernelMotion> make_kernel_motion(const MotionSpec& motion) {
+  return std::visit(
+      [&](const auto& model) -> std::unique_ptr<KernelMotion> {
+        using M = std::decay_t<decltype(model)>;
+        if constexpr (std::is_same_v<M, StationaryTargetSpec>) {
+          return nullptr;
+        } else if constexpr (std::is_same_v<M, WindDrift>) {
+          return std::make_unique<KernelMotion>(model, motion.convolution, motion.follow_drift);
+        } else {
+          model.validate();
+          return std::make_unique<KernelMotion>(model.velocity, model.diffusion, motion.convolution,
+                                                motion.follow_drift);
+        }
+      },
+      motion.model);
+}
+
+//! convolution: separable needs a kernel that factors into an x and a y part at the scenario's
+//! step and cell size; otherwise the first prediction would fail mid-mission.
+void check_convolution(const Scenario& s) {
+  if (s.motion.convolution != ConvolutionMethod::separable) return;
+  const auto motion = make_kernel_motion(s.motion);
+  if (!motion || motion->kernel(s.dt, s.grid.cell_size).separable()) return;
+  throw std::invalid_argument(
+      "target.convolution: separable needs a displacement kernel that factors into x and y parts, and "
+      "this one does not for a " +
+      format_number(s.dt) + " s step on " + format_number(s.grid.cell_size) +
+      " m cells (a wind drift with direction_sd_deg > 0, or a correlated diffusion_covariance): use "
+      "automatic, direct or fft");
 }
 
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
@@ -863,7 +1053,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (const auto* v = root.get("grid")) s.grid = parse_grid(reader, *v);
   if (const auto* v = root.get("prior")) s.prior = parse_prior(reader, *v);
   if (const auto* v = root.get("sensor")) s.sensor = parse_sensor(reader, *v);
-  if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v);
+  int convolution_line = 0;
+  if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
   int start_line = 0;
   if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
   if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v);
@@ -884,6 +1075,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   reader.backstop(first_positive({section_line("prior"), section_line("grid")}), "prior",
                   [&] { (void)make_prior_belief(s.grid, s.prior); });
+  reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
+                  [&] { check_convolution(s); });
   return s;
 }
 
@@ -897,6 +1090,24 @@ Scenario load_scenario_file(const std::string& path) {
   text << in.rdbuf();  // sets failbit on `text` for an empty file, which then parses as empty
   if (in.bad()) throw ScenarioError(path, 0, "", "cannot read file");
   return parse_scenario(text.str(), path);
+}
+
+double drift_direction_from_bearing(double bearing_deg, BearingConvention convention) {
+  const double towards = convention == BearingConvention::wind_from ? bearing_deg + 180.0 : bearing_deg;
+  // Wrapped in degrees, where multiples of 90 are exact: wind from 270° is exactly 0 rad.
+  return degrees_to_radians(std::remainder(90.0 - towards, 360.0));
+}
+
+void DriftDiffusionSpec::validate() const {
+  if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1])) {
+    throw std::invalid_argument("target.velocity: must be finite [m/s]");
+  }
+  const auto [xx, xy, yy] = diffusion;
+  const double determinant = xx * yy - xy * xy;
+  if (!(xx >= 0.0 && yy >= 0.0 && determinant >= 0.0) || !std::isfinite(determinant)) {
+    throw std::invalid_argument(
+        "target.diffusion: must be a positive semi-definite covariance rate {xx, xy, yy} [m^2/s]");
+  }
 }
 
 const std::string& paper_scenario_text() {
@@ -920,10 +1131,7 @@ std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) {
 }
 
 std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
-  switch (scenario.motion) {
-    case TargetMotion::stationary:
-      break;
-  }
+  if (auto motion = make_kernel_motion(scenario.motion)) return motion;
   return std::make_unique<StationaryTarget>();
 }
 
@@ -952,7 +1160,10 @@ PreparedScenario prepare(const Scenario& scenario) {
   };
   PreparedScenario prepared;
   prepared.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
-  prepared.motion = make_motion(scenario);
+  prepared.motion = at_key("target", [&] {
+    check_convolution(scenario);
+    return std::shared_ptr<const MotionModel>(make_motion(scenario));
+  });
   prepared.sensor =
       at_key("sensor", [&] { return std::shared_ptr<const SensorModel>(make_sensor(scenario)); });
   prepared.detection = at_key("sensor", [&] {

@@ -89,30 +89,6 @@ double sweep_integral(const SensorModel& s, double a, double b, int n = 4000) {
 
 }  // namespace
 
-//! Calls f(cell_index, P(D | cell)) for every cell whose centre lies within `radius` of (x, y).
-template <class F>
-void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
-  const double radius = radius_;
-  const double c = g.cell_size;
-  const double inv_c = 1.0 / c;
-  const int j0 = std::max(0, static_cast<int>(std::ceil((y - radius - g.y_min) * inv_c - 0.5)));
-  const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((y + radius - g.y_min) * inv_c - 0.5)));
-  const double r2max = radius * radius;
-  for (int j = j0; j <= j1; ++j) {
-    const double dy = g.center_y(j) - y;
-    const double rem = r2max - dy * dy;
-    if (rem <= 0.0) continue;
-    const double half = std::sqrt(rem);
-    const int i0 = std::max(0, static_cast<int>(std::ceil((x - half - g.x_min) * inv_c - 0.5)));
-    const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((x + half - g.x_min) * inv_c - 0.5)));
-    if (i1 < i0) continue;
-    const std::size_t row = g.index(0, j);
-    const double dy2 = dy * dy;
-    double dx = g.center_x(i0) - x;
-    for (int i = i0; i <= i1; ++i, dx += c) f(row + i, in_window(dx * dx + dy2));
-  }
-}
-
 DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int samples)
     : threshold_(threshold) {
   if (!(threshold > 0.0) || !(threshold < 1.0))

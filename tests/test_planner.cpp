@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "castaway/mission.hpp"
+#include "castaway/predict.hpp"
 #include "castaway/prior.hpp"
 
 using namespace castaway;
@@ -178,4 +179,41 @@ TEST(PlannerOptions, DefaultsAreValidAndBadValuesNamed) {
   GreedyOptions g;
   g.coarse_samples = 2;
   EXPECT_THROW(g.validate(), std::invalid_argument);
+}
+
+TEST(RolloutEngine, DriftingTargetRolloutsEqualTheFullComputation) {
+  // The shared-prediction rollout must give what predicting and updating a full copy gives.
+  const Grid g = Grid::centered(0.0, 0.0, 3000.0, 3000.0, 25.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  WindDrift drift;
+  drift.direction_mean = 0.6;
+  drift.direction_sd = 0.3;
+  drift.leeway = 0.4;
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  const Pose start{-900.0, -900.0, 0.3};
+  std::vector<double> u(40);
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = 0.4 * std::sin(0.2 * static_cast<double>(k));
+  for (bool follow : {true, false}) {
+    const KernelMotion motion(drift, ConvolutionMethod::automatic, follow);
+    Belief b = prior;
+    Pose pose = start;
+    double detected = 0.0, undetected_time = 0.0, q = 1.0;
+    for (double turn : u) {
+      undetected_time += q;
+      pose = advance(pose, turn, vehicle.speed, 1.0);
+      motion.predict(b, 1.0);
+      const double p = table.apply_no_detection(b.grid(), b.cell_mass(), pose.x, pose.y);
+      detected += p;
+      q -= p;
+    }
+    RolloutEngine engine(prior, motion, table, vehicle, start, 1.0, 40);
+    for (int repeat = 0; repeat < 2; ++repeat) {  // the engine's buffers are reused correctly
+      const RolloutOutcome out = engine.evaluate(u);
+      EXPECT_NEAR(out.detection_probability, detected, 1e-12) << "follow " << follow;
+      EXPECT_NEAR(out.expected_undetected_time, undetected_time, 1e-10);
+      EXPECT_NEAR(out.end_pose.x, pose.x, 1e-9);
+    }
+    EXPECT_GT(detected, 0.01);  // the path finds something: not a trivial comparison
+  }
 }

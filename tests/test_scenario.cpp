@@ -108,12 +108,88 @@ const BadInput kBadInputs[] = {
     {"UnknownPlannerType", "planner:\n  type: exhaustive\n", 2, "planner.type"},
     {"UnknownObjective", "planner:\n  type: piecewise_constant\n  objective: fastest\n", 3,
      "planner.objective"},
-    {"DriftingTarget", "target:\n  motion: drifting\n", 2, "target.motion"},
     {"ReportTimeBeyondDuration", "mission:\n  duration: 120\n  report_times: [30, 60, 150]\n", 3,
      "mission.report_times[2]"},
     {"SnapshotTimeZero", "mission:\n  snapshot_times: [0, 60]\n", 2, "mission.snapshot_times[0]"},
     {"DtBeyondDuration", "mission:\n  duration: 10\n  dt: 20\n", 3, "mission.dt"},
     {"NegativeDuration", "mission:\n  duration: -300\n", 2, "mission.duration"},
+    // Target motion.
+    {"UnknownMotionType", "target:\n  motion: drifting\n", 2, "target.motion"},
+    {"DriftKeyForStaticTarget", "target:\n  leeway: 0.03\n", 2, "target.leeway"},
+    {"ConvolutionForStaticTarget", "target:\n  motion: static\n  convolution: fft\n", 3,
+     "target.convolution"},
+    {"BothDirectionKeys", "target:\n  motion: wind_drift\n  wind_from_deg: 225\n  drift_towards_deg: 45\n", 4,
+     "target.drift_towards_deg"},
+    {"BothDirectionKeysTowardsFirst",
+     "target:\n  motion: wind_drift\n  drift_towards_deg: 45\n  wind_from_deg: 225\n", 4,
+     "target.wind_from_deg"},
+    {"NeitherDirectionKey", "target:\n  motion: wind_drift\n  leeway: 0.03\n", 1, "target"},
+    {"NegativeLeeway", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  leeway: -0.03\n", 4,
+     "target.leeway"},
+    {"ZeroLeeway", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  leeway: 0\n", 4,
+     "target.leeway"},
+    {"NegativeDirectionSd", "target:\n  motion: wind_drift\n  wind_from_deg: 270\n  direction_sd_deg: -5\n",
+     4, "target.direction_sd_deg"},
+    {"DirectionSdAbove180", "target:\n  motion: wind_drift\n  wind_from_deg: 270\n  direction_sd_deg: 200\n",
+     4, "target.direction_sd_deg"},
+    {"ZeroSpeedShape", "target:\n  motion: wind_drift\n  wind_from_deg: 270\n  speed_shape_b: 0\n", 4,
+     "target.speed_shape_b"},
+    {"ZeroMaxWindSpeed", "target:\n  motion: wind_drift\n  wind_from_deg: 270\n  max_wind_speed: 0\n", 4,
+     "target.max_wind_speed"},
+    {"NonNumericBearing", "target:\n  motion: wind_drift\n  wind_from_deg: SW\n", 3, "target.wind_from_deg"},
+    {"InfiniteBearing", "target:\n  motion: wind_drift\n  drift_towards_deg: .inf\n", 3,
+     "target.drift_towards_deg"},
+    {"UnknownKeyForWindDrift", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  drift_speed: 0.5\n",
+     4, "target.drift_speed"},
+    {"UnknownKeyForDriftDiffusion",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion: 1\n  leeway: 1\n", 5,
+     "target.leeway"},
+    {"FollowDriftYes", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  follow_drift: yes\n", 4,
+     "target.follow_drift"},
+    {"FollowDriftQuoted",
+     "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  follow_drift: \"true\"\n", 4,
+     "target.follow_drift"},
+    {"FollowDriftForStaticTarget", "target:\n  follow_drift: true\n", 2, "target.follow_drift"},
+    {"UnknownConvolution", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  convolution: gpu\n", 4,
+     "target.convolution"},
+    {"VelocityAndDriftSpeed",
+     "target:\n  motion: drift_diffusion\n  velocity: [0.5, 0]\n  drift_speed: 0.5\n  diffusion: 1\n", 4,
+     "target.drift_speed"},
+    {"VelocityAndDriftDirection",
+     "target:\n  motion: drift_diffusion\n  drift_towards_deg: 90\n  velocity: [0.5, 0]\n  diffusion: 1\n", 4,
+     "target.velocity"},
+    {"DriftSpeedWithoutDirection", "target:\n  motion: drift_diffusion\n  drift_speed: 0.5\n  diffusion: 1\n",
+     3, "target.drift_speed"},
+    {"DriftDirectionWithoutSpeed",
+     "target:\n  motion: drift_diffusion\n  drift_towards_deg: 90\n  diffusion: 1\n", 3,
+     "target.drift_towards_deg"},
+    {"NegativeDriftSpeed",
+     "target:\n  motion: drift_diffusion\n  drift_towards_deg: 90\n  drift_speed: -1\n  diffusion: 1\n", 4,
+     "target.drift_speed"},
+    {"NoDrift", "target:\n  motion: drift_diffusion\n  diffusion: 1\n", 1, "target"},
+    {"NoDiffusion", "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n", 1, "target"},
+    {"DiffusionAndCovariance",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion_covariance: [[1, 0], [0, 1]]\n"
+     "  diffusion: 1\n",
+     5, "target.diffusion"},
+    {"NegativeDiffusion", "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion: -1\n", 4,
+     "target.diffusion"},
+    {"NonPsdDiffusionCovariance",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion_covariance: [[1, 2], [2, 1]]\n", 4,
+     "target.diffusion_covariance"},
+    {"NegativeDiagonalDiffusionCovariance",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion_covariance: [[-1, 0], [0, 1]]\n", 4,
+     "target.diffusion_covariance"},
+    {"AsymmetricDiffusionCovariance",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion_covariance: [[1, 0.5], [0, 1]]\n",
+     4, "target.diffusion_covariance"},
+    {"SeparableForWindDrift",
+     "target:\n  motion: wind_drift\n  drift_towards_deg: 45\n  convolution: separable\n", 4,
+     "target.convolution"},
+    {"SeparableForCorrelatedDiffusion",
+     "target:\n  motion: drift_diffusion\n  velocity: [0, 0]\n  diffusion_covariance: [[2, 0.5], [0.5, 1]]\n"
+     "  convolution: separable\n",
+     5, "target.convolution"},
     // The start pose and the grid.
     {"StartOutsideGrid", "vehicle:\n  start: {x: 2500, y: 0, heading_deg: 0}\n", 2, "vehicle.start"},
     {"StartOnEastEdge", "vehicle:\n  start:\n    x: 2000\n    y: 0\n", 2, "vehicle.start"},
@@ -293,7 +369,9 @@ TEST(ScenarioParse, EmbeddedScenarioHasThePaperDefaults) {
   EXPECT_EQ(radar->alpha_std, paper_radar.alpha_std);
   EXPECT_EQ(s.sensor.threshold, DetectionTable::kDefaultThreshold);
 
-  EXPECT_EQ(s.motion, TargetMotion::stationary);
+  EXPECT_TRUE(s.motion.is_stationary());
+  EXPECT_EQ(s.motion.convolution, ConvolutionMethod::automatic);
+  EXPECT_TRUE(s.motion.follow_drift);
   EXPECT_EQ(s.vehicle.speed, 50.0);
   EXPECT_EQ(s.vehicle.max_turn_rate, 1.1607);
   EXPECT_EQ(s.start.x, -900.0);
@@ -450,6 +528,168 @@ TEST(ScenarioParse, NumbersInYamlSpellings) {
   EXPECT_EQ(s.sensor.threshold, 1e-5);
 }
 
+TEST(ScenarioParse, CompassBearingsBecomeDriftTowardsRadians) {
+  using enum BearingConvention;
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(90, drift_towards), 0.0);  // east
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(0, drift_towards), std::numbers::pi / 2);
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(45, drift_towards), std::numbers::pi / 4);
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(180, drift_towards), -std::numbers::pi / 2);
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(-90, drift_towards), std::numbers::pi);  // west
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(270, wind_from), 0.0);  // a west wind blows east
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(225, wind_from), std::numbers::pi / 4);  // SW wind, NE drift
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(0, wind_from), -std::numbers::pi / 2);   // north wind
+  EXPECT_DOUBLE_EQ(drift_direction_from_bearing(450, drift_towards), 0.0);               // wrapped
+}
+
+TEST(ScenarioParse, WindDriftKeysAndDirections) {
+  const auto drift_of = [](const std::string& keys) {
+    const Scenario s = parse_scenario("target:\n  motion: wind_drift\n" + keys, "w.yaml");
+    EXPECT_FALSE(s.motion.is_stationary());
+    return std::get<WindDrift>(s.motion.model);
+  };
+  EXPECT_DOUBLE_EQ(drift_of("  drift_towards_deg: 90\n").direction_mean, 0.0);
+  EXPECT_DOUBLE_EQ(drift_of("  wind_from_deg: 270\n").direction_mean, 0.0);
+  EXPECT_DOUBLE_EQ(drift_of("  wind_from_deg: 225\n").direction_mean, std::numbers::pi / 4);
+  EXPECT_DOUBLE_EQ(drift_of("  drift_towards_deg: 45\n").direction_mean, std::numbers::pi / 4);
+
+  // Defaults: the paper's a, b, v_max and leeway; 15° for the lost σθ.
+  const WindDrift defaults = drift_of("  wind_from_deg: 270\n");
+  EXPECT_DOUBLE_EQ(defaults.direction_sd, 15.0 * std::numbers::pi / 180.0);
+  EXPECT_EQ(defaults.speed_shape_a, 4.0);
+  EXPECT_EQ(defaults.speed_shape_b, 5.0);
+  EXPECT_EQ(defaults.max_wind_speed, 60.0);
+  EXPECT_EQ(defaults.leeway, 1.0);
+  EXPECT_TRUE(
+      parse_scenario("target:\n  motion: wind_drift\n  wind_from_deg: 270\n", "w.yaml").motion.follow_drift);
+
+  const Scenario s = parse_scenario(
+      "target:\n  motion: wind_drift\n  wind_from_deg: 180\n  direction_sd_deg: 30\n  speed_shape_a: 2\n"
+      "  speed_shape_b: 3.5\n  max_wind_speed: 25\n  leeway: 0.035\n  convolution: fft\n",
+      "w.yaml");
+  const auto& d = std::get<WindDrift>(s.motion.model);
+  EXPECT_DOUBLE_EQ(d.direction_mean, std::numbers::pi / 2);  // a south wind blows north
+  EXPECT_DOUBLE_EQ(d.direction_sd, std::numbers::pi / 6);
+  EXPECT_EQ(d.speed_shape_a, 2.0);
+  EXPECT_EQ(d.speed_shape_b, 3.5);
+  EXPECT_EQ(d.max_wind_speed, 25.0);
+  EXPECT_EQ(d.leeway, 0.035);
+  EXPECT_EQ(s.motion.convolution, ConvolutionMethod::fft);
+  EXPECT_FALSE(
+      parse_scenario("target:\n  motion: wind_drift\n  wind_from_deg: 270\n  follow_drift: False\n", "w.yaml")
+          .motion.follow_drift);
+  EXPECT_EQ(drift_of("  wind_from_deg: 270\n  direction_sd_deg: 0\n").direction_sd, 0.0);
+}
+
+TEST(ScenarioParse, DriftDiffusionKeys) {
+  const Scenario polar = parse_scenario(
+      "target:\n  motion: drift_diffusion\n  drift_towards_deg: 45\n  drift_speed: 0.5\n  diffusion: 2.0\n",
+      "d.yaml");
+  const auto& p = std::get<DriftDiffusionSpec>(polar.motion.model);
+  EXPECT_NEAR(p.velocity[0], 0.5 / std::numbers::sqrt2, 1e-15);
+  EXPECT_NEAR(p.velocity[1], 0.5 / std::numbers::sqrt2, 1e-15);
+  EXPECT_EQ(p.diffusion, (std::array<double, 3>{2.0, 0.0, 2.0}));
+  EXPECT_EQ(polar.motion.convolution, ConvolutionMethod::automatic);
+
+  const Scenario cartesian = parse_scenario(
+      "target:\n  motion: drift_diffusion\n  velocity: [0.3, -0.2]\n"
+      "  diffusion_covariance: [[2.0, 0.5], [0.5, 1.0]]\n  convolution: direct\n",
+      "d.yaml");
+  const auto& c = std::get<DriftDiffusionSpec>(cartesian.motion.model);
+  EXPECT_EQ(c.velocity, (std::array<double, 2>{0.3, -0.2}));
+  EXPECT_EQ(c.diffusion, (std::array<double, 3>{2.0, 0.5, 1.0}));
+  EXPECT_EQ(cartesian.motion.convolution, ConvolutionMethod::direct);
+  EXPECT_TRUE(cartesian.motion.follow_drift);
+  EXPECT_FALSE(parse_scenario("target:\n  motion: drift_diffusion\n  velocity: [1, 0]\n  diffusion: 1\n"
+                              "  follow_drift: false\n",
+                              "d.yaml")
+                   .motion.follow_drift);
+
+  // No drift, and a singular (but positive semi-definite) diffusion, are allowed.
+  const Scenario still = parse_scenario(
+      "target:\n  motion: drift_diffusion\n  drift_towards_deg: 0\n  drift_speed: 0\n"
+      "  diffusion_covariance: [[1, 1], [1, 1]]\n",
+      "d.yaml");
+  const auto& z = std::get<DriftDiffusionSpec>(still.motion.model);
+  EXPECT_EQ(z.velocity[0], 0.0);
+  EXPECT_EQ(z.velocity[1], 0.0);
+  EXPECT_EQ(z.diffusion, (std::array<double, 3>{1.0, 1.0, 1.0}));
+
+  // separable is accepted where the kernel factors: a diagonal diffusion.
+  const Scenario separable = parse_scenario(
+      "target:\n  motion: drift_diffusion\n  velocity: [1, 0]\n  diffusion: 4\n  convolution: separable\n",
+      "d.yaml");
+  EXPECT_EQ(separable.motion.convolution, ConvolutionMethod::separable);
+}
+
+TEST(ScenarioMake, MotionModelMatchesTheTarget) {
+  EXPECT_TRUE(make_motion(paper_scenario())->is_stationary());
+  const Scenario wind = parse_scenario("target:\n  motion: wind_drift\n  drift_towards_deg: 90\n", "w.yaml");
+  const auto wind_motion = make_motion(wind);
+  ASSERT_NE(dynamic_cast<const KernelMotion*>(wind_motion.get()), nullptr);
+  EXPECT_FALSE(wind_motion->is_stationary());
+  EXPECT_EQ(wind_motion->name(), "wind_drift");
+  const Scenario gauss =
+      parse_scenario("target:\n  motion: drift_diffusion\n  velocity: [1, 0]\n  diffusion: 1\n", "d.yaml");
+  const auto gauss_motion = make_motion(gauss);
+  ASSERT_NE(dynamic_cast<const KernelMotion*>(gauss_motion.get()), nullptr);
+  EXPECT_EQ(gauss_motion->name(), "drift_diffusion");
+}
+
+TEST(ScenarioPrepare, InvalidMotionSetInCodeIsAScenarioError) {
+  Scenario scenario = paper_scenario();
+  WindDrift drift;
+  drift.leeway = -1.0;
+  scenario.motion.model = drift;
+  try {
+    (void)prepare(scenario);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.key(), "target.leeway") << e.what();
+  }
+  scenario.motion.model = DriftDiffusionSpec{{0.0, 0.0}, {1.0, 2.0, 1.0}};
+  try {
+    (void)prepare(scenario);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "target.diffusion") << e.what();
+  }
+  scenario.motion.model = WindDrift{};
+  scenario.motion.convolution = ConvolutionMethod::separable;
+  try {
+    (void)prepare(scenario);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "target.convolution") << e.what();
+  }
+}
+
+TEST(ScenarioPrepare, DriftMovesTheBeliefTheStatedWay) {
+  // Drift towards compass 90° is east: the belief's mean moves along +x at the model's mean velocity,
+  // with a fixed grid or one that follows the drift.
+  for (const bool follow : {false, true}) {
+    SCOPED_TRACE(follow ? "follow_drift: true" : "follow_drift: false");
+    const Scenario s = parse_scenario(
+        std::string("grid: {x_min: -2000, y_min: -2000, cell_size: 25, columns: 240, rows: 160}\n"
+                    "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  direction_sd_deg: 10\n"
+                    "  follow_drift: ") +
+            (follow ? "true" : "false") + "\n",
+        "w.yaml");
+    EXPECT_EQ(s.motion.follow_drift, follow);
+    const PreparedScenario prepared = prepare(s);
+    Belief belief = prepared.prior;
+    const auto before = belief.grid_mean();
+    for (int k = 0; k < 10; ++k) prepared.motion->predict(belief, 1.0);
+    const auto after = belief.grid_mean();
+    const auto v = std::get<WindDrift>(s.motion.model).mean_velocity();
+    EXPECT_GT(v[0], 20.0);
+    EXPECT_NEAR(after[0] - before[0], 10.0 * v[0], 1.0);
+    EXPECT_NEAR(after[1] - before[1], 0.0, 1.0);
+    EXPECT_NEAR(belief.total_mass(), 1.0, 1e-9);
+    EXPECT_NEAR(belief.grid().x_min, s.grid.x_min + (follow ? 10.0 * v[0] : 0.0), 1e-9);
+  }
+}
+
 TEST(ScenarioMake, ModelsAndPlannerMatchTheScenario) {
   const Scenario s = paper_scenario();
   const auto sensor = make_sensor(s);
@@ -484,6 +724,18 @@ TEST(ScenarioRun, ShortMissionRunsEveryStep) {
   EXPECT_EQ(calls, 5);
 }
 
+TEST(ScenarioRun, ShortDriftingMissionRunsEveryStep) {
+  const Scenario s = parse_scenario(
+      "target:\n  motion: wind_drift\n  drift_towards_deg: 90\nmission:\n  duration: 5\n", "drift.yaml");
+  const MissionResult result = run_scenario(s);
+  ASSERT_EQ(result.steps.size(), 5u);
+  EXPECT_EQ(result.poses.size(), 6u);
+  for (std::size_t k = 1; k < result.steps.size(); ++k) {
+    EXPECT_GE(result.cumulative_pod_at(static_cast<double>(k + 1)),
+              result.cumulative_pod_at(static_cast<double>(k)));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The files under examples/
 
@@ -512,7 +764,7 @@ TEST(ScenarioExamples, EveryExampleParses) {
     EXPECT_EQ(s.text, read_file(entry.path()));
     EXPECT_FALSE(s.name.empty());
   }
-  EXPECT_GE(count, 3);
+  EXPECT_GE(count, 5);
 }
 
 TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
@@ -539,6 +791,57 @@ TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
   EXPECT_EQ(o.global, GlobalOptimizer::cross_entropy);
   EXPECT_EQ(o.seed, 1u);
   EXPECT_GT(o.budget.max_evaluations, 0);  // a bounded search, whatever its size
+}
+
+TEST(ScenarioExamples, PaperDriftingTarget) {
+  const Scenario greedy = load_scenario_file((kExamples / "paper-drift-greedy.yaml").string());
+  const Scenario receding = load_scenario_file((kExamples / "paper-drift-receding.yaml").string());
+  const Scenario paper = paper_scenario();
+  for (const Scenario* s : {&greedy, &receding}) {
+    SCOPED_TRACE(s->name);
+    const auto& drift = std::get<WindDrift>(s->motion.model);
+    EXPECT_DOUBLE_EQ(drift.direction_mean, 0.0);  // drift_towards_deg 90: east
+    EXPECT_DOUBLE_EQ(drift.direction_sd, 10.0 * std::numbers::pi / 180.0);
+    EXPECT_EQ(drift.speed_shape_a, 4.0);
+    EXPECT_EQ(drift.speed_shape_b, 5.0);
+    EXPECT_EQ(drift.max_wind_speed, 60.0);
+    EXPECT_EQ(drift.leeway, 1.0);
+    EXPECT_EQ(s->motion.convolution, ConvolutionMethod::automatic);
+    EXPECT_EQ(s->duration, 300.0);
+    EXPECT_EQ(s->dt, 1.0);
+    EXPECT_EQ(s->report_times, (std::vector<double>{60, 120, 180, 300}));
+    EXPECT_EQ(s->snapshot_times, (std::vector<double>{60, 120, 180, 300}));
+    EXPECT_EQ(s->start.x, paper.start.x);
+    EXPECT_EQ(s->start.y, paper.start.y);
+    EXPECT_EQ(s->start.heading, paper.start.heading);
+    EXPECT_EQ(s->vehicle.speed, paper.vehicle.speed);
+    EXPECT_EQ(s->vehicle.max_turn_rate, paper.vehicle.max_turn_rate);
+    const auto& prior = std::get<GaussianPrior>(s->prior);
+    EXPECT_EQ(prior.mean, (std::array<double, 2>{0.0, 0.0}));
+    EXPECT_EQ(prior.covariance, std::get<GaussianPrior>(paper.prior).covariance);
+    const auto& radar = std::get<RadarParameters>(s->sensor.model);
+    const auto& paper_radar = std::get<RadarParameters>(paper.sensor.model);
+    EXPECT_EQ(radar.altitude, paper_radar.altitude);
+    EXPECT_EQ(radar.p_std, paper_radar.p_std);
+    EXPECT_EQ(radar.d_std, paper_radar.d_std);
+    EXPECT_EQ(radar.alpha, paper_radar.alpha);
+    EXPECT_EQ(s->sensor.threshold, paper.sensor.threshold);
+    // The static case's grid, moving with the mean drift.
+    EXPECT_TRUE(s->motion.follow_drift);
+    EXPECT_EQ(s->grid.cell_size, paper.grid.cell_size);
+    EXPECT_EQ(s->grid.x_min, paper.grid.x_min);
+    EXPECT_EQ(s->grid.y_min, paper.grid.y_min);
+    EXPECT_EQ(s->grid.nx, paper.grid.nx);
+    EXPECT_EQ(s->grid.ny, paper.grid.ny);
+  }
+  EXPECT_TRUE(std::holds_alternative<GreedyOptions>(greedy.planner.options));
+  const auto& o = std::get<PiecewiseConstantOptions>(receding.planner.options);
+  EXPECT_EQ(o.parameters, 3);
+  EXPECT_EQ(o.steps_per_parameter, 10);
+  EXPECT_EQ(o.horizon_steps(), 30);
+  EXPECT_EQ(o.replan_period, 10);
+  EXPECT_EQ(o.budget.max_evaluations, 300);
+  EXPECT_EQ(o.seed, 1u);
 }
 #endif
 

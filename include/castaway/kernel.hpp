@@ -52,6 +52,8 @@ class DisplacementKernel {
   [[nodiscard]] const std::vector<double>& factor_x() const { return fx_; }
   [[nodiscard]] const std::vector<double>& factor_y() const { return fy_; }
   [[nodiscard]] bool separable() const { return !fx_.empty(); }
+  //! A cheaper copy: weights below `threshold` dropped, the rest renormalised and cropped.
+  [[nodiscard]] DisplacementKernel truncated(double threshold) const;
 
  private:
   void find_factors();

@@ -35,8 +35,48 @@ struct RolloutWorkspace {
   Belief scratch;
 };
 
-//! Flies `turn_rates` (one per step of dt) from `start`, applying prediction and no-detection
-//! updates to a copy of `belief` (held unnormalised: the mass a scan removes is exactly p_i).
+//! Rolls out candidate plans from one belief: prepared once per plan, then evaluated for each
+//! candidate. Three ways, all exact:
+//! - a stationary target: a copy of the belief with the no-detection updates along the path;
+//! - a target predicted by a kernel (MotionModel::step_kernel): the predictions a_n = K^n b of the
+//!   current belief, shared by every candidate, are computed once; a candidate only carries the
+//!   mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n, which lives in a box around
+//!   its path, and detects p_n = Σ P_n (a_n − K e_{n−1}) in the sensor window;
+//! - any other motion model: a copy predicted and updated at every step.
+class RolloutEngine {
+ public:
+  //! `kernel_threshold` > 0 lets the removed mass spread with a truncated copy of the step kernel
+  //! (DisplacementKernel::truncated): cheaper, no longer exact. 0 keeps the rollouts exact.
+  RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
+                const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
+                double kernel_threshold = 0.0);
+  //! The outcome of flying `turn_rates` (at most `horizon` of them).
+  [[nodiscard]] RolloutOutcome evaluate(std::span<const double> turn_rates);
+  [[nodiscard]] int horizon() const { return horizon_; }
+
+ private:
+  struct Box {
+    int i0 = 0, i1 = -1, j0 = 0, j1 = -1;  // inclusive; empty when i1 < i0
+    [[nodiscard]] bool empty() const { return i1 < i0 || j1 < j0; }
+  };
+  RolloutOutcome evaluate_kernel(std::span<const double> turn_rates);
+
+  const Belief& belief_;
+  const MotionModel& motion_;
+  const DetectionTable& detection_;
+  const VehicleParameters& vehicle_;
+  Pose start_;
+  double dt_;
+  int horizon_;
+  double total_;
+  const DisplacementKernel* kernel_ = nullptr;
+  DisplacementKernel planning_kernel_;
+  std::vector<Belief> predicted_;   // a_1 … a_N, each on its (moving) frame
+  std::vector<double> removed_, spread_;  // e_{n−1} and K e_{n−1}, zero outside their boxes
+  RolloutWorkspace workspace_;
+};
+
+//! Flies `turn_rates` (one per step of dt) from `start`: RolloutEngine for a single candidate.
 [[nodiscard]] RolloutOutcome rollout(const Belief& belief, const MotionModel& motion,
                                      const DetectionTable& detection, const VehicleParameters& vehicle,
                                      const Pose& start, std::span<const double> turn_rates, double dt,

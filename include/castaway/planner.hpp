@@ -121,6 +121,9 @@ struct PiecewiseConstantOptions {
   //! Rollouts neglect the likelihood below this (a smaller window than the filter's; the flown
   //! plan is still scored by the filter's full model). 0 = use the filter's table.
   double planning_threshold = 1e-3;
+  //! Rollouts of a drifting target spread the mass their scans removed with the step kernel's
+  //! weights at or above this (0 = the whole kernel, exact).
+  double planning_kernel_threshold = 1e-4;
   std::uint64_t seed = 1;
   PlanningBudget budget{6000, 0.0};
   void validate() const;
@@ -137,7 +140,6 @@ class PiecewiseConstantPlanner final : public Planner {
 
  private:
   PiecewiseConstantOptions options_;
-  RolloutWorkspace workspace_;
   std::unique_ptr<DetectionTable> planning_table_;
   const DetectionTable* planning_table_source_ = nullptr;
   std::uint64_t plans_made_ = 0;

@@ -1,6 +1,7 @@
 #pragma once
 //! A search scenario: validated values read from a YAML file (format: docs/scenario.md).
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -8,8 +9,10 @@
 #include <vector>
 
 #include "castaway/grid.hpp"
+#include "castaway/kernel.hpp"
 #include "castaway/mission.hpp"
 #include "castaway/planner.hpp"
+#include "castaway/predict.hpp"
 #include "castaway/prior.hpp"
 #include "castaway/sensor.hpp"
 #include "castaway/vehicle.hpp"
@@ -37,7 +40,36 @@ struct SensorSpec {
   double threshold = DetectionTable::kDefaultThreshold;  //!< likelihood neglected below this
 };
 
-enum class TargetMotion { stationary };
+//! The paper's stationary target.
+struct StationaryTargetSpec {};
+
+//! A constant drift with Gaussian diffusion: the displacement over dt is N(velocity dt, diffusion dt).
+struct DriftDiffusionSpec {
+  std::array<double, 2> velocity{0.0, 0.0};        //!< drift {east, north} [m/s]
+  std::array<double, 3> diffusion{0.0, 0.0, 0.0};  //!< covariance added per second {xx, xy, yy} [m²/s]
+  //! Throws std::invalid_argument naming the field: finite velocity, positive semi-definite diffusion.
+  void validate() const;
+};
+
+//! How the target moves between scans, and how the prediction convolves the belief.
+struct MotionSpec {
+  std::variant<StationaryTargetSpec, WindDrift, DriftDiffusionSpec> model = StationaryTargetSpec{};
+  ConvolutionMethod convolution = ConvolutionMethod::automatic;  //!< ignored for a stationary target
+  //! The grid moves with the mean drift, so a long drift needs no larger grid (KernelMotion).
+  bool follow_drift = true;
+  [[nodiscard]] bool is_stationary() const { return std::holds_alternative<StationaryTargetSpec>(model); }
+};
+
+//! Which way a compass bearing points for a drifting target.
+enum class BearingConvention {
+  drift_towards,  //!< oceanographic: where the target drifts to
+  wind_from,      //!< meteorological: where the wind blows from (the target drifts the other way)
+};
+
+//! A compass bearing [deg, clockwise from north] as the drift direction of WindDrift: "drift towards",
+//! counter-clockwise from east [rad], in [−π, π]. The math angle is 90° − B for a drift towards B,
+//! and 90° − (B + 180°) for a wind from B: wind from 225° (south-west) is drift towards 45°, π/4.
+[[nodiscard]] double drift_direction_from_bearing(double bearing_deg, BearingConvention convention);
 
 struct PlannerSpec {
   std::variant<GreedyOptions, PiecewiseConstantOptions> options = GreedyOptions{};
@@ -51,7 +83,7 @@ struct Scenario {
   Grid grid;
   Prior prior = GaussianPrior{};
   SensorSpec sensor;
-  TargetMotion motion = TargetMotion::stationary;
+  MotionSpec motion;
   VehicleParameters vehicle;
   Pose start{-900.0, -900.0, 0.0};
   PlannerSpec planner;
@@ -69,6 +101,8 @@ struct Scenario {
 [[nodiscard]] const std::string& paper_scenario_text();
 
 [[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
+//! StationaryTarget, or KernelMotion for a drifting target; throws std::invalid_argument (naming
+//! the target.* field) for invalid motion parameters set in code.
 [[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
 [[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
 
@@ -80,7 +114,7 @@ struct PreparedScenario {
   std::unique_ptr<Planner> planner;
 };
 //! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) if the
-//! prior puts no mass on the grid.
+//! prior puts no mass on the grid or a value set in code is invalid.
 [[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
 //! Runs the scenario's mission.
 [[nodiscard]] MissionResult run_scenario(const Scenario& scenario,

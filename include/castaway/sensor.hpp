@@ -2,6 +2,7 @@
 //! Sensor detection likelihood models and their tabulated, windowed evaluation on a grid.
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <span>
 #include <string>
@@ -112,6 +113,10 @@ class DetectionTable {
   //! Multiplies every cell's mass by P(D | cell) (the unnormalised detection update); cells
   //! outside the window become zero. Returns the remaining mass.
   double apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+  //! Calls f(cell index, P(D | cell)) for every cell whose centre lies within the window of a
+  //! sensor at (x, y), row by row.
+  template <class F>
+  void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
 
  private:
   //! Linear interpolation in the table, for r² ≤ window_radius()² (a rounding overshoot of the
@@ -122,8 +127,6 @@ class DetectionTable {
     const Node& n = table_[k];
     return n.value + (t - static_cast<double>(k)) * n.slope;
   }
-  template <class F>
-  void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
 
   struct Node {
     double value;  //!< P(D | r) at the node
@@ -138,5 +141,28 @@ class DetectionTable {
   std::size_t last_ = 0;
   std::vector<Node> table_;
 };
+
+template <class F>
+void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
+  const double radius = radius_;
+  const double c = g.cell_size;
+  const double inv_c = 1.0 / c;
+  const int j0 = std::max(0, static_cast<int>(std::ceil((y - radius - g.y_min) * inv_c - 0.5)));
+  const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((y + radius - g.y_min) * inv_c - 0.5)));
+  const double r2max = radius * radius;
+  for (int j = j0; j <= j1; ++j) {
+    const double dy = g.center_y(j) - y;
+    const double rem = r2max - dy * dy;
+    if (rem <= 0.0) continue;
+    const double half = std::sqrt(rem);
+    const int i0 = std::max(0, static_cast<int>(std::ceil((x - half - g.x_min) * inv_c - 0.5)));
+    const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((x + half - g.x_min) * inv_c - 0.5)));
+    if (i1 < i0) continue;
+    const std::size_t row = g.index(0, j);
+    const double dy2 = dy * dy;
+    double dx = g.center_x(i0) - x;
+    for (int i = i0; i <= i1; ++i, dx += c) f(row + i, in_window(dx * dx + dy2));
+  }
+}
 
 }  // namespace castaway
