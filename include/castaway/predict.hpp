@@ -32,8 +32,9 @@ class Convolver {
   Convolver(const Convolver&) = delete;
   Convolver& operator=(const Convolver&) = delete;
 
-  //! Kernels with at most this many cells go to the direct sum under `automatic`.
-  static constexpr int kDirectLimit = 121;
+  //! Kernels with at most this many cells go to the direct sum under `automatic` (measured
+  //! crossover with the FFT: about 45 cells on 256², 75 on 1024² grids; docs/performance.md).
+  static constexpr int kDirectLimit = 64;
 
   void apply(Belief& belief, const DisplacementKernel& kernel,
              ConvolutionMethod method = ConvolutionMethod::automatic);
