@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(castaway_bench bench_planning.cpp)
 target_link_libraries(castaway_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
+target_compile_definitions(castaway_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(castaway_prediction_bench bench_prediction.cpp)
 target_link_libraries(castaway_prediction_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)

@@ -2,6 +2,8 @@
 // Run: build/bench/castaway_bench  (docs/performance.md records the figures)
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "castaway/mission.hpp"
 #include "castaway/scenario.hpp"
 
@@ -73,5 +75,19 @@ static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   state.counters["evaluations"] = evaluations;
 }
 BENCHMARK(BM_PiecewiseConstant12x10)->Unit(benchmark::kSecond)->Iterations(3);
+
+// The paper's drifting target, whole 300 s missions (examples/paper-drift-*.yaml).
+static void drifting_mission(benchmark::State& state, const char* file) {
+  const Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + file);
+  double pod = 0.0;
+  for (auto _ : state) pod = run_scenario(s).steps.back().cumulative_pod;
+  state.counters["P300"] = pod;
+}
+static void BM_DriftingGreedy300s(benchmark::State& state) { drifting_mission(state, "paper-drift-greedy.yaml"); }
+static void BM_DriftingRecedingHorizon300s(benchmark::State& state) {
+  drifting_mission(state, "paper-drift-receding.yaml");
+}
+BENCHMARK(BM_DriftingGreedy300s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DriftingRecedingHorizon300s)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();
