@@ -1,5 +1,7 @@
 #include "castaway/kernel.hpp"
 
+#include "quadrature.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -10,25 +12,9 @@
 namespace castaway {
 namespace {
 
-// Gauss–Legendre nodes and weights on [−1, 1], 8 points.
-constexpr std::array<double, 8> kNodes{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                       -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                       0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kWeights{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                         0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                         0.2223810344533745, 0.1012285362903763};
-
-//! Composite 8-point Gauss–Legendre rule on [a, b] with `panels` panels.
-std::vector<std::pair<double, double>> composite_rule(double a, double b, int panels) {
-  std::vector<std::pair<double, double>> rule;
-  rule.reserve(static_cast<std::size_t>(panels) * kNodes.size());
-  const double h = (b - a) / panels;
-  for (int p = 0; p < panels; ++p) {
-    const double mid = a + (p + 0.5) * h;
-    for (std::size_t k = 0; k < kNodes.size(); ++k) rule.emplace_back(mid + 0.5 * h * kNodes[k], 0.5 * h * kWeights[k]);
-  }
-  return rule;
-}
+using detail::composite_gauss_rule;
+using detail::normal_cdf;
+using detail::normal_pdf;
 
 //! Accumulates point masses spread by tent weights onto integer offsets, then crops and normalises.
 class TentDeposit {
@@ -69,9 +55,6 @@ class TentDeposit {
  private:
   std::map<std::pair<int, int>, double> cells_;  // (dj, di) → mass
 };
-
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
-double normal_pdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi); }
 
 //! E[tent(X − i)] for X ~ N(mu, s²), all in cells, for every integer i with non-negligible weight.
 std::map<int, double> tent_weights_1d(double mu, double s) {
@@ -213,12 +196,12 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
   if (direction_panels == 0) {
     directions.emplace_back(d.direction_mean, 1.0);
   } else {
-    for (const auto& [x, w] : composite_rule(-8.0, 8.0, direction_panels))
+    for (const auto& [x, w] : composite_gauss_rule(-8.0, 8.0, direction_panels))
       directions.emplace_back(d.direction_mean + d.direction_sd * x, w * normal_pdf(x));
   }
   const double fu = frame_velocity[0] * dt / cell_size, fv = frame_velocity[1] * dt / cell_size;
   TentDeposit deposit;
-  for (const auto& [s, ws] : composite_rule(0.0, 1.0, speed_panels)) {
+  for (const auto& [s, ws] : composite_gauss_rule(0.0, 1.0, speed_panels)) {
     const double density = std::exp(log_norm + (a - 1.0) * std::log(s) + (b - 1.0) * std::log1p(-s));
     const double r = reach * s;
     for (const auto& [theta, wt] : directions)
@@ -272,7 +255,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity, 
   const double c = std::cos(angle), s = std::sin(angle);
   const double s1 = std::sqrt(l1), s2 = std::sqrt(l2);
   const int panels = std::clamp(static_cast<int>(std::ceil(16.0 * s1)) + 4, 4, 400);
-  const auto rule = composite_rule(-8.0, 8.0, panels);
+  const auto rule = composite_gauss_rule(-8.0, 8.0, panels);
   for (const auto& [z1, w1] : rule)
     for (const auto& [z2, w2] : rule) {
       const double u = mx + c * s1 * z1 - s * s2 * z2;

@@ -1,5 +1,7 @@
 #include "castaway/prior.hpp"
 
+#include "quadrature.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -11,8 +13,9 @@ namespace {
 
 bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }
 
-//! Standard normal CDF, accurate in both tails.
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
+using detail::kGaussNodes;
+using detail::kGaussWeights;
+using detail::normal_cdf;
 
 //! Mass of N(mean, sd²) in each of the n intervals [edge0 + k·h, edge0 + (k+1)·h).
 std::vector<double> interval_masses(double edge0, double h, int n, double mean, double sd) {
@@ -25,14 +28,6 @@ std::vector<double> interval_masses(double edge0, double h, int n, double mean, 
   }
   return out;
 }
-
-// Gauss–Legendre nodes and weights on [−1, 1], 8 points.
-constexpr std::array<double, 8> kNodes{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                       -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                       0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kWeights{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                         0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                         0.2223810344533745, 0.1012285362903763};
 
 void add_gaussian(const Grid& g, const GaussianPrior& p, double weight, std::vector<double>& mass) {
   const auto [sxx, sxy, syy] = p.covariance;
@@ -53,12 +48,12 @@ void add_gaussian(const Grid& g, const GaussianPrior& p, double weight, std::vec
     for (int i = 0; i < g.nx; ++i) {
       const double xc = g.center_x(i) - p.mean[0];
       double s = 0.0;
-      for (std::size_t a = 0; a < kNodes.size(); ++a) {
-        const double dy = yc + half * kNodes[a];
-        for (std::size_t b = 0; b < kNodes.size(); ++b) {
-          const double dx = xc + half * kNodes[b];
+      for (std::size_t a = 0; a < kGaussNodes.size(); ++a) {
+        const double dy = yc + half * kGaussNodes[a];
+        for (std::size_t b = 0; b < kGaussNodes.size(); ++b) {
+          const double dx = xc + half * kGaussNodes[b];
           const double e = ixx * dx * dx + 2.0 * ixy * dx * dy + iyy * dy * dy;
-          s += kWeights[a] * kWeights[b] * std::exp(-0.5 * e);
+          s += kGaussWeights[a] * kGaussWeights[b] * std::exp(-0.5 * e);
         }
       }
       mass[g.index(i, j)] += norm * jac * s;
