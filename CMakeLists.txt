@@ -19,6 +19,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 
@@ -40,6 +41,7 @@ add_library(castaway
   src/kernel.cpp
   src/predict.cpp
   src/mission.cpp
+  src/evaluation.cpp
   src/scenario.cpp
   src/report.cpp
   src/figures.cpp
@@ -50,7 +52,7 @@ target_include_directories(castaway PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(castaway
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO PkgConfig::FFTW)
+  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO PkgConfig::FFTW Threads::Threads)
 
 # The paper's scenario, embedded in the library (paper_scenario_text()).
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)

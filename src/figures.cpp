@@ -658,4 +658,40 @@ void draw_pod_comparison(const std::filesystem::path& png,
   canvas.save(png);
 }
 
+void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& e, const std::string& title) {
+  const double t_end = e.time.empty() ? 1.0 : e.time.back();
+  Canvas canvas(900, 600);
+  cairo_t* cr = canvas.cr();
+  draw_title(cr, canvas.width(), title,
+             std::to_string(e.trials) + " Monte Carlo trials against the filter's prediction");
+  const Axes ax(snapped({84.0, 74.0, canvas.width() - 84.0 - 28.0, canvas.height() - 74.0 - 62.0}), 0.0, t_end,
+                0.0, 1.0);
+  const Ticks xt = nice_ticks(ax.x_lo, ax.x_hi, 10), yt = nice_ticks(0.0, 1.0, 5);
+  draw_gridlines(cr, ax, xt, yt);
+  // The empirical band, filled.
+  if (!e.time.empty()) {
+    cairo_move_to(cr, ax.px(0.0), ax.py(0.0));
+    for (std::size_t k = 0; k < e.time.size(); ++k) cairo_line_to(cr, ax.px(e.time[k]), ax.py(e.upper[k]));
+    for (std::size_t k = e.time.size(); k-- > 0;) cairo_line_to(cr, ax.px(e.time[k]), ax.py(e.lower[k]));
+    cairo_close_path(cr);
+    set_colour(cr, kPalette[1], 0.25);
+    cairo_fill(cr);
+  }
+  const LineStyle predicted{kPalette[0], false, 2.2}, empirical{kPalette[1], true, 1.6};
+  std::vector<double> t{0.0}, pred{0.0}, emp{0.0};
+  t.insert(t.end(), e.time.begin(), e.time.end());
+  pred.insert(pred.end(), e.predicted.begin(), e.predicted.end());
+  emp.insert(emp.end(), e.empirical.begin(), e.empirical.end());
+  plot_line(cr, ax, t, pred, predicted);
+  plot_line(cr, ax, t, emp, empirical);
+  draw_frame(cr, ax);
+  draw_x_axis(cr, ax, xt, "time [s]");
+  draw_y_axis(cr, ax, yt, "cumulative probability of detection", 62.0);
+  draw_legend(cr, ax,
+              {{"predicted by the filter (Pₖ)", predicted},
+               {"detected in the trials (shaded: 95 % band)", empirical}},
+              Corner::bottom_right);
+  canvas.save(png);
+}
+
 }  // namespace castaway

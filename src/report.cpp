@@ -104,6 +104,37 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   return s.str();
 }
 
+nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, const TrialOptions& options) {
+  using nlohmann::json;
+  json at = json::object();
+  for (double time : scenario.report_times) {
+    for (std::size_t k = 0; k < e.time.size(); ++k) {
+      if (e.time[k] + 1e-9 < time && k + 1 < e.time.size()) continue;
+      at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]}, {"empirical", e.empirical[k]},
+                                                {"lower", e.lower[k]}, {"upper", e.upper[k]}};
+      break;
+    }
+  }
+  return {{"scenario", scenario.name},
+          {"trials", e.trials},
+          {"seed", options.seed},
+          {"confidence", options.confidence},
+          {"detected", e.detected},
+          {"largest_z", e.largest_z()},
+          {"at", at},
+          {"restricted_mean_time_to_detection_s",
+           {{"definition", "E[min(T, end of search)]: an undetected trial counts the whole search"},
+            {"empirical", e.restricted_mttd_empirical},
+            {"standard_error", e.restricted_mttd_standard_error},
+            {"predicted", e.restricted_mttd_predicted}}},
+          {"time_s", e.time},
+          {"predicted", e.predicted},
+          {"empirical", e.empirical},
+          {"lower", e.lower},
+          {"upper", e.upper},
+          {"seconds", e.seconds}};
+}
+
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
   auto tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());

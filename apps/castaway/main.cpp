@@ -40,6 +40,55 @@ class ProgressPrinter {
   int last_ = -1;
 };
 
+//! `castaway evaluate`: each scenario flown once, then its Monte Carlo trials.
+int run_evaluations(const std::vector<castaway::Scenario>& scenarios, const castaway::TrialOptions& trials,
+                    const std::string& out_dir, bool quiet) {
+  try {
+    for (const auto& scenario : scenarios) {
+      if (!quiet) std::cerr << "castaway: flying " << scenario.name << " (" << scenario.source << ")\n";
+      ProgressPrinter progress(!quiet);
+      const auto prepared = castaway::prepare(scenario);
+      castaway::MissionOptions mission_options;
+      mission_options.duration = scenario.duration;
+      mission_options.dt = scenario.dt;
+      mission_options.snapshot_times = scenario.snapshot_times;
+      mission_options.progress = std::ref(progress);
+      const auto mission = castaway::run_mission(prepared.prior, prepared.motion, prepared.detection,
+                                                 scenario.vehicle, scenario.start, *prepared.planner, mission_options);
+      if (!quiet) std::cerr << "castaway: " << trials.trials << " trials of " << scenario.name << "\n";
+      const auto e = castaway::evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission,
+                                                scenario.dt, trials);
+      const auto dir = std::filesystem::path(out_dir) / scenario.name;
+      std::filesystem::create_directories(dir);
+      castaway::write_file_atomically(dir / "evaluation.json",
+                                      castaway::evaluation_json(scenario, e, trials).dump(1) + "\n");
+      castaway::draw_evaluation_figure(dir / "evaluation.png", e, scenario.name);
+      if (quiet) continue;
+      std::printf("%s: %d trials in %.2f s, %d detected\n", scenario.name.c_str(), e.trials, e.seconds, e.detected);
+      std::printf("  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band");
+      for (double t : scenario.report_times)
+        for (std::size_t k = 0; k < e.time.size(); ++k)
+          if (e.time[k] + 1e-9 >= t) {
+            std::printf("  %8.0f  %9.3f  %9.3f  [%.3f, %.3f]\n", e.time[k], e.predicted[k], e.empirical[k], e.lower[k],
+                        e.upper[k]);
+            break;
+          }
+      std::printf("  mean time to detection within the search (undetected count the whole search): "
+                  "predicted %.1f s, trials %.1f ± %.1f s\n",
+                  e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error);
+      std::printf("  largest |empirical - predicted| = %.2f standard errors\n  outputs %s/\n", e.largest_z(),
+                  dir.string().c_str());
+    }
+  } catch (const castaway::ScenarioError& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,6 +106,19 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_dir, "Output directory (default: out/<scenario name>, or out/ for several)");
   run->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
 
+  auto* evaluate = app.add_subcommand(
+      "evaluate", "Fly each scenario's search, then check the filter against Monte Carlo trials of the truth");
+  std::vector<std::string> evaluate_paths;
+  castaway::TrialOptions trials;
+  std::string evaluate_out = "out/evaluate";
+  evaluate->add_option("scenarios", evaluate_paths, "Scenario YAML files; without one, the paper's scenario");
+  evaluate->add_option("--trials,-n", trials.trials, "Monte Carlo trials per scenario")->check(CLI::PositiveNumber);
+  evaluate->add_option("--seed", trials.seed, "Seed of the trials (results do not depend on --threads)");
+  evaluate->add_option("--threads", trials.threads, "Worker threads (0 = every hardware thread)")
+      ->check(CLI::NonNegativeNumber);
+  evaluate->add_option("--out,-o", evaluate_out, "Output directory: one folder per scenario");
+  evaluate->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
+
   auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
   CLI11_PARSE(app, argc, argv);
@@ -68,6 +130,7 @@ int main(int argc, char** argv) {
 
   // Parsing validates everything, the prior's mass on the grid included, before any run or output.
   std::vector<castaway::Scenario> scenarios;
+  if (evaluate->parsed()) scenario_paths = evaluate_paths;
   try {
     if (scenario_paths.empty()) scenarios.push_back(castaway::paper_scenario());
     for (const auto& path : scenario_paths) scenarios.push_back(castaway::load_scenario_file(path));
@@ -75,6 +138,7 @@ int main(int argc, char** argv) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;
   }
+  if (evaluate->parsed()) return run_evaluations(scenarios, trials, evaluate_out, quiet);
   const bool several = scenarios.size() > 1;
   if (out_dir.empty()) out_dir = several ? "out" : "out/" + scenarios.front().name;
 

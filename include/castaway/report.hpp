@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "castaway/evaluation.hpp"
 #include "castaway/mission.hpp"
 #include "castaway/scenario.hpp"
 
@@ -31,6 +32,12 @@ void draw_detection_curves(const std::filesystem::path& png, const MissionResult
 void draw_pod_comparison(const std::filesystem::path& png,
                          const std::vector<std::pair<std::string, const MissionResult*>>& runs,
                          const std::string& title);
+
+//! Empirical detection by time, with its confidence band, against the filter's P_k.
+void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& evaluation, const std::string& title);
+//! The evaluation as JSON: per-step times, predicted and empirical P with the band, restricted MTTD.
+[[nodiscard]] nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& evaluation,
+                                             const TrialOptions& options);
 
 //! Writes summary.json, trajectory.csv and the figures into `dir` (created if missing).
 void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario,

@@ -1,0 +1,52 @@
+#pragma once
+//! Monte Carlo evaluation of a flown search: is the filter telling the truth?
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "castaway/mission.hpp"
+
+namespace castaway {
+
+struct TrialOptions {
+  int trials = 10000;
+  std::uint64_t seed = 1;
+  int threads = 0;            //!< 0 = every hardware thread
+  double confidence = 0.95;   //!< of the empirical band (Wilson score interval)
+  void validate() const;
+};
+
+//! Empirical against predicted detection, trial by trial.
+//!
+//! Every trial samples a true target from the prior (a cell by its mass, the mass off the grid
+//! never detectable), moves it with the motion model's own step kernel (a cell offset drawn by its
+//! weights, the frame moving with the mean drift as the filter's does), and draws each scan's
+//! detection from the sensor's likelihood at the target's cell; the first detection ends the
+//! trial. A planner sees only its own no-detection history, which is the same in every trial until
+//! it ends, so the path is the mission's: planners are flown once, and the trials sample the truth
+//! along that path. Trial i draws from its own generator seeded by (seed, i), so the results do not
+//! depend on the number of threads.
+struct Evaluation {
+  int trials = 0;
+  int detected = 0;                     //!< trials that ended in a detection
+  std::vector<double> detection_time;   //!< per trial [s]; negative when not detected
+  std::vector<double> time;             //!< t_k [s]
+  std::vector<double> predicted;        //!< the filter's P_k
+  std::vector<double> empirical;        //!< share of trials detected by t_k
+  std::vector<double> lower, upper;     //!< Wilson band of `empirical` at the chosen confidence
+  //! E[min(T, t_K)]: the mean time to detection restricted to the search (an undetected trial
+  //! counts t_K), empirical and predicted (Σ t_k p_k + Q_K t_K) [s].
+  double restricted_mttd_empirical = 0.0;
+  double restricted_mttd_predicted = 0.0;
+  double restricted_mttd_standard_error = 0.0;
+  double seconds = 0.0;                 //!< wall time of the trials
+  //! Largest |empirical − predicted| in units of the binomial standard error of the prediction.
+  [[nodiscard]] double largest_z() const;
+};
+
+[[nodiscard]] Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion,
+                                          const DetectionTable& detection, const MissionResult& mission,
+                                          double dt, const TrialOptions& options);
+
+}  // namespace castaway
