@@ -38,6 +38,7 @@ add_library(castaway
   src/planner.cpp
   src/greedy_planner.cpp
   src/piecewise_constant_planner.cpp
+  src/patterns.cpp
   src/kernel.cpp
   src/predict.cpp
   src/mission.cpp

@@ -12,6 +12,7 @@ add_executable(castaway_tests
   test_kernel.cpp
   test_predict.cpp
   test_evaluation.cpp
+  test_patterns.cpp
   test_report.cpp
   test_scenario.cpp
   test_figures.cpp
