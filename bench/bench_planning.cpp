@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "castaway/evaluation.hpp"
 #include "castaway/mission.hpp"
 #include "castaway/scenario.hpp"
 
@@ -75,6 +76,23 @@ static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   state.counters["evaluations"] = evaluations;
 }
 BENCHMARK(BM_PiecewiseConstant12x10)->Unit(benchmark::kSecond)->Iterations(3);
+
+// Monte Carlo trials of the greedy 300 s mission on the paper's static scenario, one thread.
+static void BM_EvaluationTrialsGreedyStatic(benchmark::State& state) {
+  const auto& s = paper();
+  GreedyPlanner greedy;
+  MissionOptions o;
+  o.duration = 300.0;
+  const auto mission = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection, s.scenario.vehicle,
+                                   s.scenario.start, greedy, o);
+  TrialOptions t;
+  t.trials = static_cast<int>(state.range(0));
+  t.threads = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(evaluate_mission(s.prepared.prior, *s.prepared.motion,
+                                                                 *s.prepared.detection, mission, 1.0, t));
+  state.SetItemsProcessed(state.iterations() * state.range(0));  // trials per second
+}
+BENCHMARK(BM_EvaluationTrialsGreedyStatic)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();  // trials run on a worker thread
 
 // The paper's drifting target, whole 300 s missions (examples/paper-drift-*.yaml).
 static void drifting_mission(benchmark::State& state, const char* file) {
