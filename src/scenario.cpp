@@ -885,15 +885,80 @@ double parse_planning_threshold(const Reader& reader, const Mapping& map, double
   return threshold;
 }
 
-PlannerSpec parse_planner(const Reader& reader, const Located& at) {
+//! Which of a pattern's placement keys were written: those not written are resolved from the
+//! prior and the target once all sections are read (resolve_pattern_defaults).
+struct PatternKeys {
+  bool datum = false;
+  bool orientation = false;
+  bool half_extent = false;
+};
+
+PatternOptions parse_pattern(const Reader& reader, const Located& at, const Mapping& map, PatternKeys& keys) {
+  reader.allow(map,
+               {"type", "pattern", "datum", "orientation_deg", "track_spacing", "sector_radius",
+                "half_extent", "follow_drift"},
+               "for the pattern planner");
+  PatternOptions o;
+  if (const auto* v = map.get("pattern")) {
+    o.pattern = reader.choice<Pattern>(*v, {{"expanding_square", Pattern::expanding_square},
+                                            {"sector", Pattern::sector},
+                                            {"parallel_track", Pattern::parallel_track},
+                                            {"lawnmower", Pattern::lawnmower}});
+  }
+  if (const auto* v = map.get("datum")) {
+    o.datum = reader.point(*v);
+    keys.datum = true;
+  }
+  if (const auto* v = map.get("orientation_deg")) {
+    // A compass bearing, like the target's drift keys: 90 (east) is 0 rad.
+    o.orientation = drift_direction_from_bearing(reader.number(*v), BearingConvention::drift_towards);
+    keys.orientation = true;
+  }
+  if (const auto* v = map.get("track_spacing")) o.track_spacing = reader.number(*v, kNonNegative);
+  if (const auto* v = map.get("sector_radius")) o.sector_radius = reader.number(*v, kNonNegative);
+  if (const auto* v = map.get("half_extent")) {
+    const std::string constraint = "must be a list of 2 numbers > 0 [along, across] [m]";
+    const auto items = reader.list(*v, constraint);
+    if (items.size() != 2) reader.fail(*v, constraint + " (got " + std::to_string(items.size()) + " items)");
+    o.half_extent = {reader.number(items[0], kPositive), reader.number(items[1], kPositive)};
+    keys.half_extent = true;
+  }
+  if (const auto* v = map.get("follow_drift")) o.follow_drift = reader.boolean(*v);
+  reader.backstop(
+      at.key_line, at.key, [&] { o.validate(); }, &map);
+  return o;
+}
+
+RandomWalkSpec parse_random_walk(const Reader& reader, const Mapping& map) {
+  reader.allow(map, {"type", "seed", "hold"}, "for the random_walk planner");
+  RandomWalkSpec spec;
+  if (const auto* v = map.get("seed")) spec.seed = reader.unsigned_integer(*v);
+  if (const auto* v = map.get("hold")) spec.hold = reader.integer(*v, 1);
+  return spec;
+}
+
+//! `pattern_keys`: which placement keys a pattern planner was given (unused for other types).
+PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& pattern_keys) {
+  enum class Kind { greedy, piecewise_constant, pattern, random_walk };
   const Mapping map = reader.mapping(at);
-  bool piecewise = false;
+  Kind kind = Kind::greedy;
   if (const auto* v = map.get("type")) {
-    piecewise = reader.choice<bool>(*v, {{"greedy", false}, {"piecewise_constant", true}});
+    kind = reader.choice<Kind>(*v, {{"greedy", Kind::greedy},
+                                    {"piecewise_constant", Kind::piecewise_constant},
+                                    {"pattern", Kind::pattern},
+                                    {"random_walk", Kind::random_walk}});
   }
 
   PlannerSpec spec;
-  if (!piecewise) {
+  if (kind == Kind::pattern) {
+    spec.options = parse_pattern(reader, at, map, pattern_keys);
+    return spec;
+  }
+  if (kind == Kind::random_walk) {
+    spec.options = parse_random_walk(reader, map);
+    return spec;
+  }
+  if (kind == Kind::greedy) {
     reader.allow(map,
                  {"type", "coarse_samples", "turn_rate_tolerance", "planning_threshold", "max_evaluations",
                   "max_seconds"},
@@ -952,6 +1017,85 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at) {
       at.key_line, at.key, [&] { o.validate(); }, &map);
   spec.options = o;
   return spec;
+}
+
+//! The mean of the prior [m]: a Gaussian's mean, the weighted mean of a mixture's means, a
+//! rectangle's centre, a polygon's area centroid.
+std::array<double, 2> prior_mean(const Prior& prior) {
+  return std::visit(
+      [](const auto& p) -> std::array<double, 2> {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, GaussianPrior>) {
+          return p.mean;
+        } else if constexpr (std::is_same_v<P, GaussianMixturePrior>) {
+          double total = 0.0;
+          std::array<double, 2> mean{0.0, 0.0};
+          for (const auto& c : p.components) {
+            total += c.weight;
+            mean[0] += c.weight * c.gaussian.mean[0];
+            mean[1] += c.weight * c.gaussian.mean[1];
+          }
+          return {mean[0] / total, mean[1] / total};
+        } else if constexpr (std::is_same_v<P, RectanglePrior>) {
+          return {0.5 * (p.min[0] + p.max[0]), 0.5 * (p.min[1] + p.max[1])};
+        } else {
+          const auto& v = p.vertices;
+          const double area = polygon_area(v);
+          std::array<double, 2> centroid{0.0, 0.0};
+          for (std::size_t k = 0; k < v.size(); ++k) {
+            const auto& a = v[k];
+            const auto& b = v[(k + 1) % v.size()];
+            const double cross = a[0] * b[1] - b[0] * a[1];
+            centroid[0] += (a[0] + b[0]) * cross;
+            centroid[1] += (a[1] + b[1]) * cross;
+          }
+          return {centroid[0] / (6.0 * area), centroid[1] / (6.0 * area)};
+        }
+      },
+      prior);
+}
+
+//! Direction of the target's mean drift, counter-clockwise from east [rad]; nullopt for a static
+//! target or a drift_diffusion target without drift.
+std::optional<double> drift_direction(const MotionSpec& motion) {
+  if (const auto* drift = std::get_if<WindDrift>(&motion.model)) return drift->direction_mean;
+  if (const auto* drift = std::get_if<DriftDiffusionSpec>(&motion.model)) {
+    if (drift->velocity[0] != 0.0 || drift->velocity[1] != 0.0) {
+      return std::atan2(drift->velocity[1], drift->velocity[0]);
+    }
+  }
+  return std::nullopt;
+}
+
+//! The placement keys a pattern planner was not given: the datum at the prior's mean; the first
+//! leg / the tracks along the drift (the lawnmower's, and a static target's, east); the area 2 σ
+//! of the prior along and across the tracks (the Gaussian's own covariance, else the covariance of
+//! the prior's mass on the grid). Runs after the prior is known to put mass on the grid.
+void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys) {
+  auto* o = std::get_if<PatternOptions>(&s.planner.options);
+  if (!o) return;
+  if (!keys.datum) o->datum = prior_mean(s.prior);
+  if (!keys.orientation) {
+    o->orientation = 0.0;  // east
+    if (o->pattern != Pattern::lawnmower) o->orientation = drift_direction(s.motion).value_or(0.0);
+  }
+  if (!keys.half_extent) {
+    std::array<double, 3> c{};
+    if (const auto* gaussian = std::get_if<GaussianPrior>(&s.prior)) {
+      c = gaussian->covariance;
+    } else {
+      c = make_prior_belief(s.grid, s.prior).grid_covariance();
+    }
+    const auto [xx, xy, yy] = c;
+    const double cs = std::cos(o->orientation);
+    const double sn = std::sin(o->orientation);
+    const double along = xx * cs * cs + 2.0 * xy * cs * sn + yy * sn * sn;
+    const double across = xx * sn * sn - 2.0 * xy * cs * sn + yy * cs * cs;
+    // A prior of one cell has no spread: keep half a cell, so the area is not empty.
+    const double floor = 0.5 * s.grid.cell_size;
+    o->half_extent = {std::max(2.0 * std::sqrt(std::max(along, 0.0)), floor),
+                      std::max(2.0 * std::sqrt(std::max(across, 0.0)), floor)};
+  }
 }
 
 //! Times in (0, duration], sorted, duplicates dropped [s].
@@ -1057,7 +1201,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
   int start_line = 0;
   if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
-  if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v);
+  PatternKeys pattern_keys;
+  if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v, pattern_keys);
   if (const auto* v = root.get("mission")) {
     parse_mission(reader, *v, s);
   } else {
@@ -1075,6 +1220,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   }
   reader.backstop(first_positive({section_line("prior"), section_line("grid")}), "prior",
                   [&] { (void)make_prior_belief(s.grid, s.prior); });
+  resolve_pattern_defaults(s, pattern_keys);
   reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
                   [&] { check_convolution(s); });
   return s;
@@ -1141,8 +1287,12 @@ std::unique_ptr<Planner> make_planner(const Scenario& scenario) {
         using O = std::decay_t<decltype(options)>;
         if constexpr (std::is_same_v<O, GreedyOptions>) {
           return std::make_unique<GreedyPlanner>(options);
-        } else {
+        } else if constexpr (std::is_same_v<O, PiecewiseConstantOptions>) {
           return std::make_unique<PiecewiseConstantPlanner>(options);
+        } else if constexpr (std::is_same_v<O, PatternOptions>) {
+          return std::make_unique<PatternPlanner>(options);
+        } else {
+          return std::make_unique<RandomWalkPlanner>(options.seed, options.hold);
         }
       },
       scenario.planner.options);

@@ -106,6 +106,19 @@ const BadInput kBadInputs[] = {
     {"NegativeRestarts", "planner:\n  type: piecewise_constant\n  restarts: -1\n", 3, "planner.restarts"},
     {"CoarseSamplesTwo", "planner:\n  coarse_samples: 2\n", 2, "planner.coarse_samples"},
     {"UnknownPlannerType", "planner:\n  type: exhaustive\n", 2, "planner.type"},
+    {"UnknownPatternName", "planner:\n  type: pattern\n  pattern: spiral\n", 3, "planner.pattern"},
+    {"NegativeTrackSpacing", "planner:\n  type: pattern\n  track_spacing: -1\n", 3, "planner.track_spacing"},
+    {"NegativeSectorRadius", "planner:\n  type: pattern\n  sector_radius: -5\n", 3, "planner.sector_radius"},
+    {"HalfExtentWithAZero", "planner:\n  type: pattern\n  half_extent: [1000, 0]\n", 3,
+     "planner.half_extent[1]"},
+    {"HalfExtentOfOneNumber", "planner:\n  type: pattern\n  half_extent: [1000]\n", 3, "planner.half_extent"},
+    {"UnknownKeyUnderPattern", "planner:\n  type: pattern\n  coarse_samples: 9\n", 3,
+     "planner.coarse_samples"},
+    {"OrientationNotANumber", "planner:\n  type: pattern\n  orientation_deg: north\n", 3,
+     "planner.orientation_deg"},
+    {"HoldZero", "planner:\n  type: random_walk\n  hold: 0\n", 3, "planner.hold"},
+    {"NegativeRandomWalkSeed", "planner:\n  type: random_walk\n  seed: -2\n", 3, "planner.seed"},
+    {"PatternKeyForRandomWalk", "planner:\n  type: random_walk\n  pattern: sector\n", 3, "planner.pattern"},
     {"UnknownObjective", "planner:\n  type: piecewise_constant\n  objective: fastest\n", 3,
      "planner.objective"},
     {"ReportTimeBeyondDuration", "mission:\n  duration: 120\n  report_times: [30, 60, 150]\n", 3,
@@ -498,6 +511,114 @@ TEST(ScenarioParse, DiscSensorAndPiecewisePlanner) {
   EXPECT_NE(dynamic_cast<PiecewiseConstantPlanner*>(make_planner(s).get()), nullptr);
 }
 
+TEST(ScenarioParse, PatternKeys) {
+  const Scenario s = parse_scenario(
+      "prior:\n  mean: [100, -200]\n  sigma: 400\n"
+      "planner:\n  type: pattern\n  pattern: parallel_track\n  datum: [10, 20]\n"
+      "  orientation_deg: 0\n  track_spacing: 150\n  sector_radius: 600\n"
+      "  half_extent: [800, 300]\n  follow_drift: false\n",
+      "t.yaml");
+  const auto& o = std::get<PatternOptions>(s.planner.options);
+  EXPECT_EQ(o.pattern, Pattern::parallel_track);
+  EXPECT_EQ(o.datum, (std::array<double, 2>{10.0, 20.0}));
+  EXPECT_DOUBLE_EQ(o.orientation, std::numbers::pi / 2);  // bearing 0, north
+  EXPECT_EQ(o.track_spacing, 150.0);
+  EXPECT_EQ(o.sector_radius, 600.0);
+  EXPECT_EQ(o.half_extent, (std::array<double, 2>{800.0, 300.0}));
+  EXPECT_FALSE(o.follow_drift);
+}
+
+TEST(ScenarioParse, OrientationIsACompassBearing) {
+  const auto orientation = [](const std::string& bearing) {
+    const Scenario s =
+        parse_scenario("planner:\n  type: pattern\n  orientation_deg: " + bearing + "\n", "t.yaml");
+    return std::get<PatternOptions>(s.planner.options).orientation;
+  };
+  EXPECT_DOUBLE_EQ(orientation("90"), 0.0);                        // east
+  EXPECT_DOUBLE_EQ(orientation("180"), -std::numbers::pi / 2);     // south
+  EXPECT_DOUBLE_EQ(orientation("45"), std::numbers::pi / 4);       // north-east
+  EXPECT_DOUBLE_EQ(std::abs(orientation("270")), std::numbers::pi);  // west
+}
+
+TEST(ScenarioParse, PatternDefaultsFollowThePriorAndTheDrift) {
+  {  // Gaussian prior, static target: datum at the mean, east, 2 sigma along and across.
+    const Scenario s = parse_scenario(
+        "prior:\n  mean: [100, -200]\n  covariance: [[90000, 0], [0, 40000]]\n"
+        "planner:\n  type: pattern\n  pattern: parallel_track\n",
+        "t.yaml");
+    const auto& o = std::get<PatternOptions>(s.planner.options);
+    EXPECT_EQ(o.datum, (std::array<double, 2>{100.0, -200.0}));
+    EXPECT_EQ(o.orientation, 0.0);
+    EXPECT_EQ(o.track_spacing, 0.0);  // the sweep width, resolved at run time
+    EXPECT_EQ(o.sector_radius, 0.0);  // 3 track spacings
+    EXPECT_NEAR(o.half_extent[0], 600.0, 1e-9);
+    EXPECT_NEAR(o.half_extent[1], 400.0, 1e-9);
+    EXPECT_TRUE(o.follow_drift);
+  }
+  {  // Drift towards the north: parallel tracks along it, so along is y; the lawnmower stays east.
+    const std::string drift =
+        "prior:\n  covariance: [[90000, 0], [0, 40000]]\n"
+        "target:\n  motion: drift_diffusion\n  drift_towards_deg: 0\n  drift_speed: 1\n  diffusion: 0\n";
+    const Scenario parallel =
+        parse_scenario(drift + "planner:\n  type: pattern\n  pattern: parallel_track\n", "t.yaml");
+    const auto& p = std::get<PatternOptions>(parallel.planner.options);
+    EXPECT_DOUBLE_EQ(p.orientation, std::numbers::pi / 2);
+    EXPECT_NEAR(p.half_extent[0], 400.0, 1e-9);
+    EXPECT_NEAR(p.half_extent[1], 600.0, 1e-9);
+    const Scenario lawnmower =
+        parse_scenario(drift + "planner:\n  type: pattern\n  pattern: lawnmower\n", "t.yaml");
+    const auto& l = std::get<PatternOptions>(lawnmower.planner.options);
+    EXPECT_EQ(l.orientation, 0.0);
+    EXPECT_NEAR(l.half_extent[0], 600.0, 1e-9);
+    EXPECT_NEAR(l.half_extent[1], 400.0, 1e-9);
+  }
+  {  // Wind from the west: the expanding square's first leg goes east.
+    const Scenario s = parse_scenario(
+        "target:\n  motion: wind_drift\n  wind_from_deg: 0\n"
+        "planner:\n  type: pattern\n",
+        "t.yaml");
+    EXPECT_DOUBLE_EQ(std::get<PatternOptions>(s.planner.options).orientation, -std::numbers::pi / 2);
+  }
+  {  // Other priors: a mixture's weighted mean, a rectangle's centre, a polygon's centroid.
+    const auto datum = [](const std::string& prior) {
+      const Scenario s = parse_scenario(prior + "planner:\n  type: pattern\n", "t.yaml");
+      return std::get<PatternOptions>(s.planner.options).datum;
+    };
+    const auto m = datum(
+        "prior:\n  type: mixture\n  components:\n    - {weight: 3, mean: [100, 0], sigma: 100}\n"
+        "    - {weight: 1, mean: [-300, 400], sigma: 100}\n");
+    EXPECT_DOUBLE_EQ(m[0], 0.0);
+    EXPECT_DOUBLE_EQ(m[1], 100.0);
+    EXPECT_EQ(datum("prior:\n  type: rectangle\n  min: [-100, 0]\n  max: [300, 200]\n"),
+              (std::array<double, 2>{100.0, 100.0}));
+    const auto c = datum("prior:\n  type: polygon\n  vertices: [[0, 0], [600, 0], [0, 300]]\n");
+    EXPECT_NEAR(c[0], 200.0, 1e-9);
+    EXPECT_NEAR(c[1], 100.0, 1e-9);
+    // The rectangle's area from the grid's mass: 2 sd of a uniform 400 m wide is 400/sqrt(3).
+    const Scenario r = parse_scenario(
+        "prior:\n  type: rectangle\n  min: [-100, 0]\n  max: [300, 200]\n"
+        "planner:\n  type: pattern\n  pattern: lawnmower\n",
+        "t.yaml");
+    const auto& o = std::get<PatternOptions>(r.planner.options);
+    EXPECT_NEAR(o.half_extent[0], 400.0 / std::sqrt(3.0), 1.0);
+    EXPECT_NEAR(o.half_extent[1], 200.0 / std::sqrt(3.0), 1.0);
+  }
+}
+
+TEST(ScenarioParse, RandomWalkKeys) {
+  const Scenario defaults = parse_scenario("planner:\n  type: random_walk\n", "t.yaml");
+  const auto& d = std::get<RandomWalkSpec>(defaults.planner.options);
+  EXPECT_EQ(d.seed, 1u);
+  EXPECT_EQ(d.hold, 10);
+  const Scenario s = parse_scenario("planner:\n  type: random_walk\n  seed: 7\n  hold: 3\n", "t.yaml");
+  const auto& o = std::get<RandomWalkSpec>(s.planner.options);
+  EXPECT_EQ(o.seed, 7u);
+  EXPECT_EQ(o.hold, 3);
+  const auto planner = make_planner(s);
+  EXPECT_EQ(planner->name(), "random_walk");
+  EXPECT_EQ(planner->replan_period(), 3);
+}
+
 TEST(ScenarioParse, UnsetPiecewiseOptionsKeepTheirDefaults) {
   const Scenario s = parse_scenario("planner:\n  type: piecewise_constant\n", "d.yaml");
   const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
@@ -791,6 +912,36 @@ TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
   EXPECT_EQ(o.global, GlobalOptimizer::cross_entropy);
   EXPECT_EQ(o.seed, 1u);
   EXPECT_GT(o.budget.max_evaluations, 0);  // a bounded search, whatever its size
+}
+
+TEST(ScenarioExamples, PatternAndRandomWalkBaselines) {
+  const Scenario paper = paper_scenario();
+  const std::pair<const char*, Pattern> patterns[] = {
+      {"paper-static-pattern-expanding-square.yaml", Pattern::expanding_square},
+      {"paper-static-pattern-parallel-track.yaml", Pattern::parallel_track},
+      {"paper-static-pattern-sector.yaml", Pattern::sector},
+      {"paper-static-pattern-lawnmower.yaml", Pattern::lawnmower},
+  };
+  for (const auto& [file, pattern] : patterns) {
+    SCOPED_TRACE(file);
+    const Scenario s = load_scenario_file((kExamples / file).string());
+    const auto& o = std::get<PatternOptions>(s.planner.options);
+    EXPECT_EQ(o.pattern, pattern);
+    EXPECT_EQ(o.datum, (std::array<double, 2>{0.0, 0.0}));  // the prior's mean
+    EXPECT_EQ(o.orientation, 0.0);                          // east: a static target
+    EXPECT_EQ(o.track_spacing, 0.0);                        // the sweep width
+    EXPECT_NEAR(o.half_extent[0], 1000.0, 1e-9);            // 2 sigma of 500 m
+    EXPECT_NEAR(o.half_extent[1], 1000.0, 1e-9);
+    EXPECT_EQ(s.duration, 300.0);
+    EXPECT_EQ(s.start.x, paper.start.x);
+    EXPECT_EQ(s.start.y, paper.start.y);
+    EXPECT_EQ(make_planner(s)->name(), to_string(pattern));
+  }
+  const Scenario walk = load_scenario_file((kExamples / "paper-static-random-walk.yaml").string());
+  const auto& w = std::get<RandomWalkSpec>(walk.planner.options);
+  EXPECT_EQ(w.seed, 1u);
+  EXPECT_EQ(w.hold, 10);
+  EXPECT_EQ(walk.duration, 300.0);
 }
 
 TEST(ScenarioExamples, PaperDriftingTarget) {

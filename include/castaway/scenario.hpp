@@ -2,6 +2,7 @@
 //! A search scenario: validated values read from a YAML file (format: docs/scenario.md).
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -11,6 +12,7 @@
 #include "castaway/grid.hpp"
 #include "castaway/kernel.hpp"
 #include "castaway/mission.hpp"
+#include "castaway/patterns.hpp"
 #include "castaway/planner.hpp"
 #include "castaway/predict.hpp"
 #include "castaway/prior.hpp"
@@ -71,8 +73,18 @@ enum class BearingConvention {
 //! and 90° − (B + 180°) for a wind from B: wind from 225° (south-west) is drift towards 45°, π/4.
 [[nodiscard]] double drift_direction_from_bearing(double bearing_deg, BearingConvention convention);
 
+//! The random-walk baseline (RandomWalkPlanner).
+struct RandomWalkSpec {
+  std::uint64_t seed = 1;
+  int hold = 10;  //!< steps each random turn rate is held, >= 1
+};
+
+//! A pattern's datum, orientation and half_extent are resolved when the scenario is read (the
+//! defaults follow the prior and the target's drift, docs/scenario.md); a track_spacing of 0 is the
+//! sweep width, resolved by the planner at run time.
 struct PlannerSpec {
-  std::variant<GreedyOptions, PiecewiseConstantOptions> options = GreedyOptions{};
+  std::variant<GreedyOptions, PiecewiseConstantOptions, PatternOptions, RandomWalkSpec> options =
+      GreedyOptions{};
 };
 
 struct Scenario {
