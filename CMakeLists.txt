@@ -43,6 +43,7 @@ add_library(castaway
   src/predict.cpp
   src/mission.cpp
   src/evaluation.cpp
+  src/compare.cpp
   src/scenario.cpp
   src/report.cpp
   src/figures.cpp

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <map>
 #include <array>
 #include <charconv>
 #include <climits>
@@ -1262,6 +1263,47 @@ const std::string& paper_scenario_text() {
 }
 
 Scenario paper_scenario() { return parse_scenario(paper_scenario_text(), "<embedded paper scenario>"); }
+
+const std::vector<std::string>& planner_names() {
+  static const std::vector<std::string> names{"greedy",         "receding_horizon", "piecewise_constant",
+                                              "expanding_square", "sector",         "parallel_track",
+                                              "lawnmower",      "random_walk"};
+  return names;
+}
+
+Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
+  Scenario s = scenario;
+  s.name = scenario.name + "/" + name;
+  if (name == "greedy") {
+    s.planner.options = GreedyOptions{};
+  } else if (name == "receding_horizon") {
+    PiecewiseConstantOptions o;
+    o.parameters = 3;
+    o.steps_per_parameter = 10;
+    o.replan_period = 10;
+    o.budget.max_evaluations = 300;
+    s.planner.options = o;
+  } else if (name == "piecewise_constant") {
+    PiecewiseConstantOptions o;
+    o.steps_per_parameter = static_cast<int>(std::llround(10.0 / s.dt));
+    o.parameters = std::clamp(static_cast<int>(std::ceil(s.duration / (o.steps_per_parameter * s.dt))), 1, 12);
+    s.planner.options = o;
+  } else if (name == "random_walk") {
+    s.planner.options = RandomWalkSpec{};
+  } else {
+    const std::map<std::string, Pattern> patterns{{"expanding_square", Pattern::expanding_square},
+                                                  {"sector", Pattern::sector},
+                                                  {"parallel_track", Pattern::parallel_track},
+                                                  {"lawnmower", Pattern::lawnmower}};
+    const auto it = patterns.find(name);
+    if (it == patterns.end()) throw std::invalid_argument("unknown planner '" + name + "'");
+    PatternOptions o;
+    o.pattern = it->second;
+    s.planner.options = o;
+    resolve_pattern_defaults(s, PatternKeys{});
+  }
+  return s;
+}
 
 std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) {
   return std::visit(

@@ -7,8 +7,10 @@
 #include <iostream>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <vector>
 
+#include "castaway/compare.hpp"
 #include "castaway/report.hpp"
 #include "castaway/scenario.hpp"
 
@@ -89,6 +91,54 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, const cast
   return 0;
 }
 
+//! `castaway compare`: planners × scenarios, a table (Markdown and CSV) and a P_k figure per scenario.
+int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::vector<std::string>& planners,
+                   const castaway::TrialOptions& trials, const std::string& out_dir, bool quiet) {
+  try {
+    const auto rows = castaway::compare_planners(scenarios, planners, trials, [&](const std::string& name) {
+      if (!quiet) std::cerr << "castaway: " << name << "\n";
+    });
+    std::ostringstream md, csv;
+    md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the search [s] | "
+          "compute per simulated second [s] |\n| --- | --- | --- | --- | --- |\n";
+    csv << "scenario,planner,time_s,predicted,empirical,lower,upper,restricted_mttd_s,restricted_mttd_se_s,"
+           "compute_per_simulated_second\n";
+    for (const auto& r : rows) {
+      md << "| " << r.scenario << " | " << r.planner << " | ";
+      for (std::size_t k = 0; k < r.times.size(); ++k) {
+        char cell[160];
+        std::snprintf(cell, sizeof cell, "%sP(%.0f) %.3f / %.3f [%.3f, %.3f]", k ? "; " : "", r.times[k],
+                      r.predicted[k], r.empirical[k], r.lower[k], r.upper[k]);
+        md << cell;
+        csv << r.scenario << ',' << r.planner << ',' << r.times[k] << ',' << r.predicted[k] << ',' << r.empirical[k]
+            << ',' << r.lower[k] << ',' << r.upper[k] << ',' << r.restricted_mttd_empirical << ','
+            << r.restricted_mttd_standard_error << ',' << r.compute_per_simulated_second << '\n';
+      }
+      char tail[120];
+      std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e |\n", r.restricted_mttd_empirical,
+                    r.restricted_mttd_standard_error, r.compute_per_simulated_second);
+      md << tail;
+    }
+    std::filesystem::create_directories(out_dir);
+    castaway::write_file_atomically(std::filesystem::path(out_dir) / "compare.md", md.str());
+    castaway::write_file_atomically(std::filesystem::path(out_dir) / "compare.csv", csv.str());
+    for (const auto& s : scenarios) {
+      std::vector<std::pair<std::string, const castaway::MissionResult*>> runs;
+      for (const auto& r : rows)
+        if (r.scenario == s.name) runs.emplace_back(r.planner, &r.mission);
+      castaway::draw_pod_comparison(std::filesystem::path(out_dir) / (s.name + ".png"), runs, s.name);
+    }
+    if (!quiet) std::cout << md.str() << "outputs " << out_dir << "/\n";
+  } catch (const castaway::ScenarioError& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,6 +169,29 @@ int main(int argc, char** argv) {
   evaluate->add_option("--out,-o", evaluate_out, "Output directory: one folder per scenario");
   evaluate->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
 
+  auto* compare = app.add_subcommand(
+      "compare", "Fly several planners on several scenarios, check each with Monte Carlo trials, tabulate");
+  std::vector<std::string> compare_paths;
+  std::vector<std::string> planners{"greedy", "expanding_square", "sector", "parallel_track", "lawnmower",
+                                    "random_walk"};
+  int random_scenarios = 0;
+  castaway::TrialOptions compare_trials;
+  compare_trials.trials = 2000;
+  std::string compare_out = "out/compare";
+  compare->add_option("scenarios", compare_paths, "Scenario YAML files; without one, the paper's scenario");
+  compare->add_option("--planners", planners, "Planners to compare (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(castaway::planner_names()));
+  compare->add_option("--random", random_scenarios, "Randomised variants of the first scenario to add")
+      ->check(CLI::NonNegativeNumber);
+  compare->add_option("--seed", compare_trials.seed, "Seed of the randomised scenarios and of the trials");
+  compare->add_option("--trials,-n", compare_trials.trials, "Monte Carlo trials per planner and scenario")
+      ->check(CLI::PositiveNumber);
+  compare->add_option("--threads", compare_trials.threads, "Worker threads (0 = every hardware thread)")
+      ->check(CLI::NonNegativeNumber);
+  compare->add_option("--out,-o", compare_out, "Output directory");
+  compare->add_flag("--quiet,-q", quiet, "No progress or table on the terminal");
+
   auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
   CLI11_PARSE(app, argc, argv);
@@ -131,6 +204,7 @@ int main(int argc, char** argv) {
   // Parsing validates everything, the prior's mass on the grid included, before any run or output.
   std::vector<castaway::Scenario> scenarios;
   if (evaluate->parsed()) scenario_paths = evaluate_paths;
+  if (compare->parsed()) scenario_paths = compare_paths;
   try {
     if (scenario_paths.empty()) scenarios.push_back(castaway::paper_scenario());
     for (const auto& path : scenario_paths) scenarios.push_back(castaway::load_scenario_file(path));
@@ -139,6 +213,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (evaluate->parsed()) return run_evaluations(scenarios, trials, evaluate_out, quiet);
+  if (compare->parsed()) {
+    const auto extra = castaway::randomized_scenarios(scenarios.front(), random_scenarios, compare_trials.seed);
+    scenarios.insert(scenarios.end(), extra.begin(), extra.end());
+    return run_comparison(scenarios, planners, compare_trials, compare_out, quiet);
+  }
   const bool several = scenarios.size() > 1;
   if (out_dir.empty()) out_dir = several ? "out" : "out/" + scenarios.front().name;
 

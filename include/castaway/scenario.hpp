@@ -128,6 +128,15 @@ struct PreparedScenario {
 //! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) if the
 //! prior puts no mass on the grid or a value set in code is invalid.
 [[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
+//! Names of the planners `with_named_planner` knows.
+[[nodiscard]] const std::vector<std::string>& planner_names();
+//! The scenario with its planner replaced by a named one with default settings, laid by the
+//! default placement rules (patterns at the prior's mean, along the drift, over 2 σ; docs/scenario.md):
+//! greedy; receding_horizon (3 turn rates of 10 s, replanned every 10 s, 300 evaluations a plan);
+//! piecewise_constant (up to 12 blocks of 10 s over the whole search, open loop); expanding_square;
+//! sector; parallel_track; lawnmower; random_walk. Throws std::invalid_argument for another name.
+[[nodiscard]] Scenario with_named_planner(const Scenario& scenario, const std::string& name);
+
 //! Runs the scenario's mission.
 [[nodiscard]] MissionResult run_scenario(const Scenario& scenario,
                                          std::function<void(const MissionProgress&)> progress = {});
