@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CASTAWAY_WITH_MPI "castaway evaluate splits its trials over MPI ranks (OpenMPI)" OFF)
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -65,6 +66,11 @@ target_include_directories(castaway PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generate
 add_executable(castaway_cli apps/castaway/main.cpp)
 set_target_properties(castaway_cli PROPERTIES OUTPUT_NAME castaway)
 target_link_libraries(castaway_cli PRIVATE castaway::castaway castaway_warnings CLI11::CLI11)
+if(CASTAWAY_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(castaway_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(castaway_cli PRIVATE CASTAWAY_WITH_MPI=1)
+endif()
 
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()

@@ -4,9 +4,11 @@
 #   make bench   install what is missing, build, run the Google Benchmark programs
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
+# castaway evaluate over MPI ranks (OpenMPI); `make MPI=OFF test` builds without it
+MPI      ?= ON
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
-            libbenchmark-dev
+            libbenchmark-dev libopenmpi-dev openmpi-bin
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: deps configure build demo test bench clean
@@ -19,7 +21,7 @@ deps:
 	fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)

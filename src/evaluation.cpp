@@ -49,6 +49,8 @@ void TrialOptions::validate() const {
   if (trials < 1) throw std::invalid_argument("trials: must be an integer >= 1");
   if (threads < 0) throw std::invalid_argument("threads: must be an integer >= 0 (0 = every hardware thread)");
   if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence: must be in (0, 1)");
+  if (partition_count < 1 || partition_index < 0 || partition_index >= partition_count)
+    throw std::invalid_argument("partition_index: must be in [0, partition_count)");
 }
 
 double Evaluation::largest_z() const {
@@ -59,6 +61,56 @@ double Evaluation::largest_z() const {
     z = std::max(z, std::abs(empirical[k] - p) / std::sqrt(p * (1.0 - p) / trials));
   }
   return z;
+}
+
+void summarize(Evaluation& e, const MissionResult& mission, double dt, double confidence) {
+  const int steps = static_cast<int>(mission.steps.size());
+  e.trials = 0;
+  e.detected = 0;
+  e.time.clear();
+  e.predicted.clear();
+  e.empirical.clear();
+  e.lower.clear();
+  e.upper.clear();
+  e.restricted_mttd_predicted = 0.0;
+  for (double t : e.detection_time)
+    if (t != Evaluation::kTrialNotRun) ++e.trials;
+  // Curves.
+  std::vector<int> found(steps + 1, 0);
+  const double end = steps > 0 ? mission.steps.back().time : 0.0;
+  double restricted = 0.0, restricted_sq = 0.0;
+  for (double t : e.detection_time) {
+    if (t == Evaluation::kTrialNotRun) continue;
+    const double capped = t < 0.0 ? end : t;
+    restricted += capped;
+    restricted_sq += capped * capped;
+    if (t < 0.0) continue;
+    ++e.detected;
+    const int k = static_cast<int>(std::llround(t / dt));
+    ++found[std::clamp(k, 0, steps)];
+  }
+  const double n = std::max(1, e.trials);
+  e.restricted_mttd_empirical = restricted / n;
+  e.restricted_mttd_standard_error =
+      std::sqrt(std::max(0.0, restricted_sq / n - e.restricted_mttd_empirical * e.restricted_mttd_empirical) / n);
+  const double z = normal_quantile(0.5 + 0.5 * confidence);
+  int cumulative_found = 0;
+  for (int k = 1; k <= steps; ++k) {
+    cumulative_found += found[k];
+    const auto& s = mission.steps[k - 1];
+    const double phat = cumulative_found / n;
+    // Wilson score interval.
+    const double denom = 1.0 + z * z / n;
+    const double centre = (phat + z * z / (2.0 * n)) / denom;
+    const double half = z * std::sqrt(phat * (1.0 - phat) / n + z * z / (4.0 * n * n)) / denom;
+    e.time.push_back(s.time);
+    e.predicted.push_back(s.cumulative_pod);
+    e.empirical.push_back(phat);
+    e.lower.push_back(std::max(0.0, centre - half));
+    e.upper.push_back(std::min(1.0, centre + half));
+    e.restricted_mttd_predicted += s.time * s.first_detection;
+  }
+  if (steps > 0) e.restricted_mttd_predicted += std::exp(mission.steps.back().log_no_detection) * end;
 }
 
 Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, const DetectionTable& detection,
@@ -80,8 +132,9 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
 
   Evaluation e;
   e.trials = options.trials;
-  e.detection_time.assign(options.trials, -1.0);
+  e.detection_time.assign(options.trials, Evaluation::kTrialNotRun);
   auto run_trial = [&](int t) {
+    e.detection_time[t] = -1.0;
     std::mt19937_64 rng(mix(options.seed ^ mix(static_cast<std::uint64_t>(t))));
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     const std::size_t c = draw(cell_cum, rng);
@@ -108,45 +161,13 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {
-      for (int t = w; t < options.trials; t += threads) run_trial(t);
+      const int stride = threads * options.partition_count;
+      for (int t = options.partition_index + w * options.partition_count; t < options.trials; t += stride)
+        run_trial(t);
     });
   for (auto& th : pool) th.join();
 
-  // Curves.
-  std::vector<int> found(steps + 1, 0);
-  const double end = steps > 0 ? mission.steps.back().time : 0.0;
-  double restricted = 0.0, restricted_sq = 0.0;
-  for (double t : e.detection_time) {
-    const double capped = t < 0.0 ? end : t;
-    restricted += capped;
-    restricted_sq += capped * capped;
-    if (t < 0.0) continue;
-    ++e.detected;
-    const int k = static_cast<int>(std::llround(t / dt));
-    ++found[std::clamp(k, 0, steps)];
-  }
-  const double n = options.trials;
-  e.restricted_mttd_empirical = restricted / n;
-  e.restricted_mttd_standard_error =
-      std::sqrt(std::max(0.0, restricted_sq / n - e.restricted_mttd_empirical * e.restricted_mttd_empirical) / n);
-  const double z = normal_quantile(0.5 + 0.5 * options.confidence);
-  int cumulative_found = 0;
-  for (int k = 1; k <= steps; ++k) {
-    cumulative_found += found[k];
-    const auto& s = mission.steps[k - 1];
-    const double phat = cumulative_found / n;
-    // Wilson score interval.
-    const double denom = 1.0 + z * z / n;
-    const double centre = (phat + z * z / (2.0 * n)) / denom;
-    const double half = z * std::sqrt(phat * (1.0 - phat) / n + z * z / (4.0 * n * n)) / denom;
-    e.time.push_back(s.time);
-    e.predicted.push_back(s.cumulative_pod);
-    e.empirical.push_back(phat);
-    e.lower.push_back(std::max(0.0, centre - half));
-    e.upper.push_back(std::min(1.0, centre + half));
-    e.restricted_mttd_predicted += s.time * s.first_detection;
-  }
-  if (steps > 0) e.restricted_mttd_predicted += std::exp(mission.steps.back().log_no_detection) * end;
+  summarize(e, mission, dt, options.confidence);
   e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return e;
 }

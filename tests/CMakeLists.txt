@@ -29,3 +29,14 @@ add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)
+
+# castaway evaluate under MPI: two ranks give the single-process result exactly.
+if(CASTAWAY_WITH_MPI)
+  add_test(NAME cli.evaluate_mpi_two_ranks_equal_one_process
+           COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                   -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_mpi
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_evaluate_mpi.cmake)
+  # OpenMPI refuses root unless told; CI and these machines run as root.
+  set_tests_properties(cli.evaluate_mpi_two_ranks_equal_one_process PROPERTIES
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" RUN_SERIAL TRUE)
+endif()

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#ifdef CASTAWAY_WITH_MPI
+#include <mpi.h>
+#endif
 #include <cstdio>
 #include <iostream>
 #include <filesystem>
@@ -42,9 +45,43 @@ class ProgressPrinter {
   int last_ = -1;
 };
 
-//! `castaway evaluate`: each scenario flown once, then its Monte Carlo trials.
-int run_evaluations(const std::vector<castaway::Scenario>& scenarios, const castaway::TrialOptions& trials,
+//! This process's place among the MPI ranks (one process, rank 0, without MPI).
+struct Ranks {
+  int index = 0;
+  int count = 1;
+  [[nodiscard]] bool leader() const { return index == 0; }
+};
+
+Ranks mpi_ranks() {
+  Ranks r;
+#ifdef CASTAWAY_WITH_MPI
+  MPI_Comm_rank(MPI_COMM_WORLD, &r.index);
+  MPI_Comm_size(MPI_COMM_WORLD, &r.count);
+#endif
+  return r;
+}
+
+//! Every rank ran its share of the trials; afterwards every rank holds them all (a trial another
+//! rank ran is kTrialNotRun here, below every real value, so the maximum merges the shares).
+void merge_trials(castaway::Evaluation& e, const castaway::MissionResult& mission, double dt, double confidence) {
+#ifdef CASTAWAY_WITH_MPI
+  MPI_Allreduce(MPI_IN_PLACE, e.detection_time.data(), static_cast<int>(e.detection_time.size()), MPI_DOUBLE, MPI_MAX,
+                MPI_COMM_WORLD);
+  double slowest = e.seconds;
+  MPI_Allreduce(MPI_IN_PLACE, &slowest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  e.seconds = slowest;
+#endif
+  castaway::summarize(e, mission, dt, confidence);
+}
+
+//! `castaway evaluate`: each scenario flown once, then its Monte Carlo trials (split over the MPI
+//! ranks when built with CASTAWAY_WITH_MPI; every rank flies the same deterministic mission).
+int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::TrialOptions trials,
                     const std::string& out_dir, bool quiet) {
+  const Ranks ranks = mpi_ranks();
+  trials.partition_index = ranks.index;
+  trials.partition_count = ranks.count;
+  quiet = quiet || !ranks.leader();
   try {
     for (const auto& scenario : scenarios) {
       if (!quiet) std::cerr << "castaway: flying " << scenario.name << " (" << scenario.source << ")\n";
@@ -58,15 +95,18 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, const cast
       const auto mission = castaway::run_mission(prepared.prior, prepared.motion, prepared.detection,
                                                  scenario.vehicle, scenario.start, *prepared.planner, mission_options);
       if (!quiet) std::cerr << "castaway: " << trials.trials << " trials of " << scenario.name << "\n";
-      const auto e = castaway::evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission,
-                                                scenario.dt, trials);
+      auto e = castaway::evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission,
+                                          scenario.dt, trials);
+      merge_trials(e, mission, scenario.dt, trials.confidence);
+      if (!ranks.leader()) continue;  // one set of outputs, from rank 0
       const auto dir = std::filesystem::path(out_dir) / scenario.name;
       std::filesystem::create_directories(dir);
       castaway::write_file_atomically(dir / "evaluation.json",
                                       castaway::evaluation_json(scenario, e, trials).dump(1) + "\n");
       castaway::draw_evaluation_figure(dir / "evaluation.png", e, scenario.name);
       if (quiet) continue;
-      std::printf("%s: %d trials in %.2f s, %d detected\n", scenario.name.c_str(), e.trials, e.seconds, e.detected);
+      std::printf("%s: %d trials in %.2f s on %d process%s, %d detected\n", scenario.name.c_str(), e.trials, e.seconds,
+                  ranks.count, ranks.count == 1 ? "" : "es", e.detected);
       std::printf("  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band");
       for (double t : scenario.report_times)
         for (std::size_t k = 0; k < e.time.size(); ++k)
@@ -141,7 +181,22 @@ int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::
 
 }  // namespace
 
+int run_command(int argc, char** argv);
+
 int main(int argc, char** argv) {
+#ifdef CASTAWAY_WITH_MPI
+  MPI_Init(&argc, &argv);
+  const int status = run_command(argc, argv);
+  int worst = status;
+  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+#else
+  return run_command(argc, argv);
+#endif
+}
+
+int run_command(int argc, char** argv) {
   CLI::App app{"castaway: Bayesian search planning for a lost target (Bourgault, Furukawa & Durrant-Whyte 2003)"};
   app.require_subcommand(1);
 
@@ -195,6 +250,8 @@ int main(int argc, char** argv) {
   auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
   CLI11_PARSE(app, argc, argv);
+  // Under mpirun only `evaluate` shares its work; every other command runs once, on rank 0.
+  if (!evaluate->parsed() && !mpi_ranks().leader()) return 0;
 
   if (show->parsed()) {
     std::cout << castaway::paper_scenario_text();

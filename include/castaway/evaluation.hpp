@@ -14,6 +14,10 @@ struct TrialOptions {
   std::uint64_t seed = 1;
   int threads = 0;            //!< 0 = every hardware thread
   double confidence = 0.95;   //!< of the empirical band (Wilson score interval)
+  //! Run only the trials t with t mod partition_count = partition_index (the others are marked
+  //! kTrialNotRun): one share of the trials, for splitting them over processes (MPI ranks).
+  int partition_index = 0;
+  int partition_count = 1;
   void validate() const;
 };
 
@@ -28,6 +32,7 @@ struct TrialOptions {
 //! along that path. Trial i draws from its own generator seeded by (seed, i), so the results do not
 //! depend on the number of threads.
 struct Evaluation {
+  static constexpr double kTrialNotRun = -2.0;  //!< detection_time of a trial another share ran
   int trials = 0;
   int detected = 0;                     //!< trials that ended in a detection
   std::vector<double> detection_time;   //!< per trial [s]; negative when not detected
@@ -44,6 +49,10 @@ struct Evaluation {
   //! Largest |empirical − predicted| in units of the binomial standard error of the prediction.
   [[nodiscard]] double largest_z() const;
 };
+
+//! Recomputes the curves and summaries of `e` from its detection_time (after the shares of a
+//! partitioned evaluation have been merged into it).
+void summarize(Evaluation& e, const MissionResult& mission, double dt, double confidence);
 
 [[nodiscard]] Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion,
                                           const DetectionTable& detection, const MissionResult& mission,

@@ -1,0 +1,27 @@
+# mpirun -np 2 castaway evaluate must give the same trials as one process, for the same seed.
+file(REMOVE_RECURSE ${WORK})
+set(scenario ${SRC}/examples/paper-drift-greedy.yaml)
+execute_process(COMMAND ${MPIEXEC} --oversubscribe -np 2 ${CLI} evaluate ${scenario} --trials 4000 --seed 7
+                        --out ${WORK}/two --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "mpirun -np 2 failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${CLI} evaluate ${scenario} --trials 4000 --seed 7 --threads 1 --out ${WORK}/one --quiet
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "single process failed (${rc}): ${err}")
+endif()
+file(READ ${WORK}/two/paper-drift-greedy/evaluation.json two)
+file(READ ${WORK}/one/paper-drift-greedy/evaluation.json one)
+foreach(field empirical lower upper detected trials largest_z)
+  string(JSON a GET "${two}" ${field})
+  string(JSON b GET "${one}" ${field})
+  if(NOT a STREQUAL b)
+    message(FATAL_ERROR "'${field}' differs between 2 ranks and 1 process")
+  endif()
+endforeach()
+string(JSON trials GET "${two}" trials)
+if(NOT trials EQUAL 4000)
+  message(FATAL_ERROR "2 ranks reported ${trials} trials, not 4000")
+endif()
