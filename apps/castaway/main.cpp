@@ -222,6 +222,12 @@ int run_command(int argc, char** argv) {
   evaluate->add_option("--threads", trials.threads, "Worker threads (0 = every hardware thread)")
       ->check(CLI::NonNegativeNumber);
   evaluate->add_option("--out,-o", evaluate_out, "Output directory: one folder per scenario");
+  std::vector<std::string> evaluate_planners;
+  evaluate->add_option("--planners", evaluate_planners,
+                       "Fly these planners (comma-separated, default settings and placement) instead of each "
+                       "scenario's own")
+      ->delimiter(',')
+      ->check(CLI::IsMember(castaway::planner_names()));
   evaluate->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
 
   auto* compare = app.add_subcommand(
@@ -237,7 +243,7 @@ int run_command(int argc, char** argv) {
   compare->add_option("--planners", planners, "Planners to compare (comma-separated)")
       ->delimiter(',')
       ->check(CLI::IsMember(castaway::planner_names()));
-  compare->add_option("--random", random_scenarios, "Randomised variants of the first scenario to add")
+  compare->add_option("--random", random_scenarios, "Randomised variants of each scenario to add")
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--seed", compare_trials.seed, "Seed of the randomised scenarios and of the trials");
   compare->add_option("--trials,-n", compare_trials.trials, "Monte Carlo trials per planner and scenario")
@@ -269,10 +275,21 @@ int run_command(int argc, char** argv) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;
   }
-  if (evaluate->parsed()) return run_evaluations(scenarios, trials, evaluate_out, quiet);
+  if (evaluate->parsed()) {
+    if (!evaluate_planners.empty()) {
+      std::vector<castaway::Scenario> flown;
+      for (const auto& s : scenarios)
+        for (const auto& p : evaluate_planners) flown.push_back(castaway::with_named_planner(s, p));
+      scenarios = std::move(flown);
+    }
+    return run_evaluations(scenarios, trials, evaluate_out, quiet);
+  }
   if (compare->parsed()) {
-    const auto extra = castaway::randomized_scenarios(scenarios.front(), random_scenarios, compare_trials.seed);
-    scenarios.insert(scenarios.end(), extra.begin(), extra.end());
+    const std::size_t given = scenarios.size();
+    for (std::size_t k = 0; k < given; ++k) {
+      const auto extra = castaway::randomized_scenarios(scenarios[k], random_scenarios, compare_trials.seed + k);
+      scenarios.insert(scenarios.end(), extra.begin(), extra.end());
+    }
     return run_comparison(scenarios, planners, compare_trials, compare_out, quiet);
   }
   const bool several = scenarios.size() > 1;
