@@ -73,3 +73,16 @@ TEST(Evaluation, DetectsAFilterThatIsWrong) {
   const Evaluation e = evaluate_mission(f.prepared.prior, *f.prepared.motion, truth, f.mission, 1.0, t);
   EXPECT_GT(e.largest_z(), 6.0);  // well past the 4.5 that the agreement tests allow
 }
+
+TEST(Evaluation, PiecewiseConstantBeatsGreedyAt120sBeyondTheBands) {
+  // Issue 4's acceptance on the paper's static scenario, with empirical (not predicted) P_120.
+  const Flown greedy = fly("paper-static-120s-greedy.yaml");
+  const Flown optimised = fly("paper-static-120s-piecewise.yaml");
+  TrialOptions t;
+  t.trials = 10000;
+  const auto g = evaluate_mission(greedy.prepared.prior, *greedy.prepared.motion, *greedy.prepared.detection,
+                                  greedy.mission, 1.0, t);
+  const auto o = evaluate_mission(optimised.prepared.prior, *optimised.prepared.motion,
+                                  *optimised.prepared.detection, optimised.mission, 1.0, t);
+  EXPECT_GT(o.lower.back(), g.upper.back());
+}
