@@ -27,7 +27,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/castaway run --out out/paper-static-greedy
+	$(BUILD)/castaway run --force --out out/paper-static-greedy
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

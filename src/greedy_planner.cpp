@@ -24,6 +24,7 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const double u_max = problem.vehicle.max_turn_rate;
   Plan plan;
   auto out_of_budget = [&] {
+    if (problem.stop_requested()) return true;
     const auto& b = options_.budget;
     if (b.max_evaluations > 0 && plan.evaluations >= b.max_evaluations) return true;
     return b.max_seconds > 0.0 &&

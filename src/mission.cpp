@@ -47,10 +47,14 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   std::size_t next_command = 0;
   int executed_since_plan = 0;
   for (int k = 1; k <= total_steps; ++k) {
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      result.interrupted = true;
+      break;
+    }
     if (next_command >= plan.size() || executed_since_plan >= planner.replan_period()) {
       std::vector<double> remaining(plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
       PlanningProblem problem{filter.belief(), filter.motion(), filter.detection(), vehicle, pose,
-                              options.dt,      total_steps - k + 1, std::move(remaining)};
+                              options.dt,      total_steps - k + 1, std::move(remaining), options.stop};
       Plan p = planner.plan(problem);
       if (p.turn_rates.empty()) throw std::logic_error("planner " + planner.name() + " returned an empty plan");
       ++result.plans;

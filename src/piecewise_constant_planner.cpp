@@ -50,6 +50,7 @@ class PlanObjective {
   }
 
   [[nodiscard]] bool exhausted() const {
+    if (problem_.stop_requested()) return true;
     const auto& b = options_.budget;
     if (b.max_evaluations > 0 && evaluations_ >= b.max_evaluations) return true;
     return b.max_seconds > 0.0 && elapsed() >= b.max_seconds;
@@ -95,6 +96,10 @@ std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon)
   std::vector<double> u;
   u.reserve(horizon);
   for (int i = 0; i < horizon; ++i) {
+    if (problem.stop_requested()) {  // keep the seed's length; hold the last command
+      u.resize(horizon, u.empty() ? 0.0 : u.back());
+      break;
+    }
     PlanningProblem step{belief, problem.motion, problem.detection, problem.vehicle, pose, problem.dt,
                          horizon - i, {}};
     const double cmd = greedy.plan(step).turn_rates.front();
@@ -250,11 +255,12 @@ std::string PiecewiseConstantPlanner::name() const {
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
-  const PlanningProblem problem{full_problem.belief,  full_problem.motion,
+  PlanningProblem problem{full_problem.belief,  full_problem.motion,
                                 planning_table(full_problem.detection, options_.planning_threshold,
                                                planning_table_, planning_table_source_),
                                 full_problem.vehicle, full_problem.pose,       full_problem.dt,
                                 full_problem.steps_remaining, full_problem.previous_plan};
+  problem.stop = full_problem.stop;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
   PlanObjective f(problem, options_, horizon);
   const int n = f.dimension();

@@ -58,6 +58,8 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
         {"tail_hazard_per_scan", r.mttd.tail_hazard},
         {"undetected_probability", r.mttd.undetected},
         {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}}};
+  out["interrupted"] = r.interrupted;
+  out["completed_steps"] = r.steps.size();
   out["timing_s"] = {{"wall", r.wall_seconds}, {"planning", r.planning_seconds}, {"filter", r.filter_seconds},
                      {"plans", r.plans}, {"objective_evaluations", r.evaluations}};
   out["steps"] = steps;
@@ -88,6 +90,9 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   std::ostringstream s;
   s << std::fixed;
   s << "scenario   " << scenario.name << " (" << scenario.source << ")\n";
+  if (r.interrupted)
+    s << "INTERRUPTED after " << r.steps.size() << " of " << std::llround(scenario.duration / scenario.dt)
+      << " scans: a partial result\n";
   s << "search     " << std::setprecision(0) << scenario.duration << " s, " << r.steps.size() << " scans\n";
   s << std::setprecision(3);
   for (double t : scenario.report_times)
@@ -153,13 +158,36 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+void check_output_directory(const std::filesystem::path& dir, bool force) {
+  std::error_code ec;
+  if (force || !std::filesystem::exists(dir, ec)) return;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw OutputExists(dir.string() + ": exists and is not a directory");
+  if (!std::filesystem::is_empty(dir, ec))
+    throw OutputExists(dir.string() + ": holds earlier results; choose another --out or pass --force to replace them");
+}
+
 void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario, const MissionResult& r) {
-  std::filesystem::create_directories(dir);
-  write_file_atomically(dir / "summary.json", summary_json(scenario, r).dump(1) + "\n");
-  write_file_atomically(dir / "trajectory.csv", trajectory_csv(r));
-  for (const auto& snap : r.snapshots)
-    draw_belief_figure(dir / ("belief_t" + seconds_label(snap.time) + "s.png"), snap, r, scenario.name);
-  draw_detection_curves(dir / "detection.png", r, scenario.name);
+  namespace fs = std::filesystem;
+  const fs::path target = dir.has_filename() ? dir : dir.parent_path();
+  fs::path staging = target;
+  staging += ".partial-" + std::to_string(::getpid());
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  try {
+    write_file_atomically(staging / "summary.json", summary_json(scenario, r).dump(1) + "\n");
+    write_file_atomically(staging / "trajectory.csv", trajectory_csv(r));
+    for (const auto& snap : r.snapshots)
+      draw_belief_figure(staging / ("belief_t" + seconds_label(snap.time) + "s.png"), snap, r, scenario.name);
+    draw_detection_curves(staging / "detection.png", r, scenario.name);
+    if (fs::exists(target)) fs::remove_all(target);
+    if (target.has_parent_path()) fs::create_directories(target.parent_path());
+    fs::rename(staging, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
 }
 
 }  // namespace castaway

@@ -1365,10 +1365,12 @@ PreparedScenario prepare(const Scenario& scenario) {
   return prepared;
 }
 
-MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress) {
+MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress,
+                           const std::atomic<bool>* stop) {
   PreparedScenario prepared = prepare(scenario);
   MissionOptions options = mission_options(scenario);
   options.progress = std::move(progress);
+  options.stop = stop;
   return run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle, scenario.start,
                      *prepared.planner, options);
 }

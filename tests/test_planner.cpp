@@ -217,3 +217,32 @@ TEST(RolloutEngine, DriftingTargetRolloutsEqualTheFullComputation) {
     EXPECT_GT(detected, 0.01);  // the path finds something: not a trivial comparison
   }
 }
+
+TEST(Mission, StopsBeforeTheNextScanWhenAsked) {
+  const Paper p;
+  std::atomic<bool> stop{false};
+  GreedyPlanner greedy;
+  MissionOptions m;
+  m.duration = 300.0;
+  m.stop = &stop;
+  m.progress = [&](const MissionProgress& progress) {
+    if (progress.step == 50) stop = true;
+  };
+  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.steps.size(), 50u);
+  EXPECT_EQ(r.poses.size(), 51u);
+}
+
+TEST(PiecewiseConstantPlanner, ReturnsAtOnceWhenAskedToStop) {
+  const Paper p;
+  std::atomic<bool> stop{true};
+  PiecewiseConstantPlanner planner;  // 12 × 10 s, 6000 evaluations: seconds of work
+  auto problem = p.problem(120);
+  problem.stop = &stop;
+  const Plan plan = planner.plan(problem);
+  EXPECT_EQ(plan.turn_rates.size(), 120u);
+  EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
+  EXPECT_LT(plan.compute_seconds, 0.5);
+  EXPECT_LE(plan.evaluations, 2);
+}

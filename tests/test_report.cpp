@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "castaway/report.hpp"
 
 using namespace castaway;
@@ -72,4 +74,23 @@ TEST(Report, BriefReportNamesTheNumbers) {
   EXPECT_NE(text.find("P(40 s)"), std::string::npos);
   EXPECT_NE(text.find("MTTD"), std::string::npos);
   EXPECT_NE(text.find("wall time"), std::string::npos);
+}
+
+TEST(Report, AnExistingOutputDirectoryIsKeptWithoutForce) {
+  const auto dir = std::filesystem::temp_directory_path() / "castaway_test_existing";
+  std::filesystem::remove_all(dir);
+  EXPECT_NO_THROW(check_output_directory(dir, false));  // missing: fine
+  std::filesystem::create_directories(dir);
+  EXPECT_NO_THROW(check_output_directory(dir, false));  // empty: fine
+  std::ofstream(dir / "summary.json") << "{}";
+  EXPECT_THROW(check_output_directory(dir, false), OutputExists);
+  EXPECT_NO_THROW(check_output_directory(dir, true));
+  // Replacing writes everything first, then swaps the folder whole: no stale file survives.
+  const Scenario s = short_scenario();
+  std::ofstream(dir / "stale.txt") << "old";
+  write_mission_outputs(dir, s, short_mission(s));
+  EXPECT_FALSE(std::filesystem::exists(dir / "stale.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir.string() + ".partial-" + std::to_string(::getpid())));
+  std::filesystem::remove_all(dir);
 }

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #ifdef CASTAWAY_WITH_MPI
 #include <mpi.h>
 #endif
@@ -18,6 +20,22 @@
 #include "castaway/scenario.hpp"
 
 namespace {
+
+//! Raised by SIGINT or SIGTERM: the mission stops before its next scan and the partial result is
+//! written, marked as such. A second signal ends the process at once.
+std::atomic<bool> stop_requested{false};
+
+extern "C" void on_stop_signal(int signal_number) {
+  if (stop_requested.exchange(true)) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+  }
+}
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
 
 //! Progress on standard error: a refreshing line on a terminal, a line per 10 % otherwise.
 class ProgressPrinter {
@@ -210,6 +228,8 @@ int run_command(int argc, char** argv) {
                   "plots their P_k together");
   run->add_option("--out,-o", out_dir, "Output directory (default: out/<scenario name>, or out/ for several)");
   run->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
+  bool force = false;
+  run->add_flag("--force,-f", force, "Replace the results already in the output directory");
 
   auto* evaluate = app.add_subcommand(
       "evaluate", "Fly each scenario's search, then check the filter against Monte Carlo trials of the truth");
@@ -229,6 +249,7 @@ int run_command(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember(castaway::planner_names()));
   evaluate->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
+  evaluate->add_flag("--force,-f", force, "Replace the results already in the output directory");
 
   auto* compare = app.add_subcommand(
       "compare", "Fly several planners on several scenarios, check each with Monte Carlo trials, tabulate");
@@ -252,6 +273,7 @@ int run_command(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--out,-o", compare_out, "Output directory");
   compare->add_flag("--quiet,-q", quiet, "No progress or table on the terminal");
+  compare->add_flag("--force,-f", force, "Replace the results already in the output directory");
 
   auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
@@ -275,6 +297,14 @@ int run_command(int argc, char** argv) {
     std::cerr << "castaway: error: " << e.what() << '\n';
     return 2;
   }
+  if (evaluate->parsed() || compare->parsed()) {
+    try {
+      castaway::check_output_directory(evaluate->parsed() ? evaluate_out : compare_out, force);
+    } catch (const castaway::OutputExists& e) {
+      std::cerr << "castaway: error: " << e.what() << '\n';
+      return 2;
+    }
+  }
   if (evaluate->parsed()) {
     if (!evaluate_planners.empty()) {
       std::vector<castaway::Scenario> flown;
@@ -295,24 +325,44 @@ int run_command(int argc, char** argv) {
   const bool several = scenarios.size() > 1;
   if (out_dir.empty()) out_dir = several ? "out" : "out/" + scenarios.front().name;
 
+  auto directory_of = [&](std::size_t k) {
+    return several ? std::filesystem::path(out_dir) / scenarios[k].name : std::filesystem::path(out_dir);
+  };
+  try {
+    for (std::size_t k = 0; k < scenarios.size(); ++k) castaway::check_output_directory(directory_of(k), force);
+    if (several && !force && std::filesystem::exists(std::filesystem::path(out_dir) / "pod_comparison.png"))
+      throw castaway::OutputExists(out_dir + ": holds earlier results; choose another --out or pass --force");
+  } catch (const castaway::OutputExists& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 2;
+  }
+  install_stop_handlers();
+  bool interrupted = false;
   try {
     std::vector<castaway::MissionResult> results;
     for (const auto& scenario : scenarios) {
+      if (stop_requested) break;
       ProgressPrinter progress(!quiet);
       if (!quiet) std::cerr << "castaway: running " << scenario.name << " (" << scenario.source << ")\n";
-      results.push_back(castaway::run_scenario(scenario, std::ref(progress)));
+      results.push_back(castaway::run_scenario(scenario, std::ref(progress), &stop_requested));
+      interrupted = interrupted || results.back().interrupted;
     }
+    scenarios.resize(results.size());  // an interrupt may leave scenarios not flown
     std::vector<std::pair<std::string, const castaway::MissionResult*>> runs;
     for (std::size_t k = 0; k < scenarios.size(); ++k) {
-      const auto dir = several ? std::filesystem::path(out_dir) / scenarios[k].name : std::filesystem::path(out_dir);
+      const auto dir = directory_of(k);
       castaway::write_mission_outputs(dir, scenarios[k], results[k]);
       runs.emplace_back(scenarios[k].name, &results[k]);
       if (!quiet) std::cout << castaway::brief_report(scenarios[k], results[k]) << "outputs    " << dir.string() << "/\n";
     }
-    if (several) {
+    if (several && !results.empty()) {
       castaway::draw_pod_comparison(std::filesystem::path(out_dir) / "pod_comparison.png", runs,
                                     std::to_string(runs.size()) + " searches compared");
       if (!quiet) std::cout << "comparison " << out_dir << "/pod_comparison.png\n";
+    }
+    if (interrupted) {
+      std::cerr << "castaway: interrupted: partial results written, marked \"interrupted\": true\n";
+      return 130;
     }
   } catch (const castaway::ScenarioError& e) {
     std::cerr << "castaway: error: " << e.what() << '\n';

@@ -1,6 +1,7 @@
 #pragma once
 //! A whole search: plan, move, predict, scan, record — the data flow of the design guide.
 
+#include <atomic>
 #include <functional>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct MissionOptions {
   double dt = 1.0;                    //!< scan period [s]
   std::vector<double> snapshot_times; //!< times at which to keep a copy of the belief [s]
   std::function<void(const MissionProgress&)> progress;  //!< called after every step if set
+  //! When set and raised (e.g. by a signal handler), the mission stops before its next scan and
+  //! planners return their best plan so far; the result is marked `interrupted`.
+  const std::atomic<bool>* stop = nullptr;
   void validate() const;
 };
 
@@ -41,6 +45,7 @@ struct MissionResult {
   double planning_seconds = 0.0;
   double filter_seconds = 0.0;
   double wall_seconds = 0.0;
+  bool interrupted = false;           //!< stopped on request before the planned duration
   [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 //! Planners: choose the turn-rate commands of the next steps, Eq. (12).
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -47,6 +48,9 @@ struct PlanningProblem {
   int steps_remaining = 0;              //!< scans left in the mission
   //! Commands of the previous plan not yet executed, for warm starts (may be empty).
   std::vector<double> previous_plan;
+  //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
+  const std::atomic<bool>* stop = nullptr;
+  [[nodiscard]] bool stop_requested() const { return stop != nullptr && stop->load(std::memory_order_relaxed); }
 };
 
 class Planner {

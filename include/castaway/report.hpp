@@ -2,6 +2,7 @@
 //! Mission outputs: JSON summary, CSV trajectory, PNG figures.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,7 +40,18 @@ void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& 
 [[nodiscard]] nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& evaluation,
                                              const TrialOptions& options);
 
-//! Writes summary.json, trajectory.csv and the figures into `dir` (created if missing).
+//! An output directory that holds files and may not be replaced (no --force).
+class OutputExists : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+//! Throws OutputExists if `dir` exists and is not empty, unless `force`.
+void check_output_directory(const std::filesystem::path& dir, bool force);
+
+//! Writes summary.json, trajectory.csv and the figures into `dir`. Everything is written into a
+//! staging folder beside it first and moved into place at the end, so an existing `dir` is either
+//! left as it was or replaced whole, never half-overwritten.
 void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario,
                            const MissionResult& result);
 

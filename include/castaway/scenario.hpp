@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -137,8 +138,9 @@ struct PreparedScenario {
 //! sector; parallel_track; lawnmower; random_walk. Throws std::invalid_argument for another name.
 [[nodiscard]] Scenario with_named_planner(const Scenario& scenario, const std::string& name);
 
-//! Runs the scenario's mission.
+//! Runs the scenario's mission; `stop`, when raised, ends it early (MissionOptions::stop).
 [[nodiscard]] MissionResult run_scenario(const Scenario& scenario,
-                                         std::function<void(const MissionProgress&)> progress = {});
+                                         std::function<void(const MissionProgress&)> progress = {},
+                                         const std::atomic<bool>* stop = nullptr);
 
 }  // namespace castaway
