@@ -1,6 +1,6 @@
 # castaway — one-command entry points for a Debian 12 machine.
 #   make demo    install what is missing, build, run the paper's scenario (outputs in out/)
-#   make test    install what is missing, build, run the whole test suite
+#   make test    install what is missing, build, run the whole test suite (also under ASan/UBSan)
 #   make bench   install what is missing, build, run the Google Benchmark programs
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
@@ -11,7 +11,7 @@ PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev 
             libbenchmark-dev libopenmpi-dev openmpi-bin
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test unit-test sanitize bench clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -29,11 +29,24 @@ build: configure
 demo: build
 	$(BUILD)/castaway run --force --out out/paper-static-greedy
 
-test: build
+# The whole suite: the Release build, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
+test: unit-test sanitize
+
+unit-test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+SANITIZE_BUILD ?= build-sanitize
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCASTAWAY_WITH_MPI=OFF \
+	  -DCASTAWAY_BUILD_BENCHMARKS=OFF \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD)/bench/castaway_bench
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) out

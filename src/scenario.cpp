@@ -468,7 +468,12 @@ Grid parse_grid(const Reader& reader, const Located& at) {
 
   Grid grid;
   if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v, kPositive);
-  const std::string too_many = "must have at most " + format_number(kMaxGridCells) + " cells";
+  const std::string too_many = "must have at most " + format_number(kMaxGridCells) + " cells (800 MB a belief)";
+  // A search keeps several beliefs (filter, planner copies, snapshots): say what this grid would need.
+  auto memory = [](double cells) {
+    return ": at 8 bytes a cell one belief alone would take " + format_number(std::round(cells * 8.0 / 1e9 * 10.0) / 10.0) +
+           " GB";
+  };
   if (centred.value_or(false)) {
     std::array<double, 2> center{0.0, 0.0};
     const Grid paper;  // the default extent, 4 km x 4 km, whatever the cell size
@@ -479,7 +484,7 @@ Grid parse_grid(const Reader& reader, const Located& at) {
     if (const auto* v = map.get("height")) height = reader.number(*v, kPositive);
     const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
     if (!(cells <= kMaxGridCells)) {
-      reader.fail(at.key_line, at.key, too_many + " (got about " + format_number(cells) + ")");
+      reader.fail(at.key_line, at.key, too_many + " (got about " + format_number(cells) + memory(cells) + ")");
     }
     grid = Grid::centered(center[0], center[1], width, height, grid.cell_size);
   } else {
@@ -489,7 +494,7 @@ Grid parse_grid(const Reader& reader, const Located& at) {
     if (const auto* v = map.get("rows")) grid.ny = reader.integer(*v, 1);
     const double cells = static_cast<double>(grid.nx) * grid.ny;
     if (cells > kMaxGridCells) {
-      reader.fail(at.key_line, at.key, too_many + " (got " + format_number(cells) + ")");
+      reader.fail(at.key_line, at.key, too_many + " (got " + format_number(cells) + memory(cells) + ")");
     }
     if (!std::isfinite(grid.x_max()) || !std::isfinite(grid.y_max())) {
       reader.fail(at.key_line, at.key, "must have finite edges");

@@ -998,3 +998,14 @@ TEST(ScenarioExamples, PaperDriftingTarget) {
 
 }  // namespace
 }  // namespace castaway
+
+TEST(ScenarioGrid, ATooLargeGridIsRefusedWithItsMemoryEstimate) {
+  try {
+    (void)castaway::parse_scenario("grid:\n  columns: 100000\n  rows: 100000\n", "big.yaml");
+    FAIL() << "a 1e10-cell grid was accepted";
+  } catch (const castaway::ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("big.yaml:1"), std::string::npos) << what;
+    EXPECT_NE(what.find("80 GB"), std::string::npos) << what;  // 1e10 cells × 8 bytes
+  }
+}
