@@ -37,8 +37,14 @@ BENCHMARK(BM_DetectedMassOneScan);
 static void BM_GreedyStep(benchmark::State& state) {
   const auto& s = paper();
   GreedyPlanner greedy;
-  const PlanningProblem problem{s.prepared.prior, *s.prepared.motion, *s.prepared.detection, s.scenario.vehicle,
-                                s.scenario.start, s.scenario.dt,     300,                   {}};
+  const PlanningProblem problem{s.prepared.prior,
+                                *s.prepared.motion,
+                                *s.prepared.detection,
+                                s.scenario.vehicle,
+                                s.scenario.start,
+                                s.scenario.dt,
+                                300,
+                                {}};
   int evaluations = 0;
   for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
   state.counters["evaluations"] = evaluations;
@@ -62,8 +68,14 @@ BENCHMARK(BM_GreedyMission300s)->Unit(benchmark::kMillisecond);
 
 static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   const auto& s = paper();
-  const PlanningProblem problem{s.prepared.prior, *s.prepared.motion, *s.prepared.detection, s.scenario.vehicle,
-                                s.scenario.start, s.scenario.dt,     120,                   {}};
+  const PlanningProblem problem{s.prepared.prior,
+                                *s.prepared.motion,
+                                *s.prepared.detection,
+                                s.scenario.vehicle,
+                                s.scenario.start,
+                                s.scenario.dt,
+                                120,
+                                {}};
   double utility = 0.0;
   int evaluations = 0;
   for (auto _ : state) {
@@ -83,16 +95,20 @@ static void BM_EvaluationTrialsGreedyStatic(benchmark::State& state) {
   GreedyPlanner greedy;
   MissionOptions o;
   o.duration = 300.0;
-  const auto mission = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection, s.scenario.vehicle,
-                                   s.scenario.start, greedy, o);
+  const auto mission = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection,
+                                   s.scenario.vehicle, s.scenario.start, greedy, o);
   TrialOptions t;
   t.trials = static_cast<int>(state.range(0));
   t.threads = 1;
-  for (auto _ : state) benchmark::DoNotOptimize(evaluate_mission(s.prepared.prior, *s.prepared.motion,
-                                                                 *s.prepared.detection, mission, 1.0, t));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        evaluate_mission(s.prepared.prior, *s.prepared.motion, *s.prepared.detection, mission, 1.0, t));
   state.SetItemsProcessed(state.iterations() * state.range(0));  // trials per second
 }
-BENCHMARK(BM_EvaluationTrialsGreedyStatic)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();  // trials run on a worker thread
+BENCHMARK(BM_EvaluationTrialsGreedyStatic)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();  // trials run on a worker thread
 
 // The paper's drifting target, whole 300 s missions (examples/paper-drift-*.yaml).
 static void drifting_mission(benchmark::State& state, const char* file) {
@@ -101,7 +117,9 @@ static void drifting_mission(benchmark::State& state, const char* file) {
   for (auto _ : state) pod = run_scenario(s).steps.back().cumulative_pod;
   state.counters["P300"] = pod;
 }
-static void BM_DriftingGreedy300s(benchmark::State& state) { drifting_mission(state, "paper-drift-greedy.yaml"); }
+static void BM_DriftingGreedy300s(benchmark::State& state) {
+  drifting_mission(state, "paper-drift-greedy.yaml");
+}
 static void BM_DriftingRecedingHorizon300s(benchmark::State& state) {
   drifting_mission(state, "paper-drift-receding.yaml");
 }

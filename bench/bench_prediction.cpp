@@ -17,7 +17,8 @@ namespace {
 DisplacementKernel paper_step_kernel(double cell_size, bool follow) {
   WindDrift d;
   d.direction_sd = 10.0 * std::numbers::pi / 180.0;
-  return wind_drift_kernel(d, 1.0, cell_size, kKernelTruncation, follow ? d.mean_velocity() : std::array<double, 2>{});
+  return wind_drift_kernel(d, 1.0, cell_size, kKernelTruncation,
+                           follow ? d.mean_velocity() : std::array<double, 2>{});
 }
 
 Belief belief_on(int n) {
@@ -43,11 +44,19 @@ void run(benchmark::State& state, ConvolutionMethod method, const DisplacementKe
 }  // namespace
 
 // The moving-frame step kernel (5 × 5 on 25 m cells): what every drifting prediction uses.
-static void BM_PredictFollowingDirect(benchmark::State& s) { run(s, ConvolutionMethod::direct, paper_step_kernel(25.0, true)); }
-static void BM_PredictFollowingFft(benchmark::State& s) { run(s, ConvolutionMethod::fft, paper_step_kernel(25.0, true)); }
+static void BM_PredictFollowingDirect(benchmark::State& s) {
+  run(s, ConvolutionMethod::direct, paper_step_kernel(25.0, true));
+}
+static void BM_PredictFollowingFft(benchmark::State& s) {
+  run(s, ConvolutionMethod::fft, paper_step_kernel(25.0, true));
+}
 // The same drift over a fixed grid: the kernel carries the mean motion too (3 × 3 larger).
-static void BM_PredictFixedDirect(benchmark::State& s) { run(s, ConvolutionMethod::direct, paper_step_kernel(25.0, false)); }
-static void BM_PredictFixedFft(benchmark::State& s) { run(s, ConvolutionMethod::fft, paper_step_kernel(25.0, false)); }
+static void BM_PredictFixedDirect(benchmark::State& s) {
+  run(s, ConvolutionMethod::direct, paper_step_kernel(25.0, false));
+}
+static void BM_PredictFixedFft(benchmark::State& s) {
+  run(s, ConvolutionMethod::fft, paper_step_kernel(25.0, false));
+}
 // Ten steps at once (the kernel convolved with itself ten times): a large kernel, FFT territory.
 static void BM_PredictTenStepsDirect(benchmark::State& s) {
   run(s, ConvolutionMethod::direct, repeated(paper_step_kernel(25.0, false), 10));

@@ -12,8 +12,7 @@ Belief::Belief(Grid grid, std::vector<double> cell_mass, double outside_mass)
     : grid_(grid), mass_(std::move(cell_mass)), outside_mass_(outside_mass) {
   if (mass_.size() != grid_.cell_count())
     throw std::invalid_argument("Belief: cell_mass has " + std::to_string(mass_.size()) +
-                                " values but the grid has " + std::to_string(grid_.cell_count()) +
-                                " cells");
+                                " values but the grid has " + std::to_string(grid_.cell_count()) + " cells");
 }
 
 double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }

@@ -31,14 +31,16 @@ std::vector<Scenario> randomized_scenarios(const Scenario& base, int count, std:
     s.start.x = std::clamp(mx + r * std::cos(a), g.x_min + margin, g.x_max() - margin);
     s.start.y = std::clamp(my + r * std::sin(a), g.y_min + margin, g.y_max() - margin);
     s.start.heading = std::numbers::pi * (2.0 * unit(rng) - 1.0);
-    if (auto* w = std::get_if<WindDrift>(&s.motion.model)) w->direction_mean = std::numbers::pi * (2.0 * unit(rng) - 1.0);
+    if (auto* w = std::get_if<WindDrift>(&s.motion.model))
+      w->direction_mean = std::numbers::pi * (2.0 * unit(rng) - 1.0);
     out.push_back(std::move(s));
   }
   return out;
 }
 
 std::vector<ComparisonRow> compare_planners(const std::vector<Scenario>& scenarios,
-                                            const std::vector<std::string>& planners, const TrialOptions& trials,
+                                            const std::vector<std::string>& planners,
+                                            const TrialOptions& trials,
                                             const std::function<void(const std::string&)>& progress) {
   std::vector<ComparisonRow> rows;
   for (const auto& base : scenarios)

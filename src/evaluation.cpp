@@ -39,15 +39,16 @@ std::vector<double> cumulative(const std::vector<double>& w) {
 
 std::size_t draw(const std::vector<double>& cum, std::mt19937_64& rng) {
   const double u = std::uniform_real_distribution<double>(0.0, cum.back())(rng);
-  return std::min<std::size_t>(static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()),
-                               cum.size() - 1);
+  return std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()), cum.size() - 1);
 }
 
 }  // namespace
 
 void TrialOptions::validate() const {
   if (trials < 1) throw std::invalid_argument("trials: must be an integer >= 1");
-  if (threads < 0) throw std::invalid_argument("threads: must be an integer >= 0 (0 = every hardware thread)");
+  if (threads < 0)
+    throw std::invalid_argument("threads: must be an integer >= 0 (0 = every hardware thread)");
   if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence: must be in (0, 1)");
   if (partition_count < 1 || partition_index < 0 || partition_index >= partition_count)
     throw std::invalid_argument("partition_index: must be in [0, partition_count)");
@@ -91,8 +92,8 @@ void summarize(Evaluation& e, const MissionResult& mission, double dt, double co
   }
   const double n = std::max(1, e.trials);
   e.restricted_mttd_empirical = restricted / n;
-  e.restricted_mttd_standard_error =
-      std::sqrt(std::max(0.0, restricted_sq / n - e.restricted_mttd_empirical * e.restricted_mttd_empirical) / n);
+  e.restricted_mttd_standard_error = std::sqrt(
+      std::max(0.0, restricted_sq / n - e.restricted_mttd_empirical * e.restricted_mttd_empirical) / n);
   const double z = normal_quantile(0.5 + 0.5 * confidence);
   int cumulative_found = 0;
   for (int k = 1; k <= steps; ++k) {
@@ -120,7 +121,8 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
   const Grid g0 = prior.grid();
   const DisplacementKernel* kernel = motion.is_stationary() ? nullptr : motion.step_kernel(dt, g0.cell_size);
   if (!motion.is_stationary() && !kernel)
-    throw std::invalid_argument("evaluate: the motion model '" + motion.name() + "' has no step kernel to sample");
+    throw std::invalid_argument("evaluate: the motion model '" + motion.name() +
+                                "' has no step kernel to sample");
   const auto frame = motion.frame_velocity();
   const int steps = static_cast<int>(mission.steps.size());
 
@@ -145,7 +147,8 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
         const std::size_t o = draw(kernel_cum, rng);
         i += static_cast<int>(o % kernel->width()) - kernel->radius_x();
         j += static_cast<int>(o / kernel->width()) - kernel->radius_y();
-        if (i < 0 || j < 0 || i >= g0.nx || j >= g0.ny) return;  // carried off the grid: lost, as in the filter
+        if (i < 0 || j < 0 || i >= g0.nx || j >= g0.ny)
+          return;  // carried off the grid: lost, as in the filter
       }
       // The grid at scan k has moved k · frame · dt with the mean drift.
       const double x = g0.center_x(i) + frame[0] * dt * k, y = g0.center_y(j) + frame[1] * dt * k;
@@ -157,7 +160,8 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
       }
     }
   };
-  const int threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {

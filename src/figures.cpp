@@ -664,8 +664,8 @@ void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& 
   cairo_t* cr = canvas.cr();
   draw_title(cr, canvas.width(), title,
              std::to_string(e.trials) + " Monte Carlo trials against the filter's prediction");
-  const Axes ax(snapped({84.0, 74.0, canvas.width() - 84.0 - 28.0, canvas.height() - 74.0 - 62.0}), 0.0, t_end,
-                0.0, 1.0);
+  const Axes ax(snapped({84.0, 74.0, canvas.width() - 84.0 - 28.0, canvas.height() - 74.0 - 62.0}), 0.0,
+                t_end, 0.0, 1.0);
   const Ticks xt = nice_ticks(ax.x_lo, ax.x_hi, 10), yt = nice_ticks(0.0, 1.0, 5);
   draw_gridlines(cr, ax, xt, yt);
   // The empirical band, filled.

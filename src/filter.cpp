@@ -10,7 +10,8 @@ namespace castaway {
 SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
                            std::shared_ptr<const DetectionTable> detection)
     : belief_(std::move(prior)), motion_(std::move(motion)), detection_(std::move(detection)) {
-  if (!motion_ || !detection_) throw std::invalid_argument("SearchFilter: motion and detection models are required");
+  if (!motion_ || !detection_)
+    throw std::invalid_argument("SearchFilter: motion and detection models are required");
   belief_.normalize();
 }
 
@@ -34,7 +35,7 @@ StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
   rec.first_detection = q_prev * detected;  // Eq. (8)
   if (q > 0.0) {
     log_q_ += std::log1p(-detected);  // Eq. (6), in log space
-    belief_.normalize();             // Eq. (2)–(3): K = 1 / q_k
+    belief_.normalize();              // Eq. (2)–(3): K = 1 / q_k
   } else {
     // Certain detection: no target can remain undetected. The conditional belief is undefined;
     // the (zero) masses are kept and Q_k becomes exactly zero.
@@ -67,7 +68,8 @@ MeanTimeToDetection mean_time_to_detection(std::span<const StepRecord> steps, do
   const auto& last = steps.back();
   m.undetected = std::exp(last.log_no_detection);
   m.lower_bound = m.within_search + m.undetected * (last.time + dt);
-  const std::size_t n = std::min<std::size_t>(steps.size(), static_cast<std::size_t>(std::max(1, tail_window)));
+  const std::size_t n =
+      std::min<std::size_t>(steps.size(), static_cast<std::size_t>(std::max(1, tail_window)));
   double h = 0.0;
   for (std::size_t k = steps.size() - n; k < steps.size(); ++k) h += 1.0 - steps[k].no_detection;
   m.tail_hazard = h / static_cast<double>(n);

@@ -1,13 +1,13 @@
 #include "castaway/kernel.hpp"
 
-#include "quadrature.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "quadrature.hpp"
 
 namespace castaway {
 namespace {
@@ -90,7 +90,8 @@ void WindDrift::validate() const {
     throw std::invalid_argument("target.speed_shape_b: must be a finite number > 0");
   if (!(max_wind_speed > 0.0) || !finite(max_wind_speed))
     throw std::invalid_argument("target.max_wind_speed: must be a finite number > 0 [m/s]");
-  if (!(leeway > 0.0) || !finite(leeway)) throw std::invalid_argument("target.leeway: must be a finite number > 0");
+  if (!(leeway > 0.0) || !finite(leeway))
+    throw std::invalid_argument("target.leeway: must be a finite number > 0");
 }
 
 std::array<double, 2> WindDrift::mean_velocity() const {
@@ -155,7 +156,8 @@ DisplacementKernel DisplacementKernel::truncated(double threshold) const {
   std::vector<double> w(static_cast<std::size_t>(2 * rx + 1) * (2 * ry + 1), 0.0);
   for (int dj = -ry; dj <= ry; ++dj)
     for (int di = -rx; di <= rx; ++di)
-      if (weight(di, dj) >= threshold) w[static_cast<std::size_t>(dj + ry) * (2 * rx + 1) + (di + rx)] = weight(di, dj) / kept;
+      if (weight(di, dj) >= threshold)
+        w[static_cast<std::size_t>(dj + ry) * (2 * rx + 1) + (di + rx)] = weight(di, dj) / kept;
   return DisplacementKernel(rx, ry, std::move(w), truncated_ + (1.0 - kept));
 }
 
@@ -185,11 +187,13 @@ std::array<double, 3> DisplacementKernel::covariance() const {
 DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_size, double truncation,
                                      std::array<double, 2> frame_velocity) {
   d.validate();
-  if (!(dt > 0.0) || !(cell_size > 0.0)) throw std::invalid_argument("wind_drift_kernel: dt and cell_size must be > 0");
+  if (!(dt > 0.0) || !(cell_size > 0.0))
+    throw std::invalid_argument("wind_drift_kernel: dt and cell_size must be > 0");
   const double reach = d.leeway * d.max_wind_speed * dt / cell_size;  // longest displacement [cells]
   const int speed_panels = std::clamp(static_cast<int>(std::ceil(2.0 * reach)) + 8, 8, 400);
   const double arc = reach * 16.0 * d.direction_sd;
-  const int direction_panels = d.direction_sd == 0.0 ? 0 : std::clamp(static_cast<int>(std::ceil(2.0 * arc)) + 8, 8, 400);
+  const int direction_panels =
+      d.direction_sd == 0.0 ? 0 : std::clamp(static_cast<int>(std::ceil(2.0 * arc)) + 8, 8, 400);
   const double a = d.speed_shape_a, b = d.speed_shape_b;
   const double log_norm = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b);
   std::vector<std::pair<double, double>> directions;
@@ -210,8 +214,9 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
   return deposit.finish(truncation);
 }
 
-DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity, std::array<double, 3> diffusion,
-                                                double dt, double cell_size, double truncation) {
+DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
+                                                std::array<double, 3> diffusion, double dt, double cell_size,
+                                                double truncation) {
   if (!(dt > 0.0) || !(cell_size > 0.0))
     throw std::invalid_argument("gaussian_displacement_kernel: dt and cell_size must be > 0");
   const auto [dxx, dxy, dyy] = diffusion;
@@ -244,7 +249,8 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity, 
     for (const auto& [j, v] : wy) ry = std::max(ry, std::abs(j));
     std::vector<double> weights(static_cast<std::size_t>(2 * rx + 1) * (2 * ry + 1), 0.0);
     for (const auto& [j, vy] : wy)
-      for (const auto& [i, vx] : wx) weights[static_cast<std::size_t>(j + ry) * (2 * rx + 1) + (i + rx)] = vx * vy;
+      for (const auto& [i, vx] : wx)
+        weights[static_cast<std::size_t>(j + ry) * (2 * rx + 1) + (i + rx)] = vx * vy;
     return DisplacementKernel(rx, ry, std::move(weights), lost_x + lost_y);
   }
   // Correlated: quadrature along the principal axes.

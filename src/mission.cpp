@@ -8,10 +8,13 @@
 namespace castaway {
 
 void MissionOptions::validate() const {
-  if (!(duration > 0.0) || !std::isfinite(duration)) throw std::invalid_argument("mission.duration: must be a finite number > 0 [s]");
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("mission.dt: must be a finite number > 0 [s]");
+  if (!(duration > 0.0) || !std::isfinite(duration))
+    throw std::invalid_argument("mission.duration: must be a finite number > 0 [s]");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("mission.dt: must be a finite number > 0 [s]");
   for (double t : snapshot_times)
-    if (!(t > 0.0) || !(t <= duration)) throw std::invalid_argument("mission.snapshot_times: each must lie in (0, duration]");
+    if (!(t > 0.0) || !(t <= duration))
+      throw std::invalid_argument("mission.snapshot_times: each must lie in (0, duration]");
 }
 
 double MissionResult::cumulative_pod_at(double time) const {
@@ -52,11 +55,13 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
       break;
     }
     if (next_command >= plan.size() || executed_since_plan >= planner.replan_period()) {
-      std::vector<double> remaining(plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
-      PlanningProblem problem{filter.belief(), filter.motion(), filter.detection(), vehicle, pose,
+      std::vector<double> remaining(
+          plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
+      PlanningProblem problem{filter.belief(), filter.motion(),     filter.detection(),   vehicle,     pose,
                               options.dt,      total_steps - k + 1, std::move(remaining), options.stop};
       Plan p = planner.plan(problem);
-      if (p.turn_rates.empty()) throw std::logic_error("planner " + planner.name() + " returned an empty plan");
+      if (p.turn_rates.empty())
+        throw std::logic_error("planner " + planner.name() + " returned an empty plan");
       ++result.plans;
       result.evaluations += p.evaluations;
       result.planning_seconds += p.compute_seconds;

@@ -9,8 +9,8 @@ std::string to_string(Objective objective) {
 }
 
 RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
-                       const VehicleParameters& vehicle, const Pose& start, std::span<const double> turn_rates,
-                       double dt, RolloutWorkspace& workspace) {
+                       const VehicleParameters& vehicle, const Pose& start,
+                       std::span<const double> turn_rates, double dt, RolloutWorkspace& workspace) {
   if (motion.is_stationary() || !motion.step_kernel(dt, belief.grid().cell_size)) {
     // The copy is held unnormalised: after each scan it is the joint mass "target here and not
     // yet detected", so the mass a scan removes is exactly p_i (relative to Q_k), Eq. (8).
@@ -39,8 +39,14 @@ RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, const De
 RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                              const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
                              double kernel_threshold)
-    : belief_(belief), motion_(motion), detection_(detection), vehicle_(vehicle), start_(start), dt_(dt),
-      horizon_(horizon), total_(belief.total_mass()) {
+    : belief_(belief),
+      motion_(motion),
+      detection_(detection),
+      vehicle_(vehicle),
+      start_(start),
+      dt_(dt),
+      horizon_(horizon),
+      total_(belief.total_mass()) {
   if (motion.is_stationary()) return;
   kernel_ = motion.step_kernel(dt, belief.grid().cell_size);
   if (!kernel_) return;

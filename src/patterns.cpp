@@ -17,10 +17,14 @@ Point operator+(const Point& a, const Point& b) { return {a[0] + b[0], a[1] + b[
 
 std::string to_string(Pattern pattern) {
   switch (pattern) {
-    case Pattern::expanding_square: return "expanding_square";
-    case Pattern::sector: return "sector";
-    case Pattern::parallel_track: return "parallel_track";
-    case Pattern::lawnmower: return "lawnmower";
+    case Pattern::expanding_square:
+      return "expanding_square";
+    case Pattern::sector:
+      return "sector";
+    case Pattern::parallel_track:
+      return "parallel_track";
+    case Pattern::lawnmower:
+      return "lawnmower";
   }
   return "unknown";
 }
@@ -51,12 +55,15 @@ double sweep_width(const DetectionTable& detection, double speed, double dt) {
 }
 
 void PatternOptions::validate() const {
-  if (!std::isfinite(datum[0]) || !std::isfinite(datum[1])) throw std::invalid_argument("pattern.datum: must be finite [m]");
+  if (!std::isfinite(datum[0]) || !std::isfinite(datum[1]))
+    throw std::invalid_argument("pattern.datum: must be finite [m]");
   if (!std::isfinite(orientation)) throw std::invalid_argument("pattern.orientation: must be finite");
   if (!(track_spacing >= 0.0) || !std::isfinite(track_spacing))
-    throw std::invalid_argument("pattern.track_spacing: must be a finite number >= 0 (0 = the sweep width) [m]");
+    throw std::invalid_argument(
+        "pattern.track_spacing: must be a finite number >= 0 (0 = the sweep width) [m]");
   if (!(sector_radius >= 0.0) || !std::isfinite(sector_radius))
-    throw std::invalid_argument("pattern.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) [m]");
+    throw std::invalid_argument(
+        "pattern.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) [m]");
   if (!(half_extent[0] > 0.0) || !(half_extent[1] > 0.0))
     throw std::invalid_argument("pattern.half_extent: must be > 0 along and across the tracks [m]");
 }
@@ -132,7 +139,8 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
   }
-  const auto frame = options_.follow_drift ? problem.motion.frame_velocity() : std::array<double, 2>{0.0, 0.0};
+  const auto frame =
+      options_.follow_drift ? problem.motion.frame_velocity() : std::array<double, 2>{0.0, 0.0};
   const double u_max = problem.vehicle.max_turn_rate;
   const double turn_radius = problem.vehicle.speed / u_max;
   const Pose& pose = problem.pose;

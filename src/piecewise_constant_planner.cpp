@@ -1,11 +1,10 @@
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <nlopt.hpp>
 #include <numeric>
 #include <random>
-
-#include <nlopt.hpp>
 
 #include "castaway/planner.hpp"
 
@@ -20,7 +19,10 @@ struct BudgetExhausted {};
 class PlanObjective {
  public:
   PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon)
-      : problem_(problem), options_(options), horizon_(horizon), started_(clock_type::now()),
+      : problem_(problem),
+        options_(options),
+        horizon_(horizon),
+        started_(clock_type::now()),
         engine_(problem.belief, problem.motion, problem.detection, problem.vehicle, problem.pose, problem.dt,
                 horizon, options.planning_kernel_threshold),
         controls_(horizon) {}
@@ -82,7 +84,8 @@ std::vector<double> block_means(const std::vector<double>& u, int steps_per_para
     const int begin = p * steps_per_parameter;
     const int end = std::min<int>(static_cast<int>(u.size()), begin + steps_per_parameter);
     if (begin >= end) break;
-    x[p] = std::clamp(std::accumulate(u.begin() + begin, u.begin() + end, 0.0) / (end - begin) / u_max, -1.0, 1.0);
+    x[p] = std::clamp(std::accumulate(u.begin() + begin, u.begin() + end, 0.0) / (end - begin) / u_max, -1.0,
+                      1.0);
   }
   return x;
 }
@@ -100,8 +103,8 @@ std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon)
       u.resize(horizon, u.empty() ? 0.0 : u.back());
       break;
     }
-    PlanningProblem step{belief, problem.motion, problem.detection, problem.vehicle, pose, problem.dt,
-                         horizon - i, {}};
+    PlanningProblem step{belief, problem.motion, problem.detection, problem.vehicle,
+                         pose,   problem.dt,     horizon - i,       {}};
     const double cmd = greedy.plan(step).turn_rates.front();
     u.push_back(cmd);
     pose = advance(pose, cmd, problem.vehicle.speed, problem.dt);
@@ -209,8 +212,8 @@ void cross_entropy(F& f, std::vector<double> mean, const PiecewiseConstantOption
 }
 
 template <class F>
-void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int max_evaluations,
-                 double xtol, std::uint64_t seed) {
+void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int max_evaluations, double xtol,
+                 std::uint64_t seed) {
   if (max_evaluations <= 0) return;
   const auto n = static_cast<unsigned>(x.size());
   nlopt::opt opt(algorithm, n);
@@ -251,15 +254,22 @@ int PiecewiseConstantPlanner::replan_period() const {
 
 std::string PiecewiseConstantPlanner::name() const {
   return "piecewise_constant(" + std::to_string(options_.parameters) + "x" +
-         std::to_string(options_.steps_per_parameter) + (options_.replan_period > 0 ? ", replan every " + std::to_string(options_.replan_period) : std::string()) + ")";
+         std::to_string(options_.steps_per_parameter) +
+         (options_.replan_period > 0 ? ", replan every " + std::to_string(options_.replan_period)
+                                     : std::string()) +
+         ")";
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
-  PlanningProblem problem{full_problem.belief,  full_problem.motion,
-                                planning_table(full_problem.detection, options_.planning_threshold,
-                                               planning_table_, planning_table_source_),
-                                full_problem.vehicle, full_problem.pose,       full_problem.dt,
-                                full_problem.steps_remaining, full_problem.previous_plan};
+  PlanningProblem problem{full_problem.belief,
+                          full_problem.motion,
+                          planning_table(full_problem.detection, options_.planning_threshold, planning_table_,
+                                         planning_table_source_),
+                          full_problem.vehicle,
+                          full_problem.pose,
+                          full_problem.dt,
+                          full_problem.steps_remaining,
+                          full_problem.previous_plan};
   problem.stop = full_problem.stop;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
   PlanObjective f(problem, options_, horizon);
@@ -278,10 +288,11 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   seeds.push_back(std::vector<double>(n, 0.0));
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations : 6000;
   const double xtol = options_.local_tolerance / u_max;
-  // Coarse-to-fine continuation: the global search works on the coarsest level (at most 4
-  // blocks); each finer level (about twice the blocks) refines the level above with BOBYQA, down
-  // to the full `parameters`. Rounds repeat this from fresh random starts (the first from the
-  // seeds) while the budget lasts; the best plan of all rounds is kept.
+  // Coarse-to-fine continuation: each start is refined by BOBYQA on the coarsest level (at most 4
+  // blocks), then on each finer level (about twice the blocks) from the level above, down to the
+  // full `parameters`. The starts: every seed, then `restarts + 1` rounds of a global search on the
+  // coarsest level (the first around the incumbent, the others from random points). The budget is
+  // split evenly over the starts; the best plan of all is kept.
   std::vector<int> levels{n};
   while (levels.back() > 4) levels.push_back((levels.back() + 1) / 2);
   std::reverse(levels.begin(), levels.end());
@@ -320,7 +331,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
       if (options_.global == GlobalOptimizer::cross_entropy)
         cross_entropy(coarse, coarse.best_x(), options_, global_budget, rng);
       else
-        nlopt_stage(coarse, nlopt::GN_CRS2_LM, coarse.best_x(), global_budget, xtol, options_.seed + plans_made_);
+        nlopt_stage(coarse, nlopt::GN_CRS2_LM, coarse.best_x(), global_budget, xtol,
+                    options_.seed + plans_made_);
       refine(coarse.refine(coarse.best_x()), round_end);
     }
   } catch (const BudgetExhausted&) {

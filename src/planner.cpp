@@ -11,9 +11,12 @@ std::string to_string(PlanStatus status) {
 
 std::string to_string(GlobalOptimizer optimizer) {
   switch (optimizer) {
-    case GlobalOptimizer::cross_entropy: return "cross_entropy";
-    case GlobalOptimizer::crs2: return "crs2";
-    case GlobalOptimizer::none: return "none";
+    case GlobalOptimizer::cross_entropy:
+      return "cross_entropy";
+    case GlobalOptimizer::crs2:
+      return "crs2";
+    case GlobalOptimizer::none:
+      return "none";
   }
   return "unknown";
 }
@@ -49,11 +52,13 @@ void GreedyOptions::validate() const {
 
 void PiecewiseConstantOptions::validate() const {
   if (parameters < 1) throw std::invalid_argument("planner.parameters: must be an integer >= 1");
-  if (steps_per_parameter < 1) throw std::invalid_argument("planner.steps_per_parameter: must be an integer >= 1");
+  if (steps_per_parameter < 1)
+    throw std::invalid_argument("planner.steps_per_parameter: must be an integer >= 1");
   if (replan_period < 0) throw std::invalid_argument("planner.replan_period: must be an integer >= 0");
   if (replan_period > horizon_steps())
-    throw std::invalid_argument("planner.replan_period: must not exceed the horizon (parameters × steps_per_parameter = " +
-                                std::to_string(horizon_steps()) + " steps)");
+    throw std::invalid_argument(
+        "planner.replan_period: must not exceed the horizon (parameters × steps_per_parameter = " +
+        std::to_string(horizon_steps()) + " steps)");
   if (population < 4) throw std::invalid_argument("planner.population: must be an integer >= 4");
   if (!(elite_fraction > 0.0) || !(elite_fraction < 1.0))
     throw std::invalid_argument("planner.elite_fraction: must be in (0, 1)");

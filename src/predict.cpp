@@ -83,10 +83,14 @@ void convolve_separable(Belief& belief, const DisplacementKernel& k, std::vector
 
 std::string to_string(ConvolutionMethod method) {
   switch (method) {
-    case ConvolutionMethod::automatic: return "automatic";
-    case ConvolutionMethod::direct: return "direct";
-    case ConvolutionMethod::separable: return "separable";
-    case ConvolutionMethod::fft: return "fft";
+    case ConvolutionMethod::automatic:
+      return "automatic";
+    case ConvolutionMethod::direct:
+      return "direct";
+    case ConvolutionMethod::separable:
+      return "separable";
+    case ConvolutionMethod::fft:
+      return "fft";
   }
   return "unknown";
 }
@@ -171,12 +175,15 @@ void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, Convolut
       f.set_kernel(kernel);
       std::fill(f.real, f.real + static_cast<std::size_t>(f.rows) * f.cols, 0.0);
       const auto& in = belief.cell_mass();
-      for (int j = 0; j < g.ny; ++j) std::copy_n(&in[g.index(0, j)], g.nx, f.real + static_cast<std::size_t>(j) * f.cols);
+      for (int j = 0; j < g.ny; ++j)
+        std::copy_n(&in[g.index(0, j)], g.nx, f.real + static_cast<std::size_t>(j) * f.cols);
       fftw_execute_dft_r2c(f.forward, f.real, f.spectrum);
       const double scale = 1.0 / (static_cast<double>(f.rows) * f.cols);
       for (std::size_t k = 0; k < f.complex_count(); ++k) {
-        const double re = f.spectrum[k][0] * f.kernel_spectrum[k][0] - f.spectrum[k][1] * f.kernel_spectrum[k][1];
-        const double im = f.spectrum[k][0] * f.kernel_spectrum[k][1] + f.spectrum[k][1] * f.kernel_spectrum[k][0];
+        const double re =
+            f.spectrum[k][0] * f.kernel_spectrum[k][0] - f.spectrum[k][1] * f.kernel_spectrum[k][1];
+        const double im =
+            f.spectrum[k][0] * f.kernel_spectrum[k][1] + f.spectrum[k][1] * f.kernel_spectrum[k][0];
         f.spectrum[k][0] = re * scale;
         f.spectrum[k][1] = im * scale;
       }
@@ -199,9 +206,13 @@ KernelMotion::KernelMotion(WindDrift drift, ConvolutionMethod method, bool follo
   if (follow_) frame_velocity_ = drift_.mean_velocity();
 }
 
-KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3> diffusion, ConvolutionMethod method,
-                           bool follow_drift)
-    : kind_(Kind::gaussian), velocity_(velocity), diffusion_(diffusion), method_(method), follow_(follow_drift) {
+KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3> diffusion,
+                           ConvolutionMethod method, bool follow_drift)
+    : kind_(Kind::gaussian),
+      velocity_(velocity),
+      diffusion_(diffusion),
+      method_(method),
+      follow_(follow_drift) {
   if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1]))
     throw std::invalid_argument("target.velocity: must be finite [m/s]");
   (void)gaussian_displacement_kernel(velocity, diffusion, 1.0, 1e6);  // validates the covariance
@@ -216,9 +227,9 @@ const DisplacementKernel& KernelMotion::kernel(double dt, double cell_size) cons
     it = kernels_
              .emplace(key, kind_ == Kind::wind_drift
                                ? wind_drift_kernel(drift_, dt, cell_size, kKernelTruncation, frame_velocity_)
-                               : gaussian_displacement_kernel({velocity_[0] - frame_velocity_[0],
-                                                               velocity_[1] - frame_velocity_[1]},
-                                                              diffusion_, dt, cell_size))
+                               : gaussian_displacement_kernel(
+                                     {velocity_[0] - frame_velocity_[0], velocity_[1] - frame_velocity_[1]},
+                                     diffusion_, dt, cell_size))
              .first;
   }
   return it->second;
@@ -232,7 +243,9 @@ void KernelMotion::predict(Belief& belief, double dt) const {
   convolver_->apply(belief, k, method_);
 }
 
-std::string KernelMotion::name() const { return kind_ == Kind::wind_drift ? "wind_drift" : "drift_diffusion"; }
+std::string KernelMotion::name() const {
+  return kind_ == Kind::wind_drift ? "wind_drift" : "drift_diffusion";
+}
 
 std::unique_ptr<MotionModel> KernelMotion::clone() const {
   return kind_ == Kind::wind_drift ? std::make_unique<KernelMotion>(drift_, method_, follow_)

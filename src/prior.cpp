@@ -1,12 +1,12 @@
 #include "castaway/prior.hpp"
 
-#include "quadrature.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "quadrature.hpp"
 
 namespace castaway {
 namespace {
@@ -92,8 +92,10 @@ void add_prior(const Grid& g, const Prior& prior, double weight, std::vector<dou
     for (const auto& c : mp->components) total += c.weight;
     for (const auto& c : mp->components) add_gaussian(g, c.gaussian, weight * c.weight / total, mass);
   } else if (const auto* rp = std::get_if<RectanglePrior>(&prior)) {
-    const std::vector<std::array<double, 2>> poly{
-        {rp->min[0], rp->min[1]}, {rp->max[0], rp->min[1]}, {rp->max[0], rp->max[1]}, {rp->min[0], rp->max[1]}};
+    const std::vector<std::array<double, 2>> poly{{rp->min[0], rp->min[1]},
+                                                  {rp->max[0], rp->min[1]},
+                                                  {rp->max[0], rp->max[1]},
+                                                  {rp->min[0], rp->max[1]}};
     add_polygon(g, poly, weight / polygon_area(poly), mass);
   } else {
     const auto& poly = std::get<PolygonPrior>(prior).vertices;

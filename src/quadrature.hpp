@@ -10,12 +10,12 @@
 namespace castaway::detail {
 
 //! Gauss–Legendre nodes and weights on [−1, 1], 8 points.
-inline constexpr std::array<double, 8> kGaussNodes{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                                   -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                                   0.7966664774136267,  0.9602898564975363};
-inline constexpr std::array<double, 8> kGaussWeights{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                                     0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                                     0.2223810344533745, 0.1012285362903763};
+inline constexpr std::array<double, 8> kGaussNodes{
+    -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+inline constexpr std::array<double, 8> kGaussWeights{
+    0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+    0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 
 //! Composite 8-point Gauss–Legendre rule on [a, b] with `panels` panels: (node, weight) pairs.
 inline std::vector<std::pair<double, double>> composite_gauss_rule(double a, double b, int panels) {

@@ -1,17 +1,20 @@
 #include "castaway/report.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace castaway {
 
 namespace {
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 std::string seconds_label(double t) {
   std::ostringstream s;
@@ -40,14 +43,18 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   steps["outside_mass"] = outside;
   json poses = json::array();
   for (std::size_t k = 0; k < r.poses.size(); ++k)
-    poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt}, {"x_m", r.poses[k].x}, {"y_m", r.poses[k].y},
+    poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt},
+                     {"x_m", r.poses[k].x},
+                     {"y_m", r.poses[k].y},
                      {"heading_rad", r.poses[k].heading}});
   json at = json::object();
-  for (double time : scenario.report_times) at[std::to_string(std::llround(time))] = r.cumulative_pod_at(time);
+  for (double time : scenario.report_times)
+    at[std::to_string(std::llround(time))] = r.cumulative_pod_at(time);
   json out;
   out["castaway_version"] = "0.1.0";
-  out["scenario"] = {{"name", scenario.name}, {"description", scenario.description}, {"source", scenario.source},
-                     {"yaml", scenario.text}, {"duration_s", scenario.duration}, {"dt_s", scenario.dt}};
+  out["scenario"] = {{"name", scenario.name},           {"description", scenario.description},
+                     {"source", scenario.source},       {"yaml", scenario.text},
+                     {"duration_s", scenario.duration}, {"dt_s", scenario.dt}};
   out["result"] = {
       {"cumulative_pod_at", at},
       {"final_cumulative_pod", r.steps.empty() ? 0.0 : r.steps.back().cumulative_pod},
@@ -60,8 +67,11 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
         {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}}};
   out["interrupted"] = r.interrupted;
   out["completed_steps"] = r.steps.size();
-  out["timing_s"] = {{"wall", r.wall_seconds}, {"planning", r.planning_seconds}, {"filter", r.filter_seconds},
-                     {"plans", r.plans}, {"objective_evaluations", r.evaluations}};
+  out["timing_s"] = {{"wall", r.wall_seconds},
+                     {"planning", r.planning_seconds},
+                     {"filter", r.filter_seconds},
+                     {"plans", r.plans},
+                     {"objective_evaluations", r.evaluations}};
   out["steps"] = steps;
   out["poses"] = poses;
   out["turn_rates_rad_s"] = r.turn_rates;
@@ -80,7 +90,8 @@ std::string trajectory_csv(const MissionResult& r) {
       s << ",1,0,0\n";
     } else {
       const auto& st = r.steps[k - 1];
-      s << r.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ',' << st.cumulative_pod << '\n';
+      s << r.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ','
+        << st.cumulative_pod << '\n';
     }
   }
   return s.str();
@@ -96,13 +107,19 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   s << "search     " << std::setprecision(0) << scenario.duration << " s, " << r.steps.size() << " scans\n";
   s << std::setprecision(3);
   for (double t : scenario.report_times)
-    s << "P(" << std::setprecision(0) << t << " s)" << std::string(t < 10 ? 5 : t < 100 ? 4 : 3, ' ')
+    s << "P(" << std::setprecision(0) << t << " s)"
+      << std::string(t < 10    ? 5
+                     : t < 100 ? 4
+                               : 3,
+                     ' ')
       << std::setprecision(3) << r.cumulative_pod_at(t) << '\n';
   s << std::setprecision(1);
   s << "MTTD       " << r.mttd.within_search << " s within the search; lower bound " << r.mttd.lower_bound
     << " s; estimate ";
-  if (std::isfinite(r.mttd.estimate)) s << r.mttd.estimate << " s (geometric tail)\n";
-  else s << "unbounded (no detection hazard at the end)\n";
+  if (std::isfinite(r.mttd.estimate))
+    s << r.mttd.estimate << " s (geometric tail)\n";
+  else
+    s << "unbounded (no detection hazard at the end)\n";
   s << std::setprecision(3);
   s << "wall time  " << r.wall_seconds << " s (planning " << r.planning_seconds << " s in " << r.plans
     << (r.plans == 1 ? " plan, " : " plans, ") << r.evaluations << " objective evaluations)\n";
@@ -115,8 +132,10 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
   for (double time : scenario.report_times) {
     for (std::size_t k = 0; k < e.time.size(); ++k) {
       if (e.time[k] + 1e-9 < time && k + 1 < e.time.size()) continue;
-      at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]}, {"empirical", e.empirical[k]},
-                                                {"lower", e.lower[k]}, {"upper", e.upper[k]}};
+      at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]},
+                                                {"empirical", e.empirical[k]},
+                                                {"lower", e.lower[k]},
+                                                {"upper", e.upper[k]}};
       break;
     }
   }
@@ -164,10 +183,12 @@ void check_output_directory(const std::filesystem::path& dir, bool force) {
   if (!std::filesystem::is_directory(dir, ec))
     throw OutputExists(dir.string() + ": exists and is not a directory");
   if (!std::filesystem::is_empty(dir, ec))
-    throw OutputExists(dir.string() + ": holds earlier results; choose another --out or pass --force to replace them");
+    throw OutputExists(dir.string() +
+                       ": holds earlier results; choose another --out or pass --force to replace them");
 }
 
-void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario, const MissionResult& r) {
+void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario,
+                           const MissionResult& r) {
   namespace fs = std::filesystem;
   const fs::path target = dir.has_filename() ? dir : dir.parent_path();
   fs::path staging = target;

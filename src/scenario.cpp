@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <map>
 #include <array>
 #include <charconv>
 #include <climits>
@@ -13,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -468,11 +468,12 @@ Grid parse_grid(const Reader& reader, const Located& at) {
 
   Grid grid;
   if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v, kPositive);
-  const std::string too_many = "must have at most " + format_number(kMaxGridCells) + " cells (800 MB a belief)";
+  const std::string too_many =
+      "must have at most " + format_number(kMaxGridCells) + " cells (800 MB a belief)";
   // A search keeps several beliefs (filter, planner copies, snapshots): say what this grid would need.
   auto memory = [](double cells) {
-    return ": at 8 bytes a cell one belief alone would take " + format_number(std::round(cells * 8.0 / 1e9 * 10.0) / 10.0) +
-           " GB";
+    return ": at 8 bytes a cell one belief alone would take " +
+           format_number(std::round(cells * 8.0 / 1e9 * 10.0) / 10.0) + " GB";
   };
   if (centred.value_or(false)) {
     std::array<double, 2> center{0.0, 0.0};
@@ -484,7 +485,8 @@ Grid parse_grid(const Reader& reader, const Located& at) {
     if (const auto* v = map.get("height")) height = reader.number(*v, kPositive);
     const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
     if (!(cells <= kMaxGridCells)) {
-      reader.fail(at.key_line, at.key, too_many + " (got about " + format_number(cells) + memory(cells) + ")");
+      reader.fail(at.key_line, at.key,
+                  too_many + " (got about " + format_number(cells) + memory(cells) + ")");
     }
     grid = Grid::centered(center[0], center[1], width, height, grid.cell_size);
   } else {
@@ -1270,9 +1272,9 @@ const std::string& paper_scenario_text() {
 Scenario paper_scenario() { return parse_scenario(paper_scenario_text(), "<embedded paper scenario>"); }
 
 const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"greedy",         "receding_horizon", "piecewise_constant",
-                                              "expanding_square", "sector",         "parallel_track",
-                                              "lawnmower",      "random_walk"};
+  static const std::vector<std::string> names{"greedy",           "receding_horizon", "piecewise_constant",
+                                              "expanding_square", "sector",           "parallel_track",
+                                              "lawnmower",        "random_walk"};
   return names;
 }
 
@@ -1291,7 +1293,8 @@ Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
   } else if (name == "piecewise_constant") {
     PiecewiseConstantOptions o;
     o.steps_per_parameter = static_cast<int>(std::llround(10.0 / s.dt));
-    o.parameters = std::clamp(static_cast<int>(std::ceil(s.duration / (o.steps_per_parameter * s.dt))), 1, 12);
+    o.parameters =
+        std::clamp(static_cast<int>(std::ceil(s.duration / (o.steps_per_parameter * s.dt))), 1, 12);
     s.planner.options = o;
   } else if (name == "random_walk") {
     s.planner.options = RandomWalkSpec{};

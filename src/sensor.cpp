@@ -11,7 +11,8 @@ double SensorModel::range_below(double threshold) const {
   double hi = 1.0;
   while (detection_probability(hi) >= threshold) {
     hi *= 2.0;
-    if (hi > 1e8) throw std::invalid_argument("sensor: detection likelihood does not fall below the threshold");
+    if (hi > 1e8)
+      throw std::invalid_argument("sensor: detection likelihood does not fall below the threshold");
   }
   double lo = 0.0;
   for (int it = 0; it < 200 && hi - lo > 1e-9 * hi; ++it) {
@@ -23,13 +24,15 @@ double SensorModel::range_below(double threshold) const {
 
 void RadarParameters::validate() const {
   auto positive = [](double v, const char* what) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string(what) + ": must be a finite number > 0");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string(what) + ": must be a finite number > 0");
   };
   positive(p_std, "sensor.p_std");
   if (p_std > 1.0) throw std::invalid_argument("sensor.p_std: must be <= 1");
   positive(d_std, "sensor.d_std");
   positive(altitude, "sensor.altitude");
-  if (!(alpha >= 0.0) || !std::isfinite(alpha)) throw std::invalid_argument("sensor.alpha: must be a finite number >= 0");
+  if (!(alpha >= 0.0) || !std::isfinite(alpha))
+    throw std::invalid_argument("sensor.alpha: must be a finite number >= 0");
   if (!(alpha_std >= 0.0) || !std::isfinite(alpha_std))
     throw std::invalid_argument("sensor.alpha_std: must be a finite number >= 0");
   const double p0 = RadarSensor(*this).detection_probability(0.0);
@@ -52,7 +55,8 @@ std::unique_ptr<SensorModel> RadarSensor::clone() const { return std::make_uniqu
 
 void DiscParameters::validate() const {
   if (!(p_max > 0.0) || !(p_max <= 1.0)) throw std::invalid_argument("sensor.p_max: must be in (0, 1]");
-  if (!(radius >= 0.0) || !std::isfinite(radius)) throw std::invalid_argument("sensor.radius: must be a finite number >= 0 [m]");
+  if (!(radius >= 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("sensor.radius: must be a finite number >= 0 [m]");
   if (!(edge_width > 0.0) || !std::isfinite(edge_width))
     throw std::invalid_argument("sensor.edge_width: must be a finite number > 0 [m]");
 }
@@ -131,15 +135,15 @@ DetectionTable DetectionTable::truncated(double threshold) const {
   return t;
 }
 
-double DetectionTable::detected_mass(const Grid& grid, std::span<const double> mass, double x, double y) const {
+double DetectionTable::detected_mass(const Grid& grid, std::span<const double> mass, double x,
+                                     double y) const {
   double detected = 0.0;
-  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
-    detected += mass[k] * pd;
-  });
+  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) { detected += mass[k] * pd; });
   return detected;
 }
 
-double DetectionTable::apply_no_detection(const Grid& grid, std::span<double> mass, double x, double y) const {
+double DetectionTable::apply_no_detection(const Grid& grid, std::span<double> mass, double x,
+                                          double y) const {
   double detected = 0.0;
   for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
     const double d = mass[k] * pd;

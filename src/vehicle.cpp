@@ -15,7 +15,8 @@ std::string format(double v) {
 }  // namespace
 
 void VehicleParameters::validate() const {
-  if (!(speed > 0.0) || !std::isfinite(speed)) throw std::invalid_argument("vehicle.speed: must be a finite number > 0 [m/s]");
+  if (!(speed > 0.0) || !std::isfinite(speed))
+    throw std::invalid_argument("vehicle.speed: must be a finite number > 0 [m/s]");
   if (!(max_turn_rate > 0.0) || !std::isfinite(max_turn_rate))
     throw std::invalid_argument("vehicle.max_turn_rate: must be a finite number > 0 [rad/s]");
   if (min_speed && (!(*min_speed >= 0.0) || !std::isfinite(*min_speed)))
@@ -25,9 +26,11 @@ void VehicleParameters::validate() const {
   if (min_speed && max_speed && *max_speed < *min_speed)
     throw std::invalid_argument("vehicle.max_speed: must be >= vehicle.min_speed [m/s]");
   if (min_speed && speed < *min_speed)
-    throw std::invalid_argument("vehicle.speed: must be >= vehicle.min_speed (" + format(*min_speed) + " m/s)");
+    throw std::invalid_argument("vehicle.speed: must be >= vehicle.min_speed (" + format(*min_speed) +
+                                " m/s)");
   if (max_speed && speed > *max_speed)
-    throw std::invalid_argument("vehicle.speed: must be <= vehicle.max_speed (" + format(*max_speed) + " m/s)");
+    throw std::invalid_argument("vehicle.speed: must be <= vehicle.max_speed (" + format(*max_speed) +
+                                " m/s)");
 }
 
 Pose advance(const Pose& pose, double turn_rate, double speed, double dt) {

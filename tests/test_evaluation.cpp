@@ -29,23 +29,28 @@ Flown fly(const std::string& example) {
 void expect_filter_tells_the_truth(const Flown& f) {
   TrialOptions t;
   t.trials = 10000;
-  const Evaluation e = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission,
-                                        f.scenario.dt, t);
+  const Evaluation e = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection,
+                                        f.mission, f.scenario.dt, t);
   ASSERT_EQ(e.time.size(), f.mission.steps.size());
   // 300 correlated comparisons: 4.5 binomial standard errors leaves a false alarm below 1e-3.
   EXPECT_LT(e.largest_z(), 4.5);
   // The 95 % Wilson band holds the prediction at the end of the search.
   EXPECT_GE(e.predicted.back(), e.lower.back() - 1e-3);
   EXPECT_LE(e.predicted.back(), e.upper.back() + 1e-3);
-  EXPECT_NEAR(e.restricted_mttd_empirical, e.restricted_mttd_predicted, 4.5 * e.restricted_mttd_standard_error);
+  EXPECT_NEAR(e.restricted_mttd_empirical, e.restricted_mttd_predicted,
+              4.5 * e.restricted_mttd_standard_error);
   EXPECT_GT(e.detected, 5000);
 }
 
 }  // namespace
 
-TEST(Evaluation, StaticPaperScenarioAgreesWithTheFilter) { expect_filter_tells_the_truth(fly("paper-static-greedy.yaml")); }
+TEST(Evaluation, StaticPaperScenarioAgreesWithTheFilter) {
+  expect_filter_tells_the_truth(fly("paper-static-greedy.yaml"));
+}
 
-TEST(Evaluation, DriftingPaperScenarioAgreesWithTheFilter) { expect_filter_tells_the_truth(fly("paper-drift-greedy.yaml")); }
+TEST(Evaluation, DriftingPaperScenarioAgreesWithTheFilter) {
+  expect_filter_tells_the_truth(fly("paper-drift-greedy.yaml"));
+}
 
 TEST(Evaluation, ResultsDoNotDependOnTheThreadCount) {
   const Flown f = fly("paper-drift-greedy.yaml");
@@ -53,12 +58,15 @@ TEST(Evaluation, ResultsDoNotDependOnTheThreadCount) {
   one.trials = four.trials = 2000;
   one.threads = 1;
   four.threads = 4;
-  const auto a = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, one);
-  const auto b = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, four);
+  const auto a =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, one);
+  const auto b =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, four);
   EXPECT_EQ(a.detection_time, b.detection_time);
   TrialOptions other = one;
   other.seed = 2;
-  const auto c = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, other);
+  const auto c =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, other);
   EXPECT_NE(a.detection_time, c.detection_time);
 }
 

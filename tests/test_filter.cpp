@@ -9,7 +9,9 @@
 using namespace castaway;
 
 namespace {
-std::shared_ptr<const DetectionTable> radar_table() { return std::make_shared<DetectionTable>(RadarSensor{}); }
+std::shared_ptr<const DetectionTable> radar_table() {
+  return std::make_shared<DetectionTable>(RadarSensor{});
+}
 std::shared_ptr<const MotionModel> stationary() { return std::make_shared<StationaryTarget>(); }
 }  // namespace
 
@@ -29,7 +31,8 @@ TEST(SearchFilter, NoDetectionUpdateConservesMassAndStaysNonNegative) {
     log_q += std::log(r.no_detection);
     // Eq. (6)–(9): P_k = 1 − Π q_i, p_k = Q_{k−1} (1 − q_k), P_k = P_{k−1} + p_k, monotone.
     ASSERT_NEAR(r.cumulative_pod, 1.0 - std::exp(log_q), 1e-12);
-    ASSERT_NEAR(r.first_detection, std::exp(log_q - std::log(r.no_detection)) * (1.0 - r.no_detection), 1e-12);
+    ASSERT_NEAR(r.first_detection, std::exp(log_q - std::log(r.no_detection)) * (1.0 - r.no_detection),
+                1e-12);
     sum_p += r.first_detection;
     ASSERT_NEAR(r.cumulative_pod, sum_p, 1e-12);
     ASSERT_GE(r.cumulative_pod, previous_pod);
@@ -100,11 +103,13 @@ TEST(SearchFilter, DetectionUpdateIsPriorTimesLikelihood) {
   double z = 0.0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      z += prior.mass(i, j) * radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0));
+      z += prior.mass(i, j) *
+           radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0));
   EXPECT_NEAR(p, z / prior.total_mass(), 2e-4 * z);  // tabulated likelihood: linear in r²
   const int i = 30, j = 25;
   const double expected =
-      prior.mass(i, j) * radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0)) / z;
+      prior.mass(i, j) *
+      radar.detection_probability(std::hypot(g.center_x(i) - 200.0, g.center_y(j) - 100.0)) / z;
   EXPECT_NEAR(f.belief().mass(i, j), expected, 2e-4 * expected);
   EXPECT_NEAR(f.belief().total_mass(), 1.0, 1e-12);
   EXPECT_EQ(f.belief().outside_mass(), 0.0);

@@ -8,7 +8,9 @@
 using namespace castaway;
 
 namespace {
-std::string example(const std::string& name) { return std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + name; }
+std::string example(const std::string& name) {
+  return std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + name;
+}
 }  // namespace
 
 TEST(Paper, StaticTargetGreedy300s) {

@@ -81,14 +81,16 @@ TEST(Patterns, GreedyBeatsThePatternsOnThePaperScenario) {
   TrialOptions t;
   t.trials = 10000;
   auto empirical_pod = [&](Planner& planner) {
-    const auto r = run_mission(prior, motion, table, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, planner, mo);
+    const auto r =
+        run_mission(prior, motion, table, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, planner, mo);
     for (double u : r.turn_rates) EXPECT_LE(std::abs(u), VehicleParameters{}.max_turn_rate + 1e-12);
     const auto e = evaluate_mission(prior, *motion, *table, r, 1.0, t);
     return std::array<double, 3>{e.empirical.back(), e.lower.back(), e.upper.back()};
   };
   GreedyPlanner greedy;
   const auto g300 = empirical_pod(greedy);
-  for (Pattern p : {Pattern::expanding_square, Pattern::sector, Pattern::parallel_track, Pattern::lawnmower}) {
+  for (Pattern p :
+       {Pattern::expanding_square, Pattern::sector, Pattern::parallel_track, Pattern::lawnmower}) {
     PatternOptions o;
     o.pattern = p;
     PatternPlanner planner(o);

@@ -33,7 +33,8 @@ double one_step_detection(const Paper& p, const Pose& from, double u) {
 
 TEST(GreedyPlanner, FindsTheBestTurnRateOfADenseScan) {
   const Paper p;
-  for (const Pose from : {Pose{-900, -900, 0.0}, Pose{-300, 200, 2.0}, Pose{100, -50, -1.0}, Pose{600, 600, 3.0}}) {
+  for (const Pose from :
+       {Pose{-900, -900, 0.0}, Pose{-300, 200, 2.0}, Pose{100, -50, -1.0}, Pose{600, 600, 3.0}}) {
     GreedyPlanner greedy;
     auto problem = p.problem(10);
     problem.pose = from;
@@ -43,8 +44,11 @@ TEST(GreedyPlanner, FindsTheBestTurnRateOfADenseScan) {
     EXPECT_LE(std::abs(u), p.vehicle.max_turn_rate);
     double dense_best = 0.0;
     for (int k = 0; k <= 2000; ++k)
-      dense_best = std::max(dense_best, one_step_detection(p, from, -p.vehicle.max_turn_rate + k * p.vehicle.max_turn_rate / 1000.0));
-    EXPECT_GE(one_step_detection(p, from, u), dense_best * (1.0 - 1e-6)) << "from " << from.x << ", " << from.y;
+      dense_best = std::max(
+          dense_best,
+          one_step_detection(p, from, -p.vehicle.max_turn_rate + k * p.vehicle.max_turn_rate / 1000.0));
+    EXPECT_GE(one_step_detection(p, from, u), dense_best * (1.0 - 1e-6))
+        << "from " << from.x << ", " << from.y;
     EXPECT_NEAR(plan.utility, one_step_detection(p, from, u), 1e-12);
   }
 }
@@ -107,9 +111,11 @@ TEST(PiecewiseConstantPlanner, IsAtLeastAsGoodAsGreedyAndStraight) {
       p.table->apply_no_detection(p.grid, b.cell_mass(), pose.x, pose.y);
     }
   }
-  const double greedy_j = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, greedy_u, 1.0, w).detection_probability;
+  const double greedy_j =
+      rollout(p.prior, *p.motion, planning, p.vehicle, p.start, greedy_u, 1.0, w).detection_probability;
   const double straight_j =
-      rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w).detection_probability;
+      rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w)
+          .detection_probability;
   EXPECT_GE(plan.utility, straight_j);
   EXPECT_GE(plan.utility, greedy_j * 0.995);  // the greedy seed is block-averaged, hence not exact
 }
@@ -126,7 +132,8 @@ TEST(PiecewiseConstantPlanner, MeanTimeObjectiveShortensTheExpectedSearch) {
   const DetectionTable planning = p.table->truncated(o.planning_threshold);
   RolloutWorkspace w;
   const auto chosen = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, plan.turn_rates, 1.0, w);
-  const auto straight = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w);
+  const auto straight =
+      rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w);
   EXPECT_NEAR(plan.utility, -chosen.expected_undetected_time, 1e-9);
   EXPECT_LT(chosen.expected_undetected_time, straight.expected_undetected_time);
   // E[min(T, N)] = Σ_{i<N} Q_i lies between the horizon discounted by the detection and N.

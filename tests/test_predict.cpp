@@ -19,7 +19,8 @@ Belief gaussian_belief(const Grid& g, double mx, double my, double sigma) {
 
 double max_difference(const Belief& a, const Belief& b) {
   double d = 0.0;
-  for (std::size_t k = 0; k < a.cell_mass().size(); ++k) d = std::max(d, std::abs(a.cell_mass()[k] - b.cell_mass()[k]));
+  for (std::size_t k = 0; k < a.cell_mass().size(); ++k)
+    d = std::max(d, std::abs(a.cell_mass()[k] - b.cell_mass()[k]));
   return d;
 }
 
@@ -54,7 +55,8 @@ TEST(Convolver, FftEqualsDirect) {
 
 TEST(Convolver, SeparableEqualsDirect) {
   const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 20.0);
-  const DisplacementKernel k = gaussian_displacement_kernel({4.0, 2.0}, {300.0, 0.0, 150.0}, 10.0, g.cell_size);
+  const DisplacementKernel k =
+      gaussian_displacement_kernel({4.0, 2.0}, {300.0, 0.0, 150.0}, 10.0, g.cell_size);
   ASSERT_TRUE(k.separable());
   Belief direct = gaussian_belief(g, 0.0, 0.0, 300.0), separable = direct, fft = direct;
   Convolver c;
@@ -79,7 +81,7 @@ TEST(Convolver, ConservesMassAndAccountsForWhatLeavesTheGrid) {
 
 TEST(Convolver, TranslationMovesTheMeanExactly) {
   const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
-  for (bool follow : {false, true})  // mass moving over a fixed grid, or the grid moving with it
+  for (bool follow : {false, true})           // mass moving over a fixed grid, or the grid moving with it
     for (double speed : {50.0, 10.0, 3.3}) {  // whole cells, and sub-cell moves
       Belief b = gaussian_belief(g, -500.0, 200.0, 200.0);
       const auto m0 = b.grid_mean();
@@ -98,8 +100,10 @@ TEST(Convolver, FollowingTheDriftGivesTheSameBeliefAsAFixedGrid) {
   // cells hold exactly the masses the fixed grid has at the same places.
   const Grid g = Grid::centered(0.0, 0.0, 3000.0, 3000.0, 25.0);
   Belief fixed = gaussian_belief(g, -300.0, 0.0, 250.0), moving = fixed;
-  KernelMotion a(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0}, ConvolutionMethod::automatic, false);
-  KernelMotion b(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0}, ConvolutionMethod::automatic, true);
+  KernelMotion a(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0},
+                 ConvolutionMethod::automatic, false);
+  KernelMotion b(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0},
+                 ConvolutionMethod::automatic, true);
   for (int k = 0; k < 12; ++k) {
     a.predict(fixed, 1.0);
     b.predict(moving, 1.0);
@@ -122,7 +126,8 @@ TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
   motion.predict(b, dt);
 
   std::mt19937_64 rng(1959);
-  std::normal_distribution<double> nx(-200.0, sigma), ny(-100.0, sigma), dir(d.direction_mean, d.direction_sd);
+  std::normal_distribution<double> nx(-200.0, sigma), ny(-100.0, sigma),
+      dir(d.direction_mean, d.direction_sd);
   std::gamma_distribution<double> ga(d.speed_shape_a, 1.0), gb(d.speed_shape_b, 1.0);
   constexpr int kBlock = 8, kTrials = 200000;
   const int bx = g.nx / kBlock, by = g.ny / kBlock;
@@ -131,7 +136,8 @@ TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
     const double x = ga(rng), y = gb(rng);
     const double v = d.leeway * d.max_wind_speed * x / (x + y), th = dir(rng);
     const double px = nx(rng) + v * dt * std::cos(th), py = ny(rng) + v * dt * std::sin(th);
-    if (const auto c = b.grid().cell_of(px, py)) count[static_cast<std::size_t>(c->j / kBlock) * bx + c->i / kBlock] += 1.0;
+    if (const auto c = b.grid().cell_of(px, py))
+      count[static_cast<std::size_t>(c->j / kBlock) * bx + c->i / kBlock] += 1.0;
   }
   int checked = 0;
   for (int J = 0; J < by; ++J)

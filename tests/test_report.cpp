@@ -1,10 +1,9 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "castaway/report.hpp"
 
@@ -58,7 +57,8 @@ TEST(Report, WritesAllOutputsAtomically) {
   const auto dir = std::filesystem::temp_directory_path() / "castaway_test_report";
   std::filesystem::remove_all(dir);
   write_mission_outputs(dir, s, r);
-  for (const char* f : {"summary.json", "trajectory.csv", "detection.png", "belief_t0020s.png", "belief_t0040s.png"})
+  for (const char* f :
+       {"summary.json", "trajectory.csv", "detection.png", "belief_t0020s.png", "belief_t0040s.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary file left: " << e.path();

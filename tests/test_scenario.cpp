@@ -534,9 +534,9 @@ TEST(ScenarioParse, OrientationIsACompassBearing) {
         parse_scenario("planner:\n  type: pattern\n  orientation_deg: " + bearing + "\n", "t.yaml");
     return std::get<PatternOptions>(s.planner.options).orientation;
   };
-  EXPECT_DOUBLE_EQ(orientation("90"), 0.0);                        // east
-  EXPECT_DOUBLE_EQ(orientation("180"), -std::numbers::pi / 2);     // south
-  EXPECT_DOUBLE_EQ(orientation("45"), std::numbers::pi / 4);       // north-east
+  EXPECT_DOUBLE_EQ(orientation("90"), 0.0);                          // east
+  EXPECT_DOUBLE_EQ(orientation("180"), -std::numbers::pi / 2);       // south
+  EXPECT_DOUBLE_EQ(orientation("45"), std::numbers::pi / 4);         // north-east
   EXPECT_DOUBLE_EQ(std::abs(orientation("270")), std::numbers::pi);  // west
 }
 

@@ -13,7 +13,8 @@ TEST(RadarSensor, PaperValuesAtKnownRanges) {
   // Eq. (21) with P_std = 0.8, d_std = h = 250 m, α = α_std = 1/250 m⁻¹.
   EXPECT_NEAR(radar.detection_probability(0.0), 0.8, 1e-15);
   // r = 250 m: d = 250√2, (1/√2)^4 = 1/4, exp(−2(√2 − 1)).
-  EXPECT_NEAR(radar.detection_probability(250.0), 0.8 * 0.25 * std::exp(-2.0 * (std::sqrt(2.0) - 1.0)), 1e-15);
+  EXPECT_NEAR(radar.detection_probability(250.0), 0.8 * 0.25 * std::exp(-2.0 * (std::sqrt(2.0) - 1.0)),
+              1e-15);
   EXPECT_NEAR(radar.detection_probability(250.0), 0.0873471, 1e-7);
   // "falls to about 0.01 at r = 400 m" (NOTES.md)
   EXPECT_NEAR(radar.detection_probability(400.0), 0.0107, 5e-4);
@@ -47,7 +48,8 @@ TEST(DiscSensor, FlatInsideSmoothEdgeZeroOutside) {
   const double e = 1e-6;
   EXPECT_NEAR(disc.detection_probability(200.0 + e), 0.9, 1e-9);
   EXPECT_NEAR(disc.detection_probability(300.0 - e), 0.0, 1e-9);
-  EXPECT_NEAR((disc.detection_probability(300.0 - e) - disc.detection_probability(300.0 - 2 * e)) / e, 0.0, 1e-5);
+  EXPECT_NEAR((disc.detection_probability(300.0 - e) - disc.detection_probability(300.0 - 2 * e)) / e, 0.0,
+              1e-5);
   EXPECT_NEAR(disc.range_below(0.45), 250.0, 1e-9);
 }
 

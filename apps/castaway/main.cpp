@@ -9,8 +9,8 @@
 #include <mpi.h>
 #endif
 #include <cstdio>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -46,13 +46,13 @@ class ProgressPrinter {
     const int percent = 100 * p.step / p.total_steps;
     if (tty_) {
       if (percent == last_ && p.step != p.total_steps) return;
-      std::fprintf(stderr, "\r  scan %d/%d  P = %.3f  %.1f s elapsed", p.step, p.total_steps, p.cumulative_pod,
-                   p.elapsed_seconds);
+      std::fprintf(stderr, "\r  scan %d/%d  P = %.3f  %.1f s elapsed", p.step, p.total_steps,
+                   p.cumulative_pod, p.elapsed_seconds);
       if (p.step == p.total_steps) std::fputc('\n', stderr);
     } else {
       if (percent / 10 == last_ / 10 && p.step != p.total_steps) return;
-      std::fprintf(stderr, "  scan %d/%d  P = %.3f  %.1f s elapsed\n", p.step, p.total_steps, p.cumulative_pod,
-                   p.elapsed_seconds);
+      std::fprintf(stderr, "  scan %d/%d  P = %.3f  %.1f s elapsed\n", p.step, p.total_steps,
+                   p.cumulative_pod, p.elapsed_seconds);
     }
     last_ = percent;
   }
@@ -81,10 +81,11 @@ Ranks mpi_ranks() {
 
 //! Every rank ran its share of the trials; afterwards every rank holds them all (a trial another
 //! rank ran is kTrialNotRun here, below every real value, so the maximum merges the shares).
-void merge_trials(castaway::Evaluation& e, const castaway::MissionResult& mission, double dt, double confidence) {
+void merge_trials(castaway::Evaluation& e, const castaway::MissionResult& mission, double dt,
+                  double confidence) {
 #ifdef CASTAWAY_WITH_MPI
-  MPI_Allreduce(MPI_IN_PLACE, e.detection_time.data(), static_cast<int>(e.detection_time.size()), MPI_DOUBLE, MPI_MAX,
-                MPI_COMM_WORLD);
+  MPI_Allreduce(MPI_IN_PLACE, e.detection_time.data(), static_cast<int>(e.detection_time.size()), MPI_DOUBLE,
+                MPI_MAX, MPI_COMM_WORLD);
   double slowest = e.seconds;
   MPI_Allreduce(MPI_IN_PLACE, &slowest, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   e.seconds = slowest;
@@ -110,8 +111,9 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
       mission_options.dt = scenario.dt;
       mission_options.snapshot_times = scenario.snapshot_times;
       mission_options.progress = std::ref(progress);
-      const auto mission = castaway::run_mission(prepared.prior, prepared.motion, prepared.detection,
-                                                 scenario.vehicle, scenario.start, *prepared.planner, mission_options);
+      const auto mission =
+          castaway::run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle,
+                                scenario.start, *prepared.planner, mission_options);
       if (!quiet) std::cerr << "castaway: " << trials.trials << " trials of " << scenario.name << "\n";
       auto e = castaway::evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission,
                                           scenario.dt, trials);
@@ -123,19 +125,20 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
                                       castaway::evaluation_json(scenario, e, trials).dump(1) + "\n");
       castaway::draw_evaluation_figure(dir / "evaluation.png", e, scenario.name);
       if (quiet) continue;
-      std::printf("%s: %d trials in %.2f s on %d process%s, %d detected\n", scenario.name.c_str(), e.trials, e.seconds,
-                  ranks.count, ranks.count == 1 ? "" : "es", e.detected);
+      std::printf("%s: %d trials in %.2f s on %d process%s, %d detected\n", scenario.name.c_str(), e.trials,
+                  e.seconds, ranks.count, ranks.count == 1 ? "" : "es", e.detected);
       std::printf("  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band");
       for (double t : scenario.report_times)
         for (std::size_t k = 0; k < e.time.size(); ++k)
           if (e.time[k] + 1e-9 >= t) {
-            std::printf("  %8.0f  %9.3f  %9.3f  [%.3f, %.3f]\n", e.time[k], e.predicted[k], e.empirical[k], e.lower[k],
-                        e.upper[k]);
+            std::printf("  %8.0f  %9.3f  %9.3f  [%.3f, %.3f]\n", e.time[k], e.predicted[k], e.empirical[k],
+                        e.lower[k], e.upper[k]);
             break;
           }
-      std::printf("  mean time to detection within the search (undetected count the whole search): "
-                  "predicted %.1f s, trials %.1f ± %.1f s\n",
-                  e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error);
+      std::printf(
+          "  mean time to detection within the search (undetected count the whole search): "
+          "predicted %.1f s, trials %.1f ± %.1f s\n",
+          e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error);
       std::printf("  largest |empirical - predicted| = %.2f standard errors\n  outputs %s/\n", e.largest_z(),
                   dir.string().c_str());
     }
@@ -157,7 +160,8 @@ int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::
       if (!quiet) std::cerr << "castaway: " << name << "\n";
     });
     std::ostringstream md, csv;
-    md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the search [s] | "
+    md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the "
+          "search [s] | "
           "compute per simulated second [s] |\n| --- | --- | --- | --- | --- |\n";
     csv << "scenario,planner,time_s,predicted,empirical,lower,upper,restricted_mttd_s,restricted_mttd_se_s,"
            "compute_per_simulated_second\n";
@@ -168,9 +172,9 @@ int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::
         std::snprintf(cell, sizeof cell, "%sP(%.0f) %.3f / %.3f [%.3f, %.3f]", k ? "; " : "", r.times[k],
                       r.predicted[k], r.empirical[k], r.lower[k], r.upper[k]);
         md << cell;
-        csv << r.scenario << ',' << r.planner << ',' << r.times[k] << ',' << r.predicted[k] << ',' << r.empirical[k]
-            << ',' << r.lower[k] << ',' << r.upper[k] << ',' << r.restricted_mttd_empirical << ','
-            << r.restricted_mttd_standard_error << ',' << r.compute_per_simulated_second << '\n';
+        csv << r.scenario << ',' << r.planner << ',' << r.times[k] << ',' << r.predicted[k] << ','
+            << r.empirical[k] << ',' << r.lower[k] << ',' << r.upper[k] << ',' << r.restricted_mttd_empirical
+            << ',' << r.restricted_mttd_standard_error << ',' << r.compute_per_simulated_second << '\n';
       }
       char tail[120];
       std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e |\n", r.restricted_mttd_empirical,
@@ -215,7 +219,8 @@ int main(int argc, char** argv) {
 }
 
 int run_command(int argc, char** argv) {
-  CLI::App app{"castaway: Bayesian search planning for a lost target (Bourgault, Furukawa & Durrant-Whyte 2003)"};
+  CLI::App app{
+      "castaway: Bayesian search planning for a lost target (Bourgault, Furukawa & Durrant-Whyte 2003)"};
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "Fly search missions and write their results");
@@ -226,26 +231,30 @@ int run_command(int argc, char** argv) {
                   "Scenario YAML files (docs/scenario.md); without one, the paper's static-target greedy "
                   "search of 300 s. With several, each writes to DIR/<name>/ and DIR/pod_comparison.png "
                   "plots their P_k together");
-  run->add_option("--out,-o", out_dir, "Output directory (default: out/<scenario name>, or out/ for several)");
+  run->add_option("--out,-o", out_dir,
+                  "Output directory (default: out/<scenario name>, or out/ for several)");
   run->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
   bool force = false;
   run->add_flag("--force,-f", force, "Replace the results already in the output directory");
 
   auto* evaluate = app.add_subcommand(
-      "evaluate", "Fly each scenario's search, then check the filter against Monte Carlo trials of the truth");
+      "evaluate",
+      "Fly each scenario's search, then check the filter against Monte Carlo trials of the truth");
   std::vector<std::string> evaluate_paths;
   castaway::TrialOptions trials;
   std::string evaluate_out = "out/evaluate";
   evaluate->add_option("scenarios", evaluate_paths, "Scenario YAML files; without one, the paper's scenario");
-  evaluate->add_option("--trials,-n", trials.trials, "Monte Carlo trials per scenario")->check(CLI::PositiveNumber);
+  evaluate->add_option("--trials,-n", trials.trials, "Monte Carlo trials per scenario")
+      ->check(CLI::PositiveNumber);
   evaluate->add_option("--seed", trials.seed, "Seed of the trials (results do not depend on --threads)");
   evaluate->add_option("--threads", trials.threads, "Worker threads (0 = every hardware thread)")
       ->check(CLI::NonNegativeNumber);
   evaluate->add_option("--out,-o", evaluate_out, "Output directory: one folder per scenario");
   std::vector<std::string> evaluate_planners;
-  evaluate->add_option("--planners", evaluate_planners,
-                       "Fly these planners (comma-separated, default settings and placement) instead of each "
-                       "scenario's own")
+  evaluate
+      ->add_option("--planners", evaluate_planners,
+                   "Fly these planners (comma-separated, default settings and placement) instead of each "
+                   "scenario's own")
       ->delimiter(',')
       ->check(CLI::IsMember(castaway::planner_names()));
   evaluate->add_flag("--quiet,-q", quiet, "No progress or summary on the terminal");
@@ -254,8 +263,8 @@ int run_command(int argc, char** argv) {
   auto* compare = app.add_subcommand(
       "compare", "Fly several planners on several scenarios, check each with Monte Carlo trials, tabulate");
   std::vector<std::string> compare_paths;
-  std::vector<std::string> planners{"greedy", "expanding_square", "sector", "parallel_track", "lawnmower",
-                                    "random_walk"};
+  std::vector<std::string> planners{"greedy",         "expanding_square", "sector",
+                                    "parallel_track", "lawnmower",        "random_walk"};
   int random_scenarios = 0;
   castaway::TrialOptions compare_trials;
   compare_trials.trials = 2000;
@@ -275,7 +284,8 @@ int run_command(int argc, char** argv) {
   compare->add_flag("--quiet,-q", quiet, "No progress or table on the terminal");
   compare->add_flag("--force,-f", force, "Replace the results already in the output directory");
 
-  auto* show = app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
+  auto* show =
+      app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
   CLI11_PARSE(app, argc, argv);
   // Under mpirun only `evaluate` shares its work; every other command runs once, on rank 0.
@@ -317,7 +327,8 @@ int run_command(int argc, char** argv) {
   if (compare->parsed()) {
     const std::size_t given = scenarios.size();
     for (std::size_t k = 0; k < given; ++k) {
-      const auto extra = castaway::randomized_scenarios(scenarios[k], random_scenarios, compare_trials.seed + k);
+      const auto extra =
+          castaway::randomized_scenarios(scenarios[k], random_scenarios, compare_trials.seed + k);
       scenarios.insert(scenarios.end(), extra.begin(), extra.end());
     }
     return run_comparison(scenarios, planners, compare_trials, compare_out, quiet);
@@ -329,7 +340,8 @@ int run_command(int argc, char** argv) {
     return several ? std::filesystem::path(out_dir) / scenarios[k].name : std::filesystem::path(out_dir);
   };
   try {
-    for (std::size_t k = 0; k < scenarios.size(); ++k) castaway::check_output_directory(directory_of(k), force);
+    for (std::size_t k = 0; k < scenarios.size(); ++k)
+      castaway::check_output_directory(directory_of(k), force);
     if (several && !force && std::filesystem::exists(std::filesystem::path(out_dir) / "pod_comparison.png"))
       throw castaway::OutputExists(out_dir + ": holds earlier results; choose another --out or pass --force");
   } catch (const castaway::OutputExists& e) {
@@ -353,7 +365,9 @@ int run_command(int argc, char** argv) {
       const auto dir = directory_of(k);
       castaway::write_mission_outputs(dir, scenarios[k], results[k]);
       runs.emplace_back(scenarios[k].name, &results[k]);
-      if (!quiet) std::cout << castaway::brief_report(scenarios[k], results[k]) << "outputs    " << dir.string() << "/\n";
+      if (!quiet)
+        std::cout << castaway::brief_report(scenarios[k], results[k]) << "outputs    " << dir.string()
+                  << "/\n";
     }
     if (several && !results.empty()) {
       castaway::draw_pod_comparison(std::filesystem::path(out_dir) / "pod_comparison.png", runs,

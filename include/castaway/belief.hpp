@@ -31,7 +31,7 @@ class Belief {
     grid_.y_min += dy;
   }
 
-  [[nodiscard]] double grid_mass() const;                       //!< Σ cell masses
+  [[nodiscard]] double grid_mass() const;  //!< Σ cell masses
   [[nodiscard]] double total_mass() const { return grid_mass() + outside_mass_; }
   //! Scales every mass (inside and outside) so that the total is one.
   void normalize();

@@ -20,11 +20,11 @@ namespace castaway {
 struct ComparisonRow {
   std::string scenario;
   std::string planner;
-  std::vector<double> times;       //!< the scenario's report times [s]
-  std::vector<double> predicted;   //!< the filter's P at those times
-  std::vector<double> empirical;   //!< share of trials detected by then
-  std::vector<double> lower, upper;  //!< band of `empirical`
-  double restricted_mttd_empirical = 0.0;   //!< E[min(T, end)] [s]
+  std::vector<double> times;               //!< the scenario's report times [s]
+  std::vector<double> predicted;           //!< the filter's P at those times
+  std::vector<double> empirical;           //!< share of trials detected by then
+  std::vector<double> lower, upper;        //!< band of `empirical`
+  double restricted_mttd_empirical = 0.0;  //!< E[min(T, end)] [s]
   double restricted_mttd_standard_error = 0.0;
   double compute_per_simulated_second = 0.0;  //!< wall time of the mission / simulated time
   MissionResult mission;
@@ -32,7 +32,7 @@ struct ComparisonRow {
 
 //! Flies every planner on every scenario (with_named_planner) and evaluates each with `trials`.
 [[nodiscard]] std::vector<ComparisonRow> compare_planners(
-    const std::vector<Scenario>& scenarios, const std::vector<std::string>& planners, const TrialOptions& trials,
-    const std::function<void(const std::string&)>& progress = {});
+    const std::vector<Scenario>& scenarios, const std::vector<std::string>& planners,
+    const TrialOptions& trials, const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace castaway

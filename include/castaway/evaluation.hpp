@@ -12,8 +12,8 @@ namespace castaway {
 struct TrialOptions {
   int trials = 10000;
   std::uint64_t seed = 1;
-  int threads = 0;            //!< 0 = every hardware thread
-  double confidence = 0.95;   //!< of the empirical band (Wilson score interval)
+  int threads = 0;           //!< 0 = every hardware thread
+  double confidence = 0.95;  //!< of the empirical band (Wilson score interval)
   //! Run only the trials t with t mod partition_count = partition_index (the others are marked
   //! kTrialNotRun): one share of the trials, for splitting them over processes (MPI ranks).
   int partition_index = 0;
@@ -34,18 +34,18 @@ struct TrialOptions {
 struct Evaluation {
   static constexpr double kTrialNotRun = -2.0;  //!< detection_time of a trial another share ran
   int trials = 0;
-  int detected = 0;                     //!< trials that ended in a detection
-  std::vector<double> detection_time;   //!< per trial [s]; negative when not detected
-  std::vector<double> time;             //!< t_k [s]
-  std::vector<double> predicted;        //!< the filter's P_k
-  std::vector<double> empirical;        //!< share of trials detected by t_k
-  std::vector<double> lower, upper;     //!< Wilson band of `empirical` at the chosen confidence
+  int detected = 0;                    //!< trials that ended in a detection
+  std::vector<double> detection_time;  //!< per trial [s]; negative when not detected
+  std::vector<double> time;            //!< t_k [s]
+  std::vector<double> predicted;       //!< the filter's P_k
+  std::vector<double> empirical;       //!< share of trials detected by t_k
+  std::vector<double> lower, upper;    //!< Wilson band of `empirical` at the chosen confidence
   //! E[min(T, t_K)]: the mean time to detection restricted to the search (an undetected trial
   //! counts t_K), empirical and predicted (Σ t_k p_k + Q_K t_K) [s].
   double restricted_mttd_empirical = 0.0;
   double restricted_mttd_predicted = 0.0;
   double restricted_mttd_standard_error = 0.0;
-  double seconds = 0.0;                 //!< wall time of the trials
+  double seconds = 0.0;  //!< wall time of the trials
   //! Largest |empirical − predicted| in units of the binomial standard error of the prediction.
   [[nodiscard]] double largest_z() const;
 };

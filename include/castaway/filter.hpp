@@ -42,7 +42,7 @@ class SearchFilter {
   [[nodiscard]] const DetectionTable& detection() const { return *detection_; }
   [[nodiscard]] int step() const { return step_; }
   [[nodiscard]] double log_no_detection() const { return log_q_; }  //!< log Q_k
-  [[nodiscard]] double cumulative_pod() const;                       //!< P_k
+  [[nodiscard]] double cumulative_pod() const;                      //!< P_k
 
  private:
   Belief belief_;
@@ -61,8 +61,8 @@ struct MeanTimeToDetection {
   //! Lower bound plus a geometric tail: detection continuing at the mean hazard h of the last
   //! `tail_window` steps, E[T | T > t_K] = t_K + dt / h. Infinite if h = 0 [s].
   double estimate = 0.0;
-  double tail_hazard = 0.0;     //!< h, mean of 1 − q_k over the tail window
-  double undetected = 1.0;      //!< Q_K
+  double tail_hazard = 0.0;  //!< h, mean of 1 − q_k over the tail window
+  double undetected = 1.0;   //!< Q_K
 };
 
 [[nodiscard]] MeanTimeToDetection mean_time_to_detection(std::span<const StepRecord> steps, double dt,

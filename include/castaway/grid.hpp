@@ -13,11 +13,11 @@ struct CellIndex {
 };
 
 struct Grid {
-  double x_min = -2000.0;    //!< west edge [m]
-  double y_min = -2000.0;    //!< south edge [m]
-  double cell_size = 25.0;   //!< side of a square cell [m]
-  int nx = 160;              //!< number of columns
-  int ny = 160;              //!< number of rows
+  double x_min = -2000.0;   //!< west edge [m]
+  double y_min = -2000.0;   //!< south edge [m]
+  double cell_size = 25.0;  //!< side of a square cell [m]
+  int nx = 160;             //!< number of columns
+  int ny = 160;             //!< number of rows
 
   //! Throws std::invalid_argument naming the field and the constraint.
   void validate() const;

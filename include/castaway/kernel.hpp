@@ -10,12 +10,12 @@ namespace castaway {
 //! wind speed. Directions are "drift towards", counter-clockwise from east [rad]; scenario files
 //! take degrees and say which convention they use.
 struct WindDrift {
-  double direction_mean = 0.0;        //!< mean drift direction μθ [rad]
-  double direction_sd = 0.3;          //!< standard deviation σθ of the drift direction [rad]
-  double speed_shape_a = 4.0;         //!< Beta shape a of the wind speed
-  double speed_shape_b = 5.0;         //!< Beta shape b of the wind speed
-  double max_wind_speed = 60.0;       //!< v_max: the Beta is on [0, v_max] [m/s]
-  double leeway = 1.0;                //!< target speed / wind speed
+  double direction_mean = 0.0;   //!< mean drift direction μθ [rad]
+  double direction_sd = 0.3;     //!< standard deviation σθ of the drift direction [rad]
+  double speed_shape_a = 4.0;    //!< Beta shape a of the wind speed
+  double speed_shape_b = 5.0;    //!< Beta shape b of the wind speed
+  double max_wind_speed = 60.0;  //!< v_max: the Beta is on [0, v_max] [m/s]
+  double leeway = 1.0;           //!< target speed / wind speed
   void validate() const;
   //! Analytic mean drift velocity [m/s]: leeway E[v] (E[cos θ], E[sin θ]).
   [[nodiscard]] std::array<double, 2> mean_velocity() const;
@@ -38,7 +38,9 @@ class DisplacementKernel {
   [[nodiscard]] int radius_y() const { return ry_; }
   [[nodiscard]] int width() const { return 2 * rx_ + 1; }
   [[nodiscard]] int height() const { return 2 * ry_ + 1; }
-  [[nodiscard]] double weight(int di, int dj) const { return w_[static_cast<std::size_t>(dj + ry_) * width() + (di + rx_)]; }
+  [[nodiscard]] double weight(int di, int dj) const {
+    return w_[static_cast<std::size_t>(dj + ry_) * width() + (di + rx_)];
+  }
   [[nodiscard]] const std::vector<double>& weights() const { return w_; }
   //! Mass dropped where the kernel was truncated (below the truncation threshold), before
   //! renormalisation: the kernel itself sums to one.

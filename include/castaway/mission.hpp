@@ -18,9 +18,9 @@ struct MissionProgress {
 };
 
 struct MissionOptions {
-  double duration = 300.0;            //!< search time [s]
-  double dt = 1.0;                    //!< scan period [s]
-  std::vector<double> snapshot_times; //!< times at which to keep a copy of the belief [s]
+  double duration = 300.0;                               //!< search time [s]
+  double dt = 1.0;                                       //!< scan period [s]
+  std::vector<double> snapshot_times;                    //!< times at which to keep a copy of the belief [s]
   std::function<void(const MissionProgress&)> progress;  //!< called after every step if set
   //! When set and raised (e.g. by a signal handler), the mission stops before its next scan and
   //! planners return their best plan so far; the result is marked `interrupted`.
@@ -31,13 +31,13 @@ struct MissionOptions {
 struct BeliefSnapshot {
   double time = 0.0;  //!< [s]
   int step = 0;
-  Belief belief;      //!< posterior after the scan at `time`
+  Belief belief;  //!< posterior after the scan at `time`
 };
 
 struct MissionResult {
-  std::vector<StepRecord> steps;      //!< one per scan, k = 1..K
-  std::vector<Pose> poses;            //!< K + 1 poses, the start first
-  std::vector<double> turn_rates;     //!< K commands [rad/s]
+  std::vector<StepRecord> steps;   //!< one per scan, k = 1..K
+  std::vector<Pose> poses;         //!< K + 1 poses, the start first
+  std::vector<double> turn_rates;  //!< K commands [rad/s]
   std::vector<BeliefSnapshot> snapshots;
   MeanTimeToDetection mttd;
   int plans = 0;
@@ -45,13 +45,13 @@ struct MissionResult {
   double planning_seconds = 0.0;
   double filter_seconds = 0.0;
   double wall_seconds = 0.0;
-  bool interrupted = false;           //!< stopped on request before the planned duration
+  bool interrupted = false;  //!< stopped on request before the planned duration
   [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
 };
 
 [[nodiscard]] MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel> motion,
                                         std::shared_ptr<const DetectionTable> detection,
-                                        const VehicleParameters& vehicle, const Pose& start,
-                                        Planner& planner, const MissionOptions& options);
+                                        const VehicleParameters& vehicle, const Pose& start, Planner& planner,
+                                        const MissionOptions& options);
 
 }  // namespace castaway

@@ -25,7 +25,7 @@ enum class Objective {
 //! What a candidate control sequence would achieve from the current belief (scaled so that the
 //! current undetected probability Q_k is 1: multiply by Q_k for absolute values).
 struct RolloutOutcome {
-  double detection_probability = 0.0;  //!< Σ_i p_i over the horizon
+  double detection_probability = 0.0;     //!< Σ_i p_i over the horizon
   double expected_undetected_time = 0.0;  //!< Σ_{i<N} Q_i dt: E[min(T, N dt)] [s]
   Pose end_pose;
 };
@@ -71,7 +71,7 @@ class RolloutEngine {
   double total_;
   const DisplacementKernel* kernel_ = nullptr;
   DisplacementKernel planning_kernel_;
-  std::vector<Belief> predicted_;   // a_1 … a_N, each on its (moving) frame
+  std::vector<Belief> predicted_;         // a_1 … a_N, each on its (moving) frame
   std::vector<double> removed_, spread_;  // e_{n−1} and K e_{n−1}, zero outside their boxes
   RolloutWorkspace workspace_;
 };

@@ -34,9 +34,10 @@ struct PatternOptions {
   //! Direction of the first leg / of the tracks, counter-clockwise from east [rad]: the drift
   //! direction for a drifting target (IAMSAR: legs along the drift), else east.
   double orientation = 0.0;
-  double track_spacing = 0.0;   //!< S [m]; 0 = the sweep width (coverage factor 1)
-  double sector_radius = 0.0;   //!< VS leg length [m]; 0 = 3 S
-  std::array<double, 2> half_extent{1000.0, 1000.0};  //!< PS / lawnmower area: half-length along and across the tracks [m]
+  double track_spacing = 0.0;  //!< S [m]; 0 = the sweep width (coverage factor 1)
+  double sector_radius = 0.0;  //!< VS leg length [m]; 0 = 3 S
+  std::array<double, 2> half_extent{
+      1000.0, 1000.0};  //!< PS / lawnmower area: half-length along and across the tracks [m]
   //! Waypoints move with the belief's frame (the mean drift), so the pattern is flown relative to
   //! the drifting datum.
   bool follow_drift = true;

@@ -39,18 +39,20 @@ struct Plan {
 
 //! Everything a planner may look at. Planners never own or modify the belief.
 struct PlanningProblem {
-  const Belief& belief;                 //!< posterior after the latest scan
+  const Belief& belief;  //!< posterior after the latest scan
   const MotionModel& motion;
   const DetectionTable& detection;
   const VehicleParameters& vehicle;
-  Pose pose;                            //!< current vehicle pose
-  double dt = 1.0;                      //!< scan period [s]
-  int steps_remaining = 0;              //!< scans left in the mission
+  Pose pose;                //!< current vehicle pose
+  double dt = 1.0;          //!< scan period [s]
+  int steps_remaining = 0;  //!< scans left in the mission
   //! Commands of the previous plan not yet executed, for warm starts (may be empty).
   std::vector<double> previous_plan;
   //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
   const std::atomic<bool>* stop = nullptr;
-  [[nodiscard]] bool stop_requested() const { return stop != nullptr && stop->load(std::memory_order_relaxed); }
+  [[nodiscard]] bool stop_requested() const {
+    return stop != nullptr && stop->load(std::memory_order_relaxed);
+  }
 };
 
 class Planner {
@@ -70,7 +72,7 @@ const DetectionTable& planning_table(const DetectionTable& filter_table, double 
 //! One-step lookahead, Sect. 3.2: minimise q_{k+1} over the continuous turn rate by a coarse
 //! scan followed by golden-section refinement around the best sample.
 struct GreedyOptions {
-  int coarse_samples = 9;            //!< evenly spaced turn rates in [−u_max, u_max] (odd keeps u = 0)
+  int coarse_samples = 9;             //!< evenly spaced turn rates in [−u_max, u_max] (odd keeps u = 0)
   double turn_rate_tolerance = 5e-3;  //!< refinement stops below this bracket width [rad/s]
   //! Candidates are scored neglecting the likelihood below this (the filter still uses its own,
   //! finer table). 0 = use the filter's table.
@@ -117,11 +119,11 @@ struct PiecewiseConstantOptions {
   //! Steps executed before re-optimising; 0 executes the whole horizon (open loop).
   int replan_period = 0;
   GlobalOptimizer global = GlobalOptimizer::cross_entropy;
-  int population = 60;             //!< candidates per cross-entropy generation
-  double elite_fraction = 0.1;     //!< share of each generation that shapes the next
-  double global_share = 0.5;       //!< share of each round's evaluations given to the global stage
-  int restarts = 2;                //!< extra rounds of global search + refinement from random starts
-  double local_tolerance = 1e-4;   //!< BOBYQA stops when a step changes u by less [rad/s]
+  int population = 60;            //!< candidates per cross-entropy generation
+  double elite_fraction = 0.1;    //!< share of each generation that shapes the next
+  double global_share = 0.5;      //!< share of each round's evaluations given to the global stage
+  int restarts = 2;               //!< extra rounds of global search + refinement from random starts
+  double local_tolerance = 1e-4;  //!< BOBYQA stops when a step changes u by less [rad/s]
   //! Rollouts neglect the likelihood below this (a smaller window than the filter's; the flown
   //! plan is still scored by the filter's full model). 0 = use the filter's table.
   double planning_threshold = 1e-3;

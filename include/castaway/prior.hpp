@@ -10,7 +10,7 @@
 namespace castaway {
 
 struct GaussianPrior {
-  std::array<double, 2> mean{0.0, 0.0};                    //!< [m]
+  std::array<double, 2> mean{0.0, 0.0};                                 //!< [m]
   std::array<double, 3> covariance{500.0 * 500.0, 0.0, 500.0 * 500.0};  //!< {xx, xy, yy} [m²]
   void validate() const;
 };
@@ -45,8 +45,8 @@ using Prior = std::variant<GaussianPrior, GaussianMixturePrior, RectanglePrior, 
 [[nodiscard]] Belief make_prior_belief(const Grid& grid, const Prior& prior);
 
 //! Area of the intersection of a simple polygon with an axis-aligned rectangle [m²].
-[[nodiscard]] double polygon_rectangle_overlap(const std::vector<std::array<double, 2>>& polygon,
-                                               double x0, double y0, double x1, double y1);
+[[nodiscard]] double polygon_rectangle_overlap(const std::vector<std::array<double, 2>>& polygon, double x0,
+                                               double y0, double x1, double y1);
 //! Signed area (counter-clockwise positive) of a polygon [m²].
 [[nodiscard]] double polygon_area(const std::vector<std::array<double, 2>>& polygon);
 

@@ -2,12 +2,11 @@
 //! Mission outputs: JSON summary, CSV trajectory, PNG figures.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "castaway/evaluation.hpp"
 #include "castaway/mission.hpp"
@@ -35,7 +34,8 @@ void draw_pod_comparison(const std::filesystem::path& png,
                          const std::string& title);
 
 //! Empirical detection by time, with its confidence band, against the filter's P_k.
-void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& evaluation, const std::string& title);
+void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& evaluation,
+                            const std::string& title);
 //! The evaluation as JSON: per-step times, predicted and empirical P with the band, restricted MTTD.
 [[nodiscard]] nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& evaluation,
                                              const TrialOptions& options);

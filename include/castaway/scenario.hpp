@@ -2,8 +2,8 @@
 //! A search scenario: validated values read from a YAML file (format: docs/scenario.md).
 
 #include <array>
-#include <cstdint>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -100,10 +100,10 @@ struct Scenario {
   VehicleParameters vehicle;
   Pose start{-900.0, -900.0, 0.0};
   PlannerSpec planner;
-  double duration = 300.0;                            //!< [s]
-  double dt = 1.0;                                    //!< scan period [s]
+  double duration = 300.0;                                  //!< [s]
+  double dt = 1.0;                                          //!< scan period [s]
   std::vector<double> report_times{25, 60, 120, 180, 300};  //!< P_t printed and plotted [s]
-  std::vector<double> snapshot_times{25, 60, 180, 300};      //!< belief maps drawn [s]
+  std::vector<double> snapshot_times{25, 60, 180, 300};     //!< belief maps drawn [s]
 };
 
 //! Parses and validates a scenario. `source` names the input in messages.

@@ -32,10 +32,10 @@ class SensorModel {
 //! The paper's downward-looking millimetre-wave radar, Eq. (19)–(21):
 //! P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
 struct RadarParameters {
-  double p_std = 0.8;          //!< detection probability at the reference distance
-  double d_std = 250.0;        //!< reference slant distance [m]
-  double altitude = 250.0;     //!< sensor height above the sea, h [m]
-  double alpha = 1.0 / 250.0;  //!< transmission attenuation α [1/m]
+  double p_std = 0.8;              //!< detection probability at the reference distance
+  double d_std = 250.0;            //!< reference slant distance [m]
+  double altitude = 250.0;         //!< sensor height above the sea, h [m]
+  double alpha = 1.0 / 250.0;      //!< transmission attenuation α [1/m]
   double alpha_std = 1.0 / 250.0;  //!< attenuation at the reference conditions α_std [1/m]
   void validate() const;
 };
