@@ -114,3 +114,28 @@ TEST(SearchFilter, DetectionUpdateIsPriorTimesLikelihood) {
   EXPECT_NEAR(f.belief().total_mass(), 1.0, 1e-12);
   EXPECT_EQ(f.belief().outside_mass(), 0.0);
 }
+
+TEST(SearchFilter, ABeliefThatHasLeftTheGridEntirelyIsNeverDetected) {
+  // All the mass off the grid (drifted away): every scan sees nothing, q_k = 1, P stays put.
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  SearchFilter f(Belief(g, std::vector<double>(g.cell_count(), 0.0), 1.0), stationary(), radar_table());
+  for (int k = 1; k <= 20; ++k) {
+    const StepRecord r = f.observe_no_detection(0.0, 0.0, k);
+    ASSERT_EQ(r.no_detection, 1.0);
+    ASSERT_EQ(r.cumulative_pod, 0.0);
+    ASSERT_EQ(r.outside_mass, 1.0);
+  }
+}
+
+TEST(Prior, AZeroWidthPriorIsRefusedAndANarrowOneFillsOneCell) {
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  GaussianPrior point;
+  point.mean = {12.0, -37.0};
+  point.covariance = {0.0, 0.0, 0.0};
+  EXPECT_THROW((void)make_prior_belief(g, point), std::invalid_argument);
+  point.covariance = {1e-6, 0.0, 1e-6};  // a millimetre: a known position
+  const Belief b = make_prior_belief(g, point);
+  const auto c = g.cell_of(12.0, -37.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR(b.mass(c->i, c->j), 1.0, 1e-12);
+}

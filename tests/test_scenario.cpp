@@ -1009,3 +1009,10 @@ TEST(ScenarioGrid, ATooLargeGridIsRefusedWithItsMemoryEstimate) {
     EXPECT_NE(what.find("80 GB"), std::string::npos) << what;  // 1e10 cells × 8 bytes
   }
 }
+
+TEST(ScenarioGarbage, BinaryBytesAreReportedNotCrashedOn) {
+  std::string garbage;
+  for (int k = 0; k < 512; ++k) garbage.push_back(static_cast<char>((k * 73 + 11) % 256));
+  EXPECT_THROW((void)castaway::parse_scenario(garbage, "garbage.bin"), castaway::ScenarioError);
+  EXPECT_THROW((void)castaway::parse_scenario(std::string("\0\0\0", 3), "nul.yaml"), castaway::ScenarioError);
+}
