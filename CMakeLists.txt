@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CASTAWAY_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CASTAWAY_WITH_MPI "castaway evaluate splits its trials over MPI ranks (OpenMPI)" OFF)
 
 find_package(yaml-cpp REQUIRED)
@@ -79,4 +80,11 @@ endif()
 
 if(CASTAWAY_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(CASTAWAY_BUILD_FUZZERS)
+  # The library itself is built with -fsanitize=fuzzer-no-link,address,undefined (CMAKE_CXX_FLAGS).
+  add_executable(fuzz_scenario fuzz/fuzz_scenario.cpp)
+  target_link_libraries(fuzz_scenario PRIVATE castaway::castaway)
+  target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
 endif()

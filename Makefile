@@ -8,10 +8,10 @@ JOBS     ?= $(shell nproc)
 MPI      ?= ON
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
-            libbenchmark-dev libopenmpi-dev openmpi-bin
+            libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test unit-test sanitize bench clean
+.PHONY: deps configure build demo test unit-test sanitize fuzz bench clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -29,8 +29,9 @@ build: configure
 demo: build
 	$(BUILD)/castaway run --force --out out/paper-static-greedy
 
-# The whole suite: the Release build, then again under AddressSanitizer and UndefinedBehaviorSanitizer.
-test: unit-test sanitize
+# The whole suite: the Release build, again under AddressSanitizer and UndefinedBehaviorSanitizer,
+# and a bounded libFuzzer run of the scenario parser.
+test: unit-test sanitize fuzz
 
 unit-test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -49,4 +50,18 @@ bench: build
 	$(BUILD)/bench/castaway_bench
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) out
+
+# libFuzzer on the scenario parser for FUZZ_SECONDS, seeded with the example scenarios; a crash
+# fails the target and leaves its input in $(FUZZ_BUILD)/crash-* (make it a regression test).
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCASTAWAY_BUILD_FUZZERS=ON -DCASTAWAY_BUILD_TESTS=OFF -DCASTAWAY_BUILD_BENCHMARKS=OFF -DCASTAWAY_WITH_MPI=OFF \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scenario
+	mkdir -p $(FUZZ_BUILD)/corpus
+	cp examples/*.yaml tests/fuzz-regressions/* $(FUZZ_BUILD)/corpus/
+	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 corpus

@@ -8,6 +8,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -1169,20 +1170,73 @@ int first_positive(std::initializer_list<int> lines) {
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   const Reader reader(source);
 
-  std::vector<YAML::Node> documents;
+  // YAML is printable text: control characters other than tab and line breaks are invalid, and
+  // yaml-cpp 0.7 can loop without end on some (a NUL after a comma, found by fuzzing). Refuse them
+  // before parsing, at their line.
+  int line = 1;
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte == '\n') ++line;
+    if ((byte < 0x20 && byte != '\t' && byte != '\n' && byte != '\r') || byte == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", byte);
+      reader.fail(line, "",
+                  std::string("contains the control character ") + code +
+                      ": a scenario is a YAML text file (is this a binary file?)");
+    }
+  }
+
+  // One document only. yaml-cpp 0.7's LoadAll can loop without end on some malformed streams (a
+  // stray ','; fixed upstream in 2024), so the document markers are counted here and the single
+  // document is read with Load, which reads one document and stops.
+  {
+    bool content = false, ended = false;
+    int at_line = 0, second = 0;  // second: the marker line of a second document
+    std::size_t begin = 0;
+    while (begin <= text.size()) {
+      const std::size_t end = std::min(text.find('\n', begin), text.size());
+      std::string_view l(text.data() + begin, end - begin);
+      ++at_line;
+      if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+      const bool start_marker = l == "---" || l.starts_with("--- ") || l.starts_with("---\t");
+      const bool end_marker = l == "..." || l.starts_with("... ");
+      const auto first = l.find_first_not_of(" \t");
+      const bool blank = first == std::string_view::npos || l[first] == '#';
+      const bool body = !blank && !start_marker && !end_marker;
+      if ((second > 0 && body) || (ended && body))
+        reader.fail(at_line, "", "expected a single YAML document (a second one starts here)");
+      if (start_marker && content) second = at_line;
+      if (end_marker) ended = true;
+      if (body) content = true;
+      begin = end + 1;
+    }
+    if (second > 0) reader.fail(second, "", "expected a single YAML document (a second one starts here)");
+  }
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     reader.fail(line_of(e.mark), "", "YAML syntax error: " + e.msg);
   }
-  if (documents.empty() || documents.front().IsNull()) {
+  if (!document.IsDefined() || document.IsNull()) {
+    // Nothing read: an empty file, or one whose first content yaml-cpp could not start a document
+    // with (it returns an empty document rather than an error for some, such as a leading ',').
+    int at_line = 0, first_content = 0;
+    for (std::size_t begin = 0; begin <= text.size() && first_content == 0;) {
+      const std::size_t end = std::min(text.find('\n', begin), text.size());
+      const std::string_view l(text.data() + begin, end - begin);
+      ++at_line;
+      const auto first = l.find_first_not_of(" \t\r");
+      if (first != std::string_view::npos && l[first] != '#' && !l.starts_with("---"))
+        first_content = at_line;
+      begin = end + 1;
+    }
+    if (first_content > 0)
+      reader.fail(first_content, "", "YAML syntax error: no document could be read from this line on");
     reader.fail(0, "", "the file is empty: expected a mapping of scenario keys (see docs/scenario.md)");
   }
-  if (documents.size() > 1) {
-    reader.fail(line_of(documents[1].Mark()), "",
-                "expected a single YAML document (got " + std::to_string(documents.size()) + ")");
-  }
-  const YAML::Node& root_node = documents.front();
+  const YAML::Node& root_node = document;
+
   if (!root_node.IsMap()) {
     reader.fail(line_of(root_node.Mark()), "",
                 "the top level must be a mapping of scenario keys" + got(root_node));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -1015,4 +1016,37 @@ TEST(ScenarioGarbage, BinaryBytesAreReportedNotCrashedOn) {
   for (int k = 0; k < 512; ++k) garbage.push_back(static_cast<char>((k * 73 + 11) % 256));
   EXPECT_THROW((void)castaway::parse_scenario(garbage, "garbage.bin"), castaway::ScenarioError);
   EXPECT_THROW((void)castaway::parse_scenario(std::string("\0\0\0", 3), "nul.yaml"), castaway::ScenarioError);
+}
+
+TEST(ScenarioGarbage, FuzzFindingANulAfterACommaIsRefusedAtOnce) {
+  // libFuzzer found that yaml-cpp 0.7 loops without end on ",\0"; the parser refuses control bytes.
+  try {
+    (void)castaway::parse_scenario(std::string(",\0", 2), "fuzz.yaml");
+    FAIL() << "accepted a NUL byte";
+  } catch (const castaway::ScenarioError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(std::string(e.what()).find("0x00"), std::string::npos) << e.what();
+  }
+  try {
+    (void)castaway::parse_scenario("name: x\ngrid:\n  cell_size: 25\x01\n", "ctl.yaml");
+    FAIL() << "accepted a control byte";
+  } catch (const castaway::ScenarioError& e) {
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
+TEST(ScenarioGarbage, EveryFuzzRegressionInputIsAnsweredWithAnError) {
+  // Inputs the fuzzer found hanging the parser (yaml-cpp 0.7's LoadAll loops on some malformed
+  // streams). Each must now be refused with a ScenarioError, promptly.
+  int seen = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(CASTAWAY_SOURCE_DIR) + "/tests/fuzz-regressions")) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_THROW((void)castaway::parse_scenario(text, entry.path().filename().string()),
+                 castaway::ScenarioError)
+        << entry.path();
+    ++seen;
+  }
+  EXPECT_GE(seen, 3);
 }
