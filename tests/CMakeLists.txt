@@ -29,6 +29,10 @@ add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)
+add_test(NAME cli.sigint_stops_within_a_second_with_a_partial_result
+         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt.cmake)
+set_tests_properties(cli.sigint_stops_within_a_second_with_a_partial_result PROPERTIES RUN_SERIAL TRUE)
 
 # castaway evaluate under MPI: two ranks give the single-process result exactly.
 if(CASTAWAY_WITH_MPI)
