@@ -1,5 +1,6 @@
 #include "castaway/scenario.hpp"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -1167,6 +1168,28 @@ int first_positive(std::initializer_list<int> lines) {
 
 }  // namespace
 
+//! Refuses a scenario whose beliefs would not fit in this machine's memory, with the estimate.
+void check_memory(const Reader& reader, const Scenario& s, int line) {
+  // Beliefs held at once: prior, filter, the planner's prediction and rollout copies, the
+  // convolution's output and separable pass, FFT buffers (about four grids), every snapshot, and
+  // for a piecewise-constant plan of a moving target its shared predictions, one per horizon step.
+  double copies = 10.0 + static_cast<double>(s.snapshot_times.size());
+  if (const auto* p = std::get_if<PiecewiseConstantOptions>(&s.planner.options);
+      p && !s.motion.is_stationary())
+    copies += p->horizon_steps();
+  const double bytes = 8.0 * static_cast<double>(s.grid.cell_count()) * copies;
+  const double physical =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (physical > 0.0 && bytes > 0.8 * physical) {
+    auto gb = [](double b) { return format_number(std::round(b / 1e9 * 10.0) / 10.0) + " GB"; };
+    reader.fail(line, "grid",
+                "needs about " + gb(bytes) + " (" + format_number(static_cast<double>(s.grid.cell_count())) +
+                    " cells × 8 bytes × " + format_number(copies) +
+                    " beliefs held at once) but this machine has " + gb(physical) +
+                    ": use larger cells or a smaller area");
+  }
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   const Reader reader(source);
 
@@ -1280,6 +1303,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                     format_number(s.grid.y_max()) + ") m (got x " + format_number(s.start.x) + ", y " +
                     format_number(s.start.y) + ")");
   }
+  check_memory(reader, s, first_positive({section_line("grid"), 1}));
   reader.backstop(first_positive({section_line("prior"), section_line("grid")}), "prior",
                   [&] { (void)make_prior_belief(s.grid, s.prior); });
   resolve_pattern_defaults(s, pattern_keys);

@@ -1050,3 +1050,22 @@ TEST(ScenarioGarbage, EveryFuzzRegressionInputIsAnsweredWithAnError) {
   }
   EXPECT_GE(seen, 3);
 }
+
+TEST(ScenarioGrid, ASearchThatCannotFitInMemoryIsRefusedWithItsEstimate) {
+  // 49 million cells and a 1000-step piecewise-constant horizon on a drifting target: each shared
+  // prediction is a whole belief, about 400 GB in all.
+  const std::string text =
+      "grid:\n  columns: 7000\n  rows: 7000\n"
+      "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n"
+      "planner:\n  type: piecewise_constant\n  parameters: 100\n  steps_per_parameter: 10\n"
+      "mission:\n  duration: 1000\n";
+  try {
+    (void)castaway::parse_scenario(text, "huge.yaml");
+    FAIL() << "accepted a search needing hundreds of GB";
+  } catch (const castaway::ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.key(), "grid") << what;
+    EXPECT_NE(what.find("beliefs held at once"), std::string::npos) << what;
+    EXPECT_NE(what.find(" GB"), std::string::npos) << what;
+  }
+}
