@@ -63,6 +63,24 @@ class ProgressPrinter {
   int last_ = -1;
 };
 
+//! Runs `body`, turning the exceptions a command may meet into a message and an exit status:
+//! 2 for a bad scenario or an output directory that may not be replaced, 1 for anything else.
+template <class Body>
+int reporting_errors(Body&& body) {
+  try {
+    return body();
+  } catch (const castaway::ScenarioError& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 2;
+  } catch (const castaway::OutputExists& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "castaway: error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
 //! This process's place among the MPI ranks (one process, rank 0, without MPI).
 struct Ranks {
   int index = 0;
@@ -101,7 +119,7 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
   trials.partition_index = ranks.index;
   trials.partition_count = ranks.count;
   quiet = quiet || !ranks.leader();
-  try {
+  return reporting_errors([&] {
     for (const auto& scenario : scenarios) {
       if (!quiet) std::cerr << "castaway: flying " << scenario.name << " (" << scenario.source << ")\n";
       ProgressPrinter progress(!quiet);
@@ -142,20 +160,14 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
       std::printf("  largest |empirical - predicted| = %.2f standard errors\n  outputs %s/\n", e.largest_z(),
                   dir.string().c_str());
     }
-  } catch (const castaway::ScenarioError& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 //! `castaway compare`: planners × scenarios, a table (Markdown and CSV) and a P_k figure per scenario.
 int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::vector<std::string>& planners,
                    const castaway::TrialOptions& trials, const std::string& out_dir, bool quiet) {
-  try {
+  return reporting_errors([&] {
     const auto rows = castaway::compare_planners(scenarios, planners, trials, [&](const std::string& name) {
       if (!quiet) std::cerr << "castaway: " << name << "\n";
     });
@@ -191,14 +203,8 @@ int run_comparison(const std::vector<castaway::Scenario>& scenarios, const std::
       castaway::draw_pod_comparison(std::filesystem::path(out_dir) / (s.name + ".png"), runs, s.name);
     }
     if (!quiet) std::cout << md.str() << "outputs " << out_dir << "/\n";
-  } catch (const castaway::ScenarioError& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 }  // namespace
@@ -350,7 +356,7 @@ int run_command(int argc, char** argv) {
   }
   install_stop_handlers();
   bool interrupted = false;
-  try {
+  return reporting_errors([&] {
     std::vector<castaway::MissionResult> results;
     for (const auto& scenario : scenarios) {
       if (stop_requested) break;
@@ -378,12 +384,6 @@ int run_command(int argc, char** argv) {
       std::cerr << "castaway: interrupted: partial results written, marked \"interrupted\": true\n";
       return 130;
     }
-  } catch (const castaway::ScenarioError& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "castaway: error: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
