@@ -57,8 +57,7 @@ std::vector<ComparisonRow> compare_planners(const std::vector<Scenario>& scenari
       row.mission = run_mission(p.prior, p.motion, p.detection, s.vehicle, s.start, *p.planner, mo);
       const Evaluation e = evaluate_mission(p.prior, *p.motion, *p.detection, row.mission, s.dt, trials);
       for (double t : s.report_times) {
-        const long long step = std::max(1LL, std::llround(t / s.dt));
-        const auto k = std::min<std::size_t>(e.time.size() - 1, static_cast<std::size_t>(step - 1));
+        const std::size_t k = e.scan_at(t);
         row.times.push_back(e.time[k]);
         row.predicted.push_back(e.predicted[k]);
         row.empirical.push_back(e.empirical[k]);

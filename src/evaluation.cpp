@@ -54,6 +54,12 @@ void TrialOptions::validate() const {
     throw std::invalid_argument("partition_index: must be in [0, partition_count)");
 }
 
+std::size_t Evaluation::scan_at(double t) const {
+  const auto it = std::lower_bound(time.begin(), time.end(), t - 1e-9);
+  return it == time.end() ? (time.empty() ? 0 : time.size() - 1)
+                          : static_cast<std::size_t>(it - time.begin());
+}
+
 double Evaluation::largest_z() const {
   double z = 0.0;
   for (std::size_t k = 0; k < time.size(); ++k) {

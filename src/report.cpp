@@ -130,14 +130,12 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
   using nlohmann::json;
   json at = json::object();
   for (double time : scenario.report_times) {
-    for (std::size_t k = 0; k < e.time.size(); ++k) {
-      if (e.time[k] + 1e-9 < time && k + 1 < e.time.size()) continue;
-      at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]},
-                                                {"empirical", e.empirical[k]},
-                                                {"lower", e.lower[k]},
-                                                {"upper", e.upper[k]}};
-      break;
-    }
+    if (e.time.empty()) break;
+    const std::size_t k = e.scan_at(time);
+    at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]},
+                                              {"empirical", e.empirical[k]},
+                                              {"lower", e.lower[k]},
+                                              {"upper", e.upper[k]}};
   }
   return {{"scenario", scenario.name},
           {"trials", e.trials},

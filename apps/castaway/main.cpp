@@ -146,13 +146,12 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
       std::printf("%s: %d trials in %.2f s on %d process%s, %d detected\n", scenario.name.c_str(), e.trials,
                   e.seconds, ranks.count, ranks.count == 1 ? "" : "es", e.detected);
       std::printf("  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band");
-      for (double t : scenario.report_times)
-        for (std::size_t k = 0; k < e.time.size(); ++k)
-          if (e.time[k] + 1e-9 >= t) {
-            std::printf("  %8.0f  %9.3f  %9.3f  [%.3f, %.3f]\n", e.time[k], e.predicted[k], e.empirical[k],
-                        e.lower[k], e.upper[k]);
-            break;
-          }
+      for (double t : scenario.report_times) {
+        if (e.time.empty()) break;
+        const std::size_t k = e.scan_at(t);
+        std::printf("  %8.0f  %9.3f  %9.3f  [%.3f, %.3f]\n", e.time[k], e.predicted[k], e.empirical[k],
+                    e.lower[k], e.upper[k]);
+      }
       std::printf(
           "  mean time to detection within the search (undetected count the whole search): "
           "predicted %.1f s, trials %.1f ± %.1f s\n",

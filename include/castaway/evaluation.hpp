@@ -46,6 +46,8 @@ struct Evaluation {
   double restricted_mttd_predicted = 0.0;
   double restricted_mttd_standard_error = 0.0;
   double seconds = 0.0;  //!< wall time of the trials
+  //! Index of the first scan at or after `time` [s] (the last scan if the search ended before it).
+  [[nodiscard]] std::size_t scan_at(double time) const;
   //! Largest |empirical − predicted| in units of the binomial standard error of the prediction.
   [[nodiscard]] double largest_z() const;
 };
