@@ -3,9 +3,12 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "castaway/evaluation.hpp"
 #include "castaway/mission.hpp"
+#include "castaway/objective.hpp"
 #include "castaway/scenario.hpp"
 
 using namespace castaway;
@@ -123,6 +126,21 @@ static void BM_DriftingGreedy300s(benchmark::State& state) {
 static void BM_DriftingRecedingHorizon300s(benchmark::State& state) {
   drifting_mission(state, "paper-drift-receding.yaml");
 }
+// One 30 s rollout of a candidate plan (three turn rates held 10 s) against the paper's drifting
+// target, as the receding-horizon planner scores it: the cost of one objective evaluation.
+static void BM_DriftingRollout30s(benchmark::State& state) {
+  const Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-drift-receding.yaml");
+  const PreparedScenario p = prepare(s);
+  const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
+  const DetectionTable table = p.detection->truncated(o.planning_threshold);
+  RolloutEngine engine(p.prior, *p.motion, table, s.vehicle, s.start, s.dt, 30, o.planning_kernel_threshold);
+  std::vector<double> u(30);
+  for (int i = 0; i < 30; ++i) u[i] = (i < 10 ? 0.0 : i < 20 ? 0.3 : -0.2);
+  double j = 0.0;
+  for (auto _ : state) j = engine.evaluate(u).detection_probability;
+  state.counters["J_P"] = j;
+}
+BENCHMARK(BM_DriftingRollout30s)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DriftingGreedy300s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DriftingRecedingHorizon300s)->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -62,6 +62,8 @@ RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, co
   }
   removed_.assign(belief.grid().cell_count(), 0.0);
   spread_.assign(belief.grid().cell_count(), 0.0);
+  removed_rows_.assign(belief.grid().ny, RowSpan{});
+  spread_rows_.assign(belief.grid().ny, RowSpan{});
 }
 
 RolloutOutcome RolloutEngine::evaluate(std::span<const double> turn_rates) {
@@ -72,67 +74,77 @@ RolloutOutcome RolloutEngine::evaluate(std::span<const double> turn_rates) {
 RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates) {
   const Grid& g0 = belief_.grid();
   const DisplacementKernel& k = *kernel_;
+  const int nx = g0.nx, ny = g0.ny, rx = k.radius_x(), ry = k.radius_y();
   const double inv_total = total_ > 0.0 ? 1.0 / total_ : 0.0;
   RolloutOutcome out;
   double undetected = 1.0;
   Pose pose = start_;
-  Box box;  // where removed_ (e_{n−1}) may be non-zero
+  // removed_ (e_{n−1}) may be non-zero only within removed_rows_[j] for rows j0 … j1; every row
+  // span of spread_ is empty at the start of a step.
+  int j0 = ny, j1 = -1;
   for (std::size_t n = 0; n < turn_rates.size(); ++n) {
     out.expected_undetected_time += undetected * dt_;
     pose = advance(pose, turn_rates[n], vehicle_.speed, dt_);
     const Belief& a = predicted_[n];
     const Grid& g = a.grid();
-    // spread_ = K e_{n−1} over the box grown by the kernel's reach (clipped to the grid, as the
-    // shared prediction is).
-    Box grown;
-    if (!box.empty()) {
-      grown = {std::max(0, box.i0 - k.radius_x()), std::min(g.nx - 1, box.i1 + k.radius_x()),
-               std::max(0, box.j0 - k.radius_y()), std::min(g.ny - 1, box.j1 + k.radius_y())};
-      for (int j = box.j0; j <= box.j1; ++j)
-        for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
-          const int jt = j + dj;
-          if (jt < 0 || jt >= g.ny) continue;
-          for (int di = -k.radius_x(); di <= k.radius_x(); ++di) {
-            const double w = k.weight(di, dj);
-            if (w == 0.0) continue;
-            const int it0 = std::max(box.i0, -di), it1 = std::min(box.i1, g.nx - 1 - di);
-            const double* src = &removed_[g0.index(0, j)];
-            double* dst = &spread_[g0.index(0, jt)] + di;
-            for (int i = it0; i <= it1; ++i) dst[i] += w * src[i];
-          }
+    // spread_ = K e_{n−1}, clipped to the grid as the shared prediction is.
+    int s0 = ny, s1 = -1;
+    for (int j = j0; j <= j1; ++j) {
+      RowSpan& src_span = removed_rows_[j];
+      if (src_span.empty()) continue;
+      const double* src = &removed_[g0.index(0, j)];
+      const int grown0 = std::max(0, src_span.i0 - rx), grown1 = std::min(nx - 1, src_span.i1 + rx);
+      for (int dj = -ry; dj <= ry; ++dj) {
+        const int jt = j + dj;
+        if (jt < 0 || jt >= ny) continue;
+        spread_rows_[jt].include(grown0, grown1);
+        s0 = std::min(s0, jt);
+        s1 = std::max(s1, jt);
+        double* dst = &spread_[g0.index(0, jt)];
+        for (int di = -rx; di <= rx; ++di) {
+          const double w = k.weight(di, dj);
+          if (w == 0.0) continue;
+          const int it0 = std::max(src_span.i0, -di), it1 = std::min(src_span.i1, nx - 1 - di);
+          double* d = dst + di;
+          for (int i = it0; i <= it1; ++i) d[i] += w * src[i];
         }
-      for (int j = box.j0; j <= box.j1; ++j)  // e_{n−1} is consumed: keep the buffer zero outside boxes
-        std::fill_n(&removed_[g0.index(box.i0, j)], box.i1 - box.i0 + 1, 0.0);
+      }
+      // e_{n−1} is consumed: keep the buffer zero outside its spans.
+      std::fill(removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(src_span.i0, j)),
+                removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(src_span.i1, j)) + 1, 0.0);
+      src_span = RowSpan{};
     }
     // The scan: p_n = Σ P (a_n − K e_{n−1}); e_n = K e_{n−1} + P (a_n − K e_{n−1}).
     double p = 0.0;
-    Box window{g.nx, -1, g.ny, -1};
     const auto& am = a.cell_mass();
-    detection_.for_each_cell_in_window(g, pose.x, pose.y, [&](std::size_t c, double pd) {
-      const double d = pd * (am[c] - spread_[c]);
-      p += d;
-      spread_[c] += d;
-      const int i = static_cast<int>(c % g.nx), j = static_cast<int>(c / g.nx);
-      window.i0 = std::min(window.i0, i);
-      window.i1 = std::max(window.i1, i);
-      window.j0 = std::min(window.j0, j);
-      window.j1 = std::max(window.j1, j);
-    });
+    detection_.for_each_cell_in_window(
+        g, pose.x, pose.y,
+        [&](int j, int i0, int i1) {
+          spread_rows_[j].include(i0, i1);
+          s0 = std::min(s0, j);
+          s1 = std::max(s1, j);
+        },
+        [&](std::size_t c, double pd) {
+          const double d = pd * (am[c] - spread_[c]);
+          p += d;
+          spread_[c] += d;
+        });
     // Outside the window spread_ is K e_{n−1} unchanged: it becomes e_n.
-    Box next = grown;
-    if (!window.empty()) {
-      next = next.empty() ? window
-                          : Box{std::min(next.i0, window.i0), std::max(next.i1, window.i1),
-                                std::min(next.j0, window.j0), std::max(next.j1, window.j1)};
-    }
     std::swap(removed_, spread_);
-    box = next;
+    std::swap(removed_rows_, spread_rows_);
+    j0 = s0;
+    j1 = s1;
     p *= inv_total;
     out.detection_probability += p;
     undetected -= p;
   }
-  for (int j = box.j0; j <= box.j1 && !box.empty(); ++j)
-    std::fill_n(&removed_[g0.index(box.i0, j)], box.i1 - box.i0 + 1, 0.0);
+  for (int j = j0; j <= j1; ++j) {
+    RowSpan& span = removed_rows_[j];
+    if (span.empty()) continue;
+    std::fill(removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(span.i0, j)),
+              removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(span.i1, j)) + 1, 0.0);
+    span = RowSpan{};
+  }
   out.end_pose = pose;
   return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
 //! Planning utilities over a horizon, Eq. (11), evaluated by rolling the filter forward.
 
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,8 +41,8 @@ struct RolloutWorkspace {
 //! - a stationary target: a copy of the belief with the no-detection updates along the path;
 //! - a target predicted by a kernel (MotionModel::step_kernel): the predictions a_n = K^n b of the
 //!   current belief, shared by every candidate, are computed once; a candidate only carries the
-//!   mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n, which lives in a box around
-//!   its path, and detects p_n = Σ P_n (a_n − K e_{n−1}) in the sensor window;
+//!   mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n, which lives in a band around
+//!   its path (tracked as one span of columns per row), and detects p_n = Σ P_n (a_n − K e_{n−1}) in the sensor window;
 //! - any other motion model: a copy predicted and updated at every step.
 class RolloutEngine {
  public:
@@ -55,9 +56,19 @@ class RolloutEngine {
   [[nodiscard]] int horizon() const { return horizon_; }
 
  private:
-  struct Box {
-    int i0 = 0, i1 = -1, j0 = 0, j1 = -1;  // inclusive; empty when i1 < i0
-    [[nodiscard]] bool empty() const { return i1 < i0 || j1 < j0; }
+  //! The columns i0 … i1 of one row; empty when i1 < i0.
+  struct RowSpan {
+    int i0 = 0, i1 = -1;
+    [[nodiscard]] bool empty() const { return i1 < i0; }
+    void include(int a, int b) {
+      if (empty()) {
+        i0 = a;
+        i1 = b;
+      } else {
+        i0 = std::min(i0, a);
+        i1 = std::max(i1, b);
+      }
+    }
   };
   RolloutOutcome evaluate_kernel(std::span<const double> turn_rates);
 
@@ -72,7 +83,8 @@ class RolloutEngine {
   const DisplacementKernel* kernel_ = nullptr;
   DisplacementKernel planning_kernel_;
   std::vector<Belief> predicted_;         // a_1 … a_N, each on its (moving) frame
-  std::vector<double> removed_, spread_;  // e_{n−1} and K e_{n−1}, zero outside their boxes
+  std::vector<double> removed_, spread_;  // e_{n−1} and K e_{n−1}, zero outside their row spans
+  std::vector<RowSpan> removed_rows_, spread_rows_;
   RolloutWorkspace workspace_;
 };
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "castaway/grid.hpp"
@@ -117,6 +118,10 @@ class DetectionTable {
   //! sensor at (x, y), row by row.
   template <class F>
   void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
+  //! As above, and first calls row(j, i0, i1) for each window row j, whose cells are the
+  //! columns i0 … i1.
+  template <class Row, class F>
+  void for_each_cell_in_window(const Grid& grid, double x, double y, Row&& row, F&& f) const;
 
  private:
   //! Linear interpolation in the table, for r² ≤ window_radius()² (a rounding overshoot of the
@@ -144,6 +149,12 @@ class DetectionTable {
 
 template <class F>
 void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
+  for_each_cell_in_window(g, x, y, [](int, int, int) {}, std::forward<F>(f));
+}
+
+template <class Row, class F>
+void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, Row&& row_start,
+                                             F&& f) const {
   const double radius = radius_;
   const double c = g.cell_size;
   const double inv_c = 1.0 / c;
@@ -158,6 +169,7 @@ void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, 
     const int i0 = std::max(0, static_cast<int>(std::ceil((x - half - g.x_min) * inv_c - 0.5)));
     const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((x + half - g.x_min) * inv_c - 0.5)));
     if (i1 < i0) continue;
+    row_start(j, i0, i1);
     const std::size_t row = g.index(0, j);
     const double dy2 = dy * dy;
     double dx = g.center_x(i0) - x;
