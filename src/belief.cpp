@@ -15,6 +15,23 @@ Belief::Belief(Grid grid, std::vector<double> cell_mass, double outside_mass)
                                 " values but the grid has " + std::to_string(grid_.cell_count()) + " cells");
 }
 
+Belief Belief::coarsened(int factor) const {
+  if (factor < 1) throw std::invalid_argument("Belief::coarsened: factor must be >= 1");
+  if (factor == 1) return *this;
+  Grid g = grid_;
+  g.cell_size *= factor;
+  g.nx = (grid_.nx + factor - 1) / factor;
+  g.ny = (grid_.ny + factor - 1) / factor;
+  Belief coarse(g);
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double* row = &mass_[grid_.index(0, j)];
+    double* out = &coarse.mass_[g.index(0, j / factor)];
+    for (int i = 0; i < grid_.nx; ++i) out[i / factor] += row[i];
+  }
+  coarse.outside_mass_ = outside_mass_;
+  return coarse;
+}
+
 double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }
 
 void Belief::normalize() {

@@ -70,6 +70,9 @@ void PiecewiseConstantOptions::validate() const {
   validate_planning_threshold(planning_threshold);
   if (!(planning_kernel_threshold >= 0.0 && planning_kernel_threshold < 0.1))
     throw std::invalid_argument("planner.planning_kernel_threshold: must be in [0, 0.1)");
+  if (planning_cell_factor < 1 || planning_cell_factor > kMaxPlanningCellFactor)
+    throw std::invalid_argument("planner.planning_cell_factor: must be an integer in [1, " +
+                                std::to_string(kMaxPlanningCellFactor) + "]");
   validate_budget(budget);
 }
 

@@ -987,7 +987,7 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
   reader.allow(map,
                {"type", "parameters", "steps_per_parameter", "objective", "replan_period", "global",
                 "population", "elite_fraction", "global_share", "restarts", "local_tolerance",
-                "planning_threshold", "seed", "max_evaluations", "max_seconds"},
+                "planning_threshold", "planning_cell_factor", "seed", "max_evaluations", "max_seconds"},
                "for the piecewise_constant planner");
   PiecewiseConstantOptions o;
   if (const auto* v = map.get("parameters")) o.parameters = reader.integer(*v, 1);
@@ -1021,6 +1021,13 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
   if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v, 0);
   if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v, kPositive);
   o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
+  if (const auto* v = map.get("planning_cell_factor")) {
+    o.planning_cell_factor = reader.integer(*v, 1);
+    if (o.planning_cell_factor > PiecewiseConstantOptions::kMaxPlanningCellFactor) {
+      reader.fail(*v, "must be an integer in [1, " +
+                          std::to_string(PiecewiseConstantOptions::kMaxPlanningCellFactor) + "]" + got(v->node));
+    }
+  }
   if (const auto* v = map.get("seed")) o.seed = reader.unsigned_integer(*v);
   o.budget = parse_budget(reader, map, o.budget);
   reader.backstop(

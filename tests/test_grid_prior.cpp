@@ -132,3 +132,45 @@ TEST(Prior, NoMassOnTheGridIsAnError) {
   EXPECT_THROW((void)make_prior_belief(g, far), std::invalid_argument);
   EXPECT_THROW((void)make_prior_belief(g, RectanglePrior{{5000, 5000}, {6000, 6000}}), std::invalid_argument);
 }
+
+TEST(Belief, CoarsenedSumsEachBlockAndKeepsTheCorner) {
+  // 5 × 3 cells into blocks of 2: the last column and row are partial blocks, summed whole.
+  Grid g;
+  g.x_min = -100.0;
+  g.y_min = 40.0;
+  g.cell_size = 10.0;
+  g.nx = 5;
+  g.ny = 3;
+  std::vector<double> m(g.cell_count());
+  std::iota(m.begin(), m.end(), 1.0);  // row-major 1 … 15
+  const Belief fine(g, m, 0.25);
+  const Belief coarse = fine.coarsened(2);
+  EXPECT_EQ(coarse.grid().nx, 3);
+  EXPECT_EQ(coarse.grid().ny, 2);
+  EXPECT_EQ(coarse.grid().cell_size, 20.0);
+  EXPECT_EQ(coarse.grid().x_min, -100.0);
+  EXPECT_EQ(coarse.grid().y_min, 40.0);
+  EXPECT_EQ(coarse.mass(0, 0), 1.0 + 2.0 + 6.0 + 7.0);
+  EXPECT_EQ(coarse.mass(2, 0), 5.0 + 10.0);
+  EXPECT_EQ(coarse.mass(1, 1), 13.0 + 14.0);
+  EXPECT_EQ(coarse.mass(2, 1), 15.0);
+  EXPECT_EQ(coarse.outside_mass(), 0.25);
+  EXPECT_DOUBLE_EQ(coarse.total_mass(), fine.total_mass());
+  EXPECT_EQ(fine.coarsened(1).cell_mass(), fine.cell_mass());
+  EXPECT_THROW((void)fine.coarsened(0), std::invalid_argument);
+}
+
+TEST(Belief, CoarsenedGaussianKeepsItsMeanAndAddsABlockOfVariance) {
+  // Summing into cells of side c moves each fine cell's mass to its block centre: the mean stays
+  // and the variance changes by at most the block's own spread (c² / 12 per axis, in expectation).
+  const Grid g = Grid::centered(130.0, -70.0, 6000.0, 6000.0, 25.0);  // no truncation
+  const Belief fine = make_prior_belief(g, GaussianPrior{});
+  const Belief coarse = fine.coarsened(4);
+  const auto mf = fine.grid_mean(), mc = coarse.grid_mean();
+  EXPECT_NEAR(mc[0], mf[0], 0.01);
+  EXPECT_NEAR(mc[1], mf[1], 0.01);
+  const auto cf = fine.grid_covariance(), cc = coarse.grid_covariance();
+  const double block = 100.0 * 100.0 / 12.0 - 25.0 * 25.0 / 12.0;
+  EXPECT_NEAR(cc[0] - cf[0], block, 0.05 * block);
+  EXPECT_NEAR(cc[2] - cf[2], block, 0.05 * block);
+}

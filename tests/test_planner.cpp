@@ -225,6 +225,37 @@ TEST(RolloutEngine, DriftingTargetRolloutsEqualTheFullComputation) {
   }
 }
 
+TEST(RolloutEngine, CoarsePlanningGridAgreesWithTheFineGridAndRanksPathsAlike) {
+  // planning_cell_factor: rollouts on 50 m cells summed from 25 m ones score a drifting target's
+  // candidate paths within a few per cent of the fine grid, and in the same order.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  const Belief fine = make_prior_belief(g, GaussianPrior{});
+  const Belief coarse = fine.coarsened(2);
+  WindDrift drift;  // the paper's: Beta(4, 5) on [0, 60] m/s, leeway 1
+  drift.direction_mean = 0.0;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  const Pose start{-900.0, -900.0, 0.0};
+  RolloutEngine on_fine(fine, motion, table, vehicle, start, 1.0, 30, 1e-4);
+  RolloutEngine on_coarse(coarse, motion, table, vehicle, start, 1.0, 30, 1e-4);
+  std::vector<double> fine_scores, coarse_scores;
+  for (double a : {-0.3, 0.0, 0.15, 0.4})
+    for (double b : {-0.5, 0.2, 0.6}) {
+      std::vector<double> u(30);
+      for (int k = 0; k < 30; ++k) u[k] = k < 10 ? a : k < 20 ? b : -a;
+      const double jf = on_fine.evaluate(u).detection_probability;
+      const double jc = on_coarse.evaluate(u).detection_probability;
+      EXPECT_NEAR(jc, jf, 0.03 * jf) << "turn rates " << a << ", " << b;
+      fine_scores.push_back(jf);
+      coarse_scores.push_back(jc);
+    }
+  const auto best = [](const std::vector<double>& v) { return std::max_element(v.begin(), v.end()) - v.begin(); };
+  EXPECT_EQ(best(coarse_scores), best(fine_scores));
+  EXPECT_GT(*std::max_element(fine_scores.begin(), fine_scores.end()), 0.05);  // paths that find mass
+}
+
 TEST(Mission, StopsBeforeTheNextScanWhenAsked) {
   const Paper p;
   std::atomic<bool> stop{false};

@@ -105,6 +105,13 @@ const BadInput kBadInputs[] = {
     {"PlanningThresholdOne", "planner:\n  type: piecewise_constant\n  planning_threshold: 1\n", 3,
      "planner.planning_threshold"},
     {"NegativeRestarts", "planner:\n  type: piecewise_constant\n  restarts: -1\n", 3, "planner.restarts"},
+    {"PlanningCellFactorZero", "planner:\n  type: piecewise_constant\n  planning_cell_factor: 0\n", 3,
+     "planner.planning_cell_factor"},
+    {"PlanningCellFactorTooLarge", "planner:\n  type: piecewise_constant\n  planning_cell_factor: 17\n", 3,
+     "planner.planning_cell_factor"},
+    {"PlanningCellFactorFraction", "planner:\n  type: piecewise_constant\n  planning_cell_factor: 1.5\n", 3,
+     "planner.planning_cell_factor"},
+    {"PlanningCellFactorForGreedy", "planner:\n  planning_cell_factor: 2\n", 2, "planner.planning_cell_factor"},
     {"CoarseSamplesTwo", "planner:\n  coarse_samples: 2\n", 2, "planner.coarse_samples"},
     {"UnknownPlannerType", "planner:\n  type: exhaustive\n", 2, "planner.type"},
     {"UnknownPatternName", "planner:\n  type: pattern\n  pattern: spiral\n", 3, "planner.pattern"},
@@ -484,7 +491,7 @@ TEST(ScenarioParse, DiscSensorAndPiecewisePlanner) {
       "planner:\n  type: piecewise_constant\n  parameters: 3\n  steps_per_parameter: 10\n"
       "  objective: mean_time_to_detection\n  replan_period: 10\n  global: crs2\n  population: 20\n"
       "  elite_fraction: 0.2\n  global_share: 0.5\n  restarts: 4\n  local_tolerance: 1.0e-3\n  "
-      "planning_threshold: 0\n  seed: 18446744073709551615\n"
+      "planning_threshold: 0\n  planning_cell_factor: 3\n  seed: 18446744073709551615\n"
       "  max_evaluations: 500\n  max_seconds: 2.5\n",
       "d.yaml");
   const auto& disc = std::get<DiscParameters>(s.sensor.model);
@@ -503,6 +510,7 @@ TEST(ScenarioParse, DiscSensorAndPiecewisePlanner) {
   EXPECT_EQ(o.global_share, 0.5);
   EXPECT_EQ(o.restarts, 4);
   EXPECT_EQ(o.planning_threshold, 0.0);
+  EXPECT_EQ(o.planning_cell_factor, 3);
   EXPECT_EQ(o.local_tolerance, 1e-3);
   EXPECT_EQ(o.seed, 18446744073709551615ull);
   EXPECT_EQ(o.budget.max_evaluations, 500);
@@ -993,6 +1001,7 @@ TEST(ScenarioExamples, PaperDriftingTarget) {
   EXPECT_EQ(o.horizon_steps(), 30);
   EXPECT_EQ(o.replan_period, 10);
   EXPECT_EQ(o.budget.max_evaluations, 300);
+  EXPECT_EQ(o.planning_cell_factor, 2);  // rollouts on 50 m cells
   EXPECT_EQ(o.seed, 1u);
 }
 #endif

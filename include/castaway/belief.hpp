@@ -39,6 +39,10 @@ class Belief {
   [[nodiscard]] std::array<double, 2> grid_mean() const;
   //! Covariance over the grid mass only [m²]: {xx, xy, yy}.
   [[nodiscard]] std::array<double, 3> grid_covariance() const;
+  //! The same mass on cells `factor` times larger, each the sum of a factor × factor block (the
+  //! coarse grid keeps the south-west corner and covers the last, partial blocks whole). Throws
+  //! std::invalid_argument unless factor >= 1.
+  [[nodiscard]] Belief coarsened(int factor) const;
 
  private:
   Grid grid_;

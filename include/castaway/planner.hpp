@@ -130,6 +130,11 @@ struct PiecewiseConstantOptions {
   //! Rollouts of a drifting target spread the mass their scans removed with the step kernel's
   //! weights at or above this (0 = the whole kernel, exact).
   double planning_kernel_threshold = 1e-4;
+  //! Rollouts run on the belief summed into cells this many times larger (each side): cheaper by
+  //! about its square, at the price of placing each coarse cell's mass at its centre. 1 = the
+  //! filter's grid.
+  int planning_cell_factor = 1;
+  static constexpr int kMaxPlanningCellFactor = 16;
   std::uint64_t seed = 1;
   PlanningBudget budget{6000, 0.0};
   void validate() const;
