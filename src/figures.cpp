@@ -561,6 +561,10 @@ void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& 
         ", P = " + format_number(result.steps[static_cast<std::size_t>(snapshot.step) - 1].cumulative_pod, 3);
   }
   if (!(peak > 0.0)) subtitle += ", no probability mass on the grid";
+  // A path drawn in a drifting frame needs each pose's time: one scan record per pose after the start.
+  const bool drifting = (result.frame_velocity[0] != 0.0 || result.frame_velocity[1] != 0.0) &&
+                        result.poses.size() <= result.steps.size() + 1;
+  if (drifting) subtitle += ", path drawn relative to the drifting grid";
 
   Canvas canvas(800, 700);
   cairo_t* cr = canvas.cr();
@@ -575,7 +579,24 @@ void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& 
   const Axes ax(box, g.x_min, g.x_max(), g.y_min, g.y_max());
 
   draw_heat_map(cr, ax, belief, colour_scale);
-  if (snapshot.step >= 0) draw_path(cr, ax, result.poses, static_cast<std::size_t>(snapshot.step));
+  if (snapshot.step >= 0) {
+    const auto last = static_cast<std::size_t>(snapshot.step);
+    if (drifting) {
+      // The grid has moved with the mean drift since each scan: so has the band that scan swept.
+      // Drawn in the grid's frame, the path lies on its bands.
+      std::vector<Pose> relative(result.poses.begin(),
+                                 result.poses.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                                            last + 1, result.poses.size())));
+      for (std::size_t k = 0; k < relative.size(); ++k) {
+        const double t = k == 0 ? 0.0 : result.steps[k - 1].time;
+        relative[k].x += result.frame_velocity[0] * (snapshot.time - t);
+        relative[k].y += result.frame_velocity[1] * (snapshot.time - t);
+      }
+      draw_path(cr, ax, relative, last);
+    } else {
+      draw_path(cr, ax, result.poses, last);
+    }
+  }
   draw_frame(cr, ax);
   const Ticks xt = nice_ticks(g.x_min, g.x_max(), std::max(3, static_cast<int>(box.w / 90.0)));
   const Ticks yt = nice_ticks(g.y_min, g.y_max(), std::max(3, static_cast<int>(box.h / 70.0)));

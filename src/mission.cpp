@@ -37,6 +37,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   SearchFilter filter(prior, std::move(motion), std::move(detection));
 
   MissionResult result;
+  result.frame_velocity = filter.motion().frame_velocity();
   result.steps.reserve(total_steps);
   result.poses.reserve(total_steps + 1);
   result.turn_rates.reserve(total_steps);

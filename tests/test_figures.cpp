@@ -182,6 +182,39 @@ TEST(BeliefFigure, AllZeroBeliefAndEmptyMissionDrawAtBottomColour) {
   EXPECT_TRUE(near(img.pixel(cx, cy), kColormapBottom));
 }
 
+//! Pixel of the point (x, y) [m] on the heat map.
+std::array<int, 2> world_pixel(const PixelBox& b, double x, double y) {
+  const double sx = (b.right - b.left + 1.0) / (kGrid.x_max() - kGrid.x_min);
+  const double sy = (b.bottom - b.top + 1.0) / (kGrid.y_max() - kGrid.y_min);
+  return {static_cast<int>(std::lround(b.left + (x - kGrid.x_min) * sx)),
+          static_cast<int>(std::lround(b.bottom + 1 - (y - kGrid.y_min) * sy))};
+}
+
+TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
+  // A grid following a 5 m/s eastward drift: at t = 60 s the scan of t = 30 s lies 150 m east of
+  // where it was made, and the path is drawn through it, not through the pose.
+  const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
+  MissionResult result = straight_leg_mission(60, 0.01);
+  const fs::path fixed_png = fresh_dir("fixed_frame") / "belief.png";
+  draw_belief_figure(fixed_png, BeliefSnapshot{60.0, 60, zero}, result, "fixed");
+  result.frame_velocity = {5.0, 0.0};
+  const fs::path drifting_png = fresh_dir("drifting_frame") / "belief.png";
+  draw_belief_figure(drifting_png, BeliefSnapshot{60.0, 60, zero}, result, "drifting");
+  const Image fixed(fixed_png), drifting(drifting_png);
+  ASSERT_TRUE(fixed.ok() && drifting.ok());
+  const PixelBox box = find_heat_map(drifting);
+  const Pose& at30 = result.poses[30];  // (-150, -410)
+  const auto [px, py] = world_pixel(box, at30.x, at30.y);
+  const auto [qx, qy] = world_pixel(box, at30.x + 150.0, at30.y);
+  const Rgb white{255, 255, 255};
+  EXPECT_TRUE(near(fixed.pixel(px, py), white, 40)) << "fixed frame: path through the pose";
+  EXPECT_TRUE(near(drifting.pixel(qx, qy), white, 40)) << "drifting frame: path 150 m downwind";
+  EXPECT_TRUE(near(drifting.pixel(px, py), kColormapBottom)) << "drifting frame: nothing at the pose";
+  // The vehicle itself is where it is now: the last pose does not move.
+  const auto [vx, vy] = world_pixel(box, result.poses.back().x, result.poses.back().y);
+  EXPECT_TRUE(near(drifting.pixel(vx, vy), white, 40));
+}
+
 TEST(BeliefFigure, BeliefWithoutMatchingMassesIsRejected) {
   const fs::path png = fresh_dir("invalid") / "belief.png";
   EXPECT_THROW(draw_belief_figure(png, BeliefSnapshot{}, MissionResult{}, "no cells"), std::invalid_argument);

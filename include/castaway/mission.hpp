@@ -1,6 +1,7 @@
 #pragma once
 //! A whole search: plan, move, predict, scan, record — the data flow of the design guide.
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <vector>
@@ -46,6 +47,8 @@ struct MissionResult {
   double filter_seconds = 0.0;
   double wall_seconds = 0.0;
   bool interrupted = false;  //!< stopped on request before the planned duration
+  //! Velocity of the belief's frame [m/s]: the mean drift when the grid follows it, else zero.
+  std::array<double, 2> frame_velocity{0.0, 0.0};
   [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
 };
 
