@@ -101,6 +101,16 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
         s0 = std::min(s0, jt);
         s1 = std::max(s1, jt);
         double* dst = &spread_[g0.index(0, jt)];
+        if (rx == 1) {
+          // One pass per row for the usual 3-wide planning kernel: dst[i] += Σ w(di) src[i − di],
+          // reading src beyond its span, where it is zero, but never beyond its row.
+          const double from_east = k.weight(-1, dj), here = k.weight(0, dj), from_west = k.weight(1, dj);
+          const int lo = std::max(1, grown0), hi = std::min(nx - 2, grown1);
+          if (grown0 == 0) dst[0] += (nx > 1 ? from_east * src[1] : 0.0) + here * src[0];
+          for (int i = lo; i <= hi; ++i) dst[i] += from_east * src[i + 1] + here * src[i] + from_west * src[i - 1];
+          if (grown1 == nx - 1 && nx > 1) dst[nx - 1] += here * src[nx - 1] + from_west * src[nx - 2];
+          continue;
+        }
         for (int di = -rx; di <= rx; ++di) {
           const double w = k.weight(di, dj);
           if (w == 0.0) continue;

@@ -225,6 +225,39 @@ TEST(RolloutEngine, DriftingTargetRolloutsEqualTheFullComputation) {
   }
 }
 
+TEST(RolloutEngine, ThreeWideKernelRolloutsEqualTheFullComputationAtTheGridEdges) {
+  // A drift with diffusion whose step kernel is 3 × 3 cells (the planning kernels' usual size,
+  // summed in one pass per row), flown south along the west (east) edge, then along the south.
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 25.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  for (const double side : {-1.0, 1.0}) {
+    const Pose start{980.0 * side, 900.0, -1.5707963};
+    std::vector<double> u(40, 0.0);
+    for (std::size_t k = 28; k < 32; ++k) u[k] = -0.39 * side;  // turn towards the middle
+    for (bool follow : {true, false}) {
+      const KernelMotion motion({3.0, -2.0}, {4.0, 1.0, 6.0}, ConvolutionMethod::automatic, follow);
+      ASSERT_EQ(motion.step_kernel(1.0, g.cell_size)->radius_x(), 1);
+      Belief b = prior;
+      Pose pose = start;
+      double detected = 0.0;
+      for (double turn : u) {
+        pose = advance(pose, turn, vehicle.speed, 1.0);
+        motion.predict(b, 1.0);
+        detected += table.apply_no_detection(b.grid(), b.cell_mass(), pose.x, pose.y);
+      }
+      EXPECT_LT(pose.y, -600.0);  // the path did reach the south edge
+      RolloutEngine engine(prior, motion, table, vehicle, start, 1.0, 40);
+      for (int repeat = 0; repeat < 2; ++repeat) {
+        EXPECT_NEAR(engine.evaluate(u).detection_probability, detected, 1e-12)
+            << "side " << side << ", follow " << follow;
+      }
+      EXPECT_GT(detected, 0.01);
+    }
+  }
+}
+
 TEST(RolloutEngine, CoarsePlanningGridAgreesWithTheFineGridAndRanksPathsAlike) {
   // planning_cell_factor: rollouts on 50 m cells summed from 25 m ones score a drifting target's
   // candidate paths within a few per cent of the fine grid, and in the same order.
