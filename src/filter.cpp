@@ -15,11 +15,31 @@ SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> moti
   belief_.normalize();
 }
 
-void SearchFilter::predict(double dt) { motion_->predict(belief_, dt); }
+void SearchFilter::predict(double dt) {
+  if (motion_->is_stationary()) return;
+  if (has_prediction_ && predicted_dt_ == dt) {
+    std::swap(belief_, predicted_);
+  } else {
+    motion_->predict(belief_, dt);
+  }
+  has_prediction_ = false;
+}
+
+const Belief& SearchFilter::prediction(double dt) {
+  if (motion_->is_stationary()) return belief_;
+  if (!has_prediction_ || predicted_dt_ != dt) {
+    predicted_ = belief_;
+    motion_->predict(predicted_, dt);
+    has_prediction_ = true;
+    predicted_dt_ = dt;
+  }
+  return predicted_;
+}
 
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
 
 StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
+  has_prediction_ = false;
   ++step_;
   auto& mass = belief_.cell_mass();
   // The belief is normalised, so the detected mass is 1 − q_k exactly, Eq. (5); computing it
@@ -48,6 +68,7 @@ StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
 }
 
 double SearchFilter::observe_detection(double x, double y) {
+  has_prediction_ = false;
   auto& mass = belief_.cell_mass();
   const double total_before = belief_.total_mass();
   const double p = detection_->apply_detection(belief_.grid(), mass, x, y) / total_before;

@@ -11,12 +11,16 @@ GreedyPlanner::GreedyPlanner(GreedyOptions options) : options_(options) { option
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
-  const Belief* predicted = &problem.belief;
+  const Belief* predicted = &problem.belief;  // a stationary target's prediction is itself
   if (!problem.motion.is_stationary()) {
-    // One prediction shared by every candidate turn rate.
-    workspace_.scratch = problem.belief;
-    problem.motion.predict(workspace_.scratch, problem.dt);
-    predicted = &workspace_.scratch;
+    if (problem.predicted != nullptr) {
+      predicted = problem.predicted;  // the caller's (the filter's)
+    } else {
+      // One prediction shared by every candidate turn rate.
+      workspace_.scratch = problem.belief;
+      problem.motion.predict(workspace_.scratch, problem.dt);
+      predicted = &workspace_.scratch;
+    }
   }
   const DetectionTable& table =
       planning_table(problem.detection, options_.planning_threshold, planning_table_, planning_table_source_);

@@ -261,9 +261,9 @@ std::string PiecewiseConstantPlanner::name() const {
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
-  const Belief coarse =
+  const Belief planning_belief =
       options_.planning_cell_factor > 1 ? full_problem.belief.coarsened(options_.planning_cell_factor) : Belief{};
-  PlanningProblem problem{options_.planning_cell_factor > 1 ? coarse : full_problem.belief,
+  PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
                           planning_table(full_problem.detection, options_.planning_threshold, planning_table_,
                                          planning_table_source_),

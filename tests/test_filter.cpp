@@ -4,6 +4,8 @@
 #include <numbers>
 
 #include "castaway/filter.hpp"
+#include "castaway/planner.hpp"
+#include "castaway/predict.hpp"
 #include "castaway/prior.hpp"
 
 using namespace castaway;
@@ -138,4 +140,47 @@ TEST(Prior, AZeroWidthPriorIsRefusedAndANarrowOneFillsOneCell) {
   const auto c = g.cell_of(12.0, -37.0);
   ASSERT_TRUE(c.has_value());
   EXPECT_NEAR(b.mass(c->i, c->j), 1.0, 1e-12);
+}
+
+TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
+  // The filter's look-ahead prediction serves the planner, then becomes the filter's own: the
+  // beliefs are those of predicting in place, and greedy plans the same on it.
+  const Grid g = Grid::centered(0.0, 0.0, 3000.0, 3000.0, 25.0);
+  WindDrift drift;
+  drift.direction_sd = 0.2;
+  auto motion = std::make_shared<KernelMotion>(drift, ConvolutionMethod::automatic, true);
+  SearchFilter ahead(make_prior_belief(g, GaussianPrior{}), motion, radar_table());
+  SearchFilter in_place(make_prior_belief(g, GaussianPrior{}), motion, radar_table());
+  const VehicleParameters vehicle;
+  GreedyPlanner with_prediction, without;
+  Pose pose{-900.0, -900.0, 0.0};
+  for (int k = 1; k <= 20; ++k) {
+    const Belief& predicted = ahead.prediction(1.0);
+    EXPECT_EQ(&ahead.prediction(1.0), &predicted);  // made once
+    EXPECT_NE(predicted.grid().x_min, ahead.belief().grid().x_min);  // the frame moved; the posterior did not
+    PlanningProblem p1{ahead.belief(), *motion, ahead.detection(), vehicle, pose, 1.0, 100, {}};
+    p1.predicted = &predicted;
+    PlanningProblem p2{in_place.belief(), *motion, in_place.detection(), vehicle, pose, 1.0, 100, {}};
+    const double u = with_prediction.plan(p1).turn_rates.front();
+    ASSERT_EQ(u, without.plan(p2).turn_rates.front()) << "step " << k;
+    pose = advance(pose, u, vehicle.speed, 1.0);
+    ahead.predict(1.0);
+    in_place.predict(1.0);
+    ASSERT_EQ(ahead.belief().cell_mass(), in_place.belief().cell_mass()) << "step " << k;
+    ASSERT_EQ(ahead.belief().grid().x_min, in_place.belief().grid().x_min);
+    const StepRecord a = ahead.observe_no_detection(pose.x, pose.y, k);
+    const StepRecord b = in_place.observe_no_detection(pose.x, pose.y, k);
+    ASSERT_EQ(a.no_detection, b.no_detection);
+  }
+  EXPECT_GT(ahead.cumulative_pod(), 0.01);
+  // After an update the old look-ahead is stale and is made again.
+  const Belief expected = [&] {
+    Belief b = ahead.belief();
+    motion->predict(b, 1.0);
+    return b;
+  }();
+  EXPECT_EQ(ahead.prediction(1.0).cell_mass(), expected.cell_mass());
+  // A stationary target's prediction is its belief.
+  SearchFilter still(make_prior_belief(g, GaussianPrior{}), stationary(), radar_table());
+  EXPECT_EQ(&still.prediction(1.0), &still.belief());
 }

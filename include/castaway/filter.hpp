@@ -27,8 +27,12 @@ class SearchFilter {
   SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
                std::shared_ptr<const DetectionTable> detection);
 
-  //! Prediction stage over dt [s], Eq. (1).
+  //! Prediction stage over dt [s], Eq. (1). Takes over the prediction() made for this dt, if any.
   void predict(double dt);
+  //! The current belief predicted dt [s] ahead, without replacing it: made once and kept until
+  //! the belief changes, so a planner can score candidates on it and predict() then reuses it.
+  //! For a stationary target it is the belief itself.
+  [[nodiscard]] const Belief& prediction(double dt);
   //! Update with a scan from (x, y) that detected nothing, Eq. (2)–(5), and the bookkeeping of
   //! Eq. (6)–(9). `time` is recorded as given [s].
   StepRecord observe_no_detection(double x, double y, double time);
@@ -46,6 +50,9 @@ class SearchFilter {
 
  private:
   Belief belief_;
+  Belief predicted_;                  // belief_ predicted predicted_dt_ ahead, while has_prediction_
+  bool has_prediction_ = false;
+  double predicted_dt_ = 0.0;
   std::shared_ptr<const MotionModel> motion_;
   std::shared_ptr<const DetectionTable> detection_;
   int step_ = 0;

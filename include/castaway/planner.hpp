@@ -50,6 +50,9 @@ struct PlanningProblem {
   std::vector<double> previous_plan;
   //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
   const std::atomic<bool>* stop = nullptr;
+  //! `belief` predicted dt ahead (motion.predict(belief, dt)), when the caller already has it:
+  //! planners then score on it instead of predicting again. May be null.
+  const Belief* predicted = nullptr;
   [[nodiscard]] bool stop_requested() const {
     return stop != nullptr && stop->load(std::memory_order_relaxed);
   }
