@@ -82,6 +82,13 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
   // removed_ (e_{n−1}) may be non-zero only within removed_rows_[j] for rows j0 … j1; every row
   // span of spread_ is empty at the start of a step.
   int j0 = ny, j1 = -1;
+  // Zeroes removed_ over row j's span and empties the span: the buffer stays zero outside spans.
+  const auto clear_removed_row = [&](int j) {
+    RowSpan& span = removed_rows_[j];
+    if (span.empty()) return;
+    std::fill_n(&removed_[g0.index(span.i0, j)], span.i1 - span.i0 + 1, 0.0);
+    span = RowSpan{};
+  };
   for (std::size_t n = 0; n < turn_rates.size(); ++n) {
     out.expected_undetected_time += undetected * dt_;
     pose = advance(pose, turn_rates[n], vehicle_.speed, dt_);
@@ -119,10 +126,7 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
           for (int i = it0; i <= it1; ++i) d[i] += w * src[i];
         }
       }
-      // e_{n−1} is consumed: keep the buffer zero outside its spans.
-      std::fill(removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(src_span.i0, j)),
-                removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(src_span.i1, j)) + 1, 0.0);
-      src_span = RowSpan{};
+      clear_removed_row(j);  // e_{n−1} is consumed
     }
     // The scan: p_n = Σ P (a_n − K e_{n−1}); e_n = K e_{n−1} + P (a_n − K e_{n−1}).
     double p = 0.0;
@@ -148,13 +152,7 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
     out.detection_probability += p;
     undetected -= p;
   }
-  for (int j = j0; j <= j1; ++j) {
-    RowSpan& span = removed_rows_[j];
-    if (span.empty()) continue;
-    std::fill(removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(span.i0, j)),
-              removed_.begin() + static_cast<std::ptrdiff_t>(g0.index(span.i1, j)) + 1, 0.0);
-    span = RowSpan{};
-  }
+  for (int j = j0; j <= j1; ++j) clear_removed_row(j);
   out.end_pose = pose;
   return out;
 }
