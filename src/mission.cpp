@@ -61,7 +61,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
       PlanningProblem problem{filter.belief(), filter.motion(),     filter.detection(),   vehicle,     pose,
                               options.dt,      total_steps - k + 1, std::move(remaining), options.stop};
       // The filter predicts this step anyway: its prediction, made now, serves the planner too.
-      if (!filter.motion().is_stationary()) problem.predicted = &filter.prediction(options.dt);
+      problem.predicted = &filter.prediction(options.dt);
       Plan p = planner.plan(problem);
       if (p.turn_rates.empty())
         throw std::logic_error("planner " + planner.name() + " returned an empty plan");
