@@ -48,9 +48,8 @@ std::vector<ComparisonRow> compare_planners(const std::vector<Scenario>& scenari
       const Scenario s = with_named_planner(base, name);
       if (progress) progress(s.name);
       const PreparedScenario p = prepare(s);
-      MissionOptions mo;
-      mo.duration = s.duration;
-      mo.dt = s.dt;
+      MissionOptions mo = mission_options(s);
+      mo.snapshot_times.clear();  // the comparison draws no beliefs
       ComparisonRow row;
       row.scenario = base.name;
       row.planner = name;

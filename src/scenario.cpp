@@ -876,7 +876,7 @@ void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& v
     reader.allow(pose, {"x", "y", "heading_deg"});
     if (const auto* v = pose.get("x")) start.x = reader.number(*v);
     if (const auto* v = pose.get("y")) start.y = reader.number(*v);
-    if (const auto* v = pose.get("heading_deg")) start.heading = reader.number(*v) * std::numbers::pi / 180.0;
+    if (const auto* v = pose.get("heading_deg")) start.heading = degrees_to_radians(reader.number(*v));
     start_line = s->key_line;
   }
 }
@@ -1133,14 +1133,6 @@ std::vector<double> clip_times(std::vector<double> times, double duration) {
   return times;
 }
 
-MissionOptions mission_options(const Scenario& s) {
-  MissionOptions options;
-  options.duration = s.duration;
-  options.dt = s.dt;
-  options.snapshot_times = s.snapshot_times;
-  return options;
-}
-
 void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
   const Mapping map = reader.mapping(at);
   reader.allow(map, {"duration", "dt", "report_times", "snapshot_times"});
@@ -1174,6 +1166,14 @@ int first_positive(std::initializer_list<int> lines) {
 }
 
 }  // namespace
+
+MissionOptions mission_options(const Scenario& s) {
+  MissionOptions options;
+  options.duration = s.duration;
+  options.dt = s.dt;
+  options.snapshot_times = s.snapshot_times;
+  return options;
+}
 
 //! Refuses a scenario whose beliefs would not fit in this machine's memory, with the estimate.
 void check_memory(const Reader& reader, const Scenario& s, int line) {

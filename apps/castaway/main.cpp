@@ -124,14 +124,11 @@ int run_evaluations(const std::vector<castaway::Scenario>& scenarios, castaway::
       if (!quiet) std::cerr << "castaway: flying " << scenario.name << " (" << scenario.source << ")\n";
       ProgressPrinter progress(!quiet);
       const auto prepared = castaway::prepare(scenario);
-      castaway::MissionOptions mission_options;
-      mission_options.duration = scenario.duration;
-      mission_options.dt = scenario.dt;
-      mission_options.snapshot_times = scenario.snapshot_times;
-      mission_options.progress = std::ref(progress);
+      castaway::MissionOptions options = castaway::mission_options(scenario);
+      options.progress = std::ref(progress);
       const auto mission =
           castaway::run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle,
-                                scenario.start, *prepared.planner, mission_options);
+                                scenario.start, *prepared.planner, options);
       if (!quiet) std::cerr << "castaway: " << trials.trials << " trials of " << scenario.name << "\n";
       auto e = castaway::evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission,
                                           scenario.dt, trials);

@@ -138,6 +138,9 @@ struct PreparedScenario {
 //! sector; parallel_track; lawnmower; random_walk. Throws std::invalid_argument for another name.
 [[nodiscard]] Scenario with_named_planner(const Scenario& scenario, const std::string& name);
 
+//! The scenario's mission timing: duration, dt and snapshot times (no progress, no stop).
+[[nodiscard]] MissionOptions mission_options(const Scenario& scenario);
+
 //! Runs the scenario's mission; `stop`, when raised, ends it early (MissionOptions::stop).
 [[nodiscard]] MissionResult run_scenario(const Scenario& scenario,
                                          std::function<void(const MissionProgress&)> progress = {},
