@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "checks.hpp"
 #include "quadrature.hpp"
 
 namespace castaway {
@@ -46,18 +47,19 @@ std::size_t draw(const std::vector<double>& cum, std::mt19937_64& rng) {
 }  // namespace
 
 void TrialOptions::validate() const {
-  if (trials < 1) throw std::invalid_argument("trials: must be an integer >= 1");
-  if (threads < 0)
-    throw std::invalid_argument("threads: must be an integer >= 0 (0 = every hardware thread)");
+  detail::require_integer_in(trials, "trials", 1, kMaxTrials);
+  if (threads < 0 || threads > kMaxThreads)
+    throw std::invalid_argument("threads: must be an integer in [0, " + std::to_string(kMaxThreads) +
+                                "] (0 = every hardware thread) (got " + std::to_string(threads) + ")");
   if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence: must be in (0, 1)");
   if (partition_count < 1 || partition_index < 0 || partition_index >= partition_count)
     throw std::invalid_argument("partition_index: must be in [0, partition_count)");
 }
 
 std::size_t Evaluation::scan_at(double t) const {
-  const auto it = std::lower_bound(time.begin(), time.end(), t - 1e-9);
-  return it == time.end() ? (time.empty() ? 0 : time.size() - 1)
-                          : static_cast<std::size_t>(it - time.begin());
+  // The last scan at or before t (scan_at_or_before), or the first when t precedes it.
+  const auto it = std::upper_bound(time.begin(), time.end(), t + 1e-9 * (1.0 + std::abs(t)));
+  return it == time.begin() ? 0 : static_cast<std::size_t>(it - time.begin()) - 1;
 }
 
 double Evaluation::largest_z() const {
@@ -166,14 +168,24 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
       }
     }
   };
-  const int threads =
-      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  // No more workers than this share has trials, nor than kMaxThreads: a thread costs a stack
+  // whether or not it gets a trial.
+  const long long share_trials =
+      (static_cast<long long>(options.trials) - options.partition_index + options.partition_count - 1) /
+      options.partition_count;
+  const long long wanted = options.threads > 0
+                               ? options.threads
+                               : static_cast<long long>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(
+      std::max(1LL, std::min({wanted, share_trials, static_cast<long long>(TrialOptions::kMaxThreads)})));
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {
-      const int stride = threads * options.partition_count;
-      for (int t = options.partition_index + w * options.partition_count; t < options.trials; t += stride)
-        run_trial(t);
+      // In 64 bits: threads × partition_count (MPI ranks) may exceed an int.
+      const long long stride = static_cast<long long>(threads) * options.partition_count;
+      for (long long t = options.partition_index + static_cast<long long>(w) * options.partition_count;
+           t < options.trials; t += stride)
+        run_trial(static_cast<int>(t));
     });
   for (auto& th : pool) th.join();
 

@@ -67,7 +67,10 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
     double b = std::min(u_max, -u_max + (best_k + 1) * spacing);
     double c = b - inv_phi * (b - a), d = a + inv_phi * (b - a);
     double fc = detected(c), fd = detected(d);
-    while (b - a > options_.turn_rate_tolerance) {
+    // Bounded by a count as well: a bracket cannot shrink below one ulp of u, which exceeds a tiny
+    // tolerance (or any, for a huge u_max).
+    for (int step = 0; step < GreedyOptions::kMaxRefinementSteps && b - a > options_.turn_rate_tolerance;
+         ++step) {
       if (out_of_budget()) {
         plan.status = PlanStatus::budget_exhausted;
         break;

@@ -4,17 +4,38 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "checks.hpp"
 
 namespace castaway {
 
 void MissionOptions::validate() const {
-  if (!(duration > 0.0) || !std::isfinite(duration))
-    throw std::invalid_argument("mission.duration: must be a finite number > 0 [s]");
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("mission.dt: must be a finite number > 0 [s]");
+  detail::require_in(duration, "mission.duration", 0.0, false, kMaxDuration, true, "s");
+  detail::require_in(dt, "mission.dt", 0.0, false, kMaxDt, true, "s");
+  // The count in double first: a ratio beyond an int's range must be refused, not wrapped around.
+  const double count = std::round(duration / dt);
+  if (!(count >= 1.0 && count <= kMaxScans))
+    throw std::invalid_argument("mission.duration: must give between 1 and " + std::to_string(kMaxScans) +
+                                " scans of dt = " + detail::format_value(dt) + " s (got " +
+                                detail::format_value(duration) + " s, " + detail::format_count(count) +
+                                " scans)");
+  if (snapshot_times.size() > kMaxSnapshots)
+    throw std::invalid_argument("mission.snapshot_times: must hold at most " + std::to_string(kMaxSnapshots) +
+                                " times (got " + std::to_string(snapshot_times.size()) + ")");
   for (double t : snapshot_times)
     if (!(t > 0.0) || !(t <= duration))
       throw std::invalid_argument("mission.snapshot_times: each must lie in (0, duration]");
+}
+
+int MissionOptions::scans() const {
+  validate();
+  return static_cast<int>(std::round(duration / dt));
+}
+
+long long scan_at_or_before(double time, double dt) {
+  const double k = std::floor(time / dt + 1e-9);
+  return k < 0.0 ? -1 : k > 1e18 ? static_cast<long long>(1e18) : static_cast<long long>(k);
 }
 
 double MissionResult::cumulative_pod_at(double time) const {
@@ -33,7 +54,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   options.validate();
   vehicle.validate();
   const auto started = clock::now();
-  const int total_steps = static_cast<int>(std::llround(options.duration / options.dt));
+  const int total_steps = options.scans();
   SearchFilter filter(prior, std::move(motion), std::move(detection));
 
   MissionResult result;
@@ -44,7 +65,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   result.poses.push_back(start);
 
   std::vector<long long> snapshot_steps;
-  for (double t : options.snapshot_times) snapshot_steps.push_back(std::llround(t / options.dt));
+  for (double t : options.snapshot_times) snapshot_steps.push_back(scan_at_or_before(t, options.dt));
 
   Pose pose = start;
   std::vector<double> plan;

@@ -1,6 +1,8 @@
 #include "castaway/objective.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace castaway {
 
@@ -54,6 +56,15 @@ RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, co
     planning_kernel_ = kernel_->truncated(kernel_threshold);
     kernel_ = &planning_kernel_;
   }
+  const std::int64_t cells =
+      static_cast<std::int64_t>(std::max(0, horizon)) * static_cast<std::int64_t>(belief.grid().cell_count());
+  if (cells > kMaxPredictedCells)
+    throw std::invalid_argument(
+        "planner: a rollout horizon of " + std::to_string(horizon) + " steps on a grid of " +
+        std::to_string(belief.grid().cell_count()) + " cells keeps " + std::to_string(cells) +
+        " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
+        ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "
+        "(planning_cell_factor)");
   predicted_.reserve(horizon);
   Belief a = belief;
   for (int n = 0; n < horizon; ++n) {
@@ -114,7 +125,8 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
           const double from_east = k.weight(-1, dj), here = k.weight(0, dj), from_west = k.weight(1, dj);
           const int lo = std::max(1, grown0), hi = std::min(nx - 2, grown1);
           if (grown0 == 0) dst[0] += (nx > 1 ? from_east * src[1] : 0.0) + here * src[0];
-          for (int i = lo; i <= hi; ++i) dst[i] += from_east * src[i + 1] + here * src[i] + from_west * src[i - 1];
+          for (int i = lo; i <= hi; ++i)
+            dst[i] += from_east * src[i + 1] + here * src[i] + from_west * src[i - 1];
           if (grown1 == nx - 1 && nx > 1) dst[nx - 1] += here * src[nx - 1] + from_west * src[nx - 2];
           continue;
         }

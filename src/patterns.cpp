@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "checks.hpp"
+
 namespace castaway {
 namespace {
 
@@ -30,48 +32,134 @@ std::string to_string(Pattern pattern) {
 }
 
 double sweep_width(const DetectionTable& detection, double speed, double dt) {
-  if (!(speed > 0.0) || !(dt > 0.0)) throw std::invalid_argument("sweep_width: speed and dt must be > 0");
+  if (!(speed > 0.0) || !std::isfinite(speed) || !(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("sweep_width: speed and dt must be finite numbers > 0");
   const double r = detection.window_radius();
   const double spacing = speed * dt;  // between scans along the track
-  const int reach = static_cast<int>(std::ceil(r / spacing)) + 1;
   constexpr int kLateral = 800, kPhases = 16;
   const double dx = r / kLateral;
+  // Scans a side within the window, counted in double: a slow vehicle scans the window so densely
+  // that their count would overflow an int, and the work would have no bound.
+  const double scans = std::ceil(r / spacing) + 1.0;
   double width = 0.0;
+  if (scans <= kMaxSweepScans) {
+    const int reach = static_cast<int>(scans);
+    for (int i = 0; i < kLateral; ++i) {
+      const double x = (i + 0.5) * dx;
+      double lrc = 0.0;
+      for (int f = 0; f < kPhases; ++f) {
+        const double phase = (f + 0.5) / kPhases * spacing;
+        double miss = 1.0;
+        for (int k = -reach; k <= reach; ++k) {
+          const double y = k * spacing + phase;
+          miss *= 1.0 - detection.detection_probability_sq(x * x + y * y);
+        }
+        lrc += 1.0 - miss;
+      }
+      width += 2.0 * (lrc / kPhases) * dx;  // both sides of the track
+    }
+    return width;
+  }
+  // Dense scans: Σ_k log(1 − P(x, y_k)) → (1 / spacing) ∫ log(1 − P(x, y)) dy, by the midpoint rule
+  // on kMaxSweepScans points a side, each standing for h / spacing scans (h > spacing here).
+  const double h = r / kMaxSweepScans;
+  const double scans_per_point = h / spacing;
   for (int i = 0; i < kLateral; ++i) {
     const double x = (i + 0.5) * dx;
-    double lrc = 0.0;
-    for (int f = 0; f < kPhases; ++f) {
-      const double phase = (f + 0.5) / kPhases * spacing;
-      double miss = 1.0;
-      for (int k = -reach; k <= reach; ++k) {
-        const double y = k * spacing + phase;
-        miss *= 1.0 - detection.detection_probability_sq(x * x + y * y);
-      }
-      lrc += 1.0 - miss;
+    double log_miss = 0.0;
+    for (int k = 0; k < kMaxSweepScans; ++k) {
+      const double y = (k + 0.5) * h;
+      log_miss += 2.0 * std::log1p(-detection.detection_probability_sq(x * x + y * y));  // y and −y
     }
-    width += 2.0 * (lrc / kPhases) * dx;  // both sides of the track
+    width += 2.0 * -std::expm1(scans_per_point * log_miss) * dx;
   }
   return width;
 }
 
+namespace {
+
+//! What laying the waypoints needs, with the spacing and sector radius as resolved: >= 0 and finite,
+//! and allowed past the user's limits (a sweep width is the sensor's, not a typing error).
+void check_layout(const PatternOptions& o) {
+  const double d = PatternOptions::kMaxDatum;
+  detail::require_in(o.datum[0], "planner.datum", -d, true, d, true, "m");
+  detail::require_in(o.datum[1], "planner.datum", -d, true, d, true, "m");
+  if (!std::isfinite(o.orientation))
+    throw std::invalid_argument("planner.orientation: must be finite (got " +
+                                detail::format_value(o.orientation) + ")");
+  for (const double e : o.half_extent)
+    detail::require_in(e, "planner.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true, "m");
+  if (!(o.track_spacing >= 0.0) || !std::isfinite(o.track_spacing))
+    throw std::invalid_argument(
+        "planner.track_spacing: must be a finite number >= 0 (0 = the sweep width) (got " +
+        detail::format_value(o.track_spacing) + ")");
+  if (!(o.sector_radius >= 0.0) || !std::isfinite(o.sector_radius))
+    throw std::invalid_argument(
+        "planner.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) (got " +
+        detail::format_value(o.sector_radius) + ")");
+}
+
+//! How many waypoints pattern_waypoints() lays for a resolved spacing S > 0, counted in double (to
+//! within one) so that a tiny spacing is refused before anything is allocated or an int overflows.
+double waypoint_count(const PatternOptions& o) {
+  const double s = o.track_spacing;
+  switch (o.pattern) {
+    case Pattern::expanding_square: {
+      // The datum, then legs of m S for m = 1, 1, 2, 2, … while m S <= limit + S.
+      const double limit = 2.0 * std::max(o.half_extent[0], o.half_extent[1]);
+      return 1.0 + 2.0 * std::floor(limit / s + 1.0);
+    }
+    case Pattern::sector:
+      return 10.0;
+    case Pattern::parallel_track:
+    case Pattern::lawnmower:
+      return 2.0 * std::max(1.0, std::ceil(2.0 * o.half_extent[1] / s));
+  }
+  return 0.0;
+}
+
+void check_waypoint_count(const PatternOptions& o) {
+  const double count = waypoint_count(o);
+  if (!(count <= static_cast<double>(PatternOptions::kMaxWaypoints)))
+    throw std::invalid_argument("planner.track_spacing: the " + to_string(o.pattern) +
+                                " pattern would take " + detail::format_count(count) +
+                                " waypoints, more than " + std::to_string(PatternOptions::kMaxWaypoints) +
+                                ": widen the spacing or shrink the area (got " +
+                                detail::format_value(o.track_spacing) + " m)");
+}
+
+}  // namespace
+
 void PatternOptions::validate() const {
-  if (!std::isfinite(datum[0]) || !std::isfinite(datum[1]))
-    throw std::invalid_argument("pattern.datum: must be finite [m]");
-  if (!std::isfinite(orientation)) throw std::invalid_argument("pattern.orientation: must be finite");
-  if (!(track_spacing >= 0.0) || !std::isfinite(track_spacing))
-    throw std::invalid_argument(
-        "pattern.track_spacing: must be a finite number >= 0 (0 = the sweep width) [m]");
-  if (!(sector_radius >= 0.0) || !std::isfinite(sector_radius))
-    throw std::invalid_argument(
-        "pattern.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) [m]");
-  if (!(half_extent[0] > 0.0) || !(half_extent[1] > 0.0))
-    throw std::invalid_argument("pattern.half_extent: must be > 0 along and across the tracks [m]");
+  check_layout(*this);
+  detail::require_in(track_spacing, "planner.track_spacing", 0.0, true, kMaxTrackSpacing, true, "m");
+  detail::require_in(sector_radius, "planner.sector_radius", 0.0, true, kMaxSectorRadius, true, "m");
+  if (track_spacing > 0.0) check_waypoint_count(*this);
+}
+
+PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTable& detection, double speed,
+                               double dt) {
+  options.validate();
+  PatternOptions resolved = options;
+  if (resolved.track_spacing == 0.0) {
+    const double width = sweep_width(detection, speed, dt);
+    if (!(width > 0.0) || !std::isfinite(width))
+      throw std::invalid_argument(
+          "planner.track_spacing: 0 lays the tracks one sweep width apart, but the sensor flown at " +
+          detail::format_value(speed) + " m/s with a scan every " + detail::format_value(dt) +
+          " s sweeps nothing (a pattern whose sensor sweeps nothing): give a track_spacing > 0");
+    resolved.track_spacing = width;
+  }
+  if (resolved.sector_radius == 0.0) resolved.sector_radius = 3.0 * resolved.track_spacing;
+  check_waypoint_count(resolved);
+  return resolved;
 }
 
 std::vector<Point> pattern_waypoints(const PatternOptions& o) {
-  o.validate();
+  check_layout(o);
   const double s = o.track_spacing;
   if (!(s > 0.0)) throw std::invalid_argument("pattern_waypoints: the track spacing must be resolved (> 0)");
+  check_waypoint_count(o);
   const double h = o.orientation;
   std::vector<Point> w;
   switch (o.pattern) {
@@ -135,7 +223,8 @@ PatternPlanner::PatternPlanner(PatternOptions options) : options_(options) {
 
 Plan PatternPlanner::plan(const PlanningProblem& problem) {
   if (!spacing_resolved_) {
-    options_.track_spacing = sweep_width(problem.detection, problem.vehicle.speed, problem.dt);
+    // The same resolution a caller can run before the mission (resolve_pattern).
+    options_ = resolve_pattern(options_, problem.detection, problem.vehicle.speed, problem.dt);
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
   }
@@ -170,13 +259,14 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
 }
 
 RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : rng_(seed), hold_(hold) {
-  if (hold < 1) throw std::invalid_argument("planner.hold: must be an integer >= 1");
+  detail::require_integer_in(hold, "planner.hold", 1, kMaxHold);
 }
 
 Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
   std::uniform_real_distribution<double> u(-problem.vehicle.max_turn_rate, problem.vehicle.max_turn_rate);
   Plan plan;
-  plan.turn_rates.assign(hold_, u(rng_));
+  // Commands past the mission's end would never be flown: a huge hold must not allocate them.
+  plan.turn_rates.assign(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_));
   return plan;
 }
 

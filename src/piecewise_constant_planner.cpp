@@ -261,8 +261,9 @@ std::string PiecewiseConstantPlanner::name() const {
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
-  const Belief planning_belief =
-      options_.planning_cell_factor > 1 ? full_problem.belief.coarsened(options_.planning_cell_factor) : Belief{};
+  const Belief planning_belief = options_.planning_cell_factor > 1
+                                     ? full_problem.belief.coarsened(options_.planning_cell_factor)
+                                     : Belief{};
   PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
                           planning_table(full_problem.detection, options_.planning_threshold, planning_table_,
@@ -288,7 +289,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   }
   seeds.push_back(block_means(greedy_commands(problem, horizon), options_.steps_per_parameter, n, u_max));
   seeds.push_back(std::vector<double>(n, 0.0));
-  const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations : 6000;
+  const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
+                                                         : PiecewiseConstantOptions::kUnlimitedEvaluations;
   const double xtol = options_.local_tolerance / u_max;
   // Coarse-to-fine continuation: each start is refined by BOBYQA on the coarsest level (at most 4
   // blocks), then on each finer level (about twice the blocks) from the level above, down to the

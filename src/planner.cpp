@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "checks.hpp"
+
 namespace castaway {
 
 std::string to_string(PlanStatus status) {
@@ -21,15 +23,16 @@ std::string to_string(GlobalOptimizer optimizer) {
   return "unknown";
 }
 
-namespace {
-void validate_budget(const PlanningBudget& b) {
-  if (b.max_evaluations < 0) throw std::invalid_argument("planner.max_evaluations: must be >= 0");
-  if (!(b.max_seconds >= 0.0) || !std::isfinite(b.max_seconds))
-    throw std::invalid_argument("planner.max_seconds: must be a finite number >= 0 [s]");
+void PlanningBudget::validate() const {
+  detail::require_integer_in(max_evaluations, "planner.max_evaluations", 0, kMaxEvaluations);
+  detail::require_in(max_seconds, "planner.max_seconds", 0.0, true, kMaxSeconds, true, "s");
 }
+
+namespace {
 void validate_planning_threshold(double t) {
   if (!(t == 0.0 || (t > 0.0 && t < 1.0)))
-    throw std::invalid_argument("planner.planning_threshold: must be 0 (the filter's) or in (0, 1)");
+    throw std::invalid_argument("planner.planning_threshold: must be 0 (the filter's) or in (0, 1) (got " +
+                                detail::format_value(t) + ")");
 }
 }  // namespace
 
@@ -43,37 +46,40 @@ const DetectionTable& planning_table(const DetectionTable& filter_table, double 
 }
 
 void GreedyOptions::validate() const {
-  if (coarse_samples < 3) throw std::invalid_argument("planner.coarse_samples: must be an integer >= 3");
-  if (!(turn_rate_tolerance > 0.0) || !std::isfinite(turn_rate_tolerance))
-    throw std::invalid_argument("planner.turn_rate_tolerance: must be a finite number > 0 [rad/s]");
+  detail::require_integer_in(coarse_samples, "planner.coarse_samples", kMinCoarseSamples, kMaxCoarseSamples);
+  detail::require_in(turn_rate_tolerance, "planner.turn_rate_tolerance", kMinTurnRateTolerance, true,
+                     kMaxTurnRateTolerance, true, "rad/s");
   validate_planning_threshold(planning_threshold);
-  validate_budget(budget);
+  budget.validate();
 }
 
 void PiecewiseConstantOptions::validate() const {
-  if (parameters < 1) throw std::invalid_argument("planner.parameters: must be an integer >= 1");
-  if (steps_per_parameter < 1)
-    throw std::invalid_argument("planner.steps_per_parameter: must be an integer >= 1");
+  detail::require_integer_in(parameters, "planner.parameters", 1, kMaxParameters);
+  detail::require_integer_in(steps_per_parameter, "planner.steps_per_parameter", 1, kMaxStepsPerParameter);
+  // Both factors are bounded above, so the product cannot overflow an int.
+  if (horizon_steps() > kMaxHorizonSteps)
+    throw std::invalid_argument(
+        "planner.steps_per_parameter: parameters × steps_per_parameter must be at most " +
+        std::to_string(kMaxHorizonSteps) + " steps (got " + std::to_string(horizon_steps()) + ")");
   if (replan_period < 0) throw std::invalid_argument("planner.replan_period: must be an integer >= 0");
   if (replan_period > horizon_steps())
     throw std::invalid_argument(
         "planner.replan_period: must not exceed the horizon (parameters × steps_per_parameter = " +
         std::to_string(horizon_steps()) + " steps)");
-  if (population < 4) throw std::invalid_argument("planner.population: must be an integer >= 4");
-  if (!(elite_fraction > 0.0) || !(elite_fraction < 1.0))
-    throw std::invalid_argument("planner.elite_fraction: must be in (0, 1)");
-  if (!(global_share >= 0.0) || !(global_share <= 1.0))
-    throw std::invalid_argument("planner.global_share: must be in [0, 1]");
-  if (restarts < 0) throw std::invalid_argument("planner.restarts: must be an integer >= 0");
-  if (!(local_tolerance > 0.0) || !std::isfinite(local_tolerance))
-    throw std::invalid_argument("planner.local_tolerance: must be a finite number > 0 [rad/s]");
+  detail::require_integer_in(population, "planner.population", 4, kMaxPopulation);
+  detail::require_in(elite_fraction, "planner.elite_fraction", 0.0, false, 1.0, false);
+  detail::require_in(global_share, "planner.global_share", 0.0, true, 1.0, true);
+  detail::require_integer_in(restarts, "planner.restarts", 0, kMaxRestarts);
+  detail::require_in(local_tolerance, "planner.local_tolerance", kMinLocalTolerance, true, kMaxLocalTolerance,
+                     true, "rad/s");
   validate_planning_threshold(planning_threshold);
-  if (!(planning_kernel_threshold >= 0.0 && planning_kernel_threshold < 0.1))
-    throw std::invalid_argument("planner.planning_kernel_threshold: must be in [0, 0.1)");
+  // Below 0.1 (not 1): a kernel truncated at a tenth keeps at most its ten heaviest offsets, and
+  // one truncated above its heaviest weight would keep nothing.
+  detail::require_in(planning_kernel_threshold, "planner.planning_kernel_threshold", 0.0, true, 0.1, false);
   if (planning_cell_factor < 1 || planning_cell_factor > kMaxPlanningCellFactor)
     throw std::invalid_argument("planner.planning_cell_factor: must be an integer in [1, " +
                                 std::to_string(kMaxPlanningCellFactor) + "]");
-  validate_budget(budget);
+  budget.validate();
 }
 
 }  // namespace castaway

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 
 namespace castaway {
@@ -104,6 +105,7 @@ struct Convolver::Fft {
   fftw_plan forward = nullptr, backward = nullptr;
   const DisplacementKernel* kernel = nullptr;
   std::vector<double> kernel_weights;  // to recognise the same kernel again
+  int kernel_px = -1, kernel_py = -1;  // and the part of it placed
 
   ~Fft() { release(); }
   void release() {
@@ -127,22 +129,30 @@ struct Convolver::Fft {
     real = fftw_alloc_real(static_cast<std::size_t>(rows) * cols);
     spectrum = fftw_alloc_complex(complex_count());
     kernel_spectrum = fftw_alloc_complex(complex_count());
+    if (!real || !spectrum || !kernel_spectrum) {  // FFTW returns null where new would throw
+      release();
+      rows = cols = 0;
+      throw std::bad_alloc();
+    }
     std::lock_guard lock(fftw_planner_mutex());
     // FFTW_ESTIMATE: plans chosen without timing runs, so results are reproducible bit for bit.
     forward = fftw_plan_dft_r2c_2d(rows, cols, real, spectrum, FFTW_ESTIMATE);
     backward = fftw_plan_dft_c2r_2d(rows, cols, spectrum, real, FFTW_ESTIMATE);
   }
-  void set_kernel(const DisplacementKernel& k) {
-    if (kernel == &k && kernel_weights == k.weights()) return;
+  //! Places the kernel's offsets |di| <= px, |dj| <= py (the padding): the others move mass off the grid.
+  void set_kernel(const DisplacementKernel& k, int px, int py) {
+    if (kernel == &k && kernel_weights == k.weights() && kernel_px == px && kernel_py == py) return;
     std::fill(real, real + static_cast<std::size_t>(rows) * cols, 0.0);
     // The kernel's offset (di, dj) sits at (di mod cols, dj mod rows): a circular convolution
     // with enough zero padding is the linear one, already centred.
-    for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj)
-      for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
+    for (int dj = -py; dj <= py; ++dj)
+      for (int di = -px; di <= px; ++di)
         real[static_cast<std::size_t>((dj + rows) % rows) * cols + (di + cols) % cols] = k.weight(di, dj);
     fftw_execute_dft_r2c(forward, real, kernel_spectrum);
     kernel = &k;
     kernel_weights = k.weights();
+    kernel_px = px;
+    kernel_py = py;
   }
 };
 
@@ -171,8 +181,11 @@ void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, Convolut
     default: {
       if (!fft_) fft_ = std::make_unique<Fft>();
       Fft& f = *fft_;
-      f.prepare(fast_size(g.ny + 2 * kernel.radius_y()), fast_size(g.nx + 2 * kernel.radius_x()));
-      f.set_kernel(kernel);
+      // An offset of a whole grid or more moves mass only off the grid (where settle() counts it):
+      // padding stops there, so a kernel wider than the grid costs no more memory than the grid.
+      const int px = std::min(kernel.radius_x(), g.nx - 1), py = std::min(kernel.radius_y(), g.ny - 1);
+      f.prepare(fast_size(g.ny + 2 * py), fast_size(g.nx + 2 * px));
+      f.set_kernel(kernel, px, py);
       std::fill(f.real, f.real + static_cast<std::size_t>(f.rows) * f.cols, 0.0);
       const auto& in = belief.cell_mass();
       for (int j = 0; j < g.ny; ++j)
@@ -215,7 +228,7 @@ KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3>
       follow_(follow_drift) {
   if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1]))
     throw std::invalid_argument("target.velocity: must be finite [m/s]");
-  (void)gaussian_displacement_kernel(velocity, diffusion, 1.0, 1e6);  // validates the covariance
+  validate_diffusion(diffusion);
   if (follow_) frame_velocity_ = velocity_;
 }
 

@@ -70,10 +70,12 @@ void add_polygon(const Grid& g, const std::vector<std::array<double, 2>>& poly, 
     py0 = std::min(py0, v[1]);
     py1 = std::max(py1, v[1]);
   }
-  const int i0 = std::max(0, static_cast<int>(std::floor((px0 - g.x_min) / g.cell_size)));
-  const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((px1 - g.x_min) / g.cell_size)));
-  const int j0 = std::max(0, static_cast<int>(std::floor((py0 - g.y_min) / g.cell_size)));
-  const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((py1 - g.y_min) / g.cell_size)));
+  // Clamped to the grid in double before the conversion: a polygon far larger than the grid
+  // covers all of it instead of overflowing an int.
+  const int i0 = clamped_index(std::floor((px0 - g.x_min) / g.cell_size), 0, g.nx);
+  const int i1 = clamped_index(std::floor((px1 - g.x_min) / g.cell_size), -1, g.nx - 1);
+  const int j0 = clamped_index(std::floor((py0 - g.y_min) / g.cell_size), 0, g.ny);
+  const int j1 = clamped_index(std::floor((py1 - g.y_min) / g.cell_size), -1, g.ny - 1);
   for (int j = j0; j <= j1; ++j) {
     const double y0 = g.y_min + j * g.cell_size;
     for (int i = i0; i <= i1; ++i) {
@@ -110,15 +112,20 @@ void GaussianPrior::validate() const {
   const auto [sxx, sxy, syy] = covariance;
   if (!std::isfinite(sxx) || !std::isfinite(sxy) || !std::isfinite(syy))
     throw std::invalid_argument("prior.covariance: must be finite [m²]");
+  if (sxx > kMaxSigma * kMaxSigma || syy > kMaxSigma * kMaxSigma)
+    throw std::invalid_argument("prior.covariance: a standard deviation must be at most 1e7 m");
   if (!(sxx > 0.0) || !(syy > 0.0) || !(sxx * syy - sxy * sxy > 0.0))
     throw std::invalid_argument("prior.covariance: must be symmetric positive definite [m²]");
 }
 
 void GaussianMixturePrior::validate() const {
   if (components.empty()) throw std::invalid_argument("prior.components: must hold at least one component");
+  if (components.size() > kMaxComponents)
+    throw std::invalid_argument("prior.components: may hold at most " + std::to_string(kMaxComponents) +
+                                " components (got " + std::to_string(components.size()) + ")");
   for (const auto& c : components) {
-    if (!(c.weight > 0.0) || !std::isfinite(c.weight))
-      throw std::invalid_argument("prior.components.weight: must be a finite number > 0");
+    if (!(c.weight > 0.0) || !(c.weight <= MixtureComponent::kMaxWeight))
+      throw std::invalid_argument("prior.components.weight: must be a number in (0, 1e9]");
     c.gaussian.validate();
   }
 }
@@ -131,10 +138,71 @@ void RectanglePrior::validate() const {
 
 void PolygonPrior::validate() const {
   if (vertices.size() < 3) throw std::invalid_argument("prior.vertices: a polygon needs at least 3 vertices");
+  if (vertices.size() > kMaxVertices)
+    throw std::invalid_argument("prior.vertices: a polygon may have at most " + std::to_string(kMaxVertices) +
+                                " vertices (got " + std::to_string(vertices.size()) + ")");
   for (const auto& v : vertices)
     if (!finite2(v)) throw std::invalid_argument("prior.vertices: must be finite [m]");
+  if (const auto crossing = first_self_crossing(vertices))
+    throw std::invalid_argument("prior.vertices: must be a simple polygon: " +
+                                crossing->describe(vertices.size()));
   if (!(std::abs(polygon_area(vertices)) > 0.0))
     throw std::invalid_argument("prior.vertices: the polygon has zero area");
+}
+
+namespace {
+using Point = std::array<double, 2>;
+
+//! Sign of the turn a → b → c: +1 counter-clockwise, −1 clockwise, 0 collinear.
+int orientation(const Point& a, const Point& b, const Point& c) {
+  const double cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  return (cross > 0.0) - (cross < 0.0);
+}
+
+//! c, collinear with a and b, lies on the closed segment ab.
+bool within(const Point& a, const Point& b, const Point& c) {
+  return std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= c[1] &&
+         c[1] <= std::max(a[1], b[1]);
+}
+
+//! The closed segments pq and rs share a point.
+bool segments_meet(const Point& p, const Point& q, const Point& r, const Point& s) {
+  const int d1 = orientation(r, s, p), d2 = orientation(r, s, q);
+  const int d3 = orientation(p, q, r), d4 = orientation(p, q, s);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  return (d1 == 0 && within(r, s, p)) || (d2 == 0 && within(r, s, q)) || (d3 == 0 && within(p, q, r)) ||
+         (d4 == 0 && within(p, q, s));
+}
+}  // namespace
+
+std::string SelfCrossing::describe(std::size_t n) const {
+  const auto edge = [n](std::size_t k) {
+    return "edge " + std::to_string(k) + " (vertices " + std::to_string(k) + " to " +
+           std::to_string((k + 1) % n) + ")";
+  };
+  if (first_edge == second_edge)
+    return "vertex " + std::to_string((first_edge + 1) % n) + " repeats vertex " + std::to_string(first_edge);
+  if ((first_edge + 1) % n == second_edge) return edge(second_edge) + " folds back along " + edge(first_edge);
+  return edge(first_edge) + " meets " + edge(second_edge);
+}
+
+std::optional<SelfCrossing> first_self_crossing(const std::vector<Point>& v) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point& a = v[i];
+    const Point& b = v[(i + 1) % n];
+    if (a == b) return SelfCrossing{i, i};
+    // The next edge shares b: it may go on straight or turn, but not fold back over this one.
+    const Point& c = v[(i + 2) % n];
+    if (n > 2 && orientation(a, b, c) == 0 &&
+        (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) > 0.0)
+      return SelfCrossing{i, (i + 1) % n};
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // the last edge shares vertex 0 with the first
+      if (segments_meet(a, b, v[j], v[(j + 1) % n])) return SelfCrossing{i, j};
+    }
+  }
+  return std::nullopt;
 }
 
 double polygon_area(const std::vector<std::array<double, 2>>& polygon) {

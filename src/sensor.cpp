@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "checks.hpp"
+
 namespace castaway {
 
 double SensorModel::range_below(double threshold) const {
@@ -12,7 +14,8 @@ double SensorModel::range_below(double threshold) const {
   while (detection_probability(hi) >= threshold) {
     hi *= 2.0;
     if (hi > 1e8)
-      throw std::invalid_argument("sensor: detection likelihood does not fall below the threshold");
+      throw std::invalid_argument("sensor.threshold: the detection likelihood stays at or above " +
+                                  detail::format_value(threshold) + " beyond 1e8 m; raise the threshold");
   }
   double lo = 0.0;
   for (int it = 0; it < 200 && hi - lo > 1e-9 * hi; ++it) {
@@ -23,18 +26,11 @@ double SensorModel::range_below(double threshold) const {
 }
 
 void RadarParameters::validate() const {
-  auto positive = [](double v, const char* what) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string(what) + ": must be a finite number > 0");
-  };
-  positive(p_std, "sensor.p_std");
-  if (p_std > 1.0) throw std::invalid_argument("sensor.p_std: must be <= 1");
-  positive(d_std, "sensor.d_std");
-  positive(altitude, "sensor.altitude");
-  if (!(alpha >= 0.0) || !std::isfinite(alpha))
-    throw std::invalid_argument("sensor.alpha: must be a finite number >= 0");
-  if (!(alpha_std >= 0.0) || !std::isfinite(alpha_std))
-    throw std::invalid_argument("sensor.alpha_std: must be a finite number >= 0");
+  detail::require_in(p_std, "sensor.p_std", 0.0, false, 1.0, true);
+  detail::require_in(d_std, "sensor.d_std", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(altitude, "sensor.altitude", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(alpha, "sensor.alpha", 0.0, true, kMaxAttenuation, true, "1/m");
+  detail::require_in(alpha_std, "sensor.alpha_std", 0.0, true, kMaxAttenuation, true, "1/m");
   const double p0 = RadarSensor(*this).detection_probability(0.0);
   if (!(p0 <= 1.0))
     throw std::invalid_argument("sensor: the radar's detection probability directly below it is " +
@@ -54,11 +50,9 @@ double RadarSensor::detection_probability(double ground_range) const {
 std::unique_ptr<SensorModel> RadarSensor::clone() const { return std::make_unique<RadarSensor>(*this); }
 
 void DiscParameters::validate() const {
-  if (!(p_max > 0.0) || !(p_max <= 1.0)) throw std::invalid_argument("sensor.p_max: must be in (0, 1]");
-  if (!(radius >= 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("sensor.radius: must be a finite number >= 0 [m]");
-  if (!(edge_width > 0.0) || !std::isfinite(edge_width))
-    throw std::invalid_argument("sensor.edge_width: must be a finite number > 0 [m]");
+  detail::require_in(p_max, "sensor.p_max", 0.0, false, 1.0, true);
+  detail::require_in(radius, "sensor.radius", 0.0, true, kMaxRange, true, "m");
+  detail::require_in(edge_width, "sensor.edge_width", 0.0, false, kMaxRange, true, "m");
 }
 
 DiscSensor::DiscSensor(DiscParameters parameters) : p_(parameters) {}
@@ -97,7 +91,7 @@ DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int 
     : threshold_(threshold) {
   if (!(threshold > 0.0) || !(threshold < 1.0))
     throw std::invalid_argument("sensor.threshold: must be in (0, 1)");
-  if (samples < 16) throw std::invalid_argument("DetectionTable: samples must be >= 16");
+  detail::require_integer_in(samples, "DetectionTable samples", 16, kMaxSamples);
   radius_ = sensor.range_below(threshold);
   radius_sq_ = radius_ * radius_;
   table_.assign(samples, Node{0.0, 0.0});

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "checks.hpp"
+
 namespace castaway {
 namespace {
 std::string format(double v) {
@@ -15,14 +17,10 @@ std::string format(double v) {
 }  // namespace
 
 void VehicleParameters::validate() const {
-  if (!(speed > 0.0) || !std::isfinite(speed))
-    throw std::invalid_argument("vehicle.speed: must be a finite number > 0 [m/s]");
-  if (!(max_turn_rate > 0.0) || !std::isfinite(max_turn_rate))
-    throw std::invalid_argument("vehicle.max_turn_rate: must be a finite number > 0 [rad/s]");
-  if (min_speed && (!(*min_speed >= 0.0) || !std::isfinite(*min_speed)))
-    throw std::invalid_argument("vehicle.min_speed: must be a finite number >= 0 [m/s]");
-  if (max_speed && (!(*max_speed > 0.0) || !std::isfinite(*max_speed)))
-    throw std::invalid_argument("vehicle.max_speed: must be a finite number > 0 [m/s]");
+  detail::require_in(speed, "vehicle.speed", 0.0, false, kMaxSpeed, true, "m/s");
+  detail::require_in(max_turn_rate, "vehicle.max_turn_rate", 0.0, false, kMaxTurnRate, true, "rad/s");
+  if (min_speed) detail::require_in(*min_speed, "vehicle.min_speed", 0.0, true, kMaxSpeed, true, "m/s");
+  if (max_speed) detail::require_in(*max_speed, "vehicle.max_speed", 0.0, true, kMaxSpeed, true, "m/s");
   if (min_speed && max_speed && *max_speed < *min_speed)
     throw std::invalid_argument("vehicle.max_speed: must be >= vehicle.min_speed [m/s]");
   if (min_speed && speed < *min_speed)

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/evaluation.hpp"
 #include "castaway/scenario.hpp"
@@ -93,4 +96,48 @@ TEST(Evaluation, PiecewiseConstantBeatsGreedyAt120sBeyondTheBands) {
   const auto o = evaluate_mission(optimised.prepared.prior, *optimised.prepared.motion,
                                   *optimised.prepared.detection, optimised.mission, 1.0, t);
   EXPECT_GT(o.lower.back(), g.upper.back());
+}
+
+// Issue 9: `--threads 2147483647` crashed castaway evaluate.
+TEST(Evaluation, ThreadAndTrialCountsAreBounded) {
+  auto key = [](const TrialOptions& t) {
+    try {
+      t.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      return what.substr(0, what.find(':'));
+    }
+    return std::string();
+  };
+  TrialOptions t;
+  EXPECT_EQ(key(t), "");
+  t.threads = std::numeric_limits<int>::max();
+  EXPECT_EQ(key(t), "threads");
+  t.threads = TrialOptions::kMaxThreads;
+  EXPECT_EQ(key(t), "");
+  t.trials = TrialOptions::kMaxTrials + 1;
+  EXPECT_EQ(key(t), "trials");
+  t.trials = 0;
+  EXPECT_EQ(key(t), "trials");
+
+  // At most min(threads, trials) workers, and the same trials whatever the count; a share of the
+  // trials one in 2^31 − 1 (threads × partitions past an int) still runs its own.
+  const Flown f = fly("paper-static-greedy.yaml");
+  TrialOptions one, many;
+  one.trials = many.trials = 5;
+  one.threads = 1;
+  many.threads = TrialOptions::kMaxThreads;
+  const auto a =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, one);
+  const auto b =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, many);
+  EXPECT_EQ(a.detection_time, b.detection_time);
+  TrialOptions share = many;
+  share.partition_count = std::numeric_limits<int>::max();
+  share.partition_index = 3;
+  const auto c =
+      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, share);
+  ASSERT_EQ(c.detection_time.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k)
+    EXPECT_EQ(c.detection_time[k], k == 3 ? a.detection_time[k] : Evaluation::kTrialNotRun) << k;
 }

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/prior.hpp"
 
@@ -173,4 +176,66 @@ TEST(Belief, CoarsenedGaussianKeepsItsMeanAndAddsABlockOfVariance) {
   const double block = 100.0 * 100.0 / 12.0 - 25.0 * 25.0 / 12.0;
   EXPECT_NEAR(cc[0] - cf[0], block, 0.05 * block);
   EXPECT_NEAR(cc[2] - cf[2], block, 0.05 * block);
+}
+
+// Issue 9: extremes that cannot crash or lie.
+
+TEST(Grid, ValidateKeepsEachValueInItsPhysicalRange) {
+  auto key = [](const Grid& g) {
+    try {
+      g.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      return what.substr(0, what.find(':'));
+    }
+    return std::string();
+  };
+  Grid g;
+  EXPECT_EQ(key(g), "");
+  g.cell_size = 1e-3;
+  EXPECT_EQ(key(g), "grid.cell_size");
+  g.cell_size = 1e6;
+  EXPECT_EQ(key(g), "grid.cell_size");
+  g = Grid{};
+  g.x_min = 1e8;
+  EXPECT_EQ(key(g), "grid.x_min");
+  g = Grid{};
+  g.y_min = -std::numeric_limits<double>::max();
+  EXPECT_EQ(key(g), "grid.y_min");
+  g = Grid{};
+  g.nx = g.ny = 20000;  // 4e8 cells
+  EXPECT_EQ(key(g), "grid");
+  g.nx = 5001;  // just above 10^8 cells
+  EXPECT_EQ(key(g), "grid");
+  g.nx = 5000;  // 10^8 cells: the limit itself
+  EXPECT_EQ(key(g), "");
+}
+
+TEST(Grid, CenteredCountsItsCellsBeforeConvertingThem) {
+  try {
+    (void)Grid::centered(0.0, 0.0, 1e300, 1000.0, 25.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("grid.width:", 0), 0u) << e.what();
+  }
+  EXPECT_THROW((void)Grid::centered(0.0, 0.0, 1000.0, std::nan(""), 25.0), std::invalid_argument);
+  // No cell size: no cells, and validate() names the cell size, not the columns.
+  const Grid none = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 0.0);
+  try {
+    none.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("grid.cell_size:", 0), 0u) << e.what();
+  }
+}
+
+TEST(Prior, APolygonFarLargerThanTheGridCoversAllOfIt) {
+  // A uniform prior 2·10^11 m wide: its extent in cells overflows an int, which used to leave the
+  // grid without mass ("no mass on the grid"). Each cell holds its share of the area.
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  const RectanglePrior wide{{-1e11, -600.0}, {1e11, 600.0}};
+  const Belief b = make_prior_belief(g, wide);
+  const double share = g.cell_area() / (2e11 * 1200.0);
+  for (double m : b.cell_mass()) ASSERT_NEAR(m, share, 1e-9 * share);
+  EXPECT_NEAR(b.outside_mass(), 1.0 - share * static_cast<double>(g.cell_count()), 1e-12);
 }

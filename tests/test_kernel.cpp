@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "castaway/kernel.hpp"
 
@@ -114,4 +118,112 @@ TEST(Kernels, ComposingStepsAddsMeansAndCovariances) {
   for (int c : {0, 1, 2}) EXPECT_NEAR(five.covariance()[c], 5.0 * one.covariance()[c], 1e-9);
   const DisplacementKernel two = compose(one, one);
   EXPECT_NEAR(two.weight(0, 0), repeated(one, 2).weight(0, 0), 1e-15);
+}
+
+// Issue 9: extremes that cannot crash or lie.
+
+TEST(WindDrift, ValidateRefusesWhatIsNotPhysical) {
+  auto message = [](const WindDrift& d) {
+    try {
+      d.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(WindDrift{}), "");
+  WindDrift d;
+  d.max_wind_speed = 1e15;
+  EXPECT_EQ(message(d), "target.max_wind_speed: must be in (0, 150] m/s (got 1e+15)");
+  d = WindDrift{};
+  d.leeway = 1e10;
+  EXPECT_EQ(message(d).rfind("target.leeway: must be in (0, 2]", 0), 0u) << message(d);
+  d = WindDrift{};
+  d.direction_sd = 4.0;  // beyond π
+  EXPECT_EQ(message(d).rfind("target.direction_sd:", 0), 0u) << message(d);
+  d = WindDrift{};
+  d.speed_shape_a = 0.5;  // an infinite density at calm
+  EXPECT_EQ(message(d).rfind("target.speed_shape_a:", 0), 0u) << message(d);
+  d = WindDrift{};
+  d.speed_shape_b = 1001.0;
+  EXPECT_EQ(message(d).rfind("target.speed_shape_b:", 0), 0u) << message(d);
+  d = WindDrift{};
+  d.leeway = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(d).find("finite"), std::string::npos) << message(d);
+}
+
+TEST(WindDriftKernel, MassAndMeanHoldOverTheWholeRangeOfSpeedShapes) {
+  // The kernel's mean must be the model's, a v_max E[θ] a / (a + b), for every shape the limits
+  // allow: from a uniform speed (1, 1) to a nearly constant one (1000, 1000), skewed either way,
+  // over a sub-cell step (the fewest speed panels) and one of several cells.
+  for (const double a : {1.0, 1.1, 2.0, 4.0, 30.0, 999.0, 1000.0})
+    for (const double b : {1.0, 1.5, 5.0, 100.0, 1000.0})
+      for (const double leeway : {0.037, 1.0}) {
+        WindDrift d;
+        d.direction_mean = 0.3;
+        d.direction_sd = 0.2;
+        d.speed_shape_a = a;
+        d.speed_shape_b = b;
+        d.leeway = leeway;
+        const double h = 25.0, dt = 2.0;
+        const DisplacementKernel k = wind_drift_kernel(d, dt, h);
+        EXPECT_NEAR(total(k), 1.0, 1e-12);
+        EXPECT_LT(k.truncated_mass(), 1e-9);
+        const auto m = d.mean_velocity();
+        const double speed = std::hypot(m[0], m[1]) * dt / h;  // [cells]
+        const auto km = k.mean();
+        EXPECT_NEAR(km[0], m[0] * dt / h, 1e-3 * speed) << "a " << a << ", b " << b << ", leeway " << leeway;
+        EXPECT_NEAR(km[1], m[1] * dt / h, 1e-3 * speed) << "a " << a << ", b " << b << ", leeway " << leeway;
+      }
+}
+
+TEST(WindDriftKernel, AKernelBeyondItsCapIsRefusedNotOverflowed) {
+  // Within every limit of the model, a wind of 150 m/s at leeway 2 crosses 10^8 cells of 1 cm in
+  // an hour: the kernel is refused before anything is allocated (it used to overflow an int).
+  WindDrift d;
+  d.max_wind_speed = WindDrift::kMaxWindSpeed;
+  d.leeway = WindDrift::kMaxLeeway;
+  try {
+    (void)wind_drift_kernel(d, 3600.0, 0.01);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("target: the displacement kernel", 0), 0u) << e.what();
+  }
+  // A frame velocity that moves the kernel far off its centre is counted too.
+  EXPECT_THROW((void)wind_drift_kernel(WindDrift{}, 1.0, 25.0, kKernelTruncation, {1e12, 0.0}),
+               std::invalid_argument);
+}
+
+TEST(GaussianKernel, AKernelBeyondItsCapOrWithoutMassIsRefused) {
+  EXPECT_THROW((void)gaussian_displacement_kernel({1e15, 0.0}, {1.0, 0.0, 1.0}, 1.0, 25.0),
+               std::invalid_argument);
+  EXPECT_THROW((void)gaussian_displacement_kernel({0.0, 0.0}, {1e300, 0.0, 1e300}, 1.0, 25.0),
+               std::invalid_argument);
+  EXPECT_THROW((void)gaussian_displacement_kernel({0.0, 0.0}, {1e300, 1e-300, 1e300}, 1.0, 25.0),
+               std::invalid_argument);
+  try {
+    (void)gaussian_displacement_kernel({0.0, 0.0}, {std::numeric_limits<double>::infinity(), 0.0, 1.0}, 1.0,
+                                       25.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("target.diffusion", 0), 0u) << e.what();
+  }
+  // Both products of the determinant overflow: still positive definite, and refused only for size.
+  EXPECT_NO_THROW(validate_diffusion({1e200, 1e199, 1e200}));
+  EXPECT_THROW(validate_diffusion({1e200, 2e200, 1e200}), std::invalid_argument);
+}
+
+TEST(DisplacementKernel, RefusesAKernelThatMovesNoMassOrIsTooLarge) {
+  EXPECT_THROW(DisplacementKernel(0, 0, {0.0}), std::invalid_argument);
+  EXPECT_THROW(DisplacementKernel(0, 0, {std::numeric_limits<double>::quiet_NaN()}), std::invalid_argument);
+  EXPECT_THROW(DisplacementKernel(0, 0, {std::numeric_limits<double>::infinity()}), std::invalid_argument);
+  EXPECT_THROW(DisplacementKernel(1, 0, {0.5, -0.5, 1.0}), std::invalid_argument);
+  // Radii whose box overflows an int are refused before the weights are even looked at.
+  EXPECT_THROW(DisplacementKernel(std::numeric_limits<int>::max(), 0, {1.0}), std::invalid_argument);
+  EXPECT_THROW(DisplacementKernel(1 << 20, 1 << 20, {1.0}), std::invalid_argument);
+  EXPECT_NO_THROW(DisplacementKernel(1, 0, {0.25, 0.5, 0.25}));
+  // Composing past the cap is refused before the result is allocated.
+  const DisplacementKernel wide(1 << 20, 0, std::vector<double>((2u << 20) + 1, 1.0));
+  const DisplacementKernel tall(0, 1, {0.25, 0.5, 0.25});
+  EXPECT_THROW((void)compose(wide, tall), std::invalid_argument);
 }

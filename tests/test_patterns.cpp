@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/evaluation.hpp"
 #include "castaway/patterns.hpp"
@@ -99,4 +102,109 @@ TEST(Patterns, GreedyBeatsThePatternsOnThePaperScenario) {
   }
   RandomWalkPlanner walk(3);
   EXPECT_GT(g300[1], empirical_pod(walk)[2]);
+}
+
+// Issue 9: work and memory bounded whatever the numbers.
+
+TEST(Patterns, ASpacingThatWouldTakeTooManyWaypointsIsRefusedNamingIt) {
+  for (const Pattern p : {Pattern::expanding_square, Pattern::parallel_track, Pattern::lawnmower}) {
+    PatternOptions o;
+    o.pattern = p;
+    o.track_spacing = 1e-6;  // ~10^9 legs over a 2 km area
+    try {
+      o.validate();
+      FAIL() << to_string(p);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("planner.track_spacing:", 0), 0u) << e.what();
+    }
+    EXPECT_THROW(PatternPlanner{o}, std::invalid_argument);
+    EXPECT_THROW((void)pattern_waypoints(o), std::invalid_argument);
+    // A spacing that gives half the cap is laid in full.
+    o.track_spacing = 8000.0 / static_cast<double>(PatternOptions::kMaxWaypoints);
+    const auto w = pattern_waypoints(o);
+    EXPECT_GE(w.size(), PatternOptions::kMaxWaypoints / 2) << to_string(p);
+    EXPECT_LE(w.size(), PatternOptions::kMaxWaypoints / 2 + 3) << to_string(p);
+  }
+  PatternOptions sector;
+  sector.pattern = Pattern::sector;
+  sector.track_spacing = 1e-6;  // ten waypoints whatever the spacing
+  EXPECT_EQ(pattern_waypoints(sector).size(), 10u);
+  // And the other limits, named as the scenario names them.
+  PatternOptions far;
+  far.datum = {1e8, 0.0};
+  EXPECT_THROW(far.validate(), std::invalid_argument);
+  far = PatternOptions{};
+  far.half_extent = {1e300, 1000.0};
+  try {
+    far.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("planner.half_extent:", 0), 0u) << e.what();
+  }
+}
+
+TEST(Patterns, ResolveGivesTheSpacingThePlannerFliesAndRefusesABlindSensor) {
+  const DetectionTable radar(RadarSensor{});
+  PatternOptions o;
+  o.pattern = Pattern::sector;
+  const PatternOptions resolved = resolve_pattern(o, radar, 50.0, 1.0);
+  EXPECT_DOUBLE_EQ(resolved.track_spacing, sweep_width(radar, 50.0, 1.0));
+  EXPECT_DOUBLE_EQ(resolved.sector_radius, 3.0 * resolved.track_spacing);
+  // The planner lays the same pattern on its first plan.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  const StationaryTarget motion;
+  const VehicleParameters vehicle;
+  PatternPlanner planner(o);
+  (void)planner.plan(PlanningProblem{prior, motion, radar, vehicle, Pose{}, 1.0, 10, {}});
+  EXPECT_EQ(planner.waypoints(), pattern_waypoints(resolved));
+  // A given spacing is kept as given.
+  o.track_spacing = 300.0;
+  EXPECT_EQ(resolve_pattern(o, radar, 50.0, 1.0).track_spacing, 300.0);
+  // A sensor that sweeps nothing cannot set the spacing: refused before a mission starts.
+  RadarParameters blind;
+  blind.d_std = 1e-300;
+  const DetectionTable nothing((RadarSensor(blind)));
+  o.track_spacing = 0.0;
+  try {
+    (void)resolve_pattern(o, nothing, 50.0, 1.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("planner.track_spacing:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sweeps nothing"), std::string::npos) << e.what();
+  }
+  PatternPlanner blind_planner(o);
+  EXPECT_THROW(
+      (void)blind_planner.plan(PlanningProblem{prior, motion, nothing, vehicle, Pose{}, 1.0, 10, {}}),
+      std::invalid_argument);
+}
+
+TEST(SweepWidth, DenseScansOfASlowVehicleTakeBoundedWork) {
+  // A vehicle at 1 µm/s scans the window 10^9 times a pass: summed scan by scan that took hours.
+  const DetectionTable disc(DiscSensor(DiscParameters{1.0, 200.0, 20.0}));
+  const double slow = sweep_width(disc, 1e-6, 1.0);
+  EXPECT_GT(slow, 2.0 * 200.0);
+  EXPECT_LT(slow, 2.0 * 220.0);
+  // Either side of the switch to the integral the two sums agree: a partial disc, scans just
+  // denser and just sparser than kMaxSweepScans a side.
+  const DetectionTable faint(DiscSensor(DiscParameters{0.01, 200.0, 50.0}));
+  const double r = faint.window_radius();
+  const double sparse = sweep_width(faint, r / (kMaxSweepScans - 2), 1.0);
+  const double dense = sweep_width(faint, r / (kMaxSweepScans + 2), 1.0);
+  EXPECT_NEAR(dense, sparse, 2e-3 * sparse);
+}
+
+TEST(RandomWalk, AHugeHoldPlansOnlyTheStepsLeft) {
+  EXPECT_THROW(RandomWalkPlanner(1, 0), std::invalid_argument);
+  EXPECT_THROW(RandomWalkPlanner(1, std::numeric_limits<int>::max()), std::invalid_argument);
+  RandomWalkPlanner walk(1, RandomWalkPlanner::kMaxHold);  // used to allocate 8 GB of commands
+  EXPECT_EQ(walk.replan_period(), RandomWalkPlanner::kMaxHold);
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  const StationaryTarget motion;
+  const DetectionTable radar(RadarSensor{});
+  const VehicleParameters vehicle;
+  const Plan plan = walk.plan(PlanningProblem{prior, motion, radar, vehicle, Pose{}, 1.0, 7, {}});
+  ASSERT_EQ(plan.turn_rates.size(), 7u);
+  for (double u : plan.turn_rates) EXPECT_EQ(u, plan.turn_rates.front());
 }

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/mission.hpp"
 #include "castaway/predict.hpp"
@@ -284,7 +287,9 @@ TEST(RolloutEngine, CoarsePlanningGridAgreesWithTheFineGridAndRanksPathsAlike) {
       fine_scores.push_back(jf);
       coarse_scores.push_back(jc);
     }
-  const auto best = [](const std::vector<double>& v) { return std::max_element(v.begin(), v.end()) - v.begin(); };
+  const auto best = [](const std::vector<double>& v) {
+    return std::max_element(v.begin(), v.end()) - v.begin();
+  };
   EXPECT_EQ(best(coarse_scores), best(fine_scores));
   EXPECT_GT(*std::max_element(fine_scores.begin(), fine_scores.end()), 0.05);  // paths that find mass
 }
@@ -316,4 +321,153 @@ TEST(PiecewiseConstantPlanner, ReturnsAtOnceWhenAskedToStop) {
   EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
   EXPECT_LT(plan.compute_seconds, 0.5);
   EXPECT_LE(plan.evaluations, 2);
+}
+
+// Issue 9: every iterative refinement ends by a count, every option stays in its range.
+
+TEST(GreedyPlanner, RefinementEndsWhenTheBracketCannotShrinkBelowTheTolerance) {
+  // At u_max = 1e15 rad/s one ulp of u exceeds any tolerance: the golden section never met it and
+  // the plan never ended. Now it stops after a fixed number of steps, the budget unlimited.
+  Paper p;
+  p.vehicle.max_turn_rate = 1e15;
+  GreedyPlanner greedy;
+  const Plan plan = greedy.plan(p.problem(10));
+  ASSERT_EQ(plan.turn_rates.size(), 1u);
+  EXPECT_LE(std::abs(plan.turn_rates[0]), 1e15);
+  EXPECT_LE(plan.evaluations, GreedyOptions{}.coarse_samples + 2 + GreedyOptions::kMaxRefinementSteps);
+  // The smallest tolerance the options allow is still met by the bracket, well within the count.
+  Paper fine;
+  fine.vehicle.max_turn_rate = VehicleParameters::kMaxTurnRate;
+  GreedyOptions o;
+  o.turn_rate_tolerance = GreedyOptions::kMinTurnRateTolerance;
+  GreedyPlanner precise(o);
+  const Plan refined = precise.plan(fine.problem(10));
+  EXPECT_LT(refined.evaluations, GreedyOptions{}.coarse_samples + 2 + GreedyOptions::kMaxRefinementSteps);
+  EXPECT_EQ(refined.status, PlanStatus::converged);
+}
+
+TEST(PiecewiseConstantPlanner, AnUnlimitedBudgetStillEndsEveryStage) {
+  // Budget 0 ("no limit") with either global search: each stage gets a share of a finite count.
+  const Paper p;
+  for (const GlobalOptimizer global : {GlobalOptimizer::cross_entropy, GlobalOptimizer::crs2}) {
+    PiecewiseConstantOptions o;
+    o.parameters = 4;
+    o.steps_per_parameter = 5;
+    o.global = global;
+    o.restarts = 0;
+    o.budget = PlanningBudget{0, 0.0};
+    PiecewiseConstantPlanner planner(o);
+    const Plan plan = planner.plan(p.problem(20));
+    EXPECT_EQ(plan.turn_rates.size(), 20u);
+    EXPECT_GT(plan.evaluations, 100) << to_string(global);
+    EXPECT_LE(plan.evaluations, PiecewiseConstantOptions::kUnlimitedEvaluations + 100) << to_string(global);
+  }
+}
+
+TEST(PlannerOptions, ValidateKeepsEachValueInItsRange) {
+  auto key = [](const auto& o) {
+    try {
+      o.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      return what.substr(0, what.find(':'));
+    }
+    return std::string();
+  };
+  GreedyOptions g;
+  g.turn_rate_tolerance = 1e-17;
+  EXPECT_EQ(key(g), "planner.turn_rate_tolerance");
+  g = GreedyOptions{};
+  g.turn_rate_tolerance = 2.0;
+  EXPECT_EQ(key(g), "planner.turn_rate_tolerance");
+  g = GreedyOptions{};
+  g.coarse_samples = 1002;
+  EXPECT_EQ(key(g), "planner.coarse_samples");
+  g = GreedyOptions{};
+  g.budget.max_evaluations = std::numeric_limits<int>::max();
+  EXPECT_EQ(key(g), "planner.max_evaluations");
+  g = GreedyOptions{};
+  g.budget.max_seconds = 1e7;
+  EXPECT_EQ(key(g), "planner.max_seconds");
+
+  using O = PiecewiseConstantOptions;
+  const auto with = [](auto change) {
+    O o;
+    change(o);
+    return o;
+  };
+  EXPECT_EQ(key(O{}), "");
+  EXPECT_EQ(key(with([](O& o) { o.parameters = 201; })), "planner.parameters");
+  // Factors whose product overflows an int are refused before it is formed.
+  EXPECT_EQ(key(with([](O& o) { o.parameters = o.steps_per_parameter = std::numeric_limits<int>::max(); })),
+            "planner.parameters");
+  EXPECT_EQ(key(with([](O& o) { o.steps_per_parameter = 100'001; })), "planner.steps_per_parameter");
+  EXPECT_EQ(key(with([](O& o) {
+              o.parameters = 200;
+              o.steps_per_parameter = 100'000;  // a horizon of 2·10^7 steps
+            })),
+            "planner.steps_per_parameter");
+  EXPECT_EQ(key(with([](O& o) {
+              o.parameters = 100;
+              o.steps_per_parameter = 10'000;  // 10^6 steps: the limit itself
+            })),
+            "");
+  EXPECT_EQ(key(with([](O& o) { o.population = 10'001; })), "planner.population");
+  EXPECT_EQ(key(with([](O& o) { o.restarts = 1001; })), "planner.restarts");
+  EXPECT_EQ(key(with([](O& o) { o.local_tolerance = 1e-13; })), "planner.local_tolerance");
+  EXPECT_EQ(key(with([](O& o) { o.elite_fraction = 1.0; })), "planner.elite_fraction");
+  EXPECT_EQ(key(with([](O& o) { o.global_share = std::nan(""); })), "planner.global_share");
+  EXPECT_EQ(key(with([](O& o) { o.planning_threshold = 1.0; })), "planner.planning_threshold");
+  EXPECT_EQ(key(with([](O& o) { o.budget.max_evaluations = -1; })), "planner.max_evaluations");
+}
+
+TEST(RolloutEngine, RefusesAHorizonWhoseSharedPredictionsWouldNotFit) {
+  // 10^6 predicted beliefs of 160 × 160 cells would take 200 GB: refused before any is made.
+  const Paper p;
+  const KernelMotion motion{WindDrift{}};
+  try {
+    const RolloutEngine engine(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 1'000'000);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("planner:", 0), 0u) << e.what();
+  }
+  EXPECT_NO_THROW(RolloutEngine(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 30));
+}
+
+TEST(Mission, TheScanCountIsCheckedBeforeItIsConverted) {
+  auto message = [](double duration, double dt) {
+    MissionOptions m;
+    m.duration = duration;
+    m.dt = dt;
+    try {
+      m.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // 4294967306 s used to wrap around to 10 scans; 1e308 s to none.
+  EXPECT_EQ(message(4294967306.0, 1.0), "mission.duration: must be in (0, 1e+07] s (got 4294967306)");
+  EXPECT_EQ(message(1e308, 1.0), "mission.duration: must be in (0, 1e+07] s (got 1e+308)");
+  EXPECT_EQ(message(1e7, 0.5).rfind("mission.duration: must give between 1 and 10000000 scans", 0), 0u)
+      << message(1e7, 0.5);
+  EXPECT_EQ(message(0.4, 1.0).rfind("mission.duration: must give between 1 and", 0), 0u) << message(0.4, 1.0);
+  EXPECT_EQ(message(300.0, 3601.0).rfind("mission.dt:", 0), 0u);
+  EXPECT_EQ(message(300.0, std::numeric_limits<double>::denorm_min()).rfind("mission.duration:", 0), 0u);
+  EXPECT_EQ(message(1e7, 1.0), "");
+  MissionOptions m;
+  m.duration = 10.4;
+  EXPECT_EQ(m.scans(), 10);
+  m.snapshot_times.assign(MissionOptions::kMaxSnapshots + 1, 1.0);
+  EXPECT_THROW(m.validate(), std::invalid_argument);
+
+  const Paper p;
+  GreedyPlanner greedy;
+  m.snapshot_times.clear();
+  m.duration = 10.0;
+  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m);
+  EXPECT_EQ(r.steps.size(), 10u);
+  m.duration = 4294967306.0;
+  EXPECT_THROW((void)run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m),
+               std::invalid_argument);
 }

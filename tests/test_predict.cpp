@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/predict.hpp"
 #include "castaway/prior.hpp"
@@ -152,4 +155,64 @@ TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
           << "block " << I << ", " << J;
     }
   EXPECT_GT(checked, 50);
+}
+
+// Issue 9: a drift too fast for the grid is refused with the target named, never a crash.
+TEST(KernelMotion, ExtremeDriftsAreRefusedBeforeTheMission) {
+  WindDrift fast;
+  fast.leeway = 1e10;  // crashed the kernel (int overflow) before it was refused
+  EXPECT_THROW(KernelMotion{fast}, std::invalid_argument);
+  fast = WindDrift{};
+  fast.max_wind_speed = 1e15;
+  EXPECT_THROW(KernelMotion{fast}, std::invalid_argument);
+  // A constant drift at 1e15 m/s over a fixed grid is a finite velocity, but its kernel on 25 m
+  // cells is not a kernel.
+  const KernelMotion gaussian({1e15, 0.0}, {1.0, 0.0, 1.0}, ConvolutionMethod::automatic, false);
+  try {
+    (void)gaussian.kernel(1.0, 25.0);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("target:", 0), 0u) << e.what();
+  }
+  // Following the drift, the same velocity only spreads the mass: the kernel is small and works.
+  const KernelMotion following({1e3, 0.0}, {1.0, 0.0, 1.0}, ConvolutionMethod::automatic, true);
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  Belief b = gaussian_belief(g, 0.0, 0.0, 100.0);
+  following.predict(b, 1.0);
+  EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+  EXPECT_NEAR(b.grid().x_min, g.x_min + 1e3, 1e-9);
+  // An infinite diffusion is refused at construction, with the field named.
+  try {
+    const KernelMotion bad({0.0, 0.0}, {std::numeric_limits<double>::infinity(), 0.0, 1.0});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("target.diffusion", 0), 0u) << e.what();
+  }
+}
+
+TEST(Convolver, AKernelWiderThanTheGridPadsNoFurtherThanTheGrid) {
+  // 600 001 columns of offsets over a grid of 40: the FFT used to pad to 600 041 columns (and a
+  // few such kernels to gigabytes). Offsets beyond the grid only carry mass off it.
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 750.0, 25.0);
+  constexpr int rx = 300'000, ry = 2;
+  std::vector<double> w(static_cast<std::size_t>(2 * rx + 1) * (2 * ry + 1), 0.0);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int dj = -ry; dj <= ry; ++dj)
+    for (int di = -60; di <= 60; ++di)
+      w[static_cast<std::size_t>(dj + ry) * (2 * rx + 1) + (di + rx)] = u(rng);
+  for (int dj = -ry; dj <= ry; ++dj) w[static_cast<std::size_t>(dj + ry) * (2 * rx + 1)] = 0.5;  // far west
+  double total = 0.0;
+  for (double v : w) total += v;
+  for (double& v : w) v /= total;
+  const DisplacementKernel k(rx, ry, std::move(w));
+  ASSERT_FALSE(k.separable());
+  Belief direct = gaussian_belief(g, 100.0, 0.0, 200.0), fft = direct;
+  Convolver c;
+  c.apply(direct, k, ConvolutionMethod::direct);
+  c.apply(fft, k, ConvolutionMethod::fft);
+  EXPECT_LT(max_difference(direct, fft), 1e-12);
+  EXPECT_NEAR(direct.outside_mass(), fft.outside_mass(), 1e-12);
+  EXPECT_NEAR(fft.total_mass(), 1.0, 1e-12);
+  EXPECT_GT(fft.outside_mass(), 0.1);  // the far offsets and the wide ones carried mass away
 }

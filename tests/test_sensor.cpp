@@ -1,7 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "castaway/prior.hpp"
 #include "castaway/sensor.hpp"
@@ -118,4 +123,93 @@ TEST(DetectionTable, TruncatedTableKeepsTheValuesAndShrinksTheWindow) {
   EXPECT_LT(planning.neglected_fraction(), 0.01);
   for (double r = 0.0; r < planning.window_radius(); r += 7.0)
     ASSERT_DOUBLE_EQ(planning.detection_probability_sq(r * r), full.detection_probability_sq(r * r));
+}
+
+// Issue 9: numbers at their extremes.
+
+TEST(DetectionTable, AWindowWiderThanTheGridCoversAllOfIt) {
+  // A disc of 6e10 m sees every cell: its window's rows and columns used to overflow an int and
+  // select none, a probability of detection of 0 (a wrong answer, not a crash).
+  const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
+  const Belief b(g, std::vector<double>(g.cell_count(), 1.0 / static_cast<double>(g.cell_count())), 0.0);
+  const DetectionTable huge(DiscSensor(DiscParameters{0.9, 6e10, 100.0}));
+  EXPECT_NEAR(huge.detected_mass(g, b.cell_mass(), 0.0, 0.0), 0.9, 1e-12);
+  EXPECT_NEAR(huge.detected_mass(g, b.cell_mass(), 1e10, -3e10), 0.9, 1e-12);
+  // A sensor far away, or at no position at all, sees nothing.
+  const DetectionTable radar(RadarSensor{});
+  EXPECT_EQ(radar.detected_mass(g, b.cell_mass(), 1e300, -1e300), 0.0);
+  EXPECT_EQ(radar.detected_mass(g, b.cell_mass(), std::nan(""), 0.0), 0.0);
+  EXPECT_EQ(huge.detected_mass(g, b.cell_mass(), 0.0, std::nan("")), 0.0);
+  // The limits keep such a disc out of a scenario.
+  try {
+    DiscParameters{0.9, 6e10, 100.0}.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "sensor.radius: must be in [0, 1e+06] m (got 6e+10)");
+  }
+}
+
+TEST(DetectionTable, ExtremeSensorsGiveATableOrAClearError) {
+  // A radar whose reference distance is tiny detects nothing: a valid, empty table.
+  RadarParameters blind;
+  blind.d_std = 1e-300;
+  EXPECT_NO_THROW(blind.validate());
+  const DetectionTable nothing((RadarSensor(blind)));
+  EXPECT_EQ(nothing.detection_probability_sq(0.0), 0.0);
+  EXPECT_EQ(nothing.sweep_area(), 0.0);
+  // A likelihood that never falls below the threshold: a bounded search, then an error naming it.
+  struct Everywhere final : SensorModel {
+    [[nodiscard]] double detection_probability(double) const override { return 0.5; }
+    [[nodiscard]] std::string name() const override { return "everywhere"; }
+    [[nodiscard]] std::unique_ptr<SensorModel> clone() const override {
+      return std::make_unique<Everywhere>();
+    }
+  };
+  try {
+    const DetectionTable t{Everywhere{}};
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("sensor.threshold:", 0), 0u) << e.what();
+  }
+  // More nodes than the table allows are refused before they are allocated.
+  EXPECT_THROW(
+      DetectionTable(RadarSensor{}, DetectionTable::kDefaultThreshold, std::numeric_limits<int>::max()),
+      std::invalid_argument);
+}
+
+TEST(SensorParameters, ValidateKeepsEachValueInItsPhysicalRange) {
+  auto key = [](const auto& p) {
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      return what.substr(0, what.find(':'));
+    }
+    return std::string();
+  };
+  RadarParameters r;
+  EXPECT_EQ(key(r), "");
+  r.p_std = 1.5;
+  EXPECT_EQ(key(r), "sensor.p_std");
+  r = RadarParameters{};
+  r.altitude = 1e6;
+  EXPECT_EQ(key(r), "sensor.altitude");
+  r = RadarParameters{};
+  r.d_std = -0.0;
+  EXPECT_EQ(key(r), "sensor.d_std");
+  r = RadarParameters{};
+  r.alpha = 2.0;
+  EXPECT_EQ(key(r), "sensor.alpha");
+  r = RadarParameters{};
+  r.alpha_std = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(key(r), "sensor.alpha_std");
+  DiscParameters d;
+  EXPECT_EQ(key(d), "");
+  d.edge_width = 0.0;
+  EXPECT_EQ(key(d), "sensor.edge_width");
+  d = DiscParameters{};
+  d.p_max = std::numeric_limits<double>::denorm_min();
+  EXPECT_EQ(key(d), "");  // tiny, but a probability
+  d.p_max = 1.0 + 1e-15;
+  EXPECT_EQ(key(d), "sensor.p_max");
 }

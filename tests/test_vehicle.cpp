@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "castaway/vehicle.hpp"
 
@@ -77,4 +80,34 @@ TEST(Vehicle, ValidateNamesTheField) {
   v.max_speed = 80.0;
   EXPECT_NO_THROW(v.validate());
   EXPECT_NO_THROW(VehicleParameters{}.validate());
+}
+
+// Issue 9: physical limits, so a typing error in a scenario cannot fly a vehicle nothing can fly.
+TEST(Vehicle, ValidateKeepsEachValueInItsPhysicalRange) {
+  auto message = [](const VehicleParameters& v) {
+    try {
+      v.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  VehicleParameters v;
+  v.max_turn_rate = 1e15;  // hung the greedy planner's refinement
+  EXPECT_EQ(message(v), "vehicle.max_turn_rate: must be in (0, 6.28319] rad/s (got 1e+15)");
+  v.max_turn_rate = VehicleParameters::kMaxTurnRate;
+  EXPECT_EQ(message(v), "");
+  v = VehicleParameters{};
+  v.speed = 1001.0;
+  EXPECT_EQ(message(v).rfind("vehicle.speed: must be in (0, 1000] m/s", 0), 0u) << message(v);
+  v.speed = std::numeric_limits<double>::denorm_min();
+  EXPECT_EQ(message(v), "");
+  v.speed = -0.0;
+  EXPECT_EQ(message(v).rfind("vehicle.speed:", 0), 0u) << message(v);
+  v = VehicleParameters{};
+  v.min_speed = 1e9;
+  EXPECT_EQ(message(v).rfind("vehicle.min_speed:", 0), 0u) << message(v);
+  v = VehicleParameters{};
+  v.max_speed = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(message(v).rfind("vehicle.max_speed: must be a finite number", 0), 0u) << message(v);
 }

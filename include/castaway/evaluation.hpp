@@ -10,9 +10,15 @@
 namespace castaway {
 
 struct TrialOptions {
+  //! Limits of validate(). 10^8 trials resolve a probability to 1e-4 at 95 % and already take
+  //! 800 MB of detection times; 1024 threads are more cores than any one machine offers (the trials
+  //! are split over at most min(threads, trials) workers).
+  static constexpr int kMaxTrials = 100'000'000;
+  static constexpr int kMaxThreads = 1024;
+
   int trials = 10000;
   std::uint64_t seed = 1;
-  int threads = 0;           //!< 0 = every hardware thread
+  int threads = 0;           //!< 0 = every hardware thread (at most kMaxThreads)
   double confidence = 0.95;  //!< of the empirical band (Wilson score interval)
   //! Run only the trials t with t mod partition_count = partition_index (the others are marked
   //! kTrialNotRun): one share of the trials, for splitting them over processes (MPI ranks).
@@ -46,7 +52,8 @@ struct Evaluation {
   double restricted_mttd_predicted = 0.0;
   double restricted_mttd_standard_error = 0.0;
   double seconds = 0.0;  //!< wall time of the trials
-  //! Index of the first scan at or after `time` [s] (the last scan if the search ended before it).
+  //! Index of the last scan at or before `time` [s] (scan_at_or_before; the first scan if `time`
+  //! precedes it).
   [[nodiscard]] std::size_t scan_at(double time) const;
   //! Largest |empirical − predicted| in units of the binomial standard error of the prediction.
   [[nodiscard]] double largest_z() const;

@@ -2,6 +2,8 @@
 //! Target displacement over one prediction step, as a kernel on the grid's cells.
 
 #include <array>
+#include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace castaway {
@@ -10,6 +12,21 @@ namespace castaway {
 //! wind speed. Directions are "drift towards", counter-clockwise from east [rad]; scenario files
 //! take degrees and say which convention they use.
 struct WindDrift {
+  //! Limits of validate().
+  //! σθ beyond π: the wrapped direction is already uniform to within 1 %.
+  static constexpr double kMaxDirectionSd = std::numbers::pi;
+  //! Beta shapes: below 1 the speed density is infinite at calm (a) or at v_max (b), which the
+  //! kernel's Gauss–Legendre quadrature cannot integrate; up to 1000 (a speed spread of 1 % of v_max)
+  //! its mass and mean hold to 0.1 % (tests/test_kernel.cpp), and beyond it the speed is constant
+  //! for any purpose of a search.
+  static constexpr double kMinSpeedShape = 1.0;
+  static constexpr double kMaxSpeedShape = 1000.0;
+  //! v_max: above the strongest gust ever measured at the surface (113 m/s) [m/s].
+  static constexpr double kMaxWindSpeed = 150.0;
+  //! Leeway: a drifting object moves at a few per cent of the wind speed, the paper's target at the
+  //! wind speed; twice the wind speed is beyond any object.
+  static constexpr double kMaxLeeway = 2.0;
+
   double direction_mean = 0.0;   //!< mean drift direction μθ [rad]
   double direction_sd = 0.3;     //!< standard deviation σθ of the drift direction [rad]
   double speed_shape_a = 4.0;    //!< Beta shape a of the wind speed
@@ -30,8 +47,15 @@ struct WindDrift {
 //! matching fraction of mass instead of vanishing, and the kernel's mean is the true mean.
 class DisplacementKernel {
  public:
+  //! Most cells a kernel may have (a 2048 × 2048 box, 32 MB of weights, and about ten times that
+  //! while it is built): a target that crosses a thousand cells in one step needs larger cells or
+  //! shorter steps, not a larger kernel.
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 22;
+
   DisplacementKernel() = default;
-  //! weights: (2 ry + 1) rows of (2 rx + 1), offset dj = row − ry, di = column − rx.
+  //! weights: (2 ry + 1) rows of (2 rx + 1), offset dj = row − ry, di = column − rx. Throws
+  //! std::invalid_argument unless the sizes match, the box has at most kMaxCells cells and the
+  //! weights are finite, non-negative and not all zero (a kernel that moves no mass).
   DisplacementKernel(int rx, int ry, std::vector<double> weights, double truncated_mass = 0.0);
 
   [[nodiscard]] int radius_x() const { return rx_; }
@@ -69,8 +93,11 @@ class DisplacementKernel {
 inline constexpr double kKernelTruncation = 1e-12;
 
 //! The kernel of Eq. (18) for a step of dt [s] on cells of `cell_size` [m], by Gauss–Legendre
-//! quadrature over wind speed (on [0, v_max]) and Gauss–Hermite over direction, each node spread
-//! over its four neighbouring cell offsets by the tent weights.
+//! quadrature over wind speed (on [0, v_max], or on the part of it within 40 standard deviations of
+//! the mean speed, where all but 1e-17 of a Beta with shapes >= 1 lies, with panels no wider than
+//! 1.25 standard deviations) and Gauss–Hermite over direction, each node spread over its four
+//! neighbouring cell offsets by the tent weights. Throws std::invalid_argument naming the target
+//! when the kernel would exceed DisplacementKernel::kMaxCells.
 //! `frame_velocity` [m/s] is subtracted from every displacement: the kernel relative to a frame
 //! moving at that velocity (the mean drift, to have the grid follow the target).
 [[nodiscard]] DisplacementKernel wind_drift_kernel(const WindDrift& drift, double dt, double cell_size,
@@ -80,11 +107,16 @@ inline constexpr double kKernelTruncation = 1e-12;
 //! A Gaussian displacement N(velocity dt, covariance dt) — diffusion about a constant drift. With a
 //! diagonal covariance the tent integrals are exact in closed form (and the kernel separable);
 //! with a correlated one they are taken by quadrature. `velocity` [m/s], `diffusion` the covariance
-//! added per second {xx, xy, yy} [m²/s].
+//! added per second {xx, xy, yy} [m²/s]. Throws std::invalid_argument naming the target when the
+//! kernel would exceed DisplacementKernel::kMaxCells.
 [[nodiscard]] DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
                                                               std::array<double, 3> diffusion, double dt,
                                                               double cell_size,
                                                               double truncation = kKernelTruncation);
+
+//! Throws std::invalid_argument naming target.diffusion unless `diffusion` {xx, xy, yy} is a finite
+//! positive semi-definite covariance rate [m²/s].
+void validate_diffusion(const std::array<double, 3>& diffusion);
 
 //! The kernel of two steps in sequence: their convolution.
 [[nodiscard]] DisplacementKernel compose(const DisplacementKernel& first, const DisplacementKernel& second);

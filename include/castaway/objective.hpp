@@ -2,6 +2,7 @@
 //! Planning utilities over a horizon, Eq. (11), evaluated by rolling the filter forward.
 
 #include <algorithm>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,12 +43,18 @@ struct RolloutWorkspace {
 //! - a target predicted by a kernel (MotionModel::step_kernel): the predictions a_n = K^n b of the
 //!   current belief, shared by every candidate, are computed once; a candidate only carries the
 //!   mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n, which lives in a band around
-//!   its path (tracked as one span of columns per row), and detects p_n = Σ P_n (a_n − K e_{n−1}) in the sensor window;
+//!   its path (tracked as one span of columns per row), and detects p_n = Σ P_n (a_n − K e_{n−1}) in the
+//!   sensor window;
 //! - any other motion model: a copy predicted and updated at every step.
 class RolloutEngine {
  public:
+  //! Most cells the shared predictions a_1 … a_N may hold together, horizon × grid cells (2 GB):
+  //! the memory of a plan grows with its horizon, and a horizon is an untrusted count.
+  static constexpr std::int64_t kMaxPredictedCells = std::int64_t{1} << 28;
   //! `kernel_threshold` > 0 lets the removed mass spread with a truncated copy of the step kernel
   //! (DisplacementKernel::truncated): cheaper, no longer exact. 0 keeps the rollouts exact.
+  //! Throws std::invalid_argument naming the planner when the shared predictions would exceed
+  //! kMaxPredictedCells.
   RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                 const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
                 double kernel_threshold = 0.0);

@@ -18,8 +18,14 @@ namespace castaway {
 
 //! What a planner may spend on one plan. Zero means "no limit of this kind".
 struct PlanningBudget {
+  //! Limits of validate(): 10^9 rollouts or 10^6 s (11 days) for one plan are beyond any search's
+  //! patience; every planner also bounds its own work when the budget says "no limit".
+  static constexpr int kMaxEvaluations = 1'000'000'000;
+  static constexpr double kMaxSeconds = 1e6;
+
   int max_evaluations = 0;   //!< rollouts of the objective
   double max_seconds = 0.0;  //!< wall-clock time
+  void validate() const;
 };
 
 enum class PlanStatus {
@@ -75,6 +81,18 @@ const DetectionTable& planning_table(const DetectionTable& filter_table, double 
 //! One-step lookahead, Sect. 3.2: minimise q_{k+1} over the continuous turn rate by a coarse
 //! scan followed by golden-section refinement around the best sample.
 struct GreedyOptions {
+  //! Limits of validate(). 1001 samples space turn rates 1/500 of u_max apart, finer than any
+  //! tolerance needs; a tolerance below 1e-9 rad/s turns the heading by less than a nanoradian a
+  //! second, and one above 1 rad/s refines nothing.
+  static constexpr int kMinCoarseSamples = 3;
+  static constexpr int kMaxCoarseSamples = 1001;
+  static constexpr double kMinTurnRateTolerance = 1e-9;  //!< [rad/s]
+  static constexpr double kMaxTurnRateTolerance = 1.0;   //!< [rad/s]
+  //! The golden section stops after this many steps whatever the tolerance: 100 steps shrink the
+  //! bracket by 0.618^100 ≈ 1e-21, past the resolution of any turn rate in double (a tolerance
+  //! below one ulp of u would otherwise never be met).
+  static constexpr int kMaxRefinementSteps = 100;
+
   int coarse_samples = 9;             //!< evenly spaced turn rates in [−u_max, u_max] (odd keeps u = 0)
   double turn_rate_tolerance = 5e-3;  //!< refinement stops below this bracket width [rad/s]
   //! Candidates are scored neglecting the likelihood below this (the filter still uses its own,
@@ -116,6 +134,19 @@ enum class GlobalOptimizer {
 //! smaller than the horizon this is receding-horizon planning, warm-started from the previous
 //! plan.
 struct PiecewiseConstantOptions {
+  //! Limits of validate(): the size of the optimisation (BOBYQA's model grows with the square of
+  //! the parameters) and of the rollouts (a horizon of 10^6 steps is 11 days at 1 s).
+  static constexpr int kMaxParameters = 200;
+  static constexpr int kMaxStepsPerParameter = 100'000;
+  static constexpr int kMaxHorizonSteps = 1'000'000;  //!< parameters × steps_per_parameter
+  static constexpr int kMaxPopulation = 10'000;
+  static constexpr int kMaxRestarts = 1000;
+  static constexpr double kMinLocalTolerance = 1e-12;  //!< [rad/s]
+  static constexpr double kMaxLocalTolerance = 1.0;    //!< [rad/s]
+  //! The rollouts a plan spends when budget.max_evaluations is 0 ("no limit"): every stage of the
+  //! search gets a share of a finite count, so a plan always ends.
+  static constexpr int kUnlimitedEvaluations = 6000;
+
   int parameters = 12;
   int steps_per_parameter = 10;
   Objective objective = Objective::detection_probability;

@@ -33,6 +33,11 @@ class SensorModel {
 //! The paper's downward-looking millimetre-wave radar, Eq. (19)–(21):
 //! P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
 struct RadarParameters {
+  //! Limits of validate(). 100 km of reference distance or altitude is beyond any airborne radar's
+  //! range; an attenuation of 1/m already hides a target a few metres away.
+  static constexpr double kMaxDistance = 1e5;     //!< of d_std and altitude [m]
+  static constexpr double kMaxAttenuation = 1.0;  //!< of alpha and alpha_std [1/m]
+
   double p_std = 0.8;              //!< detection probability at the reference distance
   double d_std = 250.0;            //!< reference slant distance [m]
   double altitude = 250.0;         //!< sensor height above the sea, h [m]
@@ -56,6 +61,9 @@ class RadarSensor final : public SensorModel {
 //! A simple alternative: constant probability inside a radius, falling to zero over an edge of
 //! given width with a raised-cosine taper (continuous with a continuous derivative).
 struct DiscParameters {
+  //! Limit of validate() on radius and edge_width [m]: 1000 km, beyond any sensor's horizon.
+  static constexpr double kMaxRange = 1e6;
+
   double p_max = 0.9;         //!< detection probability inside the radius
   double radius = 200.0;      //!< range of full detection probability [m]
   double edge_width = 100.0;  //!< width of the smooth fall to zero [m]
@@ -84,7 +92,10 @@ class DetectionTable {
   //! Default threshold below which the likelihood is neglected.
   static constexpr double kDefaultThreshold = 1e-5;
   static constexpr int kDefaultSamples = 4096;
+  //! Most table nodes (16 MB): more resolve nothing a 4096-node table does not.
+  static constexpr int kMaxSamples = 1 << 20;
 
+  //! Throws std::invalid_argument unless threshold is in (0, 1) and samples in [16, kMaxSamples].
   DetectionTable(const SensorModel& sensor, double threshold = kDefaultThreshold,
                  int samples = kDefaultSamples);
 
@@ -149,7 +160,8 @@ class DetectionTable {
 
 template <class F>
 void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
-  for_each_cell_in_window(g, x, y, [](int, int, int) {}, std::forward<F>(f));
+  for_each_cell_in_window(
+      g, x, y, [](int, int, int) {}, std::forward<F>(f));
 }
 
 template <class Row, class F>
@@ -158,16 +170,18 @@ void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, 
   const double radius = radius_;
   const double c = g.cell_size;
   const double inv_c = 1.0 / c;
-  const int j0 = std::max(0, static_cast<int>(std::ceil((y - radius - g.y_min) * inv_c - 0.5)));
-  const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((y + radius - g.y_min) * inv_c - 0.5)));
+  // Rows and columns are clamped to the grid in double before the conversion to int: a window
+  // wider than the grid (a huge disc) covers the whole grid instead of overflowing into nothing.
+  const int j0 = clamped_index(std::ceil((y - radius - g.y_min) * inv_c - 0.5), 0, g.ny);
+  const int j1 = clamped_index(std::floor((y + radius - g.y_min) * inv_c - 0.5), -1, g.ny - 1);
   const double r2max = radius * radius;
   for (int j = j0; j <= j1; ++j) {
     const double dy = g.center_y(j) - y;
     const double rem = r2max - dy * dy;
     if (rem <= 0.0) continue;
     const double half = std::sqrt(rem);
-    const int i0 = std::max(0, static_cast<int>(std::ceil((x - half - g.x_min) * inv_c - 0.5)));
-    const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((x + half - g.x_min) * inv_c - 0.5)));
+    const int i0 = clamped_index(std::ceil((x - half - g.x_min) * inv_c - 0.5), 0, g.nx);
+    const int i1 = clamped_index(std::floor((x + half - g.x_min) * inv_c - 0.5), -1, g.nx - 1);
     if (i1 < i0) continue;
     row_start(j, i0, i1);
     const std::size_t row = g.index(0, j);

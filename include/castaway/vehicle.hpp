@@ -2,6 +2,7 @@
 //! Constant-speed, turn-rate-limited vehicle, Eq. (13)–(17).
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 namespace castaway {
@@ -13,6 +14,11 @@ struct Pose {
 };
 
 struct VehicleParameters {
+  //! Limits of validate(). 1000 m/s is about Mach 3, beyond any search aircraft; a turn rate of
+  //! 2π rad/s already turns a full circle in one second (a 1 s scan cannot resolve more).
+  static constexpr double kMaxSpeed = 1000.0;                     //!< of speed, min_speed, max_speed [m/s]
+  static constexpr double kMaxTurnRate = 2.0 * std::numbers::pi;  //!< [rad/s]
+
   double speed = 50.0;  //!< constant ground speed V [m/s]
   //! Largest turn-rate magnitude [rad/s]. The paper's 1.1607 rad/s is a 6 g coordinated turn at
   //! 50 m/s: g √(n² − 1) / V with n = 6.
