@@ -4,10 +4,15 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace castaway {
 
 std::vector<Scenario> randomized_scenarios(const Scenario& base, int count, std::uint64_t seed) {
+  if (count < 0 || count > kMaxRandomVariants)
+    throw std::invalid_argument("random variants: must be an integer in [0, " +
+                                std::to_string(kMaxRandomVariants) + "] (got " + std::to_string(count) + ")");
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const Grid& g = base.grid;

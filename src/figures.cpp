@@ -339,15 +339,22 @@ class Canvas {
   [[nodiscard]] double width() const { return width_; }
   [[nodiscard]] double height() const { return height_; }
 
-  void save(const std::filesystem::path& png) const {
+  //! The image as PNG bytes (written to a file by the caller, whose writes are checked).
+  [[nodiscard]] std::string png(const std::string& what) const {
     if (const cairo_status_t s = cairo_status(cr_.get()); s != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error("cannot draw figure " + png.string() + ": " + cairo_status_to_string(s));
+      throw std::runtime_error("cannot draw the " + what + ": " + cairo_status_to_string(s));
     }
     cairo_surface_flush(surface_.get());
-    if (const cairo_status_t s = cairo_surface_write_to_png(surface_.get(), png.c_str());
+    std::string bytes;
+    const auto append = [](void* closure, const unsigned char* data, unsigned int length) -> cairo_status_t {
+      static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+      return CAIRO_STATUS_SUCCESS;
+    };
+    if (const cairo_status_t s = cairo_surface_write_to_png_stream(surface_.get(), append, &bytes);
         s != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error("cannot write PNG " + png.string() + ": " + cairo_status_to_string(s));
+      throw std::runtime_error("cannot encode the " + what + " as PNG: " + cairo_status_to_string(s));
     }
+    return bytes;
   }
 
  private:
@@ -540,12 +547,12 @@ std::string final_pod(const MissionResult& result) {
 
 // ---------------------------------------------------------------- public figures
 
-void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& snapshot,
-                        const MissionResult& result, const std::string& title) {
+std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& result,
+                          const std::string& title) {
   const Belief& belief = snapshot.belief;
   const Grid& g = belief.grid();
   if (g.nx <= 0 || g.ny <= 0 || !(g.cell_size > 0.0) || belief.cell_mass().size() != g.cell_count()) {
-    throw std::invalid_argument("belief figure " + png.string() + ": the belief has no valid grid (" +
+    throw std::invalid_argument("belief figure: the belief has no valid grid (" +
                                 std::to_string(belief.cell_mass().size()) + " masses for " +
                                 std::to_string(g.nx) + " × " + std::to_string(g.ny) + " cells)");
   }
@@ -584,9 +591,9 @@ void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& 
     if (drifting) {
       // The grid has moved with the mean drift since each scan: so has the band that scan swept.
       // Drawn in the grid's frame, the path lies on its bands.
-      std::vector<Pose> relative(result.poses.begin(),
-                                 result.poses.begin() + static_cast<std::ptrdiff_t>(std::min(
-                                                            last + 1, result.poses.size())));
+      std::vector<Pose> relative(
+          result.poses.begin(),
+          result.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, result.poses.size())));
       for (std::size_t k = 0; k < relative.size(); ++k) {
         const double t = k == 0 ? 0.0 : result.steps[k - 1].time;
         relative[k].x += result.frame_velocity[0] * (snapshot.time - t);
@@ -603,11 +610,10 @@ void draw_belief_figure(const std::filesystem::path& png, const BeliefSnapshot& 
   draw_x_axis(cr, ax, xt, "x east [m]");
   draw_y_axis(cr, ax, yt, "y north [m]", 62.0);
   draw_colour_bar(cr, snapped({box.right() + 24.0, box.y, 18.0, box.h}), colour_scale);
-  canvas.save(png);
+  return canvas.png("belief figure");
 }
 
-void draw_detection_curves(const std::filesystem::path& png, const MissionResult& result,
-                           const std::string& title) {
+std::string detection_curves_figure(const MissionResult& result, const std::string& title) {
   Canvas canvas(900, 700);
   cairo_t* cr = canvas.cr();
   draw_title(cr, canvas.width(), title, final_pod(result));
@@ -644,16 +650,14 @@ void draw_detection_curves(const std::filesystem::path& png, const MissionResult
   draw_x_axis(cr, lower, tt, "time [s]");
   draw_y_axis(cr, lower, lt, "cumulative probability", 62.0);
   draw_legend(cr, lower, {{"Pₖ  detected by scan k", cumulative}}, Corner::bottom_right);
-  canvas.save(png);
+  return canvas.png("detection curves");
 }
 
-void draw_pod_comparison(const std::filesystem::path& png,
-                         const std::vector<std::pair<std::string, const MissionResult*>>& runs,
-                         const std::string& title) {
+std::string pod_comparison_figure(const std::vector<std::pair<std::string, const MissionResult*>>& runs,
+                                  const std::string& title) {
   double t_end = 0.0;
   for (const auto& [name, run] : runs) {
-    if (run == nullptr)
-      throw std::invalid_argument("POD comparison " + png.string() + ": run '" + name + "' is null");
+    if (run == nullptr) throw std::invalid_argument("POD comparison: run '" + name + "' is null");
     t_end = std::max(t_end, end_time(*run));
   }
   Canvas canvas(900, 600);
@@ -676,10 +680,10 @@ void draw_pod_comparison(const std::filesystem::path& png,
   draw_x_axis(cr, ax, xt, "time [s]");
   draw_y_axis(cr, ax, yt, "Pₖ  cumulative probability", 62.0);
   draw_legend(cr, ax, legend, Corner::bottom_right);
-  canvas.save(png);
+  return canvas.png("P_k comparison");
 }
 
-void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& e, const std::string& title) {
+std::string evaluation_figure(const Evaluation& e, const std::string& title) {
   const double t_end = e.time.empty() ? 1.0 : e.time.back();
   Canvas canvas(900, 600);
   cairo_t* cr = canvas.cr();
@@ -712,7 +716,7 @@ void draw_evaluation_figure(const std::filesystem::path& png, const Evaluation& 
               {{"predicted by the filter (Pₖ)", predicted},
                {"detected in the trials (shaded: 95 % band)", empirical}},
               Corner::bottom_right);
-  canvas.save(png);
+  return canvas.png("evaluation figure");
 }
 
 }  // namespace castaway

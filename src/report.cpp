@@ -16,12 +16,56 @@ nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-std::string seconds_label(double t) {
-  std::ostringstream s;
-  s << std::setfill('0') << std::setw(4) << std::llround(t);
-  return s.str();
+//! belief_t0025s.png: the scan's time, whole seconds padded to four digits.
+std::string snapshot_file(double time, double dt) {
+  // The snapshot of a requested time is that of its scan, the last at or before it.
+  const double scan_time = static_cast<double>(scan_at_or_before(time, dt)) * dt;
+  std::string label = time_label(scan_time);
+  if (label.find_first_not_of("0123456789") == std::string::npos && label.size() < 4)
+    label.insert(0, 4 - label.size(), '0');
+  return "belief_t" + label + "s.png";
+}
+
+//! A Markdown table cell: the characters that would end the cell or start markup, escaped.
+std::string markdown_cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '\n' || c == '\r') {
+      out += ' ';
+      continue;
+    }
+    if (c == '|' || c == '\\' || c == '`' || c == '*' || c == '[' || c == ']' || c == '<' || c == '>')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+//! An RFC 4180 field: quoted, with quotes doubled, when it holds a comma, quote or line break.
+std::string csv_field(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
 }
 }  // namespace
+
+std::string_view version() { return CASTAWAY_VERSION; }
+
+std::string time_label(double seconds) {
+  if (seconds == std::trunc(seconds) && std::abs(seconds) < 1e15)
+    return std::to_string(std::llround(seconds));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.12g", seconds);
+  return text;
+}
+
+std::string json_text(const nlohmann::json& json) {
+  return json.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
 
 nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   using nlohmann::json;
@@ -47,11 +91,12 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
                      {"x_m", r.poses[k].x},
                      {"y_m", r.poses[k].y},
                      {"heading_rad", r.poses[k].heading}});
+  // P by a time the mission did not reach (it was interrupted) is not known: null.
   json at = json::object();
   for (double time : scenario.report_times)
-    at[std::to_string(std::llround(time))] = r.cumulative_pod_at(time);
+    at[time_label(time)] = r.reached(time) ? json(r.cumulative_pod_at(time)) : json(nullptr);
   json out;
-  out["castaway_version"] = "0.1.0";
+  out["castaway_version"] = version();
   out["scenario"] = {{"name", scenario.name},           {"description", scenario.description},
                      {"source", scenario.source},       {"yaml", scenario.text},
                      {"duration_s", scenario.duration}, {"dt_s", scenario.dt}};
@@ -106,13 +151,14 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
       << " scans: a partial result\n";
   s << "search     " << std::setprecision(0) << scenario.duration << " s, " << r.steps.size() << " scans\n";
   s << std::setprecision(3);
-  for (double t : scenario.report_times)
-    s << "P(" << std::setprecision(0) << t << " s)"
-      << std::string(t < 10    ? 5
-                     : t < 100 ? 4
-                               : 3,
-                     ' ')
-      << std::setprecision(3) << r.cumulative_pod_at(t) << '\n';
+  for (double t : scenario.report_times) {
+    const std::string label = "P(" + time_label(t) + " s)";
+    s << label << std::string(label.size() < 11 ? 11 - label.size() : 1, ' ');
+    if (r.reached(t))
+      s << std::setprecision(3) << r.cumulative_pod_at(t) << '\n';
+    else
+      s << "not reached (interrupted)\n";
+  }
   s << std::setprecision(1);
   s << "MTTD       " << r.mttd.within_search << " s within the search; lower bound " << r.mttd.lower_bound
     << " s; estimate ";
@@ -132,10 +178,10 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
   for (double time : scenario.report_times) {
     if (e.time.empty()) break;
     const std::size_t k = e.scan_at(time);
-    at[std::to_string(std::llround(time))] = {{"predicted", e.predicted[k]},
-                                              {"empirical", e.empirical[k]},
-                                              {"lower", e.lower[k]},
-                                              {"upper", e.upper[k]}};
+    at[time_label(time)] = {{"predicted", e.predicted[k]},
+                            {"empirical", e.empirical[k]},
+                            {"lower", e.lower[k]},
+                            {"upper", e.upper[k]}};
   }
   return {{"scenario", scenario.name},
           {"trials", e.trials},
@@ -157,56 +203,52 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
           {"seconds", e.seconds}};
 }
 
-void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
-  auto tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path.string() + ": cannot open for writing");
-    f << content;
-    f.flush();
-    if (!f) throw std::runtime_error(path.string() + ": write failed");
+std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream md;
+  md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the "
+        "search [s] | compute per simulated second [s] |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& r : rows) {
+    md << "| " << markdown_cell(r.scenario) << " | " << markdown_cell(r.planner) << " | ";
+    for (std::size_t k = 0; k < r.times.size(); ++k) {
+      char cell[160];
+      std::snprintf(cell, sizeof cell, "%sP(%s) %.3f / %.3f [%.3f, %.3f]", k ? "; " : "",
+                    time_label(r.times[k]).c_str(), r.predicted[k], r.empirical[k], r.lower[k], r.upper[k]);
+      md << cell;
+    }
+    char tail[120];
+    std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e |\n", r.restricted_mttd_empirical,
+                  r.restricted_mttd_standard_error, r.compute_per_simulated_second);
+    md << tail;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(path.string() + ": cannot rename into place: " + ec.message());
-  }
+  return md.str();
 }
 
-void check_output_directory(const std::filesystem::path& dir, bool force) {
-  std::error_code ec;
-  if (force || !std::filesystem::exists(dir, ec)) return;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw OutputExists(dir.string() + ": exists and is not a directory");
-  if (!std::filesystem::is_empty(dir, ec))
-    throw OutputExists(dir.string() +
-                       ": holds earlier results; choose another --out or pass --force to replace them");
+std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream csv;
+  csv << "scenario,planner,time_s,predicted,empirical,lower,upper,restricted_mttd_s,restricted_mttd_se_s,"
+         "compute_per_simulated_second\n";
+  for (const auto& r : rows)
+    for (std::size_t k = 0; k < r.times.size(); ++k)
+      csv << csv_field(r.scenario) << ',' << csv_field(r.planner) << ',' << r.times[k] << ','
+          << r.predicted[k] << ',' << r.empirical[k] << ',' << r.lower[k] << ',' << r.upper[k] << ','
+          << r.restricted_mttd_empirical << ',' << r.restricted_mttd_standard_error << ','
+          << r.compute_per_simulated_second << '\n';
+  return csv.str();
 }
 
-void write_mission_outputs(const std::filesystem::path& dir, const Scenario& scenario,
+std::vector<std::string> mission_output_files(const Scenario& scenario) {
+  std::vector<std::string> files{"summary.json", "trajectory.csv", "detection.png"};
+  for (double t : scenario.snapshot_times) files.push_back(snapshot_file(t, scenario.dt));
+  return files;
+}
+
+void write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
                            const MissionResult& r) {
-  namespace fs = std::filesystem;
-  const fs::path target = dir.has_filename() ? dir : dir.parent_path();
-  fs::path staging = target;
-  staging += ".partial-" + std::to_string(::getpid());
-  fs::remove_all(staging);
-  fs::create_directories(staging);
-  try {
-    write_file_atomically(staging / "summary.json", summary_json(scenario, r).dump(1) + "\n");
-    write_file_atomically(staging / "trajectory.csv", trajectory_csv(r));
-    for (const auto& snap : r.snapshots)
-      draw_belief_figure(staging / ("belief_t" + seconds_label(snap.time) + "s.png"), snap, r, scenario.name);
-    draw_detection_curves(staging / "detection.png", r, scenario.name);
-    if (fs::exists(target)) fs::remove_all(target);
-    if (target.has_parent_path()) fs::create_directories(target.parent_path());
-    fs::rename(staging, target);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    throw;
-  }
+  folder.write(prefix + "summary.json", json_text(summary_json(scenario, r)));
+  folder.write(prefix + "trajectory.csv", trajectory_csv(r));
+  for (const auto& snap : r.snapshots)
+    folder.write(prefix + snapshot_file(snap.time, scenario.dt), belief_figure(snap, r, scenario.name));
+  folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
 }
 
 }  // namespace castaway

@@ -1,4 +1,4 @@
-// PNG figures: files are written, sized as promised, and the heat map shows the belief the
+// PNG figures: PNG images of the promised size, and the heat map shows the belief the
 // right way up with the colour scale's ends where they belong.
 
 #include <cairo.h>
@@ -60,6 +60,9 @@ fs::path fresh_dir(const std::string& name) {
   fs::create_directories(dir);
   return dir;
 }
+
+//! Writes a figure's bytes to `png`, to read them back as an image.
+void save(const fs::path& png, const std::string& bytes) { std::ofstream(png, std::ios::binary) << bytes; }
 
 bool has_png_signature(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -138,7 +141,7 @@ std::array<int, 2> cell_centre(const PixelBox& b, int i, int j) {
 TEST(BeliefFigure, WritesPngOfPromisedSize) {
   const fs::path png = fresh_dir("size") / "belief.png";
   const MissionResult result = straight_leg_mission(60, 0.01);
-  draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob");
+  save(png, belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob"));
   ASSERT_TRUE(fs::exists(png));
   EXPECT_TRUE(has_png_signature(png));
   const Image img(png);
@@ -150,7 +153,7 @@ TEST(BeliefFigure, WritesPngOfPromisedSize) {
 TEST(BeliefFigure, HottestCellHasTopColourAndZeroCellsBottomColourRightWayUp) {
   const fs::path png = fresh_dir("colours") / "belief.png";
   const MissionResult result = straight_leg_mission(60, 0.01);
-  draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob");
+  save(png, belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "test blob"));
   const Image img(png);
   ASSERT_TRUE(img.ok());
   const PixelBox box = find_heat_map(img);
@@ -174,7 +177,7 @@ TEST(BeliefFigure, HottestCellHasTopColourAndZeroCellsBottomColourRightWayUp) {
 TEST(BeliefFigure, AllZeroBeliefAndEmptyMissionDrawAtBottomColour) {
   const fs::path png = fresh_dir("zero") / "belief.png";
   const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
-  ASSERT_NO_THROW(draw_belief_figure(png, BeliefSnapshot{0.0, 0, zero}, MissionResult{}, "nothing"));
+  ASSERT_NO_THROW(save(png, belief_figure(BeliefSnapshot{0.0, 0, zero}, MissionResult{}, "nothing")));
   const Image img(png);
   ASSERT_TRUE(img.ok());
   const PixelBox box = find_heat_map(img);
@@ -196,10 +199,10 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
   MissionResult result = straight_leg_mission(60, 0.01);
   const fs::path fixed_png = fresh_dir("fixed_frame") / "belief.png";
-  draw_belief_figure(fixed_png, BeliefSnapshot{60.0, 60, zero}, result, "fixed");
+  save(fixed_png, belief_figure(BeliefSnapshot{60.0, 60, zero}, result, "fixed"));
   result.frame_velocity = {5.0, 0.0};
   const fs::path drifting_png = fresh_dir("drifting_frame") / "belief.png";
-  draw_belief_figure(drifting_png, BeliefSnapshot{60.0, 60, zero}, result, "drifting");
+  save(drifting_png, belief_figure(BeliefSnapshot{60.0, 60, zero}, result, "drifting"));
   const Image fixed(fixed_png), drifting(drifting_png);
   ASSERT_TRUE(fixed.ok() && drifting.ok());
   const PixelBox box = find_heat_map(drifting);
@@ -217,23 +220,13 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
 
 TEST(BeliefFigure, BeliefWithoutMatchingMassesIsRejected) {
   const fs::path png = fresh_dir("invalid") / "belief.png";
-  EXPECT_THROW(draw_belief_figure(png, BeliefSnapshot{}, MissionResult{}, "no cells"), std::invalid_argument);
-}
-
-TEST(BeliefFigure, UnwritablePathThrowsNamingTheFile) {
-  const fs::path png = fresh_dir("unwritable") / "no_such_directory" / "belief.png";
-  try {
-    draw_belief_figure(png, BeliefSnapshot{60.0, 60, blob_belief()}, straight_leg_mission(60, 0.01), "x");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(png.string()), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(png));
+  EXPECT_THROW(save(png, belief_figure(BeliefSnapshot{}, MissionResult{}, "no cells")),
+               std::invalid_argument);
 }
 
 TEST(DetectionCurves, WritesPngOfPromisedSizeWithTheCumulativeCurve) {
   const fs::path png = fresh_dir("curves") / "detection.png";
-  draw_detection_curves(png, straight_leg_mission(120, 0.01), "test curves");
+  save(png, detection_curves_figure(straight_leg_mission(120, 0.01), "test curves"));
   ASSERT_TRUE(has_png_signature(png));
   const Image img(png);
   ASSERT_TRUE(img.ok());
@@ -249,30 +242,20 @@ TEST(DetectionCurves, WritesPngOfPromisedSizeWithTheCumulativeCurve) {
 
 TEST(DetectionCurves, EmptyMissionDraws) {
   const fs::path png = fresh_dir("curves_empty") / "detection.png";
-  ASSERT_NO_THROW(draw_detection_curves(png, MissionResult{}, "no scans"));
+  ASSERT_NO_THROW(save(png, detection_curves_figure(MissionResult{}, "no scans")));
   EXPECT_TRUE(has_png_signature(png));
-}
-
-TEST(DetectionCurves, UnwritablePathThrowsNamingTheFile) {
-  const fs::path png = fresh_dir("curves_unwritable") / "missing" / "detection.png";
-  try {
-    draw_detection_curves(png, straight_leg_mission(10, 0.01), "x");
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(png.string()), std::string::npos) << e.what();
-  }
 }
 
 TEST(PodComparison, WritesPngOfPromisedSizeAndRejectsNullRuns) {
   const fs::path png = fresh_dir("comparison") / "pod.png";
   const MissionResult slow = straight_leg_mission(120, 0.005), fast = straight_leg_mission(90, 0.012);
-  draw_pod_comparison(png, {{"greedy", &slow}, {"piecewise constant", &fast}}, "test comparison");
+  save(png, pod_comparison_figure({{"greedy", &slow}, {"piecewise constant", &fast}}, "test comparison"));
   const Image img(png);
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img.width(), 900);
   EXPECT_EQ(img.height(), 600);
-  EXPECT_THROW(draw_pod_comparison(png, {{"missing", nullptr}}, "x"), std::invalid_argument);
-  EXPECT_NO_THROW(draw_pod_comparison(png, {}, "no runs"));
+  EXPECT_THROW(save(png, pod_comparison_figure({{"missing", nullptr}}, "x")), std::invalid_argument);
+  EXPECT_NO_THROW(save(png, pod_comparison_figure({}, "no runs")));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -51,20 +52,85 @@ TEST(Report, TrajectoryCsvHasAHeaderAndOneRowPerPose) {
   EXPECT_EQ(rows, 41);
 }
 
-TEST(Report, WritesAllOutputsAtomically) {
+TEST(Report, WritesAllOutputsIntoTheFolderWhenCommitted) {
   const Scenario s = short_scenario();
   const MissionResult r = short_mission(s);
   const auto dir = std::filesystem::temp_directory_path() / "castaway_test_report";
   std::filesystem::remove_all(dir);
-  write_mission_outputs(dir, s, r);
-  for (const char* f :
-       {"summary.json", "trajectory.csv", "detection.png", "belief_t0020s.png", "belief_t0040s.png"})
-    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  {
+    OutputFolder folder(dir, mission_output_files(s), false);
+    write_mission_outputs(folder, "", s, r);
+    EXPECT_FALSE(std::filesystem::exists(dir / "summary.json")) << "visible before the commit";
+    folder.commit();
+  }
+  std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary file left: " << e.path();
+    files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{".castaway", "belief_t0020s.png", "belief_t0040s.png",
+                                             "detection.png", "summary.json", "trajectory.csv"}));
+  auto planned = mission_output_files(s);
+  std::sort(planned.begin(), planned.end());
+  EXPECT_EQ(std::vector<std::string>(files.begin() + 1, files.end()), planned);
   const auto parsed = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_EQ(parsed["steps"]["q"].size(), 40u);
   std::filesystem::remove_all(dir);
+}
+
+TEST(Report, AnInterruptedMissionReportsNoProbabilityForTimesItDidNotReach) {
+  Scenario s = short_scenario();
+  MissionResult r = short_mission(s);
+  r.steps.resize(25);  // as if stopped after the scan of 25 s
+  r.poses.resize(26);
+  r.turn_rates.resize(25);
+  r.interrupted = true;
+  EXPECT_TRUE(r.reached(10.0));
+  EXPECT_TRUE(r.reached(25.5));  // the next scan, at 26 s, would have come after it
+  EXPECT_FALSE(r.reached(26.0));
+  EXPECT_FALSE(r.reached(40.0));
+  const auto j = summary_json(s, r);
+  EXPECT_DOUBLE_EQ(j["result"]["cumulative_pod_at"]["10"].get<double>(), r.cumulative_pod_at(10.0));
+  EXPECT_TRUE(j["result"]["cumulative_pod_at"]["40"].is_null());
+  EXPECT_NE(brief_report(s, r).find("P(40 s)    not reached (interrupted)"), std::string::npos)
+      << brief_report(s, r);
+}
+
+TEST(Report, JsonTextReplacesBytesThatAreNotUtf8) {
+  const std::string text = json_text(nlohmann::json{{"name", std::string("caf\xe9")}});
+  EXPECT_NE(text.find("caf\xef\xbf\xbd"), std::string::npos) << text;  // U+FFFD
+}
+
+TEST(Report, ComparisonTablesEscapeNames) {
+  ComparisonRow row;
+  row.scenario = "a|b, \"c\"";
+  row.planner = "greedy";
+  row.times = {60.0};
+  row.predicted = row.empirical = row.lower = row.upper = {0.5};
+  const std::string md = comparison_markdown({row});
+  EXPECT_NE(md.find("| a\\|b, \"c\" | greedy |"), std::string::npos) << md;
+  const std::string csv = comparison_csv({row});
+  EXPECT_NE(csv.find("\n\"a|b, \"\"c\"\"\",greedy,60,"), std::string::npos) << csv;
+  // Every data line of the CSV has as many fields as the header, quoted fields counted whole.
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  const auto fields = [](const std::string& l) {
+    int n = 1;
+    bool quoted = false;
+    for (char c : l) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  const int header = fields(line);
+  while (std::getline(lines, line)) EXPECT_EQ(fields(line), header) << line;
+}
+
+TEST(Report, TimeLabels) {
+  EXPECT_EQ(time_label(25.0), "25");
+  EXPECT_EQ(time_label(2.5), "2.5");
+  EXPECT_EQ(time_label(0.1 + 0.2), "0.3");
 }
 
 TEST(Report, BriefReportNamesTheNumbers) {
@@ -76,21 +142,25 @@ TEST(Report, BriefReportNamesTheNumbers) {
   EXPECT_NE(text.find("wall time"), std::string::npos);
 }
 
-TEST(Report, AnExistingOutputDirectoryIsKeptWithoutForce) {
+TEST(Report, AnExistingOutputFolderIsKeptWithoutReplaceAndReplacedWholeWithIt) {
   const auto dir = std::filesystem::temp_directory_path() / "castaway_test_existing";
   std::filesystem::remove_all(dir);
-  EXPECT_NO_THROW(check_output_directory(dir, false));  // missing: fine
-  std::filesystem::create_directories(dir);
-  EXPECT_NO_THROW(check_output_directory(dir, false));  // empty: fine
-  std::ofstream(dir / "summary.json") << "{}";
-  EXPECT_THROW(check_output_directory(dir, false), OutputExists);
-  EXPECT_NO_THROW(check_output_directory(dir, true));
-  // Replacing writes everything first, then swaps the folder whole: no stale file survives.
-  const Scenario s = short_scenario();
-  std::ofstream(dir / "stale.txt") << "old";
-  write_mission_outputs(dir, s, short_mission(s));
-  EXPECT_FALSE(std::filesystem::exists(dir / "stale.txt"));
+  Scenario s = short_scenario();
+  {
+    OutputFolder folder(dir, mission_output_files(s), false);
+    write_mission_outputs(folder, "", s, short_mission(s));
+    folder.commit();
+  }
+  EXPECT_THROW(OutputFolder(dir, mission_output_files(s), false), OutputRefused);
+  // Replaced whole: a snapshot the new run does not draw does not survive.
+  s.snapshot_times = {40.0};
+  {
+    OutputFolder folder(dir, mission_output_files(s), true);
+    write_mission_outputs(folder, "", s, short_mission(s));
+    folder.commit();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "belief_t0020s.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "belief_t0040s.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir.string() + ".partial-" + std::to_string(::getpid())));
   std::filesystem::remove_all(dir);
 }

@@ -15,7 +15,9 @@ namespace castaway {
 //! of the grid's half-size, its σ scaled by a factor uniform in [0.6, 1.6] (Gaussian priors), the
 //! start placed 1 to 2 σ from the new mean in a uniform direction (kept inside the grid) with a
 //! uniform heading, and a wind drift's direction uniform. Names end in "-random-<k>".
+//! `count` in [0, kMaxRandomVariants], else std::invalid_argument.
 [[nodiscard]] std::vector<Scenario> randomized_scenarios(const Scenario& base, int count, std::uint64_t seed);
+inline constexpr int kMaxRandomVariants = 10000;
 
 struct ComparisonRow {
   std::string scenario;
