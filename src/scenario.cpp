@@ -25,6 +25,8 @@
 
 #include "castaway/motion.hpp"
 #include "castaway/paper_scenario.hpp"  // generated from examples/paper-static-greedy.yaml
+#include "castaway/resources.hpp"
+#include "castaway/scenario_keys.hpp"
 
 namespace castaway {
 
@@ -51,9 +53,6 @@ ScenarioError::ScenarioError(std::string file, int line, std::string key, std::s
 
 namespace {
 
-//! Largest grid accepted: one belief then takes 800 MB, and planners copy beliefs.
-constexpr double kMaxGridCells = 1e8;
-
 // ---------------------------------------------------------------------------------------------
 // Text helpers
 
@@ -69,7 +68,65 @@ std::string format_number(double value) {
   return {buffer.data(), result.ptr};
 }
 
-std::string join(std::initializer_list<std::string_view> words) {
+//! Largest scenario accepted: a scenario is a small text file, and its text is echoed in every
+//! output.
+constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;
+//! Longest name (a label in outputs and figure titles) and description, in characters.
+constexpr std::size_t kMaxNameLength = 100;
+constexpr std::size_t kMaxDescriptionLength = 10000;
+
+//! Offset of the first byte where `text` stops being UTF-8 (RFC 3629: no overlong form, no
+//! surrogate, nothing beyond U+10FFFF), or npos. Code points go to `out` when given.
+std::size_t invalid_utf8_at(std::string_view text, std::u32string* out = nullptr) {
+  std::size_t k = 0;
+  while (k < text.size()) {
+    const auto b0 = static_cast<unsigned char>(text[k]);
+    int length = 0;
+    char32_t cp = 0, min = 0;
+    if (b0 < 0x80) {
+      length = 1, cp = b0;
+    } else if ((b0 & 0xe0) == 0xc0) {
+      length = 2, cp = b0 & 0x1fu, min = 0x80;
+    } else if ((b0 & 0xf0) == 0xe0) {
+      length = 3, cp = b0 & 0x0fu, min = 0x800;
+    } else if ((b0 & 0xf8) == 0xf0) {
+      length = 4, cp = b0 & 0x07u, min = 0x10000;
+    } else {
+      return k;
+    }
+    if (k + static_cast<std::size_t>(length) > text.size()) return k;
+    for (int c = 1; c < length; ++c) {
+      const auto b = static_cast<unsigned char>(text[k + static_cast<std::size_t>(c)]);
+      if ((b & 0xc0) != 0x80) return k;
+      cp = (cp << 6) | (b & 0x3fu);
+    }
+    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return k;
+    if (out) out->push_back(cp);
+    k += static_cast<std::size_t>(length);
+  }
+  return std::string_view::npos;
+}
+
+//! Characters a label may not hold: control characters (C0, DEL, C1; a description may hold line
+//! breaks and tabs) and the invisible ones that reorder or hide text on a terminal.
+std::optional<char32_t> forbidden_character(const std::u32string& text, bool line_breaks) {
+  for (const char32_t c : text) {
+    if ((c == U'\n' || c == U'\t') && line_breaks) continue;
+    const bool control = c < 0x20 || (c >= 0x7f && c <= 0x9f);
+    const bool invisible = (c >= 0x200b && c <= 0x200f) || (c >= 0x202a && c <= 0x202e) ||
+                           (c >= 0x2066 && c <= 0x2069) || c == 0x2028 || c == 0x2029 || c == 0xfeff;
+    if (control || invisible) return c;
+  }
+  return std::nullopt;
+}
+
+std::string code_point_name(char32_t c) {
+  char text[16];
+  std::snprintf(text, sizeof text, "U+%04X", static_cast<unsigned>(c));
+  return text;
+}
+
+std::string join(const std::vector<std::string_view>& words) {
   std::string text;
   for (const auto word : words) {
     if (!text.empty()) text += ", ";
@@ -157,6 +214,28 @@ bool tagged_as_string(const YAML::Node& node) {
   return tag != "?" && tag != "tag:yaml.org,2002:float" && tag != "tag:yaml.org,2002:int";
 }
 
+//! YAML tags castaway honours: none, the non-specific "!" of a quoted scalar, and those of the core
+//! schema (a !!str value is a string, !!int and !!float numbers, !!bool a boolean, ...). Any other
+//! (!!binary, !custom) is refused, since the value would otherwise be read as if it had none.
+bool known_tag(const std::string& tag) {
+  static const std::set<std::string> known{"",
+                                           "?",
+                                           "!",
+                                           "tag:yaml.org,2002:str",
+                                           "tag:yaml.org,2002:int",
+                                           "tag:yaml.org,2002:float",
+                                           "tag:yaml.org,2002:bool",
+                                           "tag:yaml.org,2002:null",
+                                           "tag:yaml.org,2002:map",
+                                           "tag:yaml.org,2002:seq"};
+  return known.contains(tag);
+}
+
+std::string tag_as_written(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.starts_with(core) ? "!!" + tag.substr(core.size()) : tag;
+}
+
 //! How a value reads in a message: `(got X)`.
 std::string got(const YAML::Node& node) {
   switch (node.Type()) {
@@ -196,39 +275,12 @@ std::pair<std::string, std::string> split_message(const std::string& message, co
 // ---------------------------------------------------------------------------------------------
 // Ranges, as used in messages
 
-struct Bound {
-  double value = 0.0;
-  bool inclusive = true;
-};
-
-struct Range {
-  std::optional<Bound> lo;
-  std::optional<Bound> hi;
-
-  [[nodiscard]] bool contains(double v) const {
-    if (lo && (lo->inclusive ? v < lo->value : v <= lo->value)) return false;
-    if (hi && (hi->inclusive ? v > hi->value : v >= hi->value)) return false;
-    return true;
-  }
-  //! " > 0", " in (0, 1]", or "" for any finite number.
-  [[nodiscard]] std::string describe() const {
-    if (lo && hi) {
-      return std::string(" in ") + (lo->inclusive ? "[" : "(") + format_number(lo->value) + ", " +
-             format_number(hi->value) + (hi->inclusive ? "]" : ")");
-    }
-    if (lo) return (lo->inclusive ? " >= " : " > ") + format_number(lo->value);
-    if (hi) return (hi->inclusive ? " <= " : " < ") + format_number(hi->value);
-    return "";
-  }
-};
-
-const Range kAnyNumber{};
-const Range kPositive{Bound{0.0, false}, std::nullopt};
-const Range kNonNegative{Bound{0.0, true}, std::nullopt};
-const Range kProbability{Bound{0.0, false}, Bound{1.0, true}};  // (0, 1]
-const Range kOpenUnit{Bound{0.0, false}, Bound{1.0, false}};    // (0, 1)
-const Range kClosedUnit{Bound{0.0, true}, Bound{1.0, true}};    // [0, 1]
-const Range kThreshold{Bound{0.0, false}, Bound{0.1, false}};   // (0, 0.1)
+//! The range of a key, from the table of keys (scenario_keys.hpp).
+const NumberRange& range_of(const std::string& key) {
+  const ScenarioKey* spec = find_scenario_key(key);
+  if (spec == nullptr) throw std::logic_error("scenario key " + key + " is missing from scenario_keys()");
+  return spec->range;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Located values and mappings
@@ -336,8 +388,11 @@ class Reader {
   }
 
   //! Rejects keys outside `allowed`. `what` qualifies the message ("for a disc sensor").
-  void allow(const Mapping& map, std::initializer_list<std::string_view> allowed,
+  //! Rejects keys the table of keys does not allow in `section` ("grid", "prior.components[]") for
+  //! the value `variant` of its choice key.
+  void allow(const Mapping& map, std::string_view section, std::string_view variant = "",
              const std::string& what = "") const {
+    const std::vector<std::string_view> allowed = allowed_keys(section, variant);
     for (const auto& entry : map.entries) {
       if (std::find(allowed.begin(), allowed.end(), entry.name) == allowed.end()) {
         fail(entry.value.key_line, entry.value.key,
@@ -346,11 +401,16 @@ class Reader {
     }
   }
 
-  [[nodiscard]] double number(const Located& at, const Range& range = kAnyNumber) const {
+  //! A number in the range the table of keys gives its key.
+  [[nodiscard]] double number(const Located& at) const { return number(at, range_of(at.key)); }
+
+  [[nodiscard]] double number(const Located& at, const NumberRange& range) const {
     const std::string constraint = "must be a number" + range.describe();
     if (!at.node.IsScalar() || tagged_as_string(at.node)) fail(at, constraint + got(at.node));
     const ParsedNumber parsed = parse_number(at.node.Scalar());
     if (parsed.kind == ScalarKind::other) fail(at, constraint + got(at.node));
+    if (at.node.Tag() == "tag:yaml.org,2002:int" && !looks_like_integer(at.node.Scalar()))
+      fail(at, "is tagged !!int but is not an integer" + got(at.node));
     if (parsed.kind == ScalarKind::non_finite) {
       fail(at, "must be a finite number" + range.describe() + got(at.node));
     }
@@ -358,18 +418,19 @@ class Reader {
     return parsed.value;
   }
 
-  [[nodiscard]] int integer(const Located& at, int min) const {
-    const std::string constraint = "must be an integer >= " + std::to_string(min);
+  //! An integer in the range the table of keys gives its key.
+  [[nodiscard]] int integer(const Located& at) const {
+    const NumberRange& range = range_of(at.key);
+    const auto min = static_cast<long long>(range.min), max = static_cast<long long>(range.max);
+    const std::string constraint = "must be an integer" + range.describe();
     if (!at.node.IsScalar() || tagged_as_string(at.node)) fail(at, constraint + got(at.node));
     std::string_view text = at.node.Scalar();
-    if (!looks_like_integer(text)) fail(at, constraint + got(at.node));
+    if (!looks_like_integer(text) || at.node.Tag() == "tag:yaml.org,2002:float")
+      fail(at, constraint + got(at.node));
     if (text.front() == '+') text.remove_prefix(1);
     long long value = 0;
     const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (result.ec != std::errc{} || value > INT_MAX) {
-      fail(at, constraint + " and <= " + std::to_string(INT_MAX) + got(at.node));
-    }
-    if (value < min) fail(at, constraint + got(at.node));
+    if (result.ec != std::errc{} || value < min || value > max) fail(at, constraint + got(at.node));
     return static_cast<int>(value);
   }
 
@@ -391,6 +452,26 @@ class Reader {
   [[nodiscard]] std::string string(const Located& at) const {
     if (!at.node.IsScalar()) fail(at, "must be a string" + got(at.node));
     return at.node.Scalar();
+  }
+
+  //! Text shown to people (a name, a description): UTF-8 of at most `max_length` characters, none
+  //! of them a control character or an invisible one; `line_breaks` allows line breaks and tabs.
+  [[nodiscard]] std::string label(const Located& at, std::size_t max_length, bool line_breaks,
+                                  bool non_empty) const {
+    std::string text = string(at);
+    std::u32string characters;
+    if (invalid_utf8_at(text, &characters) != std::string_view::npos) fail(at, "must be UTF-8 text");
+    if (non_empty && text.empty()) fail(at, "must not be empty");
+    if (characters.size() > max_length) {
+      fail(at, "must be at most " + std::to_string(max_length) + " characters long (got " +
+                   std::to_string(characters.size()) + ")");
+    }
+    if (const auto c = forbidden_character(characters, line_breaks)) {
+      fail(at, std::string("must not contain control or invisible characters") +
+                   (line_breaks ? " other than line breaks and tabs" : "") + " (got " + code_point_name(*c) +
+                   ")");
+    }
+    return text;
   }
 
   //! YAML 1.2 core-schema booleans only: yes, no, on and off are not booleans here.
@@ -442,12 +523,33 @@ class Reader {
   std::string source_;
 };
 
+//! Refuses a tag castaway does not honour anywhere in the document, at its key (known_tag).
+void check_tags(const Reader& reader, const YAML::Node& node, const std::string& key) {
+  if (!known_tag(node.Tag())) {
+    reader.fail(line_of(node.Mark()), key,
+                "has the YAML tag " + tag_as_written(node.Tag()) +
+                    ", which castaway does not read: remove it (values are plain numbers, words, lists and "
+                    "mappings)");
+  }
+  if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node k = it->first;
+      const YAML::Node v = it->second;
+      check_tags(reader, k, key);
+      check_tags(reader, v, child_key(key, k.IsScalar() ? k.Scalar() : "?"));
+    }
+  } else if (node.IsSequence()) {
+    std::size_t index = 0;
+    for (auto it = node.begin(); it != node.end(); ++it) check_tags(reader, *it, element_key(key, index++));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Sections
 
 Grid parse_grid(const Reader& reader, const Located& at) {
   const Mapping map = reader.mapping(at);
-  reader.allow(map, {"x_min", "y_min", "cell_size", "columns", "rows", "center", "width", "height"});
+  reader.allow(map, "grid");
 
   // The two forms: which one the first form-specific key picks, and no key of the other.
   const auto is_corner = [](const std::string& k) {
@@ -469,9 +571,9 @@ Grid parse_grid(const Reader& reader, const Located& at) {
   }
 
   Grid grid;
-  if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v, kPositive);
+  if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v);
   const std::string too_many =
-      "must have at most " + format_number(kMaxGridCells) + " cells (800 MB a belief)";
+      "must have at most " + format_number(Grid::kMaxCells) + " cells (800 MB a belief)";
   // A search keeps several beliefs (filter, planner copies, snapshots): say what this grid would need.
   auto memory = [](double cells) {
     return ": at 8 bytes a cell one belief alone would take " +
@@ -483,10 +585,10 @@ Grid parse_grid(const Reader& reader, const Located& at) {
     double width = paper.x_max() - paper.x_min;
     double height = paper.y_max() - paper.y_min;
     if (const auto* v = map.get("center")) center = reader.point(*v);
-    if (const auto* v = map.get("width")) width = reader.number(*v, kPositive);
-    if (const auto* v = map.get("height")) height = reader.number(*v, kPositive);
+    if (const auto* v = map.get("width")) width = reader.number(*v);
+    if (const auto* v = map.get("height")) height = reader.number(*v);
     const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
-    if (!(cells <= kMaxGridCells)) {
+    if (!(cells <= Grid::kMaxCells)) {
       reader.fail(at.key_line, at.key,
                   too_many + " (got about " + format_number(cells) + memory(cells) + ")");
     }
@@ -494,10 +596,10 @@ Grid parse_grid(const Reader& reader, const Located& at) {
   } else {
     if (const auto* v = map.get("x_min")) grid.x_min = reader.number(*v);
     if (const auto* v = map.get("y_min")) grid.y_min = reader.number(*v);
-    if (const auto* v = map.get("columns")) grid.nx = reader.integer(*v, 1);
-    if (const auto* v = map.get("rows")) grid.ny = reader.integer(*v, 1);
+    if (const auto* v = map.get("columns")) grid.nx = reader.integer(*v);
+    if (const auto* v = map.get("rows")) grid.ny = reader.integer(*v);
     const double cells = static_cast<double>(grid.nx) * grid.ny;
-    if (cells > kMaxGridCells) {
+    if (cells > Grid::kMaxCells) {
       reader.fail(at.key_line, at.key, too_many + " (got " + format_number(cells) + memory(cells) + ")");
     }
     if (!std::isfinite(grid.x_max()) || !std::isfinite(grid.y_max())) {
@@ -553,7 +655,7 @@ GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
     reader.fail(second->key_line, second->key, "give either sigma or covariance, not both");
   }
   if (sigma) {
-    const double s = reader.number(*sigma, kPositive);
+    const double s = reader.number(*sigma);
     const double variance = s * s;
     if (!std::isfinite(variance) || variance <= 0.0) {
       reader.fail(*sigma,
@@ -586,12 +688,12 @@ Prior parse_prior(const Reader& reader, const Located& at) {
   Prior prior;
   switch (kind) {
     case Kind::gaussian: {
-      reader.allow(map, {"type", "mean", "sigma", "covariance"}, "for a gaussian prior");
+      reader.allow(map, "prior", "gaussian", "for a gaussian prior");
       prior = parse_gaussian(reader, map);
       break;
     }
     case Kind::mixture: {
-      reader.allow(map, {"type", "components"}, "for a mixture prior");
+      reader.allow(map, "prior", "mixture", "for a mixture prior");
       const Located* components = map.get("components");
       if (!components) reader.fail(at.key_line, at.key, "a mixture prior needs components: [...]");
       const auto items =
@@ -601,9 +703,9 @@ Prior parse_prior(const Reader& reader, const Located& at) {
       GaussianMixturePrior mixture;
       for (const auto& item : items) {
         const Mapping component = reader.mapping(item);
-        reader.allow(component, {"weight", "mean", "sigma", "covariance"}, "for a mixture component");
+        reader.allow(component, "prior.components[]", "", "for a mixture component");
         MixtureComponent c;
-        if (const auto* v = component.get("weight")) c.weight = reader.number(*v, kPositive);
+        if (const auto* v = component.get("weight")) c.weight = reader.number(*v);
         c.gaussian = parse_gaussian(reader, component);
         mixture.components.push_back(c);
       }
@@ -611,7 +713,7 @@ Prior parse_prior(const Reader& reader, const Located& at) {
       break;
     }
     case Kind::rectangle: {
-      reader.allow(map, {"type", "min", "max"}, "for a rectangle prior");
+      reader.allow(map, "prior", "rectangle", "for a rectangle prior");
       RectanglePrior rectangle;
       const Located* min = map.get("min");
       const Located* max = map.get("max");
@@ -628,7 +730,7 @@ Prior parse_prior(const Reader& reader, const Located& at) {
       break;
     }
     case Kind::polygon: {
-      reader.allow(map, {"type", "vertices"}, "for a polygon prior");
+      reader.allow(map, "prior", "polygon", "for a polygon prior");
       const Located* vertices = map.get("vertices");
       if (!vertices) reader.fail(at.key_line, at.key, "a polygon prior needs vertices: [[x, y], ...]");
       const std::string constraint = "must be a list of at least 3 vertices [[x, y], ...]";
@@ -636,8 +738,14 @@ Prior parse_prior(const Reader& reader, const Located& at) {
       if (items.size() < 3) {
         reader.fail(*vertices, constraint + " (got " + std::to_string(items.size()) + ")");
       }
+      if (items.size() > PolygonPrior::kMaxVertices) {
+        reader.fail(*vertices, "must have at most " + std::to_string(PolygonPrior::kMaxVertices) +
+                                   " vertices (got " + std::to_string(items.size()) + ")");
+      }
       PolygonPrior polygon;
       for (const auto& item : items) polygon.vertices.push_back(reader.point(item));
+      if (const auto crossing = first_self_crossing(polygon.vertices))
+        reader.fail(*vertices, "must be a simple polygon: " + crossing->describe(polygon.vertices.size()));
       const double area = polygon_area(polygon.vertices);
       if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
         reader.fail(*vertices, "must enclose a non-zero, finite area (got " + format_number(area) + " m^2)");
@@ -658,29 +766,28 @@ SensorSpec parse_sensor(const Reader& reader, const Located& at) {
 
   SensorSpec spec;
   if (disc) {
-    reader.allow(map, {"type", "p_max", "radius", "edge_width", "threshold"}, "for a disc sensor");
+    reader.allow(map, "sensor", "disc", "for a disc sensor");
     DiscParameters p;
-    if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v, kProbability);
-    if (const auto* v = map.get("radius")) p.radius = reader.number(*v, kNonNegative);
-    if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v, kPositive);
+    if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v);
+    if (const auto* v = map.get("radius")) p.radius = reader.number(*v);
+    if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v);
     reader.backstop(
         at.key_line, at.key, [&] { p.validate(); }, &map);
     spec.model = p;
   } else {
-    reader.allow(map, {"type", "p_std", "d_std", "altitude", "alpha", "alpha_std", "threshold"},
-                 "for a radar sensor");
+    reader.allow(map, "sensor", "radar", "for a radar sensor");
     RadarParameters p;
-    if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v, kProbability);
-    if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v, kPositive);
+    if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v);
+    if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v);
     // > 0, not >= 0: at zero altitude Eq. (21) is infinite directly below the sensor.
-    if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v, kPositive);
-    if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v, kNonNegative);
-    if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v, kNonNegative);
+    if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v);
+    if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v);
+    if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v);
     reader.backstop(
         at.key_line, at.key, [&] { p.validate(); }, &map);
     spec.model = p;
   }
-  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v, kThreshold);
+  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v);
   return spec;
 }
 
@@ -691,8 +798,6 @@ const Located& second_of(const Mapping& map, std::string_view a, std::string_vie
   return map.position(a) > map.position(b) ? *map.get(a) : *map.get(b);
 }
 
-//! direction_sd_deg: beyond 180° the wrapped direction is uniform to within 1 %.
-const Range kDirectionSd{Bound{0.0, true}, Bound{180.0, true}};
 //! The scenario's σθ when none is given [deg]: the paper's value was lost (docs/scenario.md).
 constexpr double kDefaultDirectionSdDeg = 15.0;
 
@@ -717,12 +822,12 @@ WindDrift parse_wind_drift(const Reader& reader, const Located& at, const Mappin
       from ? drift_direction_from_bearing(reader.number(*from), BearingConvention::wind_from)
            : drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
   if (const auto* v = map.get("direction_sd_deg")) {
-    drift.direction_sd = degrees_to_radians(reader.number(*v, kDirectionSd));
+    drift.direction_sd = degrees_to_radians(reader.number(*v));
   }
-  if (const auto* v = map.get("speed_shape_a")) drift.speed_shape_a = reader.number(*v, kPositive);
-  if (const auto* v = map.get("speed_shape_b")) drift.speed_shape_b = reader.number(*v, kPositive);
-  if (const auto* v = map.get("max_wind_speed")) drift.max_wind_speed = reader.number(*v, kPositive);
-  if (const auto* v = map.get("leeway")) drift.leeway = reader.number(*v, kPositive);
+  if (const auto* v = map.get("speed_shape_a")) drift.speed_shape_a = reader.number(*v);
+  if (const auto* v = map.get("speed_shape_b")) drift.speed_shape_b = reader.number(*v);
+  if (const auto* v = map.get("max_wind_speed")) drift.max_wind_speed = reader.number(*v);
+  if (const auto* v = map.get("leeway")) drift.leeway = reader.number(*v);
   reader.backstop(
       at.key_line, at.key, [&] { drift.validate(); }, &map);
   return drift;
@@ -753,7 +858,7 @@ DriftDiffusionSpec parse_drift_diffusion(const Reader& reader, const Located& at
       reader.fail(towards->key_line, towards->key, "needs drift_speed, the speed of the drift [m/s]");
     const double direction =
         drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
-    const double v = reader.number(*speed, kNonNegative);
+    const double v = reader.number(*speed);
     spec.velocity = {v * std::cos(direction), v * std::sin(direction)};
   }
 
@@ -769,7 +874,7 @@ DriftDiffusionSpec parse_drift_diffusion(const Reader& reader, const Located& at
                 "diffusion_covariance [[xx, xy], [xy, yy]] (m^2/s); diffusion: 0 for none");
   }
   if (isotropic) {
-    const double d = reader.number(*isotropic, kNonNegative);
+    const double d = reader.number(*isotropic);
     spec.diffusion = {d, 0.0, d};
   } else {
     const SymmetricMatrix c = read_symmetric_matrix(reader, *covariance, "m^2/s");
@@ -800,20 +905,14 @@ MotionSpec parse_target(const Reader& reader, const Located& at, int& convolutio
   MotionSpec spec;
   switch (kind) {
     case Kind::stationary:
-      reader.allow(map, {"motion"}, "for a static target");
+      reader.allow(map, "target", "static", "for a static target");
       return spec;
     case Kind::wind_drift:
-      reader.allow(map,
-                   {"motion", "wind_from_deg", "drift_towards_deg", "direction_sd_deg", "speed_shape_a",
-                    "speed_shape_b", "max_wind_speed", "leeway", "convolution", "follow_drift"},
-                   "for a wind_drift target");
+      reader.allow(map, "target", "wind_drift", "for a wind_drift target");
       spec.model = parse_wind_drift(reader, at, map);
       break;
     case Kind::drift_diffusion:
-      reader.allow(map,
-                   {"motion", "drift_towards_deg", "drift_speed", "velocity", "diffusion",
-                    "diffusion_covariance", "convolution", "follow_drift"},
-                   "for a drift_diffusion target");
+      reader.allow(map, "target", "drift_diffusion", "for a drift_diffusion target");
       spec.model = parse_drift_diffusion(reader, at, map);
       break;
   }
@@ -864,33 +963,35 @@ void check_convolution(const Scenario& s) {
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
                    int& start_line) {
   const Mapping map = reader.mapping(at);
-  reader.allow(map, {"speed", "max_turn_rate", "min_speed", "max_speed", "start"});
-  if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v, kPositive);
-  if (const auto* v = map.get("min_speed")) vehicle.min_speed = reader.number(*v, kNonNegative);
-  if (const auto* v = map.get("max_speed")) vehicle.max_speed = reader.number(*v, kPositive);
-  if (const auto* v = map.get("max_turn_rate")) vehicle.max_turn_rate = reader.number(*v, kPositive);
+  reader.allow(map, "vehicle");
+  if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v);
+  if (const auto* v = map.get("min_speed")) vehicle.min_speed = reader.number(*v);
+  if (const auto* v = map.get("max_speed")) vehicle.max_speed = reader.number(*v);
+  if (const auto* v = map.get("max_turn_rate")) vehicle.max_turn_rate = reader.number(*v);
   reader.backstop(
       at.key_line, at.key, [&] { vehicle.validate(); }, &map);
   if (const auto* s = map.get("start")) {
     const Mapping pose = reader.mapping(*s);
-    reader.allow(pose, {"x", "y", "heading_deg"});
+    reader.allow(pose, "vehicle.start");
     if (const auto* v = pose.get("x")) start.x = reader.number(*v);
     if (const auto* v = pose.get("y")) start.y = reader.number(*v);
-    if (const auto* v = pose.get("heading_deg")) start.heading = degrees_to_radians(reader.number(*v));
+    // Wrapped to [-180°, 180°] in degrees first, where it is exact, so that any finite angle works.
+    if (const auto* v = pose.get("heading_deg"))
+      start.heading = degrees_to_radians(std::remainder(reader.number(*v), 360.0));
     start_line = s->key_line;
   }
 }
 
 PlanningBudget parse_budget(const Reader& reader, const Mapping& map, PlanningBudget budget) {
-  if (const auto* v = map.get("max_evaluations")) budget.max_evaluations = reader.integer(*v, 0);
-  if (const auto* v = map.get("max_seconds")) budget.max_seconds = reader.number(*v, kNonNegative);
+  if (const auto* v = map.get("max_evaluations")) budget.max_evaluations = reader.integer(*v);
+  if (const auto* v = map.get("max_seconds")) budget.max_seconds = reader.number(*v);
   return budget;
 }
 
 //! 0 (the filter's table) or in (0, 1).
 double parse_planning_threshold(const Reader& reader, const Mapping& map, double threshold) {
   if (const auto* v = map.get("planning_threshold")) {
-    threshold = reader.number(*v, Range{Bound{0.0, true}, Bound{1.0, false}});
+    threshold = reader.number(*v);
   }
   return threshold;
 }
@@ -904,10 +1005,7 @@ struct PatternKeys {
 };
 
 PatternOptions parse_pattern(const Reader& reader, const Located& at, const Mapping& map, PatternKeys& keys) {
-  reader.allow(map,
-               {"type", "pattern", "datum", "orientation_deg", "track_spacing", "sector_radius",
-                "half_extent", "follow_drift"},
-               "for the pattern planner");
+  reader.allow(map, "planner", "pattern", "for the pattern planner");
   PatternOptions o;
   if (const auto* v = map.get("pattern")) {
     o.pattern = reader.choice<Pattern>(*v, {{"expanding_square", Pattern::expanding_square},
@@ -924,13 +1022,13 @@ PatternOptions parse_pattern(const Reader& reader, const Located& at, const Mapp
     o.orientation = drift_direction_from_bearing(reader.number(*v), BearingConvention::drift_towards);
     keys.orientation = true;
   }
-  if (const auto* v = map.get("track_spacing")) o.track_spacing = reader.number(*v, kNonNegative);
-  if (const auto* v = map.get("sector_radius")) o.sector_radius = reader.number(*v, kNonNegative);
+  if (const auto* v = map.get("track_spacing")) o.track_spacing = reader.number(*v);
+  if (const auto* v = map.get("sector_radius")) o.sector_radius = reader.number(*v);
   if (const auto* v = map.get("half_extent")) {
     const std::string constraint = "must be a list of 2 numbers > 0 [along, across] [m]";
     const auto items = reader.list(*v, constraint);
     if (items.size() != 2) reader.fail(*v, constraint + " (got " + std::to_string(items.size()) + " items)");
-    o.half_extent = {reader.number(items[0], kPositive), reader.number(items[1], kPositive)};
+    o.half_extent = {reader.number(items[0]), reader.number(items[1])};
     keys.half_extent = true;
   }
   if (const auto* v = map.get("follow_drift")) o.follow_drift = reader.boolean(*v);
@@ -940,10 +1038,10 @@ PatternOptions parse_pattern(const Reader& reader, const Located& at, const Mapp
 }
 
 RandomWalkSpec parse_random_walk(const Reader& reader, const Mapping& map) {
-  reader.allow(map, {"type", "seed", "hold"}, "for the random_walk planner");
+  reader.allow(map, "planner", "random_walk", "for the random_walk planner");
   RandomWalkSpec spec;
   if (const auto* v = map.get("seed")) spec.seed = reader.unsigned_integer(*v);
-  if (const auto* v = map.get("hold")) spec.hold = reader.integer(*v, 1);
+  if (const auto* v = map.get("hold")) spec.hold = reader.integer(*v);
   return spec;
 }
 
@@ -969,13 +1067,10 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
     return spec;
   }
   if (kind == Kind::greedy) {
-    reader.allow(map,
-                 {"type", "coarse_samples", "turn_rate_tolerance", "planning_threshold", "max_evaluations",
-                  "max_seconds"},
-                 "for the greedy planner");
+    reader.allow(map, "planner", "greedy", "for the greedy planner");
     GreedyOptions o;
-    if (const auto* v = map.get("coarse_samples")) o.coarse_samples = reader.integer(*v, 3);
-    if (const auto* v = map.get("turn_rate_tolerance")) o.turn_rate_tolerance = reader.number(*v, kPositive);
+    if (const auto* v = map.get("coarse_samples")) o.coarse_samples = reader.integer(*v);
+    if (const auto* v = map.get("turn_rate_tolerance")) o.turn_rate_tolerance = reader.number(*v);
     o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
     o.budget = parse_budget(reader, map, o.budget);
     reader.backstop(
@@ -984,19 +1079,16 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
     return spec;
   }
 
-  reader.allow(map,
-               {"type", "parameters", "steps_per_parameter", "objective", "replan_period", "global",
-                "population", "elite_fraction", "global_share", "restarts", "local_tolerance",
-                "planning_threshold", "planning_cell_factor", "seed", "max_evaluations", "max_seconds"},
-               "for the piecewise_constant planner");
+  reader.allow(map, "planner", "piecewise_constant", "for the piecewise_constant planner");
   PiecewiseConstantOptions o;
-  if (const auto* v = map.get("parameters")) o.parameters = reader.integer(*v, 1);
-  if (const auto* v = map.get("steps_per_parameter")) o.steps_per_parameter = reader.integer(*v, 1);
+  if (const auto* v = map.get("parameters")) o.parameters = reader.integer(*v);
+  if (const auto* v = map.get("steps_per_parameter")) o.steps_per_parameter = reader.integer(*v);
   const long long horizon = static_cast<long long>(o.parameters) * o.steps_per_parameter;
-  if (horizon > INT_MAX) {
+  if (horizon > PiecewiseConstantOptions::kMaxHorizonSteps) {
     reader.fail(at.key_line, at.key,
-                "parameters x steps_per_parameter must be at most " + std::to_string(INT_MAX) +
-                    " steps (got " + std::to_string(horizon) + ")");
+                "parameters x steps_per_parameter must be at most " +
+                    std::to_string(PiecewiseConstantOptions::kMaxHorizonSteps) + " steps (got " +
+                    std::to_string(horizon) + ")");
   }
   if (const auto* v = map.get("objective")) {
     o.objective =
@@ -1004,7 +1096,7 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
                                       {"mean_time_to_detection", Objective::mean_time_to_detection}});
   }
   if (const auto* v = map.get("replan_period")) {
-    o.replan_period = reader.integer(*v, 0);
+    o.replan_period = reader.integer(*v);
     if (o.replan_period > horizon) {
       reader.fail(*v, "must be at most the horizon, parameters x steps_per_parameter = " +
                           std::to_string(horizon) + " steps" + got(v->node));
@@ -1015,19 +1107,13 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
                                                    {"crs2", GlobalOptimizer::crs2},
                                                    {"none", GlobalOptimizer::none}});
   }
-  if (const auto* v = map.get("population")) o.population = reader.integer(*v, 4);
-  if (const auto* v = map.get("elite_fraction")) o.elite_fraction = reader.number(*v, kOpenUnit);
-  if (const auto* v = map.get("global_share")) o.global_share = reader.number(*v, kClosedUnit);
-  if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v, 0);
-  if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v, kPositive);
+  if (const auto* v = map.get("population")) o.population = reader.integer(*v);
+  if (const auto* v = map.get("elite_fraction")) o.elite_fraction = reader.number(*v);
+  if (const auto* v = map.get("global_share")) o.global_share = reader.number(*v);
+  if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v);
+  if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v);
   o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
-  if (const auto* v = map.get("planning_cell_factor")) {
-    o.planning_cell_factor = reader.integer(*v, 1);
-    if (o.planning_cell_factor > PiecewiseConstantOptions::kMaxPlanningCellFactor) {
-      reader.fail(*v, "must be an integer in [1, " +
-                          std::to_string(PiecewiseConstantOptions::kMaxPlanningCellFactor) + "]" + got(v->node));
-    }
-  }
+  if (const auto* v = map.get("planning_cell_factor")) o.planning_cell_factor = reader.integer(*v);
   if (const auto* v = map.get("seed")) o.seed = reader.unsigned_integer(*v);
   o.budget = parse_budget(reader, map, o.budget);
   reader.backstop(
@@ -1115,30 +1201,57 @@ void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys) {
   }
 }
 
-//! Times in (0, duration], sorted, duplicates dropped [s].
-std::vector<double> parse_times(const Reader& reader, const Located& at, double duration) {
+long long scan_of(double time, double dt) { return scan_at_or_before(time, dt); }
+
+//! Times in [dt, duration], sorted, duplicates dropped, each on a scan of its own (scan_of): the
+//! first scan comes at dt, and two times on one scan would report one result twice [s].
+std::vector<double> parse_times(const Reader& reader, const Located& at, double duration, double dt) {
   const auto items = reader.list(at, "must be a list of times [s]");
-  const Range range{Bound{0.0, false}, Bound{duration, true}};
+  const NumberRange range{0.0, false, duration, true};
+  std::vector<std::pair<double, const Located*>> given;
+  for (const auto& item : items) {
+    const double t = reader.number(item, range);
+    if (scan_of(t, dt) < 1) {
+      reader.fail(item, "must be at least dt = " + format_number(dt) + " s, the time of the first scan" +
+                            got(item.node));
+    }
+    given.emplace_back(t, &item);
+  }
+  std::stable_sort(given.begin(), given.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<double> times;
-  for (const auto& item : items) times.push_back(reader.number(item, range));
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    if (k > 0 && given[k].first == given[k - 1].first) continue;
+    if (k > 0 && scan_of(given[k].first, dt) == scan_of(given[k - 1].first, dt)) {
+      reader.fail(*given[k].second,
+                  "falls on the same scan as " + format_number(given[k - 1].first) + " s (the scan of " +
+                      format_number(static_cast<double>(scan_of(given[k].first, dt)) * dt) + " s, dt = " +
+                      format_number(dt) + " s): give times on distinct scans" + got(given[k].second->node));
+    }
+    times.push_back(given[k].first);
+  }
   return times;
 }
 
-//! The default times that fall within a shorter mission, closed by the mission's end.
-std::vector<double> clip_times(std::vector<double> times, double duration) {
-  std::erase_if(times, [duration](double t) { return t > duration; });
-  if (times.empty() || times.back() < duration) times.push_back(duration);
+//! The default times that fall within the mission, one a scan, closed by the mission's end.
+std::vector<double> clip_times(const std::vector<double>& defaults, double duration, double dt) {
+  std::vector<double> times;
+  for (const double t : defaults) {
+    if (t > duration || scan_of(t, dt) < 1) continue;
+    if (!times.empty() && scan_of(t, dt) == scan_of(times.back(), dt)) continue;
+    times.push_back(t);
+  }
+  if (!times.empty() && scan_of(times.back(), dt) == scan_of(duration, dt)) times.pop_back();
+  times.push_back(duration);
   return times;
 }
 
 void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
   const Mapping map = reader.mapping(at);
-  reader.allow(map, {"duration", "dt", "report_times", "snapshot_times"});
-  if (const auto* v = map.get("duration")) s.duration = reader.number(*v, kPositive);
+  reader.allow(map, "mission");
+  if (const auto* v = map.get("duration")) s.duration = reader.number(*v);
   const Located* dt = map.get("dt");
-  if (dt) s.dt = reader.number(*dt, kPositive);
+  if (dt) s.dt = reader.number(*dt);
   if (s.dt > s.duration) {
     if (dt)
       reader.fail(*dt, "must be at most the duration, " + format_number(s.duration) + " s" + got(dt->node));
@@ -1146,14 +1259,14 @@ void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
     reader.fail(duration, "must be at least dt, " + format_number(s.dt) + " s" + got(duration.node));
   }
   if (const auto* v = map.get("report_times")) {
-    s.report_times = parse_times(reader, *v, s.duration);
+    s.report_times = parse_times(reader, *v, s.duration, s.dt);
   } else {
-    s.report_times = clip_times(s.report_times, s.duration);
+    s.report_times = clip_times(s.report_times, s.duration, s.dt);
   }
   if (const auto* v = map.get("snapshot_times")) {
-    s.snapshot_times = parse_times(reader, *v, s.duration);
+    s.snapshot_times = parse_times(reader, *v, s.duration, s.dt);
   } else {
-    s.snapshot_times = clip_times(s.snapshot_times, s.duration);
+    s.snapshot_times = clip_times(s.snapshot_times, s.duration, s.dt);
   }
   reader.backstop(
       at.key_line, at.key, [&] { mission_options(s).validate(); }, &map);
@@ -1175,30 +1288,13 @@ MissionOptions mission_options(const Scenario& s) {
   return options;
 }
 
-//! Refuses a scenario whose beliefs would not fit in this machine's memory, with the estimate.
-void check_memory(const Reader& reader, const Scenario& s, int line) {
-  // Beliefs held at once: prior, filter, the planner's prediction and rollout copies, the
-  // convolution's output and separable pass, FFT buffers (about four grids), every snapshot, and
-  // for a piecewise-constant plan of a moving target its shared predictions, one per horizon step.
-  double copies = 10.0 + static_cast<double>(s.snapshot_times.size());
-  if (const auto* p = std::get_if<PiecewiseConstantOptions>(&s.planner.options);
-      p && !s.motion.is_stationary())
-    copies += p->horizon_steps();
-  const double bytes = 8.0 * static_cast<double>(s.grid.cell_count()) * copies;
-  const double physical =
-      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
-  if (physical > 0.0 && bytes > 0.8 * physical) {
-    auto gb = [](double b) { return format_number(std::round(b / 1e9 * 10.0) / 10.0) + " GB"; };
-    reader.fail(line, "grid",
-                "needs about " + gb(bytes) + " (" + format_number(static_cast<double>(s.grid.cell_count())) +
-                    " cells × 8 bytes × " + format_number(copies) +
-                    " beliefs held at once) but this machine has " + gb(physical) +
-                    ": use larger cells or a smaller area");
-  }
-}
-
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   const Reader reader(source);
+  if (text.size() > kMaxScenarioBytes) {
+    reader.fail(0, "",
+                "is larger than " + std::to_string(kMaxScenarioBytes >> 20) +
+                    " MiB: a scenario is a small text file (is this the right file?)");
+  }
 
   // YAML is printable text: control characters other than tab and line breaks are invalid, and
   // yaml-cpp 0.7 can loop without end on some (a NUL after a comma, found by fuzzing). Refuse them
@@ -1214,6 +1310,15 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                   std::string("contains the control character ") + code +
                       ": a scenario is a YAML text file (is this a binary file?)");
     }
+  }
+
+  if (const std::size_t at = invalid_utf8_at(text); at != std::string_view::npos) {
+    const auto byte_line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    char code[8];
+    std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(text[at]));
+    reader.fail(
+        static_cast<int>(byte_line), "",
+        std::string("is not UTF-8 text (byte ") + code + "): a scenario is a YAML text file in UTF-8");
   }
 
   // One document only. yaml-cpp 0.7's LoadAll can loop without end on some malformed streams (a
@@ -1232,7 +1337,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       const bool end_marker = l == "..." || l.starts_with("... ");
       const auto first = l.find_first_not_of(" \t");
       const bool blank = first == std::string_view::npos || l[first] == '#';
-      const bool body = !blank && !start_marker && !end_marker;
+      // A directive (%YAML 1.2) belongs to the document whose "---" follows it.
+      const bool directive = l.starts_with('%') && !content;
+      const bool body = !blank && !start_marker && !end_marker && !directive;
       if ((second > 0 && body) || (ended && body))
         reader.fail(at_line, "", "expected a single YAML document (a second one starts here)");
       if (start_marker && content) second = at_line;
@@ -1266,20 +1373,21 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     reader.fail(0, "", "the file is empty: expected a mapping of scenario keys (see docs/scenario.md)");
   }
   const YAML::Node& root_node = document;
+  check_tags(reader, root_node, "");
 
   if (!root_node.IsMap()) {
     reader.fail(line_of(root_node.Mark()), "",
                 "the top level must be a mapping of scenario keys" + got(root_node));
   }
   const Mapping root = reader.mapping(at_value(root_node, "", line_of(root_node.Mark())));
-  reader.allow(root,
-               {"name", "description", "grid", "prior", "sensor", "target", "vehicle", "planner", "mission"});
+  reader.allow(root, "");
 
   Scenario s;
   s.source = source;
   s.text = text;
-  if (const auto* v = root.get("name")) s.name = reader.string(*v);
-  if (const auto* v = root.get("description")) s.description = reader.string(*v);
+  if (const auto* v = root.get("name")) s.name = reader.label(*v, kMaxNameLength, false, true);
+  if (const auto* v = root.get("description"))
+    s.description = reader.label(*v, kMaxDescriptionLength, true, false);
 
   const auto section_line = [&](std::string_view name) {
     const Located* v = root.get(name);
@@ -1310,12 +1418,45 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                     format_number(s.grid.y_max()) + ") m (got x " + format_number(s.start.x) + ", y " +
                     format_number(s.start.y) + ")");
   }
-  check_memory(reader, s, first_positive({section_line("grid"), 1}));
+  reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
+                  [&] { check_convolution(s); });
+  // Memory before the first belief is built: a grid too large for this machine is refused, with
+  // the estimate, instead of running out of memory.
+  WorkEstimate work;
+  reader.backstop(first_positive({section_line("target"), section_line("sensor"), 1}), "target",
+                  [&] { work = estimate_work(s); });
+  try {
+    check_work(s, work, memory_limit(), 0.0);
+  } catch (const ScenarioError& e) {
+    reader.fail(first_positive({section_line(e.key().substr(0, e.key().find('.'))), 1}), e.key(),
+                e.constraint());
+  }
+  // A piecewise-constant plan of a drifting target keeps a predicted belief per step it looks
+  // ahead, on its planning grid: refused here, not at the first plan.
+  if (const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options);
+      pc && !s.motion.is_stationary()) {
+    const double f = pc->planning_cell_factor;
+    const double cells = std::ceil(s.grid.nx / f) * std::ceil(s.grid.ny / f);
+    const double steps = std::min(static_cast<double>(pc->horizon_steps()), std::round(s.duration / s.dt));
+    if (steps * cells > static_cast<double>(RolloutEngine::kMaxPredictedCells)) {
+      reader.fail(first_positive({section_line("planner"), 1}), "planner.parameters",
+                  "a plan of " + format_number(steps) + " steps on " + format_number(cells) +
+                      " planning cells keeps " + format_number(steps * cells) +
+                      " predicted cells, more than " +
+                      format_number(static_cast<double>(RolloutEngine::kMaxPredictedCells)) +
+                      ": shorten the horizon (parameters x steps_per_parameter) or coarsen the planning grid "
+                      "(planning_cell_factor)");
+    }
+  }
   reader.backstop(first_positive({section_line("prior"), section_line("grid")}), "prior",
                   [&] { (void)make_prior_belief(s.grid, s.prior); });
   resolve_pattern_defaults(s, pattern_keys);
-  reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
-                  [&] { check_convolution(s); });
+  if (const auto* pattern = std::get_if<PatternOptions>(&s.planner.options)) {
+    reader.backstop(first_positive({section_line("planner"), 1}), "planner", [&] {
+      const auto sensor = make_sensor(s);
+      (void)resolve_pattern(*pattern, DetectionTable(*sensor, s.sensor.threshold), s.vehicle.speed, s.dt);
+    });
+  }
   return s;
 }
 
@@ -1325,10 +1466,12 @@ Scenario load_scenario_file(const std::string& path) {
   if (std::filesystem::is_directory(path, ignored)) throw ScenarioError(path, 0, "", "cannot read file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "", "cannot read file");
-  std::ostringstream text;
-  text << in.rdbuf();  // sets failbit on `text` for an empty file, which then parses as empty
+  // Read no more than one byte past the limit, whatever the file is (/dev/zero never ends).
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ScenarioError(path, 0, "", "cannot read file");
-  return parse_scenario(text.str(), path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_scenario(text, path);
 }
 
 double drift_direction_from_bearing(double bearing_deg, BearingConvention convention) {
@@ -1338,15 +1481,17 @@ double drift_direction_from_bearing(double bearing_deg, BearingConvention conven
 }
 
 void DriftDiffusionSpec::validate() const {
-  if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1])) {
-    throw std::invalid_argument("target.velocity: must be finite [m/s]");
+  for (const double v : velocity) {
+    if (!(std::abs(v) <= kMaxSpeed))
+      throw std::invalid_argument("target.velocity: each component must be in [-100, 100] m/s (got " +
+                                  format_number(v) + ")");
   }
-  const auto [xx, xy, yy] = diffusion;
-  const double determinant = xx * yy - xy * xy;
-  if (!(xx >= 0.0 && yy >= 0.0 && determinant >= 0.0) || !std::isfinite(determinant)) {
-    throw std::invalid_argument(
-        "target.diffusion: must be a positive semi-definite covariance rate {xx, xy, yy} [m^2/s]");
+  for (const double d : diffusion) {
+    if (!(std::abs(d) <= kMaxDiffusion))
+      throw std::invalid_argument("target.diffusion: each entry must be in [-1e6, 1e6] m^2/s (got " +
+                                  format_number(d) + ")");
   }
+  validate_diffusion(diffusion);
 }
 
 const std::string& paper_scenario_text() {
@@ -1377,9 +1522,11 @@ Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
     s.planner.options = o;
   } else if (name == "piecewise_constant") {
     PiecewiseConstantOptions o;
-    o.steps_per_parameter = static_cast<int>(std::llround(10.0 / s.dt));
+    // Ten seconds a turn rate, clamped before the conversion (a scan period may be tiny).
+    o.steps_per_parameter = static_cast<int>(std::clamp(
+        std::round(10.0 / s.dt), 1.0, static_cast<double>(PiecewiseConstantOptions::kMaxStepsPerParameter)));
     o.parameters =
-        std::clamp(static_cast<int>(std::ceil(s.duration / (o.steps_per_parameter * s.dt))), 1, 12);
+        static_cast<int>(std::clamp(std::ceil(s.duration / (o.steps_per_parameter * s.dt)), 1.0, 12.0));
     s.planner.options = o;
   } else if (name == "random_walk") {
     s.planner.options = RandomWalkSpec{};
@@ -1454,7 +1601,12 @@ PreparedScenario prepare(const Scenario& scenario) {
   prepared.detection = at_key("sensor", [&] {
     return std::make_shared<const DetectionTable>(*prepared.sensor, scenario.sensor.threshold);
   });
-  prepared.planner = at_key("planner", [&] { return make_planner(scenario); });
+  prepared.planner = at_key("planner", [&] {
+    // A pattern's spacing comes from its sensor's sweep width: one that sweeps nothing is refused now.
+    if (const auto* pattern = std::get_if<PatternOptions>(&scenario.planner.options))
+      (void)resolve_pattern(*pattern, *prepared.detection, scenario.vehicle.speed, scenario.dt);
+    return make_planner(scenario);
+  });
   return prepared;
 }
 

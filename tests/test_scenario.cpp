@@ -111,7 +111,8 @@ const BadInput kBadInputs[] = {
      "planner.planning_cell_factor"},
     {"PlanningCellFactorFraction", "planner:\n  type: piecewise_constant\n  planning_cell_factor: 1.5\n", 3,
      "planner.planning_cell_factor"},
-    {"PlanningCellFactorForGreedy", "planner:\n  planning_cell_factor: 2\n", 2, "planner.planning_cell_factor"},
+    {"PlanningCellFactorForGreedy", "planner:\n  planning_cell_factor: 2\n", 2,
+     "planner.planning_cell_factor"},
     {"CoarseSamplesTwo", "planner:\n  coarse_samples: 2\n", 2, "planner.coarse_samples"},
     {"UnknownPlannerType", "planner:\n  type: exhaustive\n", 2, "planner.type"},
     {"UnknownPatternName", "planner:\n  type: pattern\n  pattern: spiral\n", 3, "planner.pattern"},
@@ -244,6 +245,50 @@ const BadInput kBadInputs[] = {
     {"YamlSyntaxError", "name: x\nsensor:\n  altitude: 250: 3\n", 3, ""},
     {"UnclosedFlowSequence", "mission:\n  report_times: [30, 60\n  dt: 1\n", 3, ""},
     {"TwoDocuments", "name: a\n---\nname: b\n", 3, ""},
+    {"DirectiveThenTwoDocuments", "%YAML 1.2\n---\nname: a\n---\nname: b\n", 5, ""},
+    // Tags castaway does not honour, and tags that contradict the value.
+    {"BinaryTag", "name: !!binary aGVsbG8=\n", 1, "name"},
+    {"CustomTagOnASection", "name: x\nsensor: !radar {type: radar}\n", 2, "sensor"},
+    {"CustomTagInAList", "mission:\n  report_times: [60, !when 120]\n", 2, "mission.report_times[1]"},
+    {"IntTagOnAFraction", "sensor:\n  altitude: !!int 2.5\n", 2, "sensor.altitude"},
+    {"FloatTagOnAnInteger", "grid:\n  columns: !!float 160\n", 2, "grid.columns"},
+    // Names and descriptions: labels, not paths or terminal commands.
+    {"EmptyName", "name: \"\"\n", 1, "name"},
+    {"NameWithEscapeCodes", "name: \"\\e[2Jgone\"\n", 1, "name"},
+    {"NameWithNul", "name: \"a\\0b\"\n", 1, "name"},
+    {"NameWithLineBreak", "name: \"a\\nb\"\n", 1, "name"},
+    {"NameWithDirectionOverride", "name: \"a\\u202Eb\"\n", 1, "name"},
+    {"DescriptionWithEscape", "description: \"ok\\nbut \\e[31m\"\n", 1, "description"},
+    {"NotUtf8", "name: ok\n# caf\xe9\n", 2, ""},
+    {"OverlongUtf8", "name: \xc0\xafx\n", 1, ""},
+    {"Utf8Surrogate", "name: \xed\xa0\x80\n", 1, ""},
+    // Times on the scans: one result a scan, and none before the first.
+    {"ReportTimesOnOneScan", "mission:\n  report_times: [10.2, 10.7]\n", 2, "mission.report_times[1]"},
+    {"SnapshotBeforeTheFirstScan", "mission:\n  dt: 2\n  snapshot_times: [1, 300]\n", 3,
+     "mission.snapshot_times[0]"},
+    // Ranges that keep the work and the numbers finite.
+    {"DurationOverflowingTheScanCount", "mission:\n  duration: 4294967306\n", 2, "mission.duration"},
+    {"HugeWind", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  max_wind_speed: 1e15\n", 4,
+     "target.max_wind_speed"},
+    {"HugeLeeway", "target:\n  motion: wind_drift\n  drift_towards_deg: 90\n  leeway: 1e10\n", 4,
+     "target.leeway"},
+    {"TinyTurnRateTolerance", "planner:\n  turn_rate_tolerance: 1e-17\n", 2, "planner.turn_rate_tolerance"},
+    {"HugeTurnRate", "vehicle:\n  max_turn_rate: 1e15\n", 2, "vehicle.max_turn_rate"},
+    {"HugeDisc", "sensor:\n  type: disc\n  radius: 6e10\n", 3, "sensor.radius"},
+    {"TinyTrackSpacing", "planner:\n  type: pattern\n  track_spacing: 1e-6\n  pattern: parallel_track\n", 3,
+     "planner.track_spacing"},
+    {"DriftingHorizonBeyondMemory",
+     "grid: {center: [0, 0], width: 4000, height: 4000, cell_size: 4}\ntarget:\n  motion: wind_drift\n"
+     "  drift_towards_deg: 90\n  max_wind_speed: 1\nplanner:\n  type: piecewise_constant\n  parameters: 100\n"
+     "  steps_per_parameter: 3\n",
+     6, "planner.parameters"},
+    {"HugeHold", "planner:\n  type: random_walk\n  hold: 2147483647\n", 3, "planner.hold"},
+    {"BowTiePolygon", "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 100], [100, 0], [0, 100]]\n", 3,
+     "prior.vertices"},
+    {"PolygonRepeatingAVertex",
+     "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0], [100, 0], [0, 100]]\n", 3, "prior.vertices"},
+    {"PolygonFoldingBack", "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0], [50, 0], [0, 100]]\n", 3,
+     "prior.vertices"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),
@@ -270,7 +315,7 @@ TEST(ScenarioParse, MessageNamesFileLineKeyAndConstraint) {
     (void)parse_scenario("name: x\nsensor:\n  altitude: abc\n", "paper.yaml");
     FAIL();
   } catch (const ScenarioError& e) {
-    EXPECT_STREQ(e.what(), "paper.yaml:3: sensor.altitude: must be a number > 0 (got \"abc\")");
+    EXPECT_STREQ(e.what(), "paper.yaml:3: sensor.altitude: must be a number in (0, 100000] (got \"abc\")");
   }
 }
 
@@ -425,6 +470,59 @@ TEST(ScenarioParse, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(s.duration, paper.duration);
   EXPECT_EQ(s.report_times, paper.report_times);
   EXPECT_TRUE(std::holds_alternative<GreedyOptions>(s.planner.options));
+}
+
+TEST(ScenarioParse, AYamlDirectiveBeforeTheDocumentIsRead) {
+  const Scenario s = parse_scenario("%YAML 1.2\n---\nname: directive\n", "d.yaml");
+  EXPECT_EQ(s.name, "directive");
+}
+
+TEST(ScenarioParse, CoreSchemaTagsAreHonoured) {
+  const Scenario s = parse_scenario("name: !!str 250\nsensor:\n  altitude: !!float 300\n", "t.yaml");
+  EXPECT_EQ(s.name, "250");
+  EXPECT_EQ(std::get<RadarParameters>(s.sensor.model).altitude, 300.0);
+  EXPECT_THROW((void)parse_scenario("sensor:\n  altitude: !!str 300\n", "t.yaml"), ScenarioError);
+}
+
+TEST(ScenarioParse, ABowTieIsRefusedAsNotSimpleNotForItsArea) {
+  try {
+    (void)parse_scenario("prior:\n  type: polygon\n  vertices: [[0, 0], [100, 100], [100, 0], [0, 100]]\n",
+                         "b.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.constraint(),
+              "must be a simple polygon: edge 0 (vertices 0 to 1) meets edge 2 (vertices 2 to 3)");
+  }
+}
+
+TEST(ScenarioParse, LabelsMayHoldAnyPrintableText) {
+  const Scenario s = parse_scenario(
+      "name: \"Île d'Yeu / 2 rafts, \\\"A|B\\\"\"\ndescription: \"two\\nlines\\tand a tab\"\n", "l.yaml");
+  EXPECT_EQ(s.name, "Île d'Yeu / 2 rafts, \"A|B\"");
+  EXPECT_EQ(s.description, "two\nlines\tand a tab");
+}
+
+TEST(ScenarioParse, AHugeHeadingIsWrappedNotLost) {
+  const Scenario s = parse_scenario("vehicle:\n  start: {x: 0, y: 0, heading_deg: 1e308}\n", "h.yaml");
+  EXPECT_TRUE(std::isfinite(s.start.heading));
+  EXPECT_LE(std::abs(s.start.heading), std::numbers::pi);
+}
+
+TEST(ScenarioParse, DefaultTimesFollowTheScans) {
+  // With 60 s scans, the default 25 s falls before the first scan and 60 s is the first.
+  const Scenario s = parse_scenario("mission:\n  dt: 60\n", "t.yaml");
+  EXPECT_EQ(s.report_times, (std::vector<double>{60, 120, 180, 300}));
+  EXPECT_EQ(s.snapshot_times, (std::vector<double>{60, 180, 300}));
+}
+
+TEST(ScenarioLoad, ATextLargerThanAMebibyteIsRefusedUnread) {
+  EXPECT_THROW((void)parse_scenario(std::string((1 << 20) + 1, '#'), "big.yaml"), ScenarioError);
+  try {
+    (void)load_scenario_file("/dev/zero");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(e.constraint().find("larger than 1 MiB"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ScenarioParse, HeadingDegreesBecomeRadians) {

@@ -48,6 +48,10 @@ struct StationaryTargetSpec {};
 
 //! A constant drift with Gaussian diffusion: the displacement over dt is N(velocity dt, diffusion dt).
 struct DriftDiffusionSpec {
+  //! Limits of validate(): no drifting object moves at 100 m/s; a diffusion of 10^6 m²/s spreads
+  //! it by a kilometre every second.
+  static constexpr double kMaxSpeed = 100.0;       //!< of each velocity component and the speed [m/s]
+  static constexpr double kMaxDiffusion = 1e6;     //!< of each diffusion entry [m²/s]
   std::array<double, 2> velocity{0.0, 0.0};        //!< drift {east, north} [m/s]
   std::array<double, 3> diffusion{0.0, 0.0, 0.0};  //!< covariance added per second {xx, xy, yy} [m²/s]
   //! Throws std::invalid_argument naming the field: finite velocity, positive semi-definite diffusion.

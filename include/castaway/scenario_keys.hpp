@@ -1,0 +1,58 @@
+#pragma once
+//! The keys of the scenario format (docs/scenario.md) as data: where each may be written, what it
+//! holds and, for numbers, the range it must lie in. The parser takes its allowed keys and ranges
+//! from here, the docs list the same ranges, and the tests sweep every key listed.
+
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace castaway {
+
+enum class KeyKind {
+  section,  //!< a mapping of keys
+  text,     //!< a string shown to people (name, description)
+  choice,   //!< one word of a fixed set (type, motion, pattern, objective, ...)
+  boolean,  //!< true or false
+  number,   //!< a finite number in `range`
+  integer,  //!< an integer in `range`
+  seed,     //!< an integer in [0, 2^64 − 1]
+  point,    //!< [x, y], each a number in `range`
+  pair,     //!< [a, b], each a number in `range`
+  matrix,   //!< [[xx, xy], [yx, yy]], each entry a number in `range`
+  times,    //!< a list of times [s], each a number in `range` (and within the mission)
+  points,   //!< a list of points [[x, y], ...], each coordinate in `range`
+  list,     //!< a list of mappings (the keys of `path` + "[]")
+};
+
+//! An interval of the real line, each end open or closed; infinite ends are left out.
+struct NumberRange {
+  double min = -std::numeric_limits<double>::infinity();
+  bool min_inclusive = true;
+  double max = std::numeric_limits<double>::infinity();
+  bool max_inclusive = true;
+  [[nodiscard]] bool contains(double value) const;
+  //! " in (0, 150]", " >= 0", " <= 1", or "" for every finite number.
+  [[nodiscard]] std::string describe() const;
+};
+
+struct ScenarioKey {
+  std::string_view path;      //!< dotted; list items as []: "prior.components[].weight"
+  std::string_view variants;  //!< values of the section's choice key it belongs to, '|'-separated ("" = any)
+  KeyKind kind;
+  NumberRange range{};      //!< numbers: the value, or each item of a point, pair, matrix, times or points
+  std::string_view unit{};  //!< SI unit of the number, or degrees for keys ending in _deg
+};
+
+//! Every key of the format, sections first, in the order of docs/scenario.md.
+[[nodiscard]] const std::vector<ScenarioKey>& scenario_keys();
+//! The key at `path` (list indices written [] or [n]; an item of a point, matrix or list of times
+//! is its key's own range); nullptr when there is none.
+[[nodiscard]] const ScenarioKey* find_scenario_key(std::string_view path);
+//! The names of the keys a section (its path: "" for the top level, "grid", "prior.components[]",
+//! "vehicle.start") allows when its choice key has the value `variant` (empty for sections without).
+[[nodiscard]] std::vector<std::string_view> allowed_keys(std::string_view section,
+                                                         std::string_view variant = "");
+
+}  // namespace castaway
