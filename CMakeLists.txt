@@ -47,13 +47,17 @@ add_library(castaway
   src/evaluation.cpp
   src/compare.cpp
   src/scenario.cpp
+  src/scenario_keys.cpp
   src/report.cpp
+  src/output.cpp
+  src/resources.cpp
   src/figures.cpp
 )
 add_library(castaway::castaway ALIAS castaway)
 target_include_directories(castaway PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+target_compile_definitions(castaway PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(castaway
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO PkgConfig::FFTW Threads::Threads)
@@ -64,13 +68,17 @@ configure_file(cmake/paper_scenario.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/paper-static-greedy.yaml)
 target_include_directories(castaway PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# The command line as a library (main() and the command-line fuzzer call it), and the tool.
+add_library(castaway_commands STATIC apps/castaway/cli.cpp)
+target_include_directories(castaway_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/castaway)
+target_link_libraries(castaway_commands PUBLIC castaway::castaway PRIVATE castaway_warnings CLI11::CLI11)
 add_executable(castaway_cli apps/castaway/main.cpp)
 set_target_properties(castaway_cli PROPERTIES OUTPUT_NAME castaway)
-target_link_libraries(castaway_cli PRIVATE castaway::castaway castaway_warnings CLI11::CLI11)
+target_link_libraries(castaway_cli PRIVATE castaway_commands castaway_warnings)
 if(CASTAWAY_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(castaway_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(castaway_cli PRIVATE CASTAWAY_WITH_MPI=1)
+  target_link_libraries(castaway_commands PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(castaway_commands PUBLIC CASTAWAY_WITH_MPI=1)
 endif()
 
 if(CASTAWAY_BUILD_TESTS)
@@ -87,4 +95,8 @@ if(CASTAWAY_BUILD_FUZZERS)
   add_executable(fuzz_scenario fuzz/fuzz_scenario.cpp)
   target_link_libraries(fuzz_scenario PRIVATE castaway::castaway)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
+  # The command line and its output folders, in a sandbox (fuzz/fuzz_cli.cpp).
+  add_executable(fuzz_cli fuzz/fuzz_cli.cpp)
+  target_link_libraries(fuzz_cli PRIVATE castaway_commands)
+  target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
 endif()

@@ -54,14 +54,22 @@ clean:
 
 # libFuzzer on the scenario parser for FUZZ_SECONDS, seeded with the example scenarios; a crash
 # fails the target and leaves its input in $(FUZZ_BUILD)/crash-* (make it a regression test).
+# Then libFuzzer on the command line and its output folders for FUZZ_CLI_SECONDS, in a sandbox of
+# its own under /tmp, seeded with tests/fuzz-cli/ and guided by its dictionary.
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_CLI_SECONDS ?= 30
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCASTAWAY_BUILD_FUZZERS=ON -DCASTAWAY_BUILD_TESTS=OFF -DCASTAWAY_BUILD_BENCHMARKS=OFF -DCASTAWAY_WITH_MPI=OFF \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scenario
-	mkdir -p $(FUZZ_BUILD)/corpus
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_scenario fuzz_cli
+	mkdir -p $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/corpus-cli
 	cp examples/*.yaml tests/fuzz-regressions/* $(FUZZ_BUILD)/corpus/
+	cp tests/fuzz-cli/*.args $(FUZZ_BUILD)/corpus-cli/
 	cd $(FUZZ_BUILD) && ASAN_OPTIONS=detect_leaks=0 ./fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
 	  -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 corpus
+	# The target works in its sandbox: every path it is given is absolute.
+	ASAN_OPTIONS=detect_leaks=0 $(FUZZ_BUILD)/fuzz_cli -max_total_time=$(FUZZ_CLI_SECONDS) -max_len=512 \
+	  -timeout=30 -rss_limit_mb=2048 -close_fd_mask=3 -print_final_stats=1 -dict=$(CURDIR)/tests/fuzz-cli/cli.dict \
+	  -artifact_prefix=$(CURDIR)/$(FUZZ_BUILD)/ $(CURDIR)/$(FUZZ_BUILD)/corpus-cli

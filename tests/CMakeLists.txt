@@ -15,10 +15,13 @@ add_executable(castaway_tests
   test_patterns.cpp
   test_compare.cpp
   test_report.cpp
+  test_output.cpp
+  test_extremes.cpp
   test_scenario.cpp
   test_figures.cpp
 )
-target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO)
+target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
+                      yaml-cpp)
 target_compile_definitions(castaway_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -29,10 +32,6 @@ add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)
-add_test(NAME cli.sigint_stops_within_a_second_with_a_partial_result
-         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
-                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt.cmake)
-set_tests_properties(cli.sigint_stops_within_a_second_with_a_partial_result PROPERTIES RUN_SERIAL TRUE)
 
 # castaway evaluate under MPI: two ranks give the single-process result exactly.
 if(CASTAWAY_WITH_MPI)
@@ -42,5 +41,30 @@ if(CASTAWAY_WITH_MPI)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_evaluate_mpi.cmake)
   # OpenMPI refuses root unless told; CI and these machines run as root.
   set_tests_properties(cli.evaluate_mpi_two_ranks_equal_one_process PROPERTIES
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" RUN_SERIAL TRUE)
+endif()
+
+# The command line as an attacker and a careless user would use it (tests/cli_hardening.sh).
+set(hardening_cases names_are_labels bad_names force_replaces_only_castaway_folders planted_links_are_not_followed
+    one_writer_at_a_time failed_writes_keep_the_previous_results tables_escape_names command_line_errors_exit_2
+    refused_scenarios_exit_2 allow_long_run_goes_ahead sigint_stops_within_a_second)
+# Address-space limits and AddressSanitizer's shadow memory do not mix.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  list(APPEND hardening_cases memory_limits_of_the_process)
+endif()
+if(NOT CASTAWAY_WITH_MPI)
+  list(APPEND hardening_cases mpirun_without_mpi)
+endif()
+foreach(case IN LISTS hardening_cases)
+  add_test(NAME cli.hardening.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hardening.sh $<TARGET_FILE:castaway_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/hardening/${case} ${case})
+endforeach()
+set_tests_properties(cli.hardening.sigint_stops_within_a_second PROPERTIES RUN_SERIAL TRUE)
+if(CASTAWAY_WITH_MPI)
+  add_test(NAME cli.hardening.mpi_failure_on_one_rank_ends_all
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hardening.sh $<TARGET_FILE:castaway_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/hardening/mpi_failure mpi_failure_on_one_rank_ends_all ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.hardening.mpi_failure_on_one_rank_ends_all PROPERTIES
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" RUN_SERIAL TRUE)
 endif()
