@@ -275,6 +275,19 @@ struct OutputFolder::State {
   std::vector<fs::path> created;                        //!< folders created on the way, outermost first
   std::map<std::string, std::set<std::string>> staged;  //!< folder in staging ("" = top) → names
 
+  State() = default;
+  State(const State&) = delete;
+  State& operator=(const State&) = delete;
+  //! Not committed (or not even opened whole, when the constructor throws): the staging folder
+  //! goes, then the folders made on the way, innermost first (rmdir leaves any that is not empty).
+  ~State() {
+    if (committed) return;
+    staging.reset();
+    if (folder.valid() && !staging_name.empty()) remove_tree_at(folder.get(), staging_name);
+    folder.reset();
+    for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
+  }
+
   [[nodiscard]] fs::path final_path(std::string_view relative) const { return dir / fs::path(relative); }
 
   //! Refuses to replace or remove `name` unless allowed and castaway's.
@@ -383,9 +396,12 @@ OutputFolder::OutputFolder(const fs::path& dir, std::vector<std::string> entries
   for (int attempt = 0;; ++attempt) {
     char suffix[17];
     std::snprintf(suffix, sizeof suffix, "%08x%08x", random(), random());
-    s.staging_name = std::string(kStagingPrefix) + suffix;
-    if (::mkdirat(s.folder.get(), s.staging_name.c_str(), 0700) == 0) break;
-    if (errno != EEXIST || attempt > 100) fail(dir / s.staging_name, "cannot create a staging folder", errno);
+    const std::string name = std::string(kStagingPrefix) + suffix;
+    if (::mkdirat(s.folder.get(), name.c_str(), 0700) == 0) {
+      s.staging_name = name;
+      break;
+    }
+    if (errno != EEXIST || attempt > 100) fail(dir / name, "cannot create a staging folder", errno);
   }
   s.staging = open_folder_at(s.folder.get(), s.staging_name);
   if (!s.staging.valid()) fail(dir / s.staging_name, "cannot open the staging folder", errno);
@@ -393,19 +409,7 @@ OutputFolder::OutputFolder(const fs::path& dir, std::vector<std::string> entries
 
 OutputFolder::OutputFolder(OutputFolder&&) noexcept = default;
 
-OutputFolder::~OutputFolder() {
-  if (!state_) return;
-  State& s = *state_;
-  if (s.folder.valid() && !s.staging_name.empty() && !s.committed) {
-    s.staging.reset();
-    remove_tree_at(s.folder.get(), s.staging_name);
-  }
-  if (!s.committed) {
-    s.folder.reset();
-    // The folders made on the way, innermost first; rmdir leaves any that is not empty.
-    for (auto it = s.created.rbegin(); it != s.created.rend(); ++it) ::rmdir(it->c_str());
-  }
-}
+OutputFolder::~OutputFolder() = default;
 
 const fs::path& OutputFolder::path() const { return state_->dir; }
 
