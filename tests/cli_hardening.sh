@@ -192,8 +192,13 @@ planner: {type: pattern, pattern: parallel_track}"
   ;;
 allow_long_run_goes_ahead)
   scenario long.yaml ok "" && sed -i 's/mission: .*/mission: {duration: 9000000, dt: 3}/; s/cell_size: 50/cell_size: 2/' long.yaml
-  timeout --preserve-status -s INT -k 5 3 "$CLI" run long.yaml --out out --quiet --allow-long-run; status=$?
-  [ "$status" = 130 ] || fail "--allow-long-run did not start the search (exit $status)"
+  "$CLI" run long.yaml --out out --allow-long-run 2>"$LOG/progress" >/dev/null &
+  pid=$!
+  # The first scan is announced, however long the search.
+  for _ in $(seq 600); do grep -q "scan 1/3000000" "$LOG/progress" && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+  grep -q "scan 1/3000000" "$LOG/progress" || fail "no progress line at the first scan: $(cat "$LOG/progress")"
+  kill -INT $pid; wait $pid; status=$?
+  [ "$status" = 130 ] || fail "--allow-long-run did not start the search (exit $status): $(cat "$LOG/progress")"
   /usr/bin/python3 -c "
 import json; s = json.load(open('out/summary.json'))
 assert s['interrupted'] and s['result']['cumulative_pod_at']['9000000'] is None, s['result']

@@ -58,30 +58,37 @@ void print_error(std::string_view message) {
   std::cerr << "castaway: error: " << printable(message) << '\n' << std::flush;
 }
 
-//! Progress on standard error: a refreshing line on a terminal, a line per 10 % otherwise.
+//! Progress on standard error: a refreshing line on a terminal (each per cent, and each second);
+//! otherwise a line at the first scan, at each 10 %, at the last, and at least once a minute, so
+//! that a long search shows it is alive.
 class ProgressPrinter {
  public:
   explicit ProgressPrinter(bool enabled) : enabled_(enabled), tty_(::isatty(STDERR_FILENO) != 0) {}
   void operator()(const MissionProgress& p) {
     if (!enabled_) return;
     const int percent = static_cast<int>(100LL * p.step / std::max(1, p.total_steps));
+    const bool last = p.step == p.total_steps;
+    const bool first = last_percent_ < 0;
     if (tty_) {
-      if (percent == last_ && p.step != p.total_steps) return;
+      if (!first && !last && percent == last_percent_ && p.elapsed_seconds < printed_at_ + 1.0) return;
       std::fprintf(stderr, "\r  scan %d/%d  P = %.3f  %.1f s elapsed", p.step, p.total_steps,
                    p.cumulative_pod, p.elapsed_seconds);
-      if (p.step == p.total_steps) std::fputc('\n', stderr);
+      if (last) std::fputc('\n', stderr);
     } else {
-      if (percent / 10 == last_ / 10 && p.step != p.total_steps) return;
+      if (!first && !last && percent / 10 == last_percent_ / 10 && p.elapsed_seconds < printed_at_ + 60.0)
+        return;
       std::fprintf(stderr, "  scan %d/%d  P = %.3f  %.1f s elapsed\n", p.step, p.total_steps,
                    p.cumulative_pod, p.elapsed_seconds);
     }
-    last_ = percent;
+    last_percent_ = percent;
+    printed_at_ = p.elapsed_seconds;
   }
 
  private:
   bool enabled_;
   bool tty_;
-  int last_ = -1;
+  int last_percent_ = -1;
+  double printed_at_ = 0.0;
 };
 
 //! Runs `body`, turning the exceptions a command may meet into a message and an exit status.
