@@ -28,6 +28,8 @@ constexpr double kWindowSecondsPerCell = 2.5e-9;    //!< scoring or updating one
 constexpr double kTrialSecondsPerScan = 15e-9;      //!< one Monte Carlo trial, per scan
 constexpr double kLogBytesPerScan = 1500.0;         //!< the per-scan log, and its JSON summary
 constexpr double kFixedBeliefs = 10.0;  //!< prior, filter, prediction, rollout copies, convolution buffers
+constexpr double kProcessBytes = 40e6;  //!< the process itself: code, libraries, figures being drawn
+constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernels, a pattern's sweep width
 
 //! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's
 //! memory.limit_in_bytes ("max" and v1's huge "no limit" value are no limit).
@@ -178,20 +180,20 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
                                    : PiecewiseConstantOptions::kUnlimitedEvaluations;
     const double f = pc->planning_cell_factor;
     const double per_plan = evaluations * pc->horizon_steps() * std::max(1.0, window / (f * f)) *
-                            kWindowSecondsPerCell * (moving ? 2.0 : 1.0);
+                            kWindowSecondsPerCell * (moving ? 3.0 : 1.0);
     const double period = pc->replan_period > 0 ? pc->replan_period : pc->horizon_steps();
     const double plan_seconds =
         pc->budget.max_seconds > 0.0 ? std::min(per_plan, pc->budget.max_seconds) : per_plan;
     planning_seconds = plan_seconds / period;
   }
-  e.mission_seconds = e.scans * (filter_seconds + planning_seconds);
+  e.mission_seconds = kStartSeconds + e.scans * (filter_seconds + planning_seconds);
   e.log_bytes = e.scans * kLogBytesPerScan;
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;
     e.trial_seconds = trials * e.scans * kTrialSecondsPerScan / std::max(1, threads);
   }
   e.belief_bytes = 8.0 * e.cells * e.beliefs;
-  e.bytes = e.belief_bytes + e.kernel_bytes + e.log_bytes + e.trial_bytes;
+  e.bytes = kProcessBytes + e.belief_bytes + e.kernel_bytes + e.log_bytes + e.trial_bytes;
   e.seconds = e.mission_seconds + e.trial_seconds;
   return e;
 }
