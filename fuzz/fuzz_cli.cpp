@@ -93,6 +93,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   char base[] = "/tmp/castaway-fuzz-cli-XXXXXX";
   if (::mkdtemp(base) == nullptr) std::abort();
   sandbox = base;
+  std::atexit([] {
+    std::error_code ignored;
+    fs::remove_all(sandbox, ignored);
+  });
   work = sandbox / "work";
   outside = sandbox / "outside";
   fs::create_directories(work);
