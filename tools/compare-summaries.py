@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Compares the summary.json files of two trees of castaway outputs (tools/run-examples.sh), field
+by field, every field but the timings: a restructuring must leave every number as it was.
+
+Usage: tools/compare-summaries.py BEFORE_DIR AFTER_DIR
+Exit status 0 when every summary.json under BEFORE_DIR has an identical twin under AFTER_DIR,
+1 otherwise (the differences are listed), 2 for a bad command line."""
+import json
+import pathlib
+import sys
+
+IGNORED = {"timing_s"}  # wall-clock times differ from run to run
+
+
+def differences(a, b, path=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in sorted(set(a) | set(b)):
+            if key in IGNORED and path == "":
+                continue
+            if key not in a or key not in b:
+                yield f"{path}/{key}: only in {'after' if key in b else 'before'}"
+            else:
+                yield from differences(a[key], b[key], f"{path}/{key}")
+    elif isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            yield f"{path}: {len(a)} items before, {len(b)} after"
+        for k, (x, y) in enumerate(zip(a, b)):
+            yield from differences(x, y, f"{path}[{k}]")
+    elif a != b or type(a) is not type(b):
+        yield f"{path}: {a!r} before, {b!r} after"
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    before, after = pathlib.Path(argv[1]), pathlib.Path(argv[2])
+    files = sorted(before.rglob("summary.json"))
+    if not files:
+        print(f"{before}: no summary.json", file=sys.stderr)
+        return 2
+    failed = 0
+    for old in files:
+        new = after / old.relative_to(before)
+        if not new.exists():
+            print(f"{new}: missing")
+            failed += 1
+            continue
+        found = list(differences(json.loads(old.read_text()), json.loads(new.read_text())))
+        for line in found[:20]:
+            print(f"{old.relative_to(before)}: {line}")
+        if len(found) > 20:
+            print(f"{old.relative_to(before)}: ... {len(found) - 20} more differences")
+        failed += bool(found)
+    print(f"{len(files) - failed} of {len(files)} summaries identical (timings aside)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
