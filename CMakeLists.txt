@@ -12,7 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs (make turns them on)" OFF)
 option(CASTAWAY_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CASTAWAY_WITH_MPI "castaway evaluate splits its trials over MPI ranks (OpenMPI)" OFF)
 
@@ -29,44 +29,14 @@ add_library(castaway_warnings INTERFACE)
 target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
-add_library(castaway
-  src/grid.cpp
-  src/belief.cpp
-  src/prior.cpp
-  src/sensor.cpp
-  src/vehicle.cpp
-  src/filter.cpp
-  src/objective.cpp
-  src/planner.cpp
-  src/greedy_planner.cpp
-  src/piecewise_constant_planner.cpp
-  src/patterns.cpp
-  src/kernel.cpp
-  src/predict.cpp
-  src/mission.cpp
-  src/evaluation.cpp
-  src/compare.cpp
-  src/scenario.cpp
-  src/scenario_keys.cpp
-  src/report.cpp
-  src/output.cpp
-  src/resources.cpp
-  src/figures.cpp
-)
-add_library(castaway::castaway ALIAS castaway)
-target_include_directories(castaway PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_compile_definitions(castaway PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
-target_link_libraries(castaway
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE castaway_warnings yaml-cpp NLopt::nlopt PkgConfig::CAIRO PkgConfig::FFTW Threads::Threads)
+# Position-independent code throughout: the libraries go into shared objects and Python modules too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-# The paper's scenario, embedded in the library (paper_scenario_text()).
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
-configure_file(cmake/paper_scenario.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/castaway/paper_scenario.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/paper-static-greedy.yaml)
-target_include_directories(castaway PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The library in three layers, each a folder of src/ and include/castaway/ (src/CMakeLists.txt):
+# castaway::core (the models, the search, evaluation; FFTW and NLopt), castaway::scenario (the
+# YAML scenario format; yaml-cpp) and castaway::report (JSON, CSV, figures, output folders;
+# nlohmann-json, cairo), with castaway::castaway over all three.
+add_subdirectory(src)
 
 # The command line as a library (main() and the command-line fuzzer call it), and the tool.
 add_library(castaway_commands STATIC apps/castaway/cli.cpp)

@@ -21,7 +21,7 @@ deps:
 	fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI)
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI) -DCASTAWAY_BUILD_BENCHMARKS=ON
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)

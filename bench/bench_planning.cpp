@@ -6,10 +6,10 @@
 #include <variant>
 #include <vector>
 
-#include "castaway/evaluation.hpp"
-#include "castaway/mission.hpp"
-#include "castaway/objective.hpp"
-#include "castaway/scenario.hpp"
+#include "castaway/core/evaluation.hpp"
+#include "castaway/core/mission.hpp"
+#include "castaway/core/objective.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 using namespace castaway;
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "castaway/predict.hpp"
-#include "castaway/prior.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

@@ -25,6 +25,14 @@ target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warning
 target_compile_definitions(castaway_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The core library alone: a search built in code, flown and evaluated, linking castaway::core only.
+add_executable(castaway_core_tests test_core_only.cpp)
+target_link_libraries(castaway_core_tests PRIVATE castaway::core castaway_warnings GTest::gtest_main)
+gtest_discover_tests(castaway_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_test(NAME core.links_no_file_format
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:castaway_core_tests> -DSRC=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_line.cmake)
+
 # The command line, end to end: exit status and the files it writes (or must not write).
 add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}

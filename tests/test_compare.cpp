@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "castaway/compare.hpp"
+#include "castaway/scenario/compare.hpp"
 
 using namespace castaway;
 

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/evaluation.hpp"
-#include "castaway/scenario.hpp"
+#include "castaway/core/evaluation.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 using namespace castaway;
 

@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
-#include "castaway/resources.hpp"
-#include "castaway/scenario.hpp"
-#include "castaway/scenario_keys.hpp"
+#include "castaway/scenario/resources.hpp"
+#include "castaway/scenario/scenario.hpp"
+#include "castaway/scenario/scenario_keys.hpp"
 
 namespace castaway {
 namespace {

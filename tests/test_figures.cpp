@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "castaway/report.hpp"
+#include "castaway/report/report.hpp"
 
 namespace castaway {
 namespace {

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "castaway/filter.hpp"
-#include "castaway/planner.hpp"
-#include "castaway/predict.hpp"
-#include "castaway/prior.hpp"
+#include "castaway/core/filter.hpp"
+#include "castaway/core/planner.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

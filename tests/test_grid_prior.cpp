@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/prior.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "castaway/kernel.hpp"
+#include "castaway/core/kernel.hpp"
 
 using namespace castaway;
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include "castaway/filter.hpp"
-#include "castaway/prior.hpp"
-#include "castaway/vehicle.hpp"
+#include "castaway/core/filter.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/core/vehicle.hpp"
 
 using namespace castaway;
 

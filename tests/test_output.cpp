@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "castaway/output.hpp"
+#include "castaway/report/output.hpp"
 
 namespace castaway {
 namespace {

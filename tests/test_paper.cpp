@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "castaway/scenario.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 using namespace castaway;
 

@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/evaluation.hpp"
-#include "castaway/patterns.hpp"
-#include "castaway/prior.hpp"
+#include "castaway/core/evaluation.hpp"
+#include "castaway/core/patterns.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/mission.hpp"
-#include "castaway/predict.hpp"
-#include "castaway/prior.hpp"
+#include "castaway/core/mission.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/predict.hpp"
-#include "castaway/prior.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
 
 using namespace castaway;
 

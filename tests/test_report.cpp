@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "castaway/report.hpp"
+#include "castaway/report/report.hpp"
 
 using namespace castaway;
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "castaway/scenario.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 namespace castaway {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "castaway/prior.hpp"
-#include "castaway/sensor.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/core/sensor.hpp"
 
 using namespace castaway;
 

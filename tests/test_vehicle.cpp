@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "castaway/vehicle.hpp"
+#include "castaway/core/vehicle.hpp"
 
 using namespace castaway;
 

@@ -26,11 +26,11 @@
 #include <mpi.h>
 #endif
 
-#include "castaway/compare.hpp"
-#include "castaway/output.hpp"
-#include "castaway/report.hpp"
-#include "castaway/resources.hpp"
-#include "castaway/scenario.hpp"
+#include "castaway/scenario/compare.hpp"
+#include "castaway/report/output.hpp"
+#include "castaway/report/report.hpp"
+#include "castaway/scenario/resources.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 namespace castaway::cli {
 namespace {

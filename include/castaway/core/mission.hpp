@@ -1,0 +1,86 @@
+#pragma once
+//! A whole search: plan, move, predict, scan, record — the data flow of the design guide.
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "castaway/core/filter.hpp"
+#include "castaway/core/planner.hpp"
+
+namespace castaway {
+
+struct MissionProgress {
+  int step = 0;
+  int total_steps = 0;
+  double cumulative_pod = 0.0;
+  double elapsed_seconds = 0.0;
+};
+
+struct MissionOptions {
+  //! Limits of validate(). 10^7 s is 115 days, longer than anyone survives adrift; an hour between
+  //! scans is the longest period over which one drift step (Eq. (18)) still makes sense.
+  static constexpr double kMaxDuration = 1e7;  //!< [s]
+  static constexpr double kMaxDt = 3600.0;     //!< [s]
+  //! Most scans, round(duration / dt): a log of 10^7 steps takes about 1 GB.
+  static constexpr int kMaxScans = 10'000'000;
+  //! Most snapshot times: each keeps a copy of the belief.
+  static constexpr std::size_t kMaxSnapshots = 1000;
+
+  double duration = 300.0;                               //!< search time [s]
+  double dt = 1.0;                                       //!< scan period [s]
+  std::vector<double> snapshot_times;                    //!< times at which to keep a copy of the belief [s]
+  std::function<void(const MissionProgress&)> progress;  //!< called after every step if set
+  //! When set and raised (e.g. by a signal handler), the mission stops before its next scan and
+  //! planners return their best plan so far; the result is marked `interrupted`.
+  const std::atomic<bool>* stop = nullptr;
+  //! Throws std::invalid_argument naming the field unless duration and dt are within their limits
+  //! and give between 1 and kMaxScans scans.
+  void validate() const;
+  //! The number of scans the mission flies, round(duration / dt), computed in double and checked
+  //! to lie in [1, kMaxScans] before it is converted (throws as validate() does).
+  [[nodiscard]] int scans() const;
+};
+
+//! The scan whose result holds at `time` [s]: the last at or before it, k = floor(time / dt) (to
+//! 1e-9 of a scan, so that 0.3 s is the third scan of 0.1 s). Report and snapshot times are counted
+//! this way everywhere: P by time t, the belief at time t.
+[[nodiscard]] long long scan_at_or_before(double time, double dt);
+
+struct BeliefSnapshot {
+  double time = 0.0;  //!< [s]
+  int step = 0;
+  Belief belief;  //!< posterior after the scan at `time`
+};
+
+struct MissionResult {
+  std::vector<StepRecord> steps;   //!< one per scan, k = 1..K
+  std::vector<Pose> poses;         //!< K + 1 poses, the start first
+  std::vector<double> turn_rates;  //!< K commands [rad/s]
+  std::vector<BeliefSnapshot> snapshots;
+  MeanTimeToDetection mttd;
+  int plans = 0;
+  int evaluations = 0;
+  double planning_seconds = 0.0;
+  double filter_seconds = 0.0;
+  double wall_seconds = 0.0;
+  bool interrupted = false;  //!< stopped on request before the planned duration
+  //! Velocity of the belief's frame [m/s]: the mean drift when the grid follows it, else zero.
+  std::array<double, 2> frame_velocity{0.0, 0.0};
+  [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
+  //! Whether P by `time` [s] is known: every scan up to `time` was flown (an interrupted mission
+  //! stops short; its next scan, one period after its last, would have come after `time`).
+  [[nodiscard]] bool reached(double time) const {
+    if (!interrupted) return true;
+    return !steps.empty() && steps.back().time + steps.front().time > time + 1e-9 * (1.0 + time);
+  }
+};
+
+[[nodiscard]] MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel> motion,
+                                        std::shared_ptr<const DetectionTable> detection,
+                                        const VehicleParameters& vehicle, const Pose& start, Planner& planner,
+                                        const MissionOptions& options);
+
+}  // namespace castaway

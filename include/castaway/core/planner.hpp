@@ -1,0 +1,193 @@
+#pragma once
+//! Planners: choose the turn-rate commands of the next steps, Eq. (12).
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "castaway/core/belief.hpp"
+#include "castaway/core/motion.hpp"
+#include "castaway/core/objective.hpp"
+#include "castaway/core/sensor.hpp"
+#include "castaway/core/vehicle.hpp"
+
+namespace castaway {
+
+//! What a planner may spend on one plan. Zero means "no limit of this kind".
+struct PlanningBudget {
+  //! Limits of validate(): 10^9 rollouts or 10^6 s (11 days) for one plan are beyond any search's
+  //! patience; every planner also bounds its own work when the budget says "no limit".
+  static constexpr int kMaxEvaluations = 1'000'000'000;
+  static constexpr double kMaxSeconds = 1e6;
+
+  int max_evaluations = 0;   //!< rollouts of the objective
+  double max_seconds = 0.0;  //!< wall-clock time
+  void validate() const;
+};
+
+enum class PlanStatus {
+  converged,         //!< the optimiser met its tolerance
+  budget_exhausted,  //!< stopped by the evaluation or time budget; the best plan so far is kept
+};
+
+[[nodiscard]] std::string to_string(PlanStatus status);
+
+struct Plan {
+  std::vector<double> turn_rates;  //!< one command per step [rad/s]
+  double utility = 0.0;            //!< objective of the plan, relative to the current Q_k
+  int evaluations = 0;             //!< objective rollouts spent
+  double compute_seconds = 0.0;
+  PlanStatus status = PlanStatus::converged;
+};
+
+//! Everything a planner may look at. Planners never own or modify the belief.
+struct PlanningProblem {
+  const Belief& belief;  //!< posterior after the latest scan
+  const MotionModel& motion;
+  const DetectionTable& detection;
+  const VehicleParameters& vehicle;
+  Pose pose;                //!< current vehicle pose
+  double dt = 1.0;          //!< scan period [s]
+  int steps_remaining = 0;  //!< scans left in the mission
+  //! Commands of the previous plan not yet executed, for warm starts (may be empty).
+  std::vector<double> previous_plan;
+  //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
+  const std::atomic<bool>* stop = nullptr;
+  //! `belief` predicted dt ahead (motion.predict(belief, dt)), when the caller already has it:
+  //! planners then score on it instead of predicting again. May be null.
+  const Belief* predicted = nullptr;
+  [[nodiscard]] bool stop_requested() const {
+    return stop != nullptr && stop->load(std::memory_order_relaxed);
+  }
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  [[nodiscard]] virtual Plan plan(const PlanningProblem& problem) = 0;
+  //! Number of the plan's commands executed before the planner is asked again.
+  [[nodiscard]] virtual int replan_period() const = 0;
+  [[nodiscard]] virtual std::string name() const = 0;
+};
+
+//! The filter's table truncated at `threshold` for planning, cached in `cache` while the filter's
+//! table stays the same object.
+const DetectionTable& planning_table(const DetectionTable& filter_table, double threshold,
+                                     std::unique_ptr<DetectionTable>& cache, const DetectionTable*& source);
+
+//! One-step lookahead, Sect. 3.2: minimise q_{k+1} over the continuous turn rate by a coarse
+//! scan followed by golden-section refinement around the best sample.
+struct GreedyOptions {
+  //! Limits of validate(). 1001 samples space turn rates 1/500 of u_max apart, finer than any
+  //! tolerance needs; a tolerance below 1e-9 rad/s turns the heading by less than a nanoradian a
+  //! second, and one above 1 rad/s refines nothing.
+  static constexpr int kMinCoarseSamples = 3;
+  static constexpr int kMaxCoarseSamples = 1001;
+  static constexpr double kMinTurnRateTolerance = 1e-9;  //!< [rad/s]
+  static constexpr double kMaxTurnRateTolerance = 1.0;   //!< [rad/s]
+  //! The golden section stops after this many steps whatever the tolerance: 100 steps shrink the
+  //! bracket by 0.618^100 ≈ 1e-21, past the resolution of any turn rate in double (a tolerance
+  //! below one ulp of u would otherwise never be met).
+  static constexpr int kMaxRefinementSteps = 100;
+
+  int coarse_samples = 9;             //!< evenly spaced turn rates in [−u_max, u_max] (odd keeps u = 0)
+  double turn_rate_tolerance = 5e-3;  //!< refinement stops below this bracket width [rad/s]
+  //! Candidates are scored neglecting the likelihood below this (the filter still uses its own,
+  //! finer table). 0 = use the filter's table.
+  double planning_threshold = 1e-4;
+  PlanningBudget budget{};
+  void validate() const;
+};
+
+class GreedyPlanner final : public Planner {
+ public:
+  explicit GreedyPlanner(GreedyOptions options = {});
+  [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  [[nodiscard]] int replan_period() const override { return 1; }
+  [[nodiscard]] std::string name() const override { return "greedy"; }
+
+ private:
+  GreedyOptions options_;
+  RolloutWorkspace workspace_;
+  std::unique_ptr<DetectionTable> planning_table_;
+  const DetectionTable* planning_table_source_ = nullptr;
+};
+
+enum class GlobalOptimizer {
+  cross_entropy,  //!< seeded cross-entropy method (castaway's own, reproducible, thread-safe)
+  crs2,           //!< NLopt's controlled random search with local mutation (GN_CRS2_LM)
+  none,           //!< no global stage: BOBYQA refinement of the seeds only
+};
+
+[[nodiscard]] std::string to_string(GlobalOptimizer optimizer);
+
+//! Piecewise-constant control, Sect. 3.1: `parameters` turn rates each held `steps_per_parameter`
+//! steps, maximising J_P or J_T (Eq. (11)) within the turn-rate limits (Eq. (12)).
+//! The search: seeds (the previous plan's remainder, greedy's commands, straight, the best steady
+//! turn) are each refined coarse-to-fine by BOBYQA (at most 4 blocks first, then doubling the
+//! blocks up to `parameters`); then `restarts + 1` rounds of a global search on the coarsest
+//! level (the first around the incumbent, the others from random starts) each followed by the
+//! same refinement. The evaluation budget is split evenly over the starts. With `replan_period`
+//! smaller than the horizon this is receding-horizon planning, warm-started from the previous
+//! plan.
+struct PiecewiseConstantOptions {
+  //! Limits of validate(): the size of the optimisation (BOBYQA's model grows with the square of
+  //! the parameters) and of the rollouts (a horizon of 10^6 steps is 11 days at 1 s).
+  static constexpr int kMaxParameters = 200;
+  static constexpr int kMaxStepsPerParameter = 100'000;
+  static constexpr int kMaxHorizonSteps = 1'000'000;  //!< parameters × steps_per_parameter
+  static constexpr int kMaxPopulation = 10'000;
+  static constexpr int kMaxRestarts = 1000;
+  static constexpr double kMinLocalTolerance = 1e-12;  //!< [rad/s]
+  static constexpr double kMaxLocalTolerance = 1.0;    //!< [rad/s]
+  //! The rollouts a plan spends when budget.max_evaluations is 0 ("no limit"): every stage of the
+  //! search gets a share of a finite count, so a plan always ends.
+  static constexpr int kUnlimitedEvaluations = 6000;
+
+  int parameters = 12;
+  int steps_per_parameter = 10;
+  Objective objective = Objective::detection_probability;
+  //! Steps executed before re-optimising; 0 executes the whole horizon (open loop).
+  int replan_period = 0;
+  GlobalOptimizer global = GlobalOptimizer::cross_entropy;
+  int population = 60;            //!< candidates per cross-entropy generation
+  double elite_fraction = 0.1;    //!< share of each generation that shapes the next
+  double global_share = 0.5;      //!< share of each round's evaluations given to the global stage
+  int restarts = 2;               //!< extra rounds of global search + refinement from random starts
+  double local_tolerance = 1e-4;  //!< BOBYQA stops when a step changes u by less [rad/s]
+  //! Rollouts neglect the likelihood below this (a smaller window than the filter's; the flown
+  //! plan is still scored by the filter's full model). 0 = use the filter's table.
+  double planning_threshold = 1e-3;
+  //! Rollouts of a drifting target spread the mass their scans removed with the step kernel's
+  //! weights at or above this (0 = the whole kernel, exact).
+  double planning_kernel_threshold = 1e-4;
+  //! Rollouts run on the belief summed into cells this many times larger (each side): cheaper by
+  //! about its square, at the price of placing each coarse cell's mass at its centre. 1 = the
+  //! filter's grid.
+  int planning_cell_factor = 1;
+  static constexpr int kMaxPlanningCellFactor = 16;
+  std::uint64_t seed = 1;
+  PlanningBudget budget{6000, 0.0};
+  void validate() const;
+  [[nodiscard]] int horizon_steps() const { return parameters * steps_per_parameter; }
+};
+
+class PiecewiseConstantPlanner final : public Planner {
+ public:
+  explicit PiecewiseConstantPlanner(PiecewiseConstantOptions options = {});
+  [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  [[nodiscard]] int replan_period() const override;
+  [[nodiscard]] std::string name() const override;
+  [[nodiscard]] const PiecewiseConstantOptions& options() const { return options_; }
+
+ private:
+  PiecewiseConstantOptions options_;
+  std::unique_ptr<DetectionTable> planning_table_;
+  const DetectionTable* planning_table_source_ = nullptr;
+  std::uint64_t plans_made_ = 0;
+};
+
+}  // namespace castaway

@@ -1,0 +1,194 @@
+#pragma once
+//! Sensor detection likelihood models and their tabulated, windowed evaluation on a grid.
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "castaway/core/grid.hpp"
+
+namespace castaway {
+
+//! A sensor whose detection likelihood depends only on the ground range to the target.
+class SensorModel {
+ public:
+  virtual ~SensorModel() = default;
+  //! P(D | r): probability of detecting a target at ground range r [m] in one scan.
+  [[nodiscard]] virtual double detection_probability(double ground_range) const = 0;
+  //! No-detection likelihood P(D̄ | r) = 1 − P(D | r). See Eq. (4).
+  [[nodiscard]] double no_detection_likelihood(double ground_range) const {
+    return 1.0 - detection_probability(ground_range);
+  }
+  //! Smallest range beyond which P(D | r) stays below `threshold`, found by bisection on a
+  //! decreasing tail [m].
+  [[nodiscard]] virtual double range_below(double threshold) const;
+  [[nodiscard]] virtual std::string name() const = 0;
+  [[nodiscard]] virtual std::unique_ptr<SensorModel> clone() const = 0;
+};
+
+//! The paper's downward-looking millimetre-wave radar, Eq. (19)–(21):
+//! P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
+struct RadarParameters {
+  //! Limits of validate(). 100 km of reference distance or altitude is beyond any airborne radar's
+  //! range; an attenuation of 1/m already hides a target a few metres away.
+  static constexpr double kMaxDistance = 1e5;     //!< of d_std and altitude [m]
+  static constexpr double kMaxAttenuation = 1.0;  //!< of alpha and alpha_std [1/m]
+
+  double p_std = 0.8;              //!< detection probability at the reference distance
+  double d_std = 250.0;            //!< reference slant distance [m]
+  double altitude = 250.0;         //!< sensor height above the sea, h [m]
+  double alpha = 1.0 / 250.0;      //!< transmission attenuation α [1/m]
+  double alpha_std = 1.0 / 250.0;  //!< attenuation at the reference conditions α_std [1/m]
+  void validate() const;
+};
+
+class RadarSensor final : public SensorModel {
+ public:
+  explicit RadarSensor(RadarParameters parameters = {});
+  [[nodiscard]] double detection_probability(double ground_range) const override;
+  [[nodiscard]] std::string name() const override { return "radar"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override;
+  [[nodiscard]] const RadarParameters& parameters() const { return p_; }
+
+ private:
+  RadarParameters p_;
+};
+
+//! A simple alternative: constant probability inside a radius, falling to zero over an edge of
+//! given width with a raised-cosine taper (continuous with a continuous derivative).
+struct DiscParameters {
+  //! Limit of validate() on radius and edge_width [m]: 1000 km, beyond any sensor's horizon.
+  static constexpr double kMaxRange = 1e6;
+
+  double p_max = 0.9;         //!< detection probability inside the radius
+  double radius = 200.0;      //!< range of full detection probability [m]
+  double edge_width = 100.0;  //!< width of the smooth fall to zero [m]
+  void validate() const;
+};
+
+class DiscSensor final : public SensorModel {
+ public:
+  explicit DiscSensor(DiscParameters parameters = {});
+  [[nodiscard]] double detection_probability(double ground_range) const override;
+  [[nodiscard]] double range_below(double threshold) const override;
+  [[nodiscard]] std::string name() const override { return "disc"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override;
+  [[nodiscard]] const DiscParameters& parameters() const { return p_; }
+
+ private:
+  DiscParameters p_;
+};
+
+//! Detection likelihood tabulated against squared ground range, evaluated on the grid cells
+//! whose centres lie within `window_radius()` of the sensor. Beyond that radius the likelihood
+//! is below `threshold` and is taken as zero; `neglected_fraction()` states how much of the
+//! sensor's sweep integral ∫ P(D | r) dA that discards.
+class DetectionTable {
+ public:
+  //! Default threshold below which the likelihood is neglected.
+  static constexpr double kDefaultThreshold = 1e-5;
+  static constexpr int kDefaultSamples = 4096;
+  //! Most table nodes (16 MB): more resolve nothing a 4096-node table does not.
+  static constexpr int kMaxSamples = 1 << 20;
+
+  //! Throws std::invalid_argument unless threshold is in (0, 1) and samples in [16, kMaxSamples].
+  DetectionTable(const SensorModel& sensor, double threshold = kDefaultThreshold,
+                 int samples = kDefaultSamples);
+
+  //! A cheaper copy for planning: the same likelihood, neglected below a larger `threshold` (the
+  //! window shrinks to the last node at or above it). Returns a copy of this table if `threshold`
+  //! is not larger than threshold().
+  [[nodiscard]] DetectionTable truncated(double threshold) const;
+
+  [[nodiscard]] double window_radius() const { return radius_; }
+  [[nodiscard]] double threshold() const { return threshold_; }
+  [[nodiscard]] double neglected_fraction() const { return neglected_fraction_; }
+  //! Sweep integral ∫ P(D | r) dA over the window [m²]: the effective detection area per scan.
+  [[nodiscard]] double sweep_area() const { return sweep_area_; }
+
+  //! Tabulated P(D | r) for r² = squared_range [m²]; zero outside the window.
+  [[nodiscard]] double detection_probability_sq(double squared_range) const {
+    return squared_range < radius_sq_ ? in_window(squared_range) : 0.0;
+  }
+
+  //! Σ_cells mass · P(D | cell) for a sensor at (x, y): the probability mass that one scan
+  //! would detect (Eq. (5): 1 − q_k for a normalised belief).
+  [[nodiscard]] double detected_mass(const Grid& grid, std::span<const double> mass, double x,
+                                     double y) const;
+  //! Multiplies every cell's mass by P(D̄ | cell) (the unnormalised no-detection update of
+  //! Eq. (2)) and returns the mass removed, Σ mass · P(D | cell).
+  double apply_no_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+  //! Multiplies every cell's mass by P(D | cell) (the unnormalised detection update); cells
+  //! outside the window become zero. Returns the remaining mass.
+  double apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+  //! Calls f(cell index, P(D | cell)) for every cell whose centre lies within the window of a
+  //! sensor at (x, y), row by row.
+  template <class F>
+  void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
+  //! As above, and first calls row(j, i0, i1) for each window row j, whose cells are the
+  //! columns i0 … i1.
+  template <class Row, class F>
+  void for_each_cell_in_window(const Grid& grid, double x, double y, Row&& row, F&& f) const;
+
+ private:
+  //! Linear interpolation in the table, for r² ≤ window_radius()² (a rounding overshoot of the
+  //! last node reads its zero slope).
+  [[nodiscard]] double in_window(double squared_range) const {
+    const double t = squared_range * inv_step_;
+    const std::size_t k = std::min(static_cast<std::size_t>(t), last_);
+    const Node& n = table_[k];
+    return n.value + (t - static_cast<double>(k)) * n.slope;
+  }
+
+  struct Node {
+    double value;  //!< P(D | r) at the node
+    double slope;  //!< difference to the next node
+  };
+  double threshold_;
+  double radius_;
+  double radius_sq_;
+  double inv_step_;
+  double neglected_fraction_ = 0.0;
+  double sweep_area_ = 0.0;
+  std::size_t last_ = 0;
+  std::vector<Node> table_;
+};
+
+template <class F>
+void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
+  for_each_cell_in_window(
+      g, x, y, [](int, int, int) {}, std::forward<F>(f));
+}
+
+template <class Row, class F>
+void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, Row&& row_start,
+                                             F&& f) const {
+  const double radius = radius_;
+  const double c = g.cell_size;
+  const double inv_c = 1.0 / c;
+  // Rows and columns are clamped to the grid in double before the conversion to int: a window
+  // wider than the grid (a huge disc) covers the whole grid instead of overflowing into nothing.
+  const int j0 = clamped_index(std::ceil((y - radius - g.y_min) * inv_c - 0.5), 0, g.ny);
+  const int j1 = clamped_index(std::floor((y + radius - g.y_min) * inv_c - 0.5), -1, g.ny - 1);
+  const double r2max = radius * radius;
+  for (int j = j0; j <= j1; ++j) {
+    const double dy = g.center_y(j) - y;
+    const double rem = r2max - dy * dy;
+    if (rem <= 0.0) continue;
+    const double half = std::sqrt(rem);
+    const int i0 = clamped_index(std::ceil((x - half - g.x_min) * inv_c - 0.5), 0, g.nx);
+    const int i1 = clamped_index(std::floor((x + half - g.x_min) * inv_c - 0.5), -1, g.nx - 1);
+    if (i1 < i0) continue;
+    row_start(j, i0, i1);
+    const std::size_t row = g.index(0, j);
+    const double dy2 = dy * dy;
+    double dx = g.center_x(i0) - x;
+    for (int i = i0; i <= i1; ++i, dx += c) f(row + i, in_window(dx * dx + dy2));
+  }
+}
+
+}  // namespace castaway

@@ -1,0 +1,153 @@
+#pragma once
+//! A search scenario: validated values read from a YAML file (format: docs/scenario.md).
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "castaway/core/grid.hpp"
+#include "castaway/core/kernel.hpp"
+#include "castaway/core/mission.hpp"
+#include "castaway/core/patterns.hpp"
+#include "castaway/core/planner.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/core/sensor.hpp"
+#include "castaway/core/vehicle.hpp"
+
+namespace castaway {
+
+//! A scenario that cannot be used, located as precisely as the input allows.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, int line, std::string key, std::string constraint);
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] int line() const { return line_; }  //!< 1-based; 0 when unknown
+  [[nodiscard]] const std::string& key() const { return key_; }
+  [[nodiscard]] const std::string& constraint() const { return constraint_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+  std::string constraint_;
+};
+
+struct SensorSpec {
+  std::variant<RadarParameters, DiscParameters> model = RadarParameters{};
+  double threshold = DetectionTable::kDefaultThreshold;  //!< likelihood neglected below this
+};
+
+//! The paper's stationary target.
+struct StationaryTargetSpec {};
+
+//! A constant drift with Gaussian diffusion: the displacement over dt is N(velocity dt, diffusion dt).
+struct DriftDiffusionSpec {
+  //! Limits of validate(): no drifting object moves at 100 m/s; a diffusion of 10^6 m²/s spreads
+  //! it by a kilometre every second.
+  static constexpr double kMaxSpeed = 100.0;       //!< of each velocity component and the speed [m/s]
+  static constexpr double kMaxDiffusion = 1e6;     //!< of each diffusion entry [m²/s]
+  std::array<double, 2> velocity{0.0, 0.0};        //!< drift {east, north} [m/s]
+  std::array<double, 3> diffusion{0.0, 0.0, 0.0};  //!< covariance added per second {xx, xy, yy} [m²/s]
+  //! Throws std::invalid_argument naming the field: finite velocity, positive semi-definite diffusion.
+  void validate() const;
+};
+
+//! How the target moves between scans, and how the prediction convolves the belief.
+struct MotionSpec {
+  std::variant<StationaryTargetSpec, WindDrift, DriftDiffusionSpec> model = StationaryTargetSpec{};
+  ConvolutionMethod convolution = ConvolutionMethod::automatic;  //!< ignored for a stationary target
+  //! The grid moves with the mean drift, so a long drift needs no larger grid (KernelMotion).
+  bool follow_drift = true;
+  [[nodiscard]] bool is_stationary() const { return std::holds_alternative<StationaryTargetSpec>(model); }
+};
+
+//! Which way a compass bearing points for a drifting target.
+enum class BearingConvention {
+  drift_towards,  //!< oceanographic: where the target drifts to
+  wind_from,      //!< meteorological: where the wind blows from (the target drifts the other way)
+};
+
+//! A compass bearing [deg, clockwise from north] as the drift direction of WindDrift: "drift towards",
+//! counter-clockwise from east [rad], in [−π, π]. The math angle is 90° − B for a drift towards B,
+//! and 90° − (B + 180°) for a wind from B: wind from 225° (south-west) is drift towards 45°, π/4.
+[[nodiscard]] double drift_direction_from_bearing(double bearing_deg, BearingConvention convention);
+
+//! The random-walk baseline (RandomWalkPlanner).
+struct RandomWalkSpec {
+  std::uint64_t seed = 1;
+  int hold = 10;  //!< steps each random turn rate is held, >= 1
+};
+
+//! A pattern's datum, orientation and half_extent are resolved when the scenario is read (the
+//! defaults follow the prior and the target's drift, docs/scenario.md); a track_spacing of 0 is the
+//! sweep width, resolved by the planner at run time.
+struct PlannerSpec {
+  std::variant<GreedyOptions, PiecewiseConstantOptions, PatternOptions, RandomWalkSpec> options =
+      GreedyOptions{};
+};
+
+struct Scenario {
+  std::string name = "paper-static-greedy";
+  std::string description;
+  std::string source = "<embedded paper scenario>";  //!< file the scenario came from
+  std::string text;                                  //!< the YAML as read, echoed in outputs
+  Grid grid;
+  Prior prior = GaussianPrior{};
+  SensorSpec sensor;
+  MotionSpec motion;
+  VehicleParameters vehicle;
+  Pose start{-900.0, -900.0, 0.0};
+  PlannerSpec planner;
+  double duration = 300.0;                                  //!< [s]
+  double dt = 1.0;                                          //!< scan period [s]
+  std::vector<double> report_times{25, 60, 120, 180, 300};  //!< P_t printed and plotted [s]
+  std::vector<double> snapshot_times{25, 60, 180, 300};     //!< belief maps drawn [s]
+};
+
+//! Parses and validates a scenario. `source` names the input in messages.
+[[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source);
+[[nodiscard]] Scenario load_scenario_file(const std::string& path);
+//! The paper's stationary-target scenario: greedy, 300 s (examples/paper-static-greedy.yaml).
+[[nodiscard]] Scenario paper_scenario();
+[[nodiscard]] const std::string& paper_scenario_text();
+
+[[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
+//! StationaryTarget, or KernelMotion for a drifting target; throws std::invalid_argument (naming
+//! the target.* field) for invalid motion parameters set in code.
+[[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
+[[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
+
+struct PreparedScenario {
+  Belief prior;
+  std::shared_ptr<const MotionModel> motion;
+  std::shared_ptr<const SensorModel> sensor;
+  std::shared_ptr<const DetectionTable> detection;
+  std::unique_ptr<Planner> planner;
+};
+//! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) if the
+//! prior puts no mass on the grid or a value set in code is invalid.
+[[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
+//! Names of the planners `with_named_planner` knows.
+[[nodiscard]] const std::vector<std::string>& planner_names();
+//! The scenario with its planner replaced by a named one with default settings, laid by the
+//! default placement rules (patterns at the prior's mean, along the drift, over 2 σ; docs/scenario.md):
+//! greedy; receding_horizon (3 turn rates of 10 s, replanned every 10 s, 300 evaluations a plan);
+//! piecewise_constant (up to 12 blocks of 10 s over the whole search, open loop); expanding_square;
+//! sector; parallel_track; lawnmower; random_walk. Throws std::invalid_argument for another name.
+[[nodiscard]] Scenario with_named_planner(const Scenario& scenario, const std::string& name);
+
+//! The scenario's mission timing: duration, dt and snapshot times (no progress, no stop).
+[[nodiscard]] MissionOptions mission_options(const Scenario& scenario);
+
+//! Runs the scenario's mission; `stop`, when raised, ends it early (MissionOptions::stop).
+[[nodiscard]] MissionResult run_scenario(const Scenario& scenario,
+                                         std::function<void(const MissionProgress&)> progress = {},
+                                         const std::atomic<bool>* stop = nullptr);
+
+}  // namespace castaway

@@ -1,0 +1,57 @@
+# castaway::core: grids, beliefs, priors, sensors, vehicles, target motion and prediction, the
+# filter, the planners, missions and their Monte Carlo evaluation. No file formats.
+add_library(castaway_core
+  core/grid.cpp
+  core/belief.cpp
+  core/prior.cpp
+  core/sensor.cpp
+  core/vehicle.cpp
+  core/filter.cpp
+  core/objective.cpp
+  core/planner.cpp
+  core/greedy_planner.cpp
+  core/piecewise_constant_planner.cpp
+  core/patterns.cpp
+  core/kernel.cpp
+  core/predict.cpp
+  core/mission.cpp
+  core/evaluation.cpp
+)
+add_library(castaway::core ALIAS castaway_core)
+target_include_directories(castaway_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(castaway_core PRIVATE castaway_warnings NLopt::nlopt PkgConfig::FFTW Threads::Threads)
+
+# castaway::scenario: the scenario format (docs/scenario.md), its table of keys, the estimates of
+# a search's memory and time, and the comparison of planners over scenarios.
+add_library(castaway_scenario
+  scenario/scenario.cpp
+  scenario/scenario_keys.cpp
+  scenario/resources.cpp
+  scenario/compare.cpp
+)
+add_library(castaway::scenario ALIAS castaway_scenario)
+target_link_libraries(castaway_scenario PUBLIC castaway_core PRIVATE castaway_warnings yaml-cpp)
+# The paper's scenario, embedded in the library (paper_scenario_text()).
+file(READ ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/castaway/paper_scenario.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml)
+target_include_directories(castaway_scenario PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
+# castaway::report: summaries (JSON), trajectories (CSV), figures (PNG), comparison tables and the
+# output folders they are written to.
+add_library(castaway_report
+  report/report.cpp
+  report/output.cpp
+  report/figures.cpp
+)
+add_library(castaway::report ALIAS castaway_report)
+target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
+target_link_libraries(castaway_report PUBLIC castaway_scenario nlohmann_json::nlohmann_json
+                      PRIVATE castaway_warnings PkgConfig::CAIRO)
+
+add_library(castaway INTERFACE)
+add_library(castaway::castaway ALIAS castaway)
+target_link_libraries(castaway INTERFACE castaway_core castaway_scenario castaway_report)

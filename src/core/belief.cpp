@@ -1,0 +1,78 @@
+#include "castaway/core/belief.hpp"
+
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+namespace castaway {
+
+Belief::Belief(Grid grid) : grid_(grid), mass_(grid.cell_count(), 0.0) {}
+
+Belief::Belief(Grid grid, std::vector<double> cell_mass, double outside_mass)
+    : grid_(grid), mass_(std::move(cell_mass)), outside_mass_(outside_mass) {
+  if (mass_.size() != grid_.cell_count())
+    throw std::invalid_argument("Belief: cell_mass has " + std::to_string(mass_.size()) +
+                                " values but the grid has " + std::to_string(grid_.cell_count()) + " cells");
+}
+
+Belief Belief::coarsened(int factor) const {
+  if (factor < 1) throw std::invalid_argument("Belief::coarsened: factor must be >= 1");
+  if (factor == 1) return *this;
+  Grid g = grid_;
+  g.cell_size *= factor;
+  g.nx = (grid_.nx + factor - 1) / factor;
+  g.ny = (grid_.ny + factor - 1) / factor;
+  Belief coarse(g);
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double* row = &mass_[grid_.index(0, j)];
+    double* out = &coarse.mass_[g.index(0, j / factor)];
+    for (int i = 0; i < grid_.nx; ++i) out[i / factor] += row[i];
+  }
+  coarse.outside_mass_ = outside_mass_;
+  return coarse;
+}
+
+double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }
+
+void Belief::normalize() {
+  const double total = total_mass();
+  if (!(total > 0.0)) throw std::domain_error("Belief::normalize: total mass is zero");
+  const double inv = 1.0 / total;
+  for (double& m : mass_) m *= inv;
+  outside_mass_ *= inv;
+}
+
+std::array<double, 2> Belief::grid_mean() const {
+  double sx = 0.0, sy = 0.0, s = 0.0;
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double y = grid_.center_y(j);
+    for (int i = 0; i < grid_.nx; ++i) {
+      const double m = mass_[grid_.index(i, j)];
+      s += m;
+      sx += m * grid_.center_x(i);
+      sy += m * y;
+    }
+  }
+  if (!(s > 0.0)) return {0.0, 0.0};
+  return {sx / s, sy / s};
+}
+
+std::array<double, 3> Belief::grid_covariance() const {
+  const auto [mx, my] = grid_mean();
+  double sxx = 0.0, sxy = 0.0, syy = 0.0, s = 0.0;
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double dy = grid_.center_y(j) - my;
+    for (int i = 0; i < grid_.nx; ++i) {
+      const double m = mass_[grid_.index(i, j)];
+      const double dx = grid_.center_x(i) - mx;
+      s += m;
+      sxx += m * dx * dx;
+      sxy += m * dx * dy;
+      syy += m * dy * dy;
+    }
+  }
+  if (!(s > 0.0)) return {0.0, 0.0, 0.0};
+  return {sxx / s, sxy / s, syy / s};
+}
+
+}  // namespace castaway

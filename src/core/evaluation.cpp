@@ -1,0 +1,197 @@
+#include "castaway/core/evaluation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "checks.hpp"
+#include "quadrature.hpp"
+
+namespace castaway {
+namespace {
+
+//! SplitMix64: decorrelates the per-trial seeds (seed, i).
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+//! z with Φ(z) = p, by bisection.
+double normal_quantile(double p) {
+  double lo = -10.0, hi = 10.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (detail::normal_cdf(mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<double> cumulative(const std::vector<double>& w) {
+  std::vector<double> c(w.size());
+  double s = 0.0;
+  for (std::size_t k = 0; k < w.size(); ++k) c[k] = (s += w[k]);
+  return c;
+}
+
+std::size_t draw(const std::vector<double>& cum, std::mt19937_64& rng) {
+  const double u = std::uniform_real_distribution<double>(0.0, cum.back())(rng);
+  return std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()), cum.size() - 1);
+}
+
+}  // namespace
+
+void TrialOptions::validate() const {
+  detail::require_integer_in(trials, "trials", 1, kMaxTrials);
+  if (threads < 0 || threads > kMaxThreads)
+    throw std::invalid_argument("threads: must be an integer in [0, " + std::to_string(kMaxThreads) +
+                                "] (0 = every hardware thread) (got " + std::to_string(threads) + ")");
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("confidence: must be in (0, 1)");
+  if (partition_count < 1 || partition_index < 0 || partition_index >= partition_count)
+    throw std::invalid_argument("partition_index: must be in [0, partition_count)");
+}
+
+std::size_t Evaluation::scan_at(double t) const {
+  // The last scan at or before t (scan_at_or_before), or the first when t precedes it.
+  const auto it = std::upper_bound(time.begin(), time.end(), t + 1e-9 * (1.0 + std::abs(t)));
+  return it == time.begin() ? 0 : static_cast<std::size_t>(it - time.begin()) - 1;
+}
+
+double Evaluation::largest_z() const {
+  double z = 0.0;
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    const double p = predicted[k];
+    if (!(p > 0.0 && p < 1.0)) continue;
+    z = std::max(z, std::abs(empirical[k] - p) / std::sqrt(p * (1.0 - p) / trials));
+  }
+  return z;
+}
+
+void summarize(Evaluation& e, const MissionResult& mission, double dt, double confidence) {
+  const int steps = static_cast<int>(mission.steps.size());
+  e.trials = 0;
+  e.detected = 0;
+  e.time.clear();
+  e.predicted.clear();
+  e.empirical.clear();
+  e.lower.clear();
+  e.upper.clear();
+  e.restricted_mttd_predicted = 0.0;
+  for (double t : e.detection_time)
+    if (t != Evaluation::kTrialNotRun) ++e.trials;
+  // Curves.
+  std::vector<int> found(steps + 1, 0);
+  const double end = steps > 0 ? mission.steps.back().time : 0.0;
+  double restricted = 0.0, restricted_sq = 0.0;
+  for (double t : e.detection_time) {
+    if (t == Evaluation::kTrialNotRun) continue;
+    const double capped = t < 0.0 ? end : t;
+    restricted += capped;
+    restricted_sq += capped * capped;
+    if (t < 0.0) continue;
+    ++e.detected;
+    const int k = static_cast<int>(std::llround(t / dt));
+    ++found[std::clamp(k, 0, steps)];
+  }
+  const double n = std::max(1, e.trials);
+  e.restricted_mttd_empirical = restricted / n;
+  e.restricted_mttd_standard_error = std::sqrt(
+      std::max(0.0, restricted_sq / n - e.restricted_mttd_empirical * e.restricted_mttd_empirical) / n);
+  const double z = normal_quantile(0.5 + 0.5 * confidence);
+  int cumulative_found = 0;
+  for (int k = 1; k <= steps; ++k) {
+    cumulative_found += found[k];
+    const auto& s = mission.steps[k - 1];
+    const double phat = cumulative_found / n;
+    // Wilson score interval.
+    const double denom = 1.0 + z * z / n;
+    const double centre = (phat + z * z / (2.0 * n)) / denom;
+    const double half = z * std::sqrt(phat * (1.0 - phat) / n + z * z / (4.0 * n * n)) / denom;
+    e.time.push_back(s.time);
+    e.predicted.push_back(s.cumulative_pod);
+    e.empirical.push_back(phat);
+    e.lower.push_back(std::max(0.0, centre - half));
+    e.upper.push_back(std::min(1.0, centre + half));
+    e.restricted_mttd_predicted += s.time * s.first_detection;
+  }
+  if (steps > 0) e.restricted_mttd_predicted += std::exp(mission.steps.back().log_no_detection) * end;
+}
+
+Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, const DetectionTable& detection,
+                            const MissionResult& mission, double dt, const TrialOptions& options) {
+  options.validate();
+  const auto started = std::chrono::steady_clock::now();
+  const Grid g0 = prior.grid();
+  const DisplacementKernel* kernel = motion.is_stationary() ? nullptr : motion.step_kernel(dt, g0.cell_size);
+  if (!motion.is_stationary() && !kernel)
+    throw std::invalid_argument("evaluate: the motion model '" + motion.name() +
+                                "' has no step kernel to sample");
+  const auto frame = motion.frame_velocity();
+  const int steps = static_cast<int>(mission.steps.size());
+
+  std::vector<double> weights(prior.cell_mass());
+  weights.push_back(prior.outside_mass());  // the last index: off the grid, never detected
+  const std::vector<double> cell_cum = cumulative(weights);
+  std::vector<double> kernel_cum;
+  if (kernel) kernel_cum = cumulative(kernel->weights());
+
+  Evaluation e;
+  e.trials = options.trials;
+  e.detection_time.assign(options.trials, Evaluation::kTrialNotRun);
+  auto run_trial = [&](int t) {
+    e.detection_time[t] = -1.0;
+    std::mt19937_64 rng(mix(options.seed ^ mix(static_cast<std::uint64_t>(t))));
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const std::size_t c = draw(cell_cum, rng);
+    if (c == g0.cell_count()) return;
+    int i = static_cast<int>(c % g0.nx), j = static_cast<int>(c / g0.nx);
+    for (int k = 1; k <= steps; ++k) {
+      if (kernel) {
+        const std::size_t o = draw(kernel_cum, rng);
+        i += static_cast<int>(o % kernel->width()) - kernel->radius_x();
+        j += static_cast<int>(o / kernel->width()) - kernel->radius_y();
+        if (i < 0 || j < 0 || i >= g0.nx || j >= g0.ny)
+          return;  // carried off the grid: lost, as in the filter
+      }
+      // The grid at scan k has moved k · frame · dt with the mean drift.
+      const double x = g0.center_x(i) + frame[0] * dt * k, y = g0.center_y(j) + frame[1] * dt * k;
+      const Pose& p = mission.poses[k];
+      const double dx = p.x - x, dy = p.y - y;
+      if (uniform(rng) < detection.detection_probability_sq(dx * dx + dy * dy)) {
+        e.detection_time[t] = mission.steps[k - 1].time;
+        return;
+      }
+    }
+  };
+  // No more workers than this share has trials, nor than kMaxThreads: a thread costs a stack
+  // whether or not it gets a trial.
+  const long long share_trials =
+      (static_cast<long long>(options.trials) - options.partition_index + options.partition_count - 1) /
+      options.partition_count;
+  const long long wanted = options.threads > 0
+                               ? options.threads
+                               : static_cast<long long>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(
+      std::max(1LL, std::min({wanted, share_trials, static_cast<long long>(TrialOptions::kMaxThreads)})));
+  std::vector<std::thread> pool;
+  for (int w = 0; w < threads; ++w)
+    pool.emplace_back([&, w] {
+      // In 64 bits: threads × partition_count (MPI ranks) may exceed an int.
+      const long long stride = static_cast<long long>(threads) * options.partition_count;
+      for (long long t = options.partition_index + static_cast<long long>(w) * options.partition_count;
+           t < options.trials; t += stride)
+        run_trial(static_cast<int>(t));
+    });
+  for (auto& th : pool) th.join();
+
+  summarize(e, mission, dt, options.confidence);
+  e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return e;
+}
+
+}  // namespace castaway

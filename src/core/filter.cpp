@@ -1,0 +1,108 @@
+#include "castaway/core/filter.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace castaway {
+
+SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
+                           std::shared_ptr<const DetectionTable> detection)
+    : belief_(std::move(prior)), motion_(std::move(motion)), detection_(std::move(detection)) {
+  if (!motion_ || !detection_)
+    throw std::invalid_argument("SearchFilter: motion and detection models are required");
+  belief_.normalize();
+}
+
+void SearchFilter::predict(double dt) {
+  if (motion_->is_stationary()) return;
+  if (has_prediction_ && predicted_dt_ == dt) {
+    std::swap(belief_, predicted_);
+  } else {
+    motion_->predict(belief_, dt);
+  }
+  has_prediction_ = false;
+}
+
+const Belief& SearchFilter::prediction(double dt) {
+  if (motion_->is_stationary()) return belief_;
+  if (!has_prediction_ || predicted_dt_ != dt) {
+    predicted_ = belief_;
+    motion_->predict(predicted_, dt);
+    has_prediction_ = true;
+    predicted_dt_ = dt;
+  }
+  return predicted_;
+}
+
+double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
+
+StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
+  has_prediction_ = false;
+  ++step_;
+  auto& mass = belief_.cell_mass();
+  // The belief is normalised, so the detected mass is 1 − q_k exactly, Eq. (5); computing it
+  // directly keeps its precision when q_k is close to one.
+  const double total_before = belief_.total_mass();
+  const double detected = detection_->apply_no_detection(belief_.grid(), mass, x, y) / total_before;
+  const double q = 1.0 - detected;
+  StepRecord rec;
+  rec.step = step_;
+  rec.time = time;
+  rec.no_detection = q;
+  const double q_prev = std::exp(log_q_);
+  rec.first_detection = q_prev * detected;  // Eq. (8)
+  if (q > 0.0) {
+    log_q_ += std::log1p(-detected);  // Eq. (6), in log space
+    belief_.normalize();              // Eq. (2)–(3): K = 1 / q_k
+  } else {
+    // Certain detection: no target can remain undetected. The conditional belief is undefined;
+    // the (zero) masses are kept and Q_k becomes exactly zero.
+    log_q_ = -std::numeric_limits<double>::infinity();
+  }
+  rec.log_no_detection = log_q_;
+  rec.cumulative_pod = -std::expm1(log_q_);  // Eq. (7)
+  rec.outside_mass = belief_.outside_mass();
+  return rec;
+}
+
+double SearchFilter::observe_detection(double x, double y) {
+  has_prediction_ = false;
+  auto& mass = belief_.cell_mass();
+  const double total_before = belief_.total_mass();
+  const double p = detection_->apply_detection(belief_.grid(), mass, x, y) / total_before;
+  belief_.set_outside_mass(0.0);  // a detection rules out the undetectable region
+  if (p > 0.0) belief_.normalize();
+  return p;
+}
+
+MeanTimeToDetection mean_time_to_detection(std::span<const StepRecord> steps, double dt, int tail_window) {
+  MeanTimeToDetection m;
+  for (const auto& s : steps) m.within_search += s.time * s.first_detection;
+  if (steps.empty()) {
+    m.undetected = 1.0;
+    m.lower_bound = dt;
+    m.estimate = std::numeric_limits<double>::infinity();
+    return m;
+  }
+  const auto& last = steps.back();
+  m.undetected = std::exp(last.log_no_detection);
+  m.lower_bound = m.within_search + m.undetected * (last.time + dt);
+  const std::size_t n =
+      std::min<std::size_t>(steps.size(), static_cast<std::size_t>(std::max(1, tail_window)));
+  double h = 0.0;
+  for (std::size_t k = steps.size() - n; k < steps.size(); ++k) h += 1.0 - steps[k].no_detection;
+  m.tail_hazard = h / static_cast<double>(n);
+  if (m.undetected == 0.0) {
+    m.estimate = m.within_search;
+  } else if (m.tail_hazard > 0.0) {
+    // Geometric tail: first detection after t_K at rate h per scan, E = t_K + dt / h.
+    m.estimate = m.within_search + m.undetected * (last.time + dt / m.tail_hazard);
+  } else {
+    m.estimate = std::numeric_limits<double>::infinity();
+  }
+  return m;
+}
+
+}  // namespace castaway

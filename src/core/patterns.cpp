@@ -1,0 +1,273 @@
+#include "castaway/core/patterns.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "checks.hpp"
+
+namespace castaway {
+namespace {
+
+using Point = std::array<double, 2>;
+
+Point along(double angle, double length) { return {length * std::cos(angle), length * std::sin(angle)}; }
+Point operator+(const Point& a, const Point& b) { return {a[0] + b[0], a[1] + b[1]}; }
+
+}  // namespace
+
+std::string to_string(Pattern pattern) {
+  switch (pattern) {
+    case Pattern::expanding_square:
+      return "expanding_square";
+    case Pattern::sector:
+      return "sector";
+    case Pattern::parallel_track:
+      return "parallel_track";
+    case Pattern::lawnmower:
+      return "lawnmower";
+  }
+  return "unknown";
+}
+
+double sweep_width(const DetectionTable& detection, double speed, double dt) {
+  if (!(speed > 0.0) || !std::isfinite(speed) || !(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("sweep_width: speed and dt must be finite numbers > 0");
+  const double r = detection.window_radius();
+  const double spacing = speed * dt;  // between scans along the track
+  constexpr int kLateral = 800, kPhases = 16;
+  const double dx = r / kLateral;
+  // Scans a side within the window, counted in double: a slow vehicle scans the window so densely
+  // that their count would overflow an int, and the work would have no bound.
+  const double scans = std::ceil(r / spacing) + 1.0;
+  double width = 0.0;
+  if (scans <= kMaxSweepScans) {
+    const int reach = static_cast<int>(scans);
+    for (int i = 0; i < kLateral; ++i) {
+      const double x = (i + 0.5) * dx;
+      double lrc = 0.0;
+      for (int f = 0; f < kPhases; ++f) {
+        const double phase = (f + 0.5) / kPhases * spacing;
+        double miss = 1.0;
+        for (int k = -reach; k <= reach; ++k) {
+          const double y = k * spacing + phase;
+          miss *= 1.0 - detection.detection_probability_sq(x * x + y * y);
+        }
+        lrc += 1.0 - miss;
+      }
+      width += 2.0 * (lrc / kPhases) * dx;  // both sides of the track
+    }
+    return width;
+  }
+  // Dense scans: Σ_k log(1 − P(x, y_k)) → (1 / spacing) ∫ log(1 − P(x, y)) dy, by the midpoint rule
+  // on kMaxSweepScans points a side, each standing for h / spacing scans (h > spacing here).
+  const double h = r / kMaxSweepScans;
+  const double scans_per_point = h / spacing;
+  for (int i = 0; i < kLateral; ++i) {
+    const double x = (i + 0.5) * dx;
+    double log_miss = 0.0;
+    for (int k = 0; k < kMaxSweepScans; ++k) {
+      const double y = (k + 0.5) * h;
+      log_miss += 2.0 * std::log1p(-detection.detection_probability_sq(x * x + y * y));  // y and −y
+    }
+    width += 2.0 * -std::expm1(scans_per_point * log_miss) * dx;
+  }
+  return width;
+}
+
+namespace {
+
+//! What laying the waypoints needs, with the spacing and sector radius as resolved: >= 0 and finite,
+//! and allowed past the user's limits (a sweep width is the sensor's, not a typing error).
+void check_layout(const PatternOptions& o) {
+  const double d = PatternOptions::kMaxDatum;
+  detail::require_in(o.datum[0], "planner.datum", -d, true, d, true, "m");
+  detail::require_in(o.datum[1], "planner.datum", -d, true, d, true, "m");
+  if (!std::isfinite(o.orientation))
+    throw std::invalid_argument("planner.orientation: must be finite (got " +
+                                detail::format_value(o.orientation) + ")");
+  for (const double e : o.half_extent)
+    detail::require_in(e, "planner.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true, "m");
+  if (!(o.track_spacing >= 0.0) || !std::isfinite(o.track_spacing))
+    throw std::invalid_argument(
+        "planner.track_spacing: must be a finite number >= 0 (0 = the sweep width) (got " +
+        detail::format_value(o.track_spacing) + ")");
+  if (!(o.sector_radius >= 0.0) || !std::isfinite(o.sector_radius))
+    throw std::invalid_argument(
+        "planner.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) (got " +
+        detail::format_value(o.sector_radius) + ")");
+}
+
+//! How many waypoints pattern_waypoints() lays for a resolved spacing S > 0, counted in double (to
+//! within one) so that a tiny spacing is refused before anything is allocated or an int overflows.
+double waypoint_count(const PatternOptions& o) {
+  const double s = o.track_spacing;
+  switch (o.pattern) {
+    case Pattern::expanding_square: {
+      // The datum, then legs of m S for m = 1, 1, 2, 2, … while m S <= limit + S.
+      const double limit = 2.0 * std::max(o.half_extent[0], o.half_extent[1]);
+      return 1.0 + 2.0 * std::floor(limit / s + 1.0);
+    }
+    case Pattern::sector:
+      return 10.0;
+    case Pattern::parallel_track:
+    case Pattern::lawnmower:
+      return 2.0 * std::max(1.0, std::ceil(2.0 * o.half_extent[1] / s));
+  }
+  return 0.0;
+}
+
+void check_waypoint_count(const PatternOptions& o) {
+  const double count = waypoint_count(o);
+  if (!(count <= static_cast<double>(PatternOptions::kMaxWaypoints)))
+    throw std::invalid_argument("planner.track_spacing: the " + to_string(o.pattern) +
+                                " pattern would take " + detail::format_count(count) +
+                                " waypoints, more than " + std::to_string(PatternOptions::kMaxWaypoints) +
+                                ": widen the spacing or shrink the area (got " +
+                                detail::format_value(o.track_spacing) + " m)");
+}
+
+}  // namespace
+
+void PatternOptions::validate() const {
+  check_layout(*this);
+  detail::require_in(track_spacing, "planner.track_spacing", 0.0, true, kMaxTrackSpacing, true, "m");
+  detail::require_in(sector_radius, "planner.sector_radius", 0.0, true, kMaxSectorRadius, true, "m");
+  if (track_spacing > 0.0) check_waypoint_count(*this);
+}
+
+PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTable& detection, double speed,
+                               double dt) {
+  options.validate();
+  PatternOptions resolved = options;
+  if (resolved.track_spacing == 0.0) {
+    const double width = sweep_width(detection, speed, dt);
+    if (!(width > 0.0) || !std::isfinite(width))
+      throw std::invalid_argument(
+          "planner.track_spacing: 0 lays the tracks one sweep width apart, but the sensor flown at " +
+          detail::format_value(speed) + " m/s with a scan every " + detail::format_value(dt) +
+          " s sweeps nothing (a pattern whose sensor sweeps nothing): give a track_spacing > 0");
+    resolved.track_spacing = width;
+  }
+  if (resolved.sector_radius == 0.0) resolved.sector_radius = 3.0 * resolved.track_spacing;
+  check_waypoint_count(resolved);
+  return resolved;
+}
+
+std::vector<Point> pattern_waypoints(const PatternOptions& o) {
+  check_layout(o);
+  const double s = o.track_spacing;
+  if (!(s > 0.0)) throw std::invalid_argument("pattern_waypoints: the track spacing must be resolved (> 0)");
+  check_waypoint_count(o);
+  const double h = o.orientation;
+  std::vector<Point> w;
+  switch (o.pattern) {
+    case Pattern::expanding_square: {
+      // Legs S, S, 2S, 2S, … each turning 90° right, until the square spans the area.
+      Point p = o.datum;
+      w.push_back(p);
+      const double limit = 2.0 * std::max(o.half_extent[0], o.half_extent[1]);
+      for (int leg = 1;; ++leg) {
+        const double length = s * ((leg + 1) / 2);
+        if (length > limit + s) break;
+        p = p + along(h - (leg - 1) * std::numbers::pi / 2.0, length);
+        w.push_back(p);
+      }
+      break;
+    }
+    case Pattern::sector: {
+      // Three equilateral triangles with a vertex at the datum, each rotated 30° right.
+      const double r = o.sector_radius > 0.0 ? o.sector_radius : 3.0 * s;
+      w.push_back(o.datum);
+      for (int t = 0; t < 3; ++t) {
+        const double base = h - t * std::numbers::pi / 6.0;
+        const Point a = o.datum + along(base, r);
+        w.push_back(a);
+        w.push_back(a + along(base - 2.0 * std::numbers::pi / 3.0, r));
+        w.push_back(o.datum);
+      }
+      break;
+    }
+    case Pattern::parallel_track:
+    case Pattern::lawnmower: {
+      // Tracks along the orientation, S apart across it, flown alternately, over the rectangle
+      // of half-sizes half_extent about the datum; the first track half a spacing inside its edge.
+      const double across = h + std::numbers::pi / 2.0;
+      const int tracks = std::max(1, static_cast<int>(std::ceil(2.0 * o.half_extent[1] / s)));
+      for (int k = 0; k < tracks; ++k) {
+        const double offset = -o.half_extent[1] + (k + 0.5) * (2.0 * o.half_extent[1] / tracks);
+        const Point centre = o.datum + along(across, offset);
+        const Point a = centre + along(h, -o.half_extent[0]), b = centre + along(h, o.half_extent[0]);
+        if (k % 2 == 0) {
+          w.push_back(a);
+          w.push_back(b);
+        } else {
+          w.push_back(b);
+          w.push_back(a);
+        }
+      }
+      break;
+    }
+  }
+  return w;
+}
+
+PatternPlanner::PatternPlanner(PatternOptions options) : options_(options) {
+  options_.validate();
+  if (options_.track_spacing > 0.0) {
+    waypoints_ = pattern_waypoints(options_);
+    spacing_resolved_ = true;
+  }
+}
+
+Plan PatternPlanner::plan(const PlanningProblem& problem) {
+  if (!spacing_resolved_) {
+    // The same resolution a caller can run before the mission (resolve_pattern).
+    options_ = resolve_pattern(options_, problem.detection, problem.vehicle.speed, problem.dt);
+    waypoints_ = pattern_waypoints(options_);
+    spacing_resolved_ = true;
+  }
+  const auto frame =
+      options_.follow_drift ? problem.motion.frame_velocity() : std::array<double, 2>{0.0, 0.0};
+  const double u_max = problem.vehicle.max_turn_rate;
+  const double turn_radius = problem.vehicle.speed / u_max;
+  const Pose& pose = problem.pose;
+  auto target = [&](std::size_t k) {
+    const auto& p = waypoints_[k % waypoints_.size()];
+    return Point{p[0] + frame[0] * elapsed_, p[1] + frame[1] * elapsed_};
+  };
+  auto heading_error = [&](const Point& t) {
+    return std::remainder(std::atan2(t[1] - pose.y, t[0] - pose.x) - pose.heading, 2.0 * std::numbers::pi);
+  };
+  // Advance past waypoints reached: within a turn radius, or abeam/behind and close (a turn-rate
+  // limited vehicle cannot always hit a point it passes).
+  for (int guard = 0; guard < static_cast<int>(waypoints_.size()); ++guard) {
+    const Point t = target(next_);
+    const double d = std::hypot(t[0] - pose.x, t[1] - pose.y);
+    if (d < turn_radius || (std::abs(heading_error(t)) > std::numbers::pi / 2.0 && d < 3.0 * turn_radius)) {
+      ++next_;
+      continue;
+    }
+    break;
+  }
+  const double u = std::clamp(heading_error(target(next_)) / problem.dt, -u_max, u_max);
+  elapsed_ += problem.dt;
+  Plan plan;
+  plan.turn_rates = {u};
+  return plan;
+}
+
+RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : rng_(seed), hold_(hold) {
+  detail::require_integer_in(hold, "planner.hold", 1, kMaxHold);
+}
+
+Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
+  std::uniform_real_distribution<double> u(-problem.vehicle.max_turn_rate, problem.vehicle.max_turn_rate);
+  Plan plan;
+  // Commands past the mission's end would never be flown: a huge hold must not allocate them.
+  plan.turn_rates.assign(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_));
+  return plan;
+}
+
+}  // namespace castaway

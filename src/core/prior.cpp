@@ -1,0 +1,281 @@
+#include "castaway/core/prior.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "quadrature.hpp"
+
+namespace castaway {
+namespace {
+
+bool finite2(const std::array<double, 2>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]); }
+
+using detail::kGaussNodes;
+using detail::kGaussWeights;
+using detail::normal_cdf;
+
+//! Mass of N(mean, sd²) in each of the n intervals [edge0 + k·h, edge0 + (k+1)·h).
+std::vector<double> interval_masses(double edge0, double h, int n, double mean, double sd) {
+  std::vector<double> out(n);
+  double lower = normal_cdf((edge0 - mean) / sd);
+  for (int k = 0; k < n; ++k) {
+    const double upper = normal_cdf((edge0 + (k + 1) * h - mean) / sd);
+    out[k] = std::max(0.0, upper - lower);
+    lower = upper;
+  }
+  return out;
+}
+
+void add_gaussian(const Grid& g, const GaussianPrior& p, double weight, std::vector<double>& mass) {
+  const auto [sxx, sxy, syy] = p.covariance;
+  if (sxy == 0.0) {  // separable: exact cell integrals
+    const auto fx = interval_masses(g.x_min, g.cell_size, g.nx, p.mean[0], std::sqrt(sxx));
+    const auto fy = interval_masses(g.y_min, g.cell_size, g.ny, p.mean[1], std::sqrt(syy));
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) mass[g.index(i, j)] += weight * fx[i] * fy[j];
+    return;
+  }
+  const double det = sxx * syy - sxy * sxy;
+  const double ixx = syy / det, ixy = -sxy / det, iyy = sxx / det;
+  const double norm = weight / (2.0 * std::numbers::pi * std::sqrt(det));
+  const double half = 0.5 * g.cell_size;
+  const double jac = half * half;
+  for (int j = 0; j < g.ny; ++j) {
+    const double yc = g.center_y(j) - p.mean[1];
+    for (int i = 0; i < g.nx; ++i) {
+      const double xc = g.center_x(i) - p.mean[0];
+      double s = 0.0;
+      for (std::size_t a = 0; a < kGaussNodes.size(); ++a) {
+        const double dy = yc + half * kGaussNodes[a];
+        for (std::size_t b = 0; b < kGaussNodes.size(); ++b) {
+          const double dx = xc + half * kGaussNodes[b];
+          const double e = ixx * dx * dx + 2.0 * ixy * dx * dy + iyy * dy * dy;
+          s += kGaussWeights[a] * kGaussWeights[b] * std::exp(-0.5 * e);
+        }
+      }
+      mass[g.index(i, j)] += norm * jac * s;
+    }
+  }
+}
+
+void add_polygon(const Grid& g, const std::vector<std::array<double, 2>>& poly, double weight,
+                 std::vector<double>& mass) {
+  double px0 = poly[0][0], px1 = px0, py0 = poly[0][1], py1 = py0;
+  for (const auto& v : poly) {
+    px0 = std::min(px0, v[0]);
+    px1 = std::max(px1, v[0]);
+    py0 = std::min(py0, v[1]);
+    py1 = std::max(py1, v[1]);
+  }
+  // Clamped to the grid in double before the conversion: a polygon far larger than the grid
+  // covers all of it instead of overflowing an int.
+  const int i0 = clamped_index(std::floor((px0 - g.x_min) / g.cell_size), 0, g.nx);
+  const int i1 = clamped_index(std::floor((px1 - g.x_min) / g.cell_size), -1, g.nx - 1);
+  const int j0 = clamped_index(std::floor((py0 - g.y_min) / g.cell_size), 0, g.ny);
+  const int j1 = clamped_index(std::floor((py1 - g.y_min) / g.cell_size), -1, g.ny - 1);
+  for (int j = j0; j <= j1; ++j) {
+    const double y0 = g.y_min + j * g.cell_size;
+    for (int i = i0; i <= i1; ++i) {
+      const double x0 = g.x_min + i * g.cell_size;
+      mass[g.index(i, j)] +=
+          weight * polygon_rectangle_overlap(poly, x0, y0, x0 + g.cell_size, y0 + g.cell_size);
+    }
+  }
+}
+
+void add_prior(const Grid& g, const Prior& prior, double weight, std::vector<double>& mass) {
+  if (const auto* gp = std::get_if<GaussianPrior>(&prior)) {
+    add_gaussian(g, *gp, weight, mass);
+  } else if (const auto* mp = std::get_if<GaussianMixturePrior>(&prior)) {
+    double total = 0.0;
+    for (const auto& c : mp->components) total += c.weight;
+    for (const auto& c : mp->components) add_gaussian(g, c.gaussian, weight * c.weight / total, mass);
+  } else if (const auto* rp = std::get_if<RectanglePrior>(&prior)) {
+    const std::vector<std::array<double, 2>> poly{{rp->min[0], rp->min[1]},
+                                                  {rp->max[0], rp->min[1]},
+                                                  {rp->max[0], rp->max[1]},
+                                                  {rp->min[0], rp->max[1]}};
+    add_polygon(g, poly, weight / polygon_area(poly), mass);
+  } else {
+    const auto& poly = std::get<PolygonPrior>(prior).vertices;
+    add_polygon(g, poly, weight / std::abs(polygon_area(poly)), mass);
+  }
+}
+
+}  // namespace
+
+void GaussianPrior::validate() const {
+  if (!finite2(mean)) throw std::invalid_argument("prior.mean: must be two finite numbers [m]");
+  const auto [sxx, sxy, syy] = covariance;
+  if (!std::isfinite(sxx) || !std::isfinite(sxy) || !std::isfinite(syy))
+    throw std::invalid_argument("prior.covariance: must be finite [m²]");
+  if (sxx > kMaxSigma * kMaxSigma || syy > kMaxSigma * kMaxSigma)
+    throw std::invalid_argument("prior.covariance: a standard deviation must be at most 1e7 m");
+  if (!(sxx > 0.0) || !(syy > 0.0) || !(sxx * syy - sxy * sxy > 0.0))
+    throw std::invalid_argument("prior.covariance: must be symmetric positive definite [m²]");
+}
+
+void GaussianMixturePrior::validate() const {
+  if (components.empty()) throw std::invalid_argument("prior.components: must hold at least one component");
+  if (components.size() > kMaxComponents)
+    throw std::invalid_argument("prior.components: may hold at most " + std::to_string(kMaxComponents) +
+                                " components (got " + std::to_string(components.size()) + ")");
+  for (const auto& c : components) {
+    if (!(c.weight > 0.0) || !(c.weight <= MixtureComponent::kMaxWeight))
+      throw std::invalid_argument("prior.components.weight: must be a number in (0, 1e9]");
+    c.gaussian.validate();
+  }
+}
+
+void RectanglePrior::validate() const {
+  if (!finite2(min) || !finite2(max)) throw std::invalid_argument("prior.min/max: must be finite [m]");
+  if (!(max[0] > min[0]) || !(max[1] > min[1]))
+    throw std::invalid_argument("prior.max: must exceed prior.min in both x and y");
+}
+
+void PolygonPrior::validate() const {
+  if (vertices.size() < 3) throw std::invalid_argument("prior.vertices: a polygon needs at least 3 vertices");
+  if (vertices.size() > kMaxVertices)
+    throw std::invalid_argument("prior.vertices: a polygon may have at most " + std::to_string(kMaxVertices) +
+                                " vertices (got " + std::to_string(vertices.size()) + ")");
+  for (const auto& v : vertices)
+    if (!finite2(v)) throw std::invalid_argument("prior.vertices: must be finite [m]");
+  if (const auto crossing = first_self_crossing(vertices))
+    throw std::invalid_argument("prior.vertices: must be a simple polygon: " +
+                                crossing->describe(vertices.size()));
+  if (!(std::abs(polygon_area(vertices)) > 0.0))
+    throw std::invalid_argument("prior.vertices: the polygon has zero area");
+}
+
+namespace {
+using Point = std::array<double, 2>;
+
+//! Sign of the turn a → b → c: +1 counter-clockwise, −1 clockwise, 0 collinear.
+int orientation(const Point& a, const Point& b, const Point& c) {
+  const double cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  return (cross > 0.0) - (cross < 0.0);
+}
+
+//! c, collinear with a and b, lies on the closed segment ab.
+bool within(const Point& a, const Point& b, const Point& c) {
+  return std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= c[1] &&
+         c[1] <= std::max(a[1], b[1]);
+}
+
+//! The closed segments pq and rs share a point.
+bool segments_meet(const Point& p, const Point& q, const Point& r, const Point& s) {
+  const int d1 = orientation(r, s, p), d2 = orientation(r, s, q);
+  const int d3 = orientation(p, q, r), d4 = orientation(p, q, s);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  return (d1 == 0 && within(r, s, p)) || (d2 == 0 && within(r, s, q)) || (d3 == 0 && within(p, q, r)) ||
+         (d4 == 0 && within(p, q, s));
+}
+}  // namespace
+
+std::string SelfCrossing::describe(std::size_t n) const {
+  const auto edge = [n](std::size_t k) {
+    return "edge " + std::to_string(k) + " (vertices " + std::to_string(k) + " to " +
+           std::to_string((k + 1) % n) + ")";
+  };
+  if (first_edge == second_edge)
+    return "vertex " + std::to_string((first_edge + 1) % n) + " repeats vertex " + std::to_string(first_edge);
+  if ((first_edge + 1) % n == second_edge) return edge(second_edge) + " folds back along " + edge(first_edge);
+  return edge(first_edge) + " meets " + edge(second_edge);
+}
+
+std::optional<SelfCrossing> first_self_crossing(const std::vector<Point>& v) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point& a = v[i];
+    const Point& b = v[(i + 1) % n];
+    if (a == b) return SelfCrossing{i, i};
+    // The next edge shares b: it may go on straight or turn, but not fold back over this one.
+    const Point& c = v[(i + 2) % n];
+    if (n > 2 && orientation(a, b, c) == 0 &&
+        (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) > 0.0)
+      return SelfCrossing{i, (i + 1) % n};
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // the last edge shares vertex 0 with the first
+      if (segments_meet(a, b, v[j], v[(j + 1) % n])) return SelfCrossing{i, j};
+    }
+  }
+  return std::nullopt;
+}
+
+double polygon_area(const std::vector<std::array<double, 2>>& polygon) {
+  double a = 0.0;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& p = polygon[k];
+    const auto& q = polygon[(k + 1) % n];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return 0.5 * a;
+}
+
+double polygon_rectangle_overlap(const std::vector<std::array<double, 2>>& polygon, double x0, double y0,
+                                 double x1, double y1) {
+  // Sutherland–Hodgman against the four half-planes of the (convex) rectangle: exact for any
+  // simple subject polygon as far as the clipped area is concerned.
+  std::vector<std::array<double, 2>> in = polygon, out;
+  auto clip = [&](auto inside, auto intersect) {
+    out.clear();
+    const std::size_t n = in.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& cur = in[k];
+      const auto& prev = in[(k + n - 1) % n];
+      const bool ci = inside(cur), pi = inside(prev);
+      if (ci) {
+        if (!pi) out.push_back(intersect(prev, cur));
+        out.push_back(cur);
+      } else if (pi) {
+        out.push_back(intersect(prev, cur));
+      }
+    }
+    std::swap(in, out);
+  };
+  using P = std::array<double, 2>;
+  auto at_x = [](double x) {
+    return [x](const P& a, const P& b) {
+      const double t = (x - a[0]) / (b[0] - a[0]);
+      return P{x, a[1] + t * (b[1] - a[1])};
+    };
+  };
+  auto at_y = [](double y) {
+    return [y](const P& a, const P& b) {
+      const double t = (y - a[1]) / (b[1] - a[1]);
+      return P{a[0] + t * (b[0] - a[0]), y};
+    };
+  };
+  clip([x0](const P& p) { return p[0] >= x0; }, at_x(x0));
+  if (in.empty()) return 0.0;
+  clip([x1](const P& p) { return p[0] <= x1; }, at_x(x1));
+  if (in.empty()) return 0.0;
+  clip([y0](const P& p) { return p[1] >= y0; }, at_y(y0));
+  if (in.empty()) return 0.0;
+  clip([y1](const P& p) { return p[1] <= y1; }, at_y(y1));
+  if (in.size() < 3) return 0.0;
+  return std::abs(polygon_area(in));
+}
+
+Belief make_prior_belief(const Grid& grid, const Prior& prior) {
+  grid.validate();
+  std::visit([](const auto& p) { p.validate(); }, prior);
+  std::vector<double> mass(grid.cell_count(), 0.0);
+  add_prior(grid, prior, 1.0, mass);
+  double inside = 0.0;
+  for (double m : mass) inside += m;
+  if (!(inside > 1e-12))
+    throw std::invalid_argument("prior: puts no probability mass on the grid (mass on grid " +
+                                std::to_string(inside) + "); move the grid or the prior");
+  if (inside > 1.0) {  // quadrature rounding: never create mass
+    for (double& m : mass) m /= inside;
+    inside = 1.0;
+  }
+  return Belief(grid, std::move(mass), std::max(0.0, 1.0 - inside));
+}
+
+}  // namespace castaway

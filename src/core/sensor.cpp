@@ -1,0 +1,161 @@
+#include "castaway/core/sensor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "checks.hpp"
+
+namespace castaway {
+
+double SensorModel::range_below(double threshold) const {
+  double hi = 1.0;
+  while (detection_probability(hi) >= threshold) {
+    hi *= 2.0;
+    if (hi > 1e8)
+      throw std::invalid_argument("sensor.threshold: the detection likelihood stays at or above " +
+                                  detail::format_value(threshold) + " beyond 1e8 m; raise the threshold");
+  }
+  double lo = 0.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-9 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (detection_probability(mid) >= threshold ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+void RadarParameters::validate() const {
+  detail::require_in(p_std, "sensor.p_std", 0.0, false, 1.0, true);
+  detail::require_in(d_std, "sensor.d_std", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(altitude, "sensor.altitude", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(alpha, "sensor.alpha", 0.0, true, kMaxAttenuation, true, "1/m");
+  detail::require_in(alpha_std, "sensor.alpha_std", 0.0, true, kMaxAttenuation, true, "1/m");
+  const double p0 = RadarSensor(*this).detection_probability(0.0);
+  if (!(p0 <= 1.0))
+    throw std::invalid_argument("sensor: the radar's detection probability directly below it is " +
+                                std::to_string(p0) + ", must be <= 1 (raise altitude or lower p_std)");
+}
+
+RadarSensor::RadarSensor(RadarParameters parameters) : p_(parameters) {}
+
+double RadarSensor::detection_probability(double ground_range) const {
+  // Eq. (21)
+  const double d = std::hypot(p_.altitude, ground_range);
+  const double ratio = p_.d_std / d;
+  const double r2 = ratio * ratio;
+  return p_.p_std * r2 * r2 * std::exp(-2.0 * (p_.alpha * d - p_.alpha_std * p_.d_std));
+}
+
+std::unique_ptr<SensorModel> RadarSensor::clone() const { return std::make_unique<RadarSensor>(*this); }
+
+void DiscParameters::validate() const {
+  detail::require_in(p_max, "sensor.p_max", 0.0, false, 1.0, true);
+  detail::require_in(radius, "sensor.radius", 0.0, true, kMaxRange, true, "m");
+  detail::require_in(edge_width, "sensor.edge_width", 0.0, false, kMaxRange, true, "m");
+}
+
+DiscSensor::DiscSensor(DiscParameters parameters) : p_(parameters) {}
+
+double DiscSensor::detection_probability(double r) const {
+  if (r <= p_.radius) return p_.p_max;
+  if (r >= p_.radius + p_.edge_width) return 0.0;
+  return p_.p_max * 0.5 * (1.0 + std::cos(std::numbers::pi * (r - p_.radius) / p_.edge_width));
+}
+
+double DiscSensor::range_below(double threshold) const {
+  if (threshold >= p_.p_max) return p_.radius;
+  return p_.radius + p_.edge_width * std::acos(2.0 * threshold / p_.p_max - 1.0) / std::numbers::pi;
+}
+
+std::unique_ptr<SensorModel> DiscSensor::clone() const { return std::make_unique<DiscSensor>(*this); }
+
+namespace {
+
+//! ∫_a^b P(r) 2πr dr by composite Simpson.
+double sweep_integral(const SensorModel& s, double a, double b, int n = 4000) {
+  if (!(b > a)) return 0.0;
+  const double h = (b - a) / n;
+  double sum = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double r = a + k * h;
+    const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+    sum += w * s.detection_probability(r) * r;
+  }
+  return 2.0 * std::numbers::pi * sum * h / 3.0;
+}
+
+}  // namespace
+
+DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int samples)
+    : threshold_(threshold) {
+  if (!(threshold > 0.0) || !(threshold < 1.0))
+    throw std::invalid_argument("sensor.threshold: must be in (0, 1)");
+  detail::require_integer_in(samples, "DetectionTable samples", 16, kMaxSamples);
+  radius_ = sensor.range_below(threshold);
+  radius_sq_ = radius_ * radius_;
+  table_.assign(samples, Node{0.0, 0.0});
+  last_ = static_cast<std::size_t>(samples - 1);
+  const double step = radius_sq_ / (samples - 1);
+  inv_step_ = step > 0.0 ? 1.0 / step : 0.0;
+  for (int k = 0; k < samples; ++k) table_[k].value = sensor.detection_probability(std::sqrt(k * step));
+  for (int k = 0; k + 1 < samples; ++k) table_[k].slope = table_[k + 1].value - table_[k].value;
+  sweep_area_ = sweep_integral(sensor, 0.0, radius_);
+  const double far = sensor.range_below(threshold * 1e-6);
+  const double tail = sweep_integral(sensor, radius_, far);
+  neglected_fraction_ = (sweep_area_ + tail) > 0.0 ? tail / (sweep_area_ + tail) : 0.0;
+}
+
+DetectionTable DetectionTable::truncated(double threshold) const {
+  DetectionTable t = *this;
+  if (!(threshold > threshold_)) return t;
+  std::size_t keep = 0;  // nodes [0, keep] stay
+  for (std::size_t k = 0; k < table_.size(); ++k)
+    if (table_[k].value >= threshold) keep = k;
+  const double step = inv_step_ > 0.0 ? 1.0 / inv_step_ : 0.0;
+  t.threshold_ = threshold;
+  t.radius_sq_ = static_cast<double>(keep) * step;
+  t.radius_ = std::sqrt(t.radius_sq_);
+  t.table_.resize(keep + 1);
+  t.table_.back().slope = 0.0;
+  t.last_ = keep;
+  // The sweep integral of the kept part, from the table (trapezoid in r², dA = π d(r²)).
+  double kept = 0.0;
+  for (std::size_t k = 0; k < keep; ++k) kept += 0.5 * (table_[k].value + table_[k + 1].value) * step;
+  kept *= std::numbers::pi;
+  const double whole = sweep_area_ / (1.0 - neglected_fraction_);
+  t.sweep_area_ = kept;
+  t.neglected_fraction_ = std::clamp(1.0 - kept / whole, 0.0, 1.0);
+  return t;
+}
+
+double DetectionTable::detected_mass(const Grid& grid, std::span<const double> mass, double x,
+                                     double y) const {
+  double detected = 0.0;
+  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) { detected += mass[k] * pd; });
+  return detected;
+}
+
+double DetectionTable::apply_no_detection(const Grid& grid, std::span<double> mass, double x,
+                                          double y) const {
+  double detected = 0.0;
+  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
+    const double d = mass[k] * pd;
+    detected += d;
+    mass[k] -= d;
+  });
+  return detected;
+}
+
+double DetectionTable::apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const {
+  std::vector<double> kept(mass.size(), 0.0);
+  double total = 0.0;
+  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
+    kept[k] = mass[k] * pd;
+    total += kept[k];
+  });
+  std::copy(kept.begin(), kept.end(), mass.begin());
+  return total;
+}
+
+}  // namespace castaway

@@ -1,0 +1,254 @@
+#include "castaway/report/report.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace castaway {
+
+namespace {
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+//! belief_t0025s.png: the scan's time, whole seconds padded to four digits.
+std::string snapshot_file(double time, double dt) {
+  // The snapshot of a requested time is that of its scan, the last at or before it.
+  const double scan_time = static_cast<double>(scan_at_or_before(time, dt)) * dt;
+  std::string label = time_label(scan_time);
+  if (label.find_first_not_of("0123456789") == std::string::npos && label.size() < 4)
+    label.insert(0, 4 - label.size(), '0');
+  return "belief_t" + label + "s.png";
+}
+
+//! A Markdown table cell: the characters that would end the cell or start markup, escaped.
+std::string markdown_cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '\n' || c == '\r') {
+      out += ' ';
+      continue;
+    }
+    if (c == '|' || c == '\\' || c == '`' || c == '*' || c == '[' || c == ']' || c == '<' || c == '>')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+//! An RFC 4180 field: quoted, with quotes doubled, when it holds a comma, quote or line break.
+std::string csv_field(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+}  // namespace
+
+std::string_view version() { return CASTAWAY_VERSION; }
+
+std::string time_label(double seconds) {
+  if (seconds == std::trunc(seconds) && std::abs(seconds) < 1e15)
+    return std::to_string(std::llround(seconds));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.12g", seconds);
+  return text;
+}
+
+std::string json_text(const nlohmann::json& json) {
+  return json.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
+  using nlohmann::json;
+  json steps = json::object();
+  std::vector<double> t, q, p, P, logq, outside;
+  for (const auto& s : r.steps) {
+    t.push_back(s.time);
+    q.push_back(s.no_detection);
+    p.push_back(s.first_detection);
+    P.push_back(s.cumulative_pod);
+    logq.push_back(s.log_no_detection);
+    outside.push_back(s.outside_mass);
+  }
+  steps["time_s"] = t;
+  steps["q"] = q;
+  steps["p"] = p;
+  steps["P"] = P;
+  steps["log_Q"] = logq;
+  steps["outside_mass"] = outside;
+  json poses = json::array();
+  for (std::size_t k = 0; k < r.poses.size(); ++k)
+    poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt},
+                     {"x_m", r.poses[k].x},
+                     {"y_m", r.poses[k].y},
+                     {"heading_rad", r.poses[k].heading}});
+  // P by a time the mission did not reach (it was interrupted) is not known: null.
+  json at = json::object();
+  for (double time : scenario.report_times)
+    at[time_label(time)] = r.reached(time) ? json(r.cumulative_pod_at(time)) : json(nullptr);
+  json out;
+  out["castaway_version"] = version();
+  out["scenario"] = {{"name", scenario.name},           {"description", scenario.description},
+                     {"source", scenario.source},       {"yaml", scenario.text},
+                     {"duration_s", scenario.duration}, {"dt_s", scenario.dt}};
+  out["result"] = {
+      {"cumulative_pod_at", at},
+      {"final_cumulative_pod", r.steps.empty() ? 0.0 : r.steps.back().cumulative_pod},
+      {"mean_time_to_detection_s",
+       {{"within_search", r.mttd.within_search},
+        {"lower_bound", r.mttd.lower_bound},
+        {"estimate", finite_or_null(r.mttd.estimate)},
+        {"tail_hazard_per_scan", r.mttd.tail_hazard},
+        {"undetected_probability", r.mttd.undetected},
+        {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}}};
+  out["interrupted"] = r.interrupted;
+  out["completed_steps"] = r.steps.size();
+  out["timing_s"] = {{"wall", r.wall_seconds},
+                     {"planning", r.planning_seconds},
+                     {"filter", r.filter_seconds},
+                     {"plans", r.plans},
+                     {"objective_evaluations", r.evaluations}};
+  out["steps"] = steps;
+  out["poses"] = poses;
+  out["turn_rates_rad_s"] = r.turn_rates;
+  return out;
+}
+
+std::string trajectory_csv(const MissionResult& r) {
+  std::ostringstream s;
+  s << std::setprecision(10);
+  s << "step,time_s,x_m,y_m,heading_rad,turn_rate_rad_s,q,p,P\n";
+  for (std::size_t k = 0; k < r.poses.size(); ++k) {
+    const auto& pose = r.poses[k];
+    const double time = k == 0 ? 0.0 : r.steps[k - 1].time;
+    s << k << ',' << time << ',' << pose.x << ',' << pose.y << ',' << pose.heading << ',';
+    if (k == 0) {
+      s << ",1,0,0\n";
+    } else {
+      const auto& st = r.steps[k - 1];
+      s << r.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ','
+        << st.cumulative_pod << '\n';
+    }
+  }
+  return s.str();
+}
+
+std::string brief_report(const Scenario& scenario, const MissionResult& r) {
+  std::ostringstream s;
+  s << std::fixed;
+  s << "scenario   " << scenario.name << " (" << scenario.source << ")\n";
+  if (r.interrupted)
+    s << "INTERRUPTED after " << r.steps.size() << " of " << std::llround(scenario.duration / scenario.dt)
+      << " scans: a partial result\n";
+  s << "search     " << std::setprecision(0) << scenario.duration << " s, " << r.steps.size() << " scans\n";
+  s << std::setprecision(3);
+  for (double t : scenario.report_times) {
+    const std::string label = "P(" + time_label(t) + " s)";
+    s << label << std::string(label.size() < 11 ? 11 - label.size() : 1, ' ');
+    if (r.reached(t))
+      s << std::setprecision(3) << r.cumulative_pod_at(t) << '\n';
+    else
+      s << "not reached (interrupted)\n";
+  }
+  s << std::setprecision(1);
+  s << "MTTD       " << r.mttd.within_search << " s within the search; lower bound " << r.mttd.lower_bound
+    << " s; estimate ";
+  if (std::isfinite(r.mttd.estimate))
+    s << r.mttd.estimate << " s (geometric tail)\n";
+  else
+    s << "unbounded (no detection hazard at the end)\n";
+  s << std::setprecision(3);
+  s << "wall time  " << r.wall_seconds << " s (planning " << r.planning_seconds << " s in " << r.plans
+    << (r.plans == 1 ? " plan, " : " plans, ") << r.evaluations << " objective evaluations)\n";
+  return s.str();
+}
+
+nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, const TrialOptions& options) {
+  using nlohmann::json;
+  json at = json::object();
+  for (double time : scenario.report_times) {
+    if (e.time.empty()) break;
+    const std::size_t k = e.scan_at(time);
+    at[time_label(time)] = {{"predicted", e.predicted[k]},
+                            {"empirical", e.empirical[k]},
+                            {"lower", e.lower[k]},
+                            {"upper", e.upper[k]}};
+  }
+  return {{"scenario", scenario.name},
+          {"trials", e.trials},
+          {"seed", options.seed},
+          {"confidence", options.confidence},
+          {"detected", e.detected},
+          {"largest_z", e.largest_z()},
+          {"at", at},
+          {"restricted_mean_time_to_detection_s",
+           {{"definition", "E[min(T, end of search)]: an undetected trial counts the whole search"},
+            {"empirical", e.restricted_mttd_empirical},
+            {"standard_error", e.restricted_mttd_standard_error},
+            {"predicted", e.restricted_mttd_predicted}}},
+          {"time_s", e.time},
+          {"predicted", e.predicted},
+          {"empirical", e.empirical},
+          {"lower", e.lower},
+          {"upper", e.upper},
+          {"seconds", e.seconds}};
+}
+
+std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream md;
+  md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the "
+        "search [s] | compute per simulated second [s] |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& r : rows) {
+    md << "| " << markdown_cell(r.scenario) << " | " << markdown_cell(r.planner) << " | ";
+    for (std::size_t k = 0; k < r.times.size(); ++k) {
+      char cell[160];
+      std::snprintf(cell, sizeof cell, "%sP(%s) %.3f / %.3f [%.3f, %.3f]", k ? "; " : "",
+                    time_label(r.times[k]).c_str(), r.predicted[k], r.empirical[k], r.lower[k], r.upper[k]);
+      md << cell;
+    }
+    char tail[120];
+    std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e |\n", r.restricted_mttd_empirical,
+                  r.restricted_mttd_standard_error, r.compute_per_simulated_second);
+    md << tail;
+  }
+  return md.str();
+}
+
+std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream csv;
+  csv << "scenario,planner,time_s,predicted,empirical,lower,upper,restricted_mttd_s,restricted_mttd_se_s,"
+         "compute_per_simulated_second\n";
+  for (const auto& r : rows)
+    for (std::size_t k = 0; k < r.times.size(); ++k)
+      csv << csv_field(r.scenario) << ',' << csv_field(r.planner) << ',' << r.times[k] << ','
+          << r.predicted[k] << ',' << r.empirical[k] << ',' << r.lower[k] << ',' << r.upper[k] << ','
+          << r.restricted_mttd_empirical << ',' << r.restricted_mttd_standard_error << ','
+          << r.compute_per_simulated_second << '\n';
+  return csv.str();
+}
+
+std::vector<std::string> mission_output_files(const Scenario& scenario) {
+  std::vector<std::string> files{"summary.json", "trajectory.csv", "detection.png"};
+  for (double t : scenario.snapshot_times) files.push_back(snapshot_file(t, scenario.dt));
+  return files;
+}
+
+void write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
+                           const MissionResult& r) {
+  folder.write(prefix + "summary.json", json_text(summary_json(scenario, r)));
+  folder.write(prefix + "trajectory.csv", trajectory_csv(r));
+  for (const auto& snap : r.snapshots)
+    folder.write(prefix + snapshot_file(snap.time, scenario.dt), belief_figure(snap, r, scenario.name));
+  folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
+}
+
+}  // namespace castaway

@@ -1,0 +1,221 @@
+#include "castaway/scenario/resources.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "castaway/core/patterns.hpp"
+#include "castaway/core/planner.hpp"
+#include "castaway/core/sensor.hpp"
+
+namespace castaway {
+
+namespace {
+
+// Costs on the project's machine (docs/performance.md), rounded up.
+constexpr double kFilterSecondsPerCell = 8e-9;      //!< one drifting filter step, per grid cell
+constexpr double kDirectSecondsPerWeight = 0.5e-9;  //!< direct convolution, per cell and kernel weight
+constexpr double kFftSecondsPerCell = 40e-9;        //!< FFT convolution, per padded cell
+constexpr double kWindowSecondsPerCell = 2.5e-9;    //!< scoring or updating one cell of a sensor window
+constexpr double kTrialSecondsPerScan = 15e-9;      //!< one Monte Carlo trial, per scan
+constexpr double kLogBytesPerScan = 1500.0;         //!< the per-scan log, and its JSON summary
+constexpr double kFixedBeliefs = 10.0;  //!< prior, filter, prediction, rollout copies, convolution buffers
+constexpr double kProcessBytes = 40e6;  //!< the process itself: code, libraries, figures being drawn
+constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernels, a pattern's sweep width
+
+//! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's
+//! memory.limit_in_bytes ("max" and v1's huge "no limit" value are no limit).
+double cgroup_limit() {
+  double least = std::numeric_limits<double>::infinity();
+  std::ifstream self("/proc/self/cgroup");
+  std::string line;
+  while (std::getline(self, line)) {
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1);
+    std::string path = line.substr(second + 1);
+    std::string root, file;
+    if (controllers.empty()) {
+      root = "/sys/fs/cgroup", file = "memory.max";
+    } else if (("," + controllers + ",").find(",memory,") != std::string::npos) {
+      root = "/sys/fs/cgroup/memory", file = "memory.limit_in_bytes";
+    } else {
+      continue;
+    }
+    for (;;) {
+      std::ifstream in(root + path + (path.ends_with('/') ? "" : "/") + file);
+      std::string value;
+      if (in >> value && value != "max") {
+        const double bytes = std::strtod(value.c_str(), nullptr);
+        if (bytes > 0.0 && bytes < 1e18) least = std::min(least, bytes);
+      }
+      if (path.empty() || path == "/") break;
+      const auto slash = path.rfind('/');
+      path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+    }
+  }
+  return least;
+}
+
+double resource_limit(int resource) {
+  rlimit limit{};
+  if (::getrlimit(resource, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY)
+    return std::numeric_limits<double>::infinity();
+  return static_cast<double>(limit.rlim_cur);
+}
+
+std::string number_text(double value, int significant) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", significant, value);
+  return text;
+}
+
+//! Cells of the grid whose centres a sensor window of `radius` covers, at least one.
+double window_cells(double radius, const Grid& grid) {
+  const double r = radius / grid.cell_size;
+  return std::clamp(std::numbers::pi * r * r + 4.0 * r + 1.0, 1.0, static_cast<double>(grid.cell_count()));
+}
+
+}  // namespace
+
+MemoryLimit memory_limit() {
+  const double physical =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  MemoryLimit limit{physical > 0.0 ? physical : std::numeric_limits<double>::infinity(),
+                    "this machine's memory"};
+  const auto lower = [&](double bytes, const char* source) {
+    if (bytes < limit.bytes) limit = {bytes, source};
+  };
+  lower(cgroup_limit(), "the memory limit of this process's control group");
+  lower(resource_limit(RLIMIT_AS), "this process's address-space limit (ulimit -v)");
+  lower(resource_limit(RLIMIT_DATA), "this process's data-segment limit (ulimit -d)");
+  return limit;
+}
+
+std::string format_bytes(double bytes) {
+  if (bytes >= 1e9) return number_text(bytes / 1e9, 3) + " GB";
+  if (bytes >= 1e6) return number_text(bytes / 1e6, 3) + " MB";
+  return number_text(bytes / 1e3, 3) + " kB";
+}
+
+std::string format_duration(double seconds) {
+  if (seconds >= 2.0 * 86400.0) return number_text(seconds / 86400.0, 3) + " days";
+  if (seconds >= 2.0 * 3600.0) return number_text(seconds / 3600.0, 3) + " hours";
+  if (seconds >= 120.0) return number_text(seconds / 60.0, 3) + " minutes";
+  return number_text(seconds, 3) + " s";
+}
+
+std::string WorkEstimate::describe_memory() const {
+  std::string text = "about " + format_bytes(bytes) + " (" + number_text(cells, 6) + " cells × 8 bytes × " +
+                     number_text(beliefs, 6) + " beliefs held at once";
+  if (kernel_bytes > 0.01 * bytes) text += ", " + format_bytes(kernel_bytes) + " for the drift kernel";
+  if (log_bytes > 0.01 * bytes)
+    text += ", " + format_bytes(log_bytes) + " for the log of " + number_text(scans, 6) + " scans";
+  if (trial_bytes > 0.01 * bytes) text += ", " + format_bytes(trial_bytes) + " for the trials";
+  return text + ")";
+}
+
+std::string WorkEstimate::describe_time() const {
+  std::string text = "about " + format_duration(seconds) + " (" + number_text(scans, 6) + " scans of a " +
+                     number_text(cells, 6) + "-cell belief";
+  if (trial_seconds > 0.01 * seconds)
+    text += ", then " + format_duration(trial_seconds) + " of Monte Carlo trials";
+  return text + ")";
+}
+
+WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
+  WorkEstimate e;
+  const Grid& g = s.grid;
+  e.cells = static_cast<double>(g.cell_count());
+  e.scans = std::max(1.0, std::round(s.duration / s.dt));
+  e.beliefs = kFixedBeliefs + static_cast<double>(s.snapshot_times.size());
+  const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options);
+  const bool moving = !s.motion.is_stationary();
+  if (pc && moving) e.beliefs += pc->horizon_steps();
+
+  // The filter's update, and its prediction with the kernel the prediction will use.
+  const double window = window_cells(DetectionTable(*make_sensor(s), s.sensor.threshold).window_radius(), g);
+  double filter_seconds = window * kWindowSecondsPerCell;
+  if (moving) {
+    const auto motion = make_motion(s);
+    if (const DisplacementKernel* kernel = motion->step_kernel(s.dt, g.cell_size)) {
+      const double weights = static_cast<double>(kernel->weights().size());
+      const double padded = (g.nx + 2.0 * kernel->radius_x()) * (g.ny + 2.0 * kernel->radius_y());
+      filter_seconds += e.cells * kFilterSecondsPerCell;
+      const ConvolutionMethod method = s.motion.convolution == ConvolutionMethod::automatic
+                                           ? Convolver::choose(*kernel)
+                                           : s.motion.convolution;
+      if (method == ConvolutionMethod::direct)
+        filter_seconds += e.cells * weights * kDirectSecondsPerWeight;
+      else if (method == ConvolutionMethod::separable)
+        filter_seconds += e.cells * (kernel->width() + kernel->height()) * kDirectSecondsPerWeight;
+      else
+        filter_seconds += padded * kFftSecondsPerCell;
+      e.kernel_bytes = 8.0 * weights * 4.0 + (method == ConvolutionMethod::fft ? 3.0 * 16.0 * padded : 0.0);
+    }
+  }
+
+  // Planning: the objective evaluations per scan, each scoring a sensor window per step it looks ahead.
+  double planning_seconds = 0.0;
+  if (const auto* greedy = std::get_if<GreedyOptions>(&s.planner.options)) {
+    const double bracket = 4.0 * s.vehicle.max_turn_rate / std::max(1, greedy->coarse_samples - 1);
+    const double steps =
+        std::clamp(std::ceil(std::log(bracket / greedy->turn_rate_tolerance) / std::log(1.618)), 0.0,
+                   static_cast<double>(GreedyOptions::kMaxRefinementSteps));
+    double evaluations = greedy->coarse_samples + 2.0 * steps;
+    if (greedy->budget.max_evaluations > 0)
+      evaluations = std::min(evaluations, 1.0 * greedy->budget.max_evaluations);
+    planning_seconds = evaluations * window * kWindowSecondsPerCell;
+  } else if (pc) {
+    const double evaluations = pc->budget.max_evaluations > 0
+                                   ? pc->budget.max_evaluations
+                                   : PiecewiseConstantOptions::kUnlimitedEvaluations;
+    const double f = pc->planning_cell_factor;
+    const double per_plan = evaluations * pc->horizon_steps() * std::max(1.0, window / (f * f)) *
+                            kWindowSecondsPerCell * (moving ? 3.0 : 1.0);
+    const double period = pc->replan_period > 0 ? pc->replan_period : pc->horizon_steps();
+    const double plan_seconds =
+        pc->budget.max_seconds > 0.0 ? std::min(per_plan, pc->budget.max_seconds) : per_plan;
+    planning_seconds = plan_seconds / period;
+  }
+  e.mission_seconds = kStartSeconds + e.scans * (filter_seconds + planning_seconds);
+  e.log_bytes = e.scans * kLogBytesPerScan;
+  if (trials > 0) {
+    e.trial_bytes = 16.0 * trials;
+    e.trial_seconds = trials * e.scans * kTrialSecondsPerScan / std::max(1, threads);
+  }
+  e.belief_bytes = 8.0 * e.cells * e.beliefs;
+  e.bytes = kProcessBytes + e.belief_bytes + e.kernel_bytes + e.log_bytes + e.trial_bytes;
+  e.seconds = e.mission_seconds + e.trial_seconds;
+  return e;
+}
+
+void check_work(const Scenario& s, const WorkEstimate& e, const MemoryLimit& limit, double max_seconds) {
+  if (e.bytes > kMemoryShare * limit.bytes) {
+    const bool log = e.log_bytes > e.belief_bytes + e.kernel_bytes;
+    throw ScenarioError(s.source, 0, log ? "mission.duration" : "grid",
+                        "this search needs " + e.describe_memory() + ", more than " +
+                            number_text(100.0 * kMemoryShare, 2) + " % of " + limit.source + ", " +
+                            format_bytes(limit.bytes) +
+                            (log ? ": shorten the mission or lengthen the scan period"
+                                 : ": use larger cells or a smaller area"));
+  }
+  if (max_seconds > 0.0 && e.seconds > max_seconds) {
+    throw ScenarioError(s.source, 0, "mission.duration",
+                        "this search would take " + e.describe_time() +
+                            " on a machine like castaway's test "
+                            "machine, more than " +
+                            format_duration(max_seconds) +
+                            ": shorten it, use larger cells, or pass --allow-long-run to start it anyway");
+  }
+}
+
+}  // namespace castaway

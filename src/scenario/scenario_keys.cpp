@@ -1,0 +1,244 @@
+#include "castaway/scenario/scenario_keys.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+#include "castaway/core/evaluation.hpp"
+#include "castaway/core/grid.hpp"
+#include "castaway/core/kernel.hpp"
+#include "castaway/core/mission.hpp"
+#include "castaway/core/patterns.hpp"
+#include "castaway/core/planner.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/scenario/scenario.hpp"
+#include "castaway/core/sensor.hpp"
+#include "castaway/core/vehicle.hpp"
+
+namespace castaway {
+
+namespace {
+
+//! Shortest text that reads back as the same double: whole numbers below a million without an
+//! exponent, larger ones as 1e7 (no "+", no leading zero).
+std::string format_bound(double value) {
+  std::array<char, 32> buffer{};
+  char* const first = buffer.data();
+  char* const last = first + buffer.size();
+  const bool whole = value == std::trunc(value) && std::abs(value) < 1e6;
+  const auto result =
+      whole ? std::to_chars(first, last, value, std::chars_format::fixed) : std::to_chars(first, last, value);
+  std::string text(first, result.ptr);
+  if (const auto e = text.find('e'); e != std::string::npos) {
+    std::string exponent = text.substr(e + 1);
+    const bool negative = exponent.front() == '-';
+    if (exponent.front() == '+' || negative) exponent.erase(0, 1);
+    exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+    text = text.substr(0, e) + "e" + (negative ? "-" : "") + exponent;
+  }
+  return text;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+constexpr NumberRange closed(double lo, double hi) { return {lo, true, hi, true}; }
+constexpr NumberRange open_closed(double lo, double hi) { return {lo, false, hi, true}; }
+constexpr NumberRange closed_open(double lo, double hi) { return {lo, true, hi, false}; }
+constexpr NumberRange open(double lo, double hi) { return {lo, false, hi, false}; }
+constexpr NumberRange any() { return {}; }
+
+constexpr double kCoordinate = Grid::kMaxCoordinate;
+
+using K = KeyKind;
+
+const std::vector<ScenarioKey> kKeys{
+    // Top level
+    {"name", "", K::text},
+    {"description", "", K::text},
+    {"grid", "", K::section},
+    {"prior", "", K::section},
+    {"sensor", "", K::section},
+    {"target", "", K::section},
+    {"vehicle", "", K::section},
+    {"planner", "", K::section},
+    {"mission", "", K::section},
+    // grid: the corner form and the centred form
+    {"grid.x_min", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"grid.y_min", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"grid.cell_size", "", K::number, closed(Grid::kMinCellSize, Grid::kMaxCellSize), "m"},
+    {"grid.columns", "", K::integer, closed(1, Grid::kMaxCells)},
+    {"grid.rows", "", K::integer, closed(1, Grid::kMaxCells)},
+    {"grid.center", "", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"grid.width", "", K::number, open_closed(0, 2 * kCoordinate), "m"},
+    {"grid.height", "", K::number, open_closed(0, 2 * kCoordinate), "m"},
+    // prior
+    {"prior.type", "", K::choice},
+    {"prior.mean", "gaussian", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.sigma", "gaussian", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m"},
+    {"prior.covariance", "gaussian", K::matrix,
+     closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
+            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma),
+     "m^2"},
+    {"prior.components", "mixture", K::list},
+    {"prior.components[].weight", "", K::number, open_closed(0, MixtureComponent::kMaxWeight)},
+    {"prior.components[].mean", "", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.components[].sigma", "", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m"},
+    {"prior.components[].covariance", "", K::matrix,
+     closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
+            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma),
+     "m^2"},
+    {"prior.min", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.max", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m"},
+    // sensor
+    {"sensor.type", "", K::choice},
+    {"sensor.p_std", "radar", K::number, open_closed(0, 1)},
+    {"sensor.d_std", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
+    {"sensor.altitude", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
+    {"sensor.alpha", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"},
+    {"sensor.alpha_std", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"},
+    {"sensor.p_max", "disc", K::number, open_closed(0, 1)},
+    {"sensor.radius", "disc", K::number, closed(0, DiscParameters::kMaxRange), "m"},
+    {"sensor.edge_width", "disc", K::number, open_closed(0, DiscParameters::kMaxRange), "m"},
+    {"sensor.threshold", "radar|disc", K::number, open(0, 0.1)},
+    // target
+    {"target.motion", "", K::choice},
+    {"target.wind_from_deg", "wind_drift", K::number, any(), "deg"},
+    {"target.drift_towards_deg", "wind_drift|drift_diffusion", K::number, any(), "deg"},
+    {"target.direction_sd_deg", "wind_drift", K::number, closed(0, 180), "deg"},
+    {"target.speed_shape_a", "wind_drift", K::number,
+     closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape)},
+    {"target.speed_shape_b", "wind_drift", K::number,
+     closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape)},
+    {"target.max_wind_speed", "wind_drift", K::number, open_closed(0, WindDrift::kMaxWindSpeed), "m/s"},
+    {"target.leeway", "wind_drift", K::number, open_closed(0, WindDrift::kMaxLeeway)},
+    {"target.drift_speed", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxSpeed), "m/s"},
+    {"target.velocity", "drift_diffusion", K::point,
+     closed(-DriftDiffusionSpec::kMaxSpeed, DriftDiffusionSpec::kMaxSpeed), "m/s"},
+    {"target.diffusion", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxDiffusion), "m^2/s"},
+    {"target.diffusion_covariance", "drift_diffusion", K::matrix,
+     closed(-DriftDiffusionSpec::kMaxDiffusion, DriftDiffusionSpec::kMaxDiffusion), "m^2/s"},
+    {"target.convolution", "wind_drift|drift_diffusion", K::choice},
+    {"target.follow_drift", "wind_drift|drift_diffusion", K::boolean},
+    // vehicle
+    {"vehicle.speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s"},
+    {"vehicle.max_turn_rate", "", K::number, open_closed(0, VehicleParameters::kMaxTurnRate), "rad/s"},
+    {"vehicle.min_speed", "", K::number, closed(0, VehicleParameters::kMaxSpeed), "m/s"},
+    {"vehicle.max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s"},
+    {"vehicle.start", "", K::section},
+    {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"vehicle.start.heading_deg", "", K::number, any(), "deg"},
+    // planner
+    {"planner.type", "", K::choice},
+    {"planner.coarse_samples", "greedy", K::integer,
+     closed(GreedyOptions::kMinCoarseSamples, GreedyOptions::kMaxCoarseSamples)},
+    {"planner.turn_rate_tolerance", "greedy", K::number,
+     closed(GreedyOptions::kMinTurnRateTolerance, GreedyOptions::kMaxTurnRateTolerance), "rad/s"},
+    {"planner.parameters", "piecewise_constant", K::integer,
+     closed(1, PiecewiseConstantOptions::kMaxParameters)},
+    {"planner.steps_per_parameter", "piecewise_constant", K::integer,
+     closed(1, PiecewiseConstantOptions::kMaxStepsPerParameter)},
+    {"planner.objective", "piecewise_constant", K::choice},
+    {"planner.replan_period", "piecewise_constant", K::integer,
+     closed(0, PiecewiseConstantOptions::kMaxHorizonSteps)},
+    {"planner.global", "piecewise_constant", K::choice},
+    {"planner.population", "piecewise_constant", K::integer,
+     closed(4, PiecewiseConstantOptions::kMaxPopulation)},
+    {"planner.elite_fraction", "piecewise_constant", K::number, open(0, 1)},
+    {"planner.global_share", "piecewise_constant", K::number, closed(0, 1)},
+    {"planner.restarts", "piecewise_constant", K::integer, closed(0, PiecewiseConstantOptions::kMaxRestarts)},
+    {"planner.local_tolerance", "piecewise_constant", K::number,
+     closed(PiecewiseConstantOptions::kMinLocalTolerance, PiecewiseConstantOptions::kMaxLocalTolerance),
+     "rad/s"},
+    {"planner.planning_threshold", "greedy|piecewise_constant", K::number, closed_open(0, 1)},
+    {"planner.planning_cell_factor", "piecewise_constant", K::integer,
+     closed(1, PiecewiseConstantOptions::kMaxPlanningCellFactor)},
+    {"planner.seed", "piecewise_constant|random_walk", K::seed},
+    {"planner.max_evaluations", "greedy|piecewise_constant", K::integer,
+     closed(0, PlanningBudget::kMaxEvaluations)},
+    {"planner.max_seconds", "greedy|piecewise_constant", K::number, closed(0, PlanningBudget::kMaxSeconds),
+     "s"},
+    {"planner.pattern", "pattern", K::choice},
+    {"planner.datum", "pattern", K::point, closed(-PatternOptions::kMaxDatum, PatternOptions::kMaxDatum),
+     "m"},
+    {"planner.orientation_deg", "pattern", K::number, any(), "deg"},
+    {"planner.track_spacing", "pattern", K::number, closed(0, PatternOptions::kMaxTrackSpacing), "m"},
+    {"planner.sector_radius", "pattern", K::number, closed(0, PatternOptions::kMaxSectorRadius), "m"},
+    {"planner.half_extent", "pattern", K::pair, open_closed(0, PatternOptions::kMaxHalfExtent), "m"},
+    {"planner.follow_drift", "pattern", K::boolean},
+    {"planner.hold", "random_walk", K::integer, closed(1, RandomWalkPlanner::kMaxHold)},
+    // mission
+    {"mission.duration", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s"},
+    {"mission.dt", "", K::number, open_closed(0, MissionOptions::kMaxDt), "s"},
+    {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
+    {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
+};
+
+//! "prior.components[2].weight" → "prior.components[].weight"; an item of a point, matrix or
+//! list ("prior.mean[0]", "prior.covariance[1][0]", "mission.report_times[3]") → its key.
+std::string normalised(std::string_view path) {
+  std::string out;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    out += path[k];
+    if (path[k] != '[') continue;
+    while (k + 1 < path.size() && path[k + 1] != ']') ++k;
+  }
+  while (out.ends_with("[]")) out.resize(out.size() - 2);
+  return out;
+}
+
+bool in_variants(std::string_view variants, std::string_view variant) {
+  if (variants.empty()) return true;
+  for (std::size_t begin = 0; begin <= variants.size();) {
+    const std::size_t end = std::min(variants.find('|', begin), variants.size());
+    if (variants.substr(begin, end - begin) == variant) return true;
+    begin = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool NumberRange::contains(double v) const {
+  if (min_inclusive ? v < min : v <= min) return false;
+  if (max_inclusive ? v > max : v >= max) return false;
+  return true;
+}
+
+std::string NumberRange::describe() const {
+  const bool has_min = min > -kInf, has_max = max < kInf;
+  if (has_min && has_max)
+    return std::string(" in ") + (min_inclusive ? "[" : "(") + format_bound(min) + ", " + format_bound(max) +
+           (max_inclusive ? "]" : ")");
+  if (has_min) return (min_inclusive ? " >= " : " > ") + format_bound(min);
+  if (has_max) return (max_inclusive ? " <= " : " < ") + format_bound(max);
+  return "";
+}
+
+const std::vector<ScenarioKey>& scenario_keys() { return kKeys; }
+
+const ScenarioKey* find_scenario_key(std::string_view path) {
+  const std::string key = normalised(path);
+  for (const auto& k : kKeys)
+    if (k.path == key) return &k;
+  return nullptr;
+}
+
+std::vector<std::string_view> allowed_keys(std::string_view section, std::string_view variant) {
+  std::vector<std::string_view> names;
+  for (const auto& k : kKeys) {
+    const auto dot = k.path.rfind('.');
+    const std::string_view parent =
+        dot == std::string_view::npos ? std::string_view{} : k.path.substr(0, dot);
+    const std::string_view name = dot == std::string_view::npos ? k.path : k.path.substr(dot + 1);
+    if (parent != section || !in_variants(k.variants, variant)) continue;
+    bool seen = false;
+    for (const auto n : names) seen = seen || n == name;
+    if (!seen) names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace castaway

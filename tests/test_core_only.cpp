@@ -1,0 +1,72 @@
+// The core library alone (castaway::core, no scenario files, no reports): a search is built in
+// code, flown and checked against Monte Carlo trials of the truth. This program links castaway::core
+// only; tests/core_link_line.cmake checks that neither it nor the core headers reach yaml-cpp, cairo
+// or nlohmann-json.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "castaway/core/evaluation.hpp"
+#include "castaway/core/mission.hpp"
+#include "castaway/core/planner.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/core/sensor.hpp"
+
+namespace castaway {
+namespace {
+
+struct Search {
+  Belief prior;
+  std::shared_ptr<const MotionModel> motion;
+  std::shared_ptr<const DetectionTable> detection;
+};
+
+//! The paper's static case (Sect. 4.4), in code: 4 km × 4 km of 25 m cells, a Gaussian of
+//! σ = 500 m at the origin, the paper's radar.
+Search paper_search(std::shared_ptr<const MotionModel> motion) {
+  const Grid grid;  // the defaults are the paper's grid
+  const RadarSensor radar;
+  return {make_prior_belief(grid, GaussianPrior{}), std::move(motion),
+          std::make_shared<const DetectionTable>(radar)};
+}
+
+TEST(CoreOnly, APaperSearchBuiltInCodeFliesAndAgreesWithItsTrials) {
+  const Search s = paper_search(std::make_shared<StationaryTarget>());
+  GreedyPlanner greedy;
+  MissionOptions options;  // 300 s of one-second scans
+  const MissionResult r =
+      run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, greedy, options);
+  ASSERT_EQ(r.steps.size(), 300u);
+  // The paper's P_300 = 0.91, in the band its tests accept; castaway's reproduction is 0.925.
+  EXPECT_NEAR(r.cumulative_pod_at(300.0), 0.925, 0.005);
+  TrialOptions trials;
+  trials.trials = 4000;
+  const Evaluation e = evaluate_mission(s.prior, *s.motion, *s.detection, r, options.dt, trials);
+  const std::size_t k = e.scan_at(300.0);
+  EXPECT_GE(e.predicted[k], e.lower[k]);
+  EXPECT_LE(e.predicted[k], e.upper[k]);
+}
+
+TEST(CoreOnly, ADriftingSearchBuiltInCodeFlies) {
+  WindDrift drift;  // the paper's Beta(4, 5) on [0, 60] m/s, leeway 1
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const Search s = paper_search(std::make_shared<KernelMotion>(drift));
+  GreedyPlanner greedy;
+  MissionOptions options;
+  options.duration = 60.0;
+  const MissionResult r =
+      run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, greedy, options);
+  ASSERT_EQ(r.steps.size(), 60u);
+  double previous = 0.0;
+  for (const auto& step : r.steps) {
+    EXPECT_GE(step.cumulative_pod, previous);
+    previous = step.cumulative_pod;
+  }
+  EXPECT_GT(previous, 0.05);
+  EXPECT_LT(previous, 1.0);
+}
+
+}  // namespace
+}  // namespace castaway
