@@ -22,6 +22,7 @@ TEST(Compare, EveryPlannerOnEveryScenario) {
   Scenario base = paper_scenario();
   base.duration = 60.0;
   base.report_times = {30.0, 60.0};
+  base.snapshot_times = {60.0};  // within the mission, as a file must give them
   std::vector<Scenario> scenarios{base};
   const auto extra = randomized_scenarios(base, 1, 3);
   scenarios.insert(scenarios.end(), extra.begin(), extra.end());

@@ -36,8 +36,8 @@ TEST(CoreOnly, APaperSearchBuiltInCodeFliesAndAgreesWithItsTrials) {
   const Search s = paper_search(std::make_shared<StationaryTarget>());
   GreedyPlanner greedy;
   MissionOptions options;  // 300 s of one-second scans
-  const MissionResult r =
-      run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, greedy, options);
+  const MissionResult r = run_mission(s.prior, s.motion, s.detection, VehicleParameters{},
+                                      Pose{-900.0, -900.0, 0.0}, greedy, options);
   ASSERT_EQ(r.steps.size(), 300u);
   // The paper's P_300 = 0.91, in the band its tests accept; castaway's reproduction is 0.925.
   EXPECT_NEAR(r.cumulative_pod_at(300.0), 0.925, 0.005);
@@ -56,8 +56,8 @@ TEST(CoreOnly, ADriftingSearchBuiltInCodeFlies) {
   GreedyPlanner greedy;
   MissionOptions options;
   options.duration = 60.0;
-  const MissionResult r =
-      run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, greedy, options);
+  const MissionResult r = run_mission(s.prior, s.motion, s.detection, VehicleParameters{},
+                                      Pose{-900.0, -900.0, 0.0}, greedy, options);
   ASSERT_EQ(r.steps.size(), 60u);
   double previous = 0.0;
   for (const auto& step : r.steps) {

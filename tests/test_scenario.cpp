@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <numbers>
 #include <sstream>
@@ -351,6 +352,36 @@ TEST(ScenarioPrepare, PriorWithNoMassOnTheGridIsAScenarioError) {
     EXPECT_EQ(e.file(), "<embedded paper scenario>");
     EXPECT_NE(std::string(e.what()).find("<embedded paper scenario>"), std::string::npos);
   }
+}
+
+TEST(ScenarioPrepare, AScenarioBuiltInCodeIsRefusedForWhatAFileWouldBe) {
+  // Each of these flew when set in code, though a file saying the same is refused.
+  const auto refused = [](const std::function<void(Scenario&)>& change, const std::string& key) {
+    Scenario s = paper_scenario();
+    change(s);
+    try {
+      (void)prepare(s);
+      ADD_FAILURE() << "prepare() accepted a scenario with a bad " << key;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.key().rfind(key, 0), 0u) << e.what();
+    }
+    EXPECT_THROW((void)run_scenario(s), ScenarioError) << key;
+  };
+  // A radar whose detection probability directly below it exceeds 1.
+  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).altitude = 200.0; }, "sensor");
+  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).p_std = 1.5; }, "sensor.p_std");
+  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).altitude = -1.0; }, "sensor.altitude");
+  refused([](Scenario& s) { s.sensor.model = DiscParameters{0.9, -5.0, 100.0}; }, "sensor.radius");
+  refused([](Scenario& s) { s.start.x = 1e6; }, "vehicle.start");
+  refused([](Scenario& s) { s.vehicle.speed = -50.0; }, "vehicle.speed");
+  refused([](Scenario& s) { s.report_times = {60.2, 60.7}; }, "mission.report_times");
+  refused([](Scenario& s) { s.snapshot_times = {400.0}; }, "mission.snapshot_times");
+  refused([](Scenario& s) { s.duration = 1e308; }, "mission.duration");
+}
+
+TEST(ScenarioPrepare, ADefaultScenarioSaysItWasBuiltInCode) {
+  EXPECT_EQ(Scenario{}.source, "<scenario built in code>");
+  EXPECT_EQ(paper_scenario().source, "<embedded paper scenario>");
 }
 
 TEST(ScenarioPrepare, InvalidValuesSetInCodeAreScenarioErrors) {

@@ -127,12 +127,22 @@ TEST(DetectionTable, TruncatedTableKeepsTheValuesAndShrinksTheWindow) {
 
 // Issue 9: numbers at their extremes.
 
+//! A sensor model of somebody's own, without limits: P(D) = 0.9 out to 6e10 m.
+class HugeDisc final : public SensorModel {
+ public:
+  [[nodiscard]] double detection_probability(double r) const override { return r < 6e10 ? 0.9 : 0.0; }
+  [[nodiscard]] double range_below(double) const override { return 6e10; }
+  [[nodiscard]] std::string name() const override { return "huge disc"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override { return std::make_unique<HugeDisc>(); }
+};
+
 TEST(DetectionTable, AWindowWiderThanTheGridCoversAllOfIt) {
   // A disc of 6e10 m sees every cell: its window's rows and columns used to overflow an int and
-  // select none, a probability of detection of 0 (a wrong answer, not a crash).
+  // select none, a probability of detection of 0 (a wrong answer, not a crash). castaway's disc is
+  // limited to 1e6 m, but a sensor model is an extension point: the table guards itself.
   const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
   const Belief b(g, std::vector<double>(g.cell_count(), 1.0 / static_cast<double>(g.cell_count())), 0.0);
-  const DetectionTable huge(DiscSensor(DiscParameters{0.9, 6e10, 100.0}));
+  const DetectionTable huge{HugeDisc{}};
   EXPECT_NEAR(huge.detected_mass(g, b.cell_mass(), 0.0, 0.0), 0.9, 1e-12);
   EXPECT_NEAR(huge.detected_mass(g, b.cell_mass(), 1e10, -3e10), 0.9, 1e-12);
   // A sensor far away, or at no position at all, sees nothing.
@@ -140,13 +150,15 @@ TEST(DetectionTable, AWindowWiderThanTheGridCoversAllOfIt) {
   EXPECT_EQ(radar.detected_mass(g, b.cell_mass(), 1e300, -1e300), 0.0);
   EXPECT_EQ(radar.detected_mass(g, b.cell_mass(), std::nan(""), 0.0), 0.0);
   EXPECT_EQ(huge.detected_mass(g, b.cell_mass(), 0.0, std::nan("")), 0.0);
-  // The limits keep such a disc out of a scenario.
+  // The limits keep such a disc out of a scenario, and out of a DiscSensor built in code.
   try {
     DiscParameters{0.9, 6e10, 100.0}.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "sensor.radius: must be in [0, 1e+06] m (got 6e+10)");
   }
+  EXPECT_THROW(DiscSensor(DiscParameters{0.9, 6e10, 100.0}), std::invalid_argument);
+  EXPECT_THROW(RadarSensor(RadarParameters{1.5}), std::invalid_argument);
 }
 
 TEST(DetectionTable, ExtremeSensorsGiveATableOrAClearError) {

@@ -25,26 +25,34 @@ double SensorModel::range_below(double threshold) const {
   return hi;
 }
 
+namespace {
+//! Eq. (19)–(21): P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
+double radar_detection_probability(const RadarParameters& p, double ground_range) {
+  const double d = std::hypot(p.altitude, ground_range);
+  const double ratio = p.d_std / d;
+  const double r2 = ratio * ratio;
+  return p.p_std * r2 * r2 * std::exp(-2.0 * (p.alpha * d - p.alpha_std * p.d_std));
+}
+}  // namespace
+
 void RadarParameters::validate() const {
   detail::require_in(p_std, "sensor.p_std", 0.0, false, 1.0, true);
   detail::require_in(d_std, "sensor.d_std", 0.0, false, kMaxDistance, true, "m");
   detail::require_in(altitude, "sensor.altitude", 0.0, false, kMaxDistance, true, "m");
   detail::require_in(alpha, "sensor.alpha", 0.0, true, kMaxAttenuation, true, "1/m");
   detail::require_in(alpha_std, "sensor.alpha_std", 0.0, true, kMaxAttenuation, true, "1/m");
-  const double p0 = RadarSensor(*this).detection_probability(0.0);
+  const double p0 = radar_detection_probability(*this, 0.0);
   if (!(p0 <= 1.0))
     throw std::invalid_argument("sensor: the radar's detection probability directly below it is " +
                                 std::to_string(p0) + ", must be <= 1 (raise altitude or lower p_std)");
 }
 
-RadarSensor::RadarSensor(RadarParameters parameters) : p_(parameters) {}
+// A sensor refuses parameters its validate() refuses: a model built in code is checked as one read
+// from a file is.
+RadarSensor::RadarSensor(RadarParameters parameters) : p_(parameters) { p_.validate(); }
 
 double RadarSensor::detection_probability(double ground_range) const {
-  // Eq. (21)
-  const double d = std::hypot(p_.altitude, ground_range);
-  const double ratio = p_.d_std / d;
-  const double r2 = ratio * ratio;
-  return p_.p_std * r2 * r2 * std::exp(-2.0 * (p_.alpha * d - p_.alpha_std * p_.d_std));
+  return radar_detection_probability(p_, ground_range);
 }
 
 std::unique_ptr<SensorModel> RadarSensor::clone() const { return std::make_unique<RadarSensor>(*this); }
@@ -55,7 +63,7 @@ void DiscParameters::validate() const {
   detail::require_in(edge_width, "sensor.edge_width", 0.0, false, kMaxRange, true, "m");
 }
 
-DiscSensor::DiscSensor(DiscParameters parameters) : p_(parameters) {}
+DiscSensor::DiscSensor(DiscParameters parameters) : p_(parameters) { p_.validate(); }
 
 double DiscSensor::detection_probability(double r) const {
   if (r <= p_.radius) return p_.p_max;

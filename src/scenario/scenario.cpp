@@ -1580,6 +1580,22 @@ std::unique_ptr<Planner> make_planner(const Scenario& scenario) {
       scenario.planner.options);
 }
 
+namespace {
+//! The rule parse_times() applies to a file's times, for times set in code: each in
+//! [dt, duration], sorted, each on a scan of its own.
+void check_times(const std::vector<double>& times, const Scenario& s, const std::string& key) {
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double t = times[k];
+    if (!(t <= s.duration) || scan_of(t, s.dt) < 1)
+      throw std::invalid_argument(key + ": each must lie in [dt, duration] = [" + format_number(s.dt) + ", " +
+                                  format_number(s.duration) + "] s (got " + format_number(t) + ")");
+    if (k > 0 && !(scan_of(t, s.dt) > scan_of(times[k - 1], s.dt)))
+      throw std::invalid_argument(key + ": must be increasing, each on a scan of its own (got " +
+                                  format_number(times[k - 1]) + " then " + format_number(t) + " s)");
+  }
+}
+}  // namespace
+
 PreparedScenario prepare(const Scenario& scenario) {
   // A Scenario built in code carries no line numbers: errors here point at the key only.
   const auto at_key = [&](const std::string& key, const auto& build) {
@@ -1590,6 +1606,24 @@ PreparedScenario prepare(const Scenario& scenario) {
       throw ScenarioError(scenario.source, 0, std::move(named), std::move(constraint));
     }
   };
+  // What parsing checks across sections, checked here too: a Scenario built in code is refused
+  // for what a file would be.
+  at_key("grid", [&] {
+    scenario.grid.validate();
+    return 0;
+  });
+  at_key("mission", [&] {
+    mission_options(scenario).validate();
+    check_times(scenario.report_times, scenario, "mission.report_times");
+    check_times(scenario.snapshot_times, scenario, "mission.snapshot_times");
+    return 0;
+  });
+  at_key("vehicle", [&] {
+    scenario.vehicle.validate();
+    if (!scenario.grid.contains(scenario.start.x, scenario.start.y) || !std::isfinite(scenario.start.heading))
+      throw std::invalid_argument("vehicle.start: must lie inside the grid, with a finite heading");
+    return 0;
+  });
   PreparedScenario prepared;
   prepared.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
   prepared.motion = at_key("target", [&] {

@@ -48,6 +48,7 @@ struct RadarParameters {
 
 class RadarSensor final : public SensorModel {
  public:
+  //! Throws std::invalid_argument when `parameters` fail RadarParameters::validate().
   explicit RadarSensor(RadarParameters parameters = {});
   [[nodiscard]] double detection_probability(double ground_range) const override;
   [[nodiscard]] std::string name() const override { return "radar"; }
@@ -72,6 +73,7 @@ struct DiscParameters {
 
 class DiscSensor final : public SensorModel {
  public:
+  //! Throws std::invalid_argument when `parameters` fail DiscParameters::validate().
   explicit DiscSensor(DiscParameters parameters = {});
   [[nodiscard]] double detection_probability(double ground_range) const override;
   [[nodiscard]] double range_below(double threshold) const override;

@@ -95,8 +95,8 @@ struct PlannerSpec {
 struct Scenario {
   std::string name = "paper-static-greedy";
   std::string description;
-  std::string source = "<embedded paper scenario>";  //!< file the scenario came from
-  std::string text;                                  //!< the YAML as read, echoed in outputs
+  std::string source = "<scenario built in code>";  //!< file the scenario came from
+  std::string text;                                 //!< the YAML as read, echoed in outputs
   Grid grid;
   Prior prior = GaussianPrior{};
   SensorSpec sensor;
@@ -130,8 +130,9 @@ struct PreparedScenario {
   std::shared_ptr<const DetectionTable> detection;
   std::unique_ptr<Planner> planner;
 };
-//! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) if the
-//! prior puts no mass on the grid or a value set in code is invalid.
+//! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) for what
+//! parsing would refuse: a value outside its model's range, a start outside the grid, report or
+//! snapshot times outside the mission or two on one scan, a prior with no mass on the grid.
 [[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
 //! Names of the planners `with_named_planner` knows.
 [[nodiscard]] const std::vector<std::string>& planner_names();
