@@ -27,6 +27,9 @@ target_link_libraries(castaway_core PRIVATE castaway_warnings NLopt::nlopt PkgCo
 # a search's memory and time, and the comparison of planners over scenarios.
 add_library(castaway_scenario
   scenario/scenario.cpp
+  scenario/yaml_reader.cpp
+  scenario/sections_models.cpp
+  scenario/sections_planning.cpp
   scenario/scenario_keys.cpp
   scenario/resources.cpp
   scenario/compare.cpp

@@ -17,12 +17,15 @@ add_executable(castaway_tests
   test_report.cpp
   test_output.cpp
   test_extremes.cpp
+  test_yaml_reader.cpp
   test_scenario.cpp
   test_figures.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)
 target_compile_definitions(castaway_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The scenario layer's internal YAML unit is tested on its own (test_yaml_reader.cpp).
+target_include_directories(castaway_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/scenario)
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The core library alone: a search built in code, flown and evaluated, linking castaway::core only.

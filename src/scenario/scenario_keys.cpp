@@ -12,9 +12,9 @@
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/planner.hpp"
 #include "castaway/core/prior.hpp"
-#include "castaway/scenario/scenario.hpp"
 #include "castaway/core/sensor.hpp"
 #include "castaway/core/vehicle.hpp"
+#include "castaway/scenario/scenario.hpp"
 
 namespace castaway {
 

@@ -1,0 +1,447 @@
+// Internal to castaway::scenario: the sections that describe the world and the searcher (grid,
+// prior, sensor, target, vehicle); sections.hpp.
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "castaway/core/motion.hpp"
+#include "sections.hpp"
+
+namespace castaway::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+
+Grid parse_grid(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "grid");
+
+  // The two forms: which one the first form-specific key picks, and no key of the other.
+  const auto is_corner = [](const std::string& k) {
+    return k == "x_min" || k == "y_min" || k == "columns" || k == "rows";
+  };
+  const auto is_centred = [](const std::string& k) { return k == "center" || k == "width" || k == "height"; };
+  std::optional<bool> centred;
+  for (const auto& entry : map.entries) {
+    const bool corner_key = is_corner(entry.name);
+    const bool centred_key = is_centred(entry.name);
+    if (!corner_key && !centred_key) continue;
+    if (!centred) {
+      centred = centred_key;
+    } else if (*centred != centred_key) {
+      reader.fail(entry.value.key_line, entry.value.key,
+                  "the corner form (x_min, y_min, columns, rows) and the centred form (center, width, "
+                  "height) cannot be mixed");
+    }
+  }
+
+  Grid grid;
+  if (const auto* v = map.get("cell_size")) grid.cell_size = reader.number(*v);
+  const std::string too_many =
+      "must have at most " + format_number(Grid::kMaxCells) + " cells (800 MB a belief)";
+  // A search keeps several beliefs (filter, planner copies, snapshots): say what this grid would need.
+  auto memory = [](double cells) {
+    return ": at 8 bytes a cell one belief alone would take " +
+           format_number(std::round(cells * 8.0 / 1e9 * 10.0) / 10.0) + " GB";
+  };
+  if (centred.value_or(false)) {
+    std::array<double, 2> center{0.0, 0.0};
+    const Grid paper;  // the default extent, 4 km x 4 km, whatever the cell size
+    double width = paper.x_max() - paper.x_min;
+    double height = paper.y_max() - paper.y_min;
+    if (const auto* v = map.get("center")) center = reader.point(*v);
+    if (const auto* v = map.get("width")) width = reader.number(*v);
+    if (const auto* v = map.get("height")) height = reader.number(*v);
+    const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
+    if (!(cells <= Grid::kMaxCells)) {
+      reader.fail(at.key_line, at.key,
+                  too_many + " (got about " + format_number(cells) + memory(cells) + ")");
+    }
+    grid = Grid::centered(center[0], center[1], width, height, grid.cell_size);
+  } else {
+    if (const auto* v = map.get("x_min")) grid.x_min = reader.number(*v);
+    if (const auto* v = map.get("y_min")) grid.y_min = reader.number(*v);
+    if (const auto* v = map.get("columns")) grid.nx = reader.integer(*v);
+    if (const auto* v = map.get("rows")) grid.ny = reader.integer(*v);
+    const double cells = static_cast<double>(grid.nx) * grid.ny;
+    if (cells > Grid::kMaxCells) {
+      reader.fail(at.key_line, at.key, too_many + " (got " + format_number(cells) + memory(cells) + ")");
+    }
+    if (!std::isfinite(grid.x_max()) || !std::isfinite(grid.y_max())) {
+      reader.fail(at.key_line, at.key, "must have finite edges");
+    }
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { grid.validate(); }, &map);
+  return grid;
+}
+
+struct SymmetricMatrix {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  std::string written;  //!< " (got [[xx, xy], [yx, yy]])", as given
+};
+
+//! A 2 x 2 matrix [[xx, xy], [xy, yy]] in `unit`, symmetric to rounding (xy is then the mean of
+//! the two off-diagonal entries). Definiteness is the caller's to check.
+SymmetricMatrix read_symmetric_matrix(const Reader& reader, const Located& at, const std::string& unit) {
+  const std::string constraint = "must be a 2x2 matrix [[xx, xy], [xy, yy]] in " + unit;
+  const auto rows = reader.list(at, constraint);
+  if (rows.size() != 2) reader.fail(at, constraint + " (got " + std::to_string(rows.size()) + " rows)");
+  std::array<std::array<double, 2>, 2> c{};
+  for (std::size_t r = 0; r < 2; ++r) {
+    const auto row = reader.list(rows[r], constraint);
+    if (row.size() != 2) {
+      reader.fail(rows[r], constraint + " (got a row of " + std::to_string(row.size()) + ")");
+    }
+    c[r] = {reader.number(row[0]), reader.number(row[1])};
+  }
+  const double xx = c[0][0];
+  const double yy = c[1][1];
+  const double xy = c[0][1];
+  const double yx = c[1][0];
+  SymmetricMatrix m{xx, 0.5 * (xy + yx), yy,
+                    " (got [[" + format_number(xx) + ", " + format_number(xy) + "], [" + format_number(yx) +
+                        ", " + format_number(yy) + "]])"};
+  if (std::abs(xy - yx) > 1e-12 * std::max({std::abs(xx), std::abs(yy), std::abs(xy), std::abs(yx)})) {
+    reader.fail(at, "must be symmetric" + m.written);
+  }
+  return m;
+}
+
+//! mean, and sigma or covariance, of a Gaussian (the prior itself or a mixture component).
+GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
+  GaussianPrior gaussian;
+  if (const auto* v = map.get("mean")) gaussian.mean = reader.point(*v);
+
+  const Located* sigma = map.get("sigma");
+  const Located* covariance = map.get("covariance");
+  if (sigma && covariance) {
+    const Located* second = map.position("sigma") > map.position("covariance") ? sigma : covariance;
+    reader.fail(second->key_line, second->key, "give either sigma or covariance, not both");
+  }
+  if (sigma) {
+    const double s = reader.number(*sigma);
+    const double variance = s * s;
+    if (!std::isfinite(variance) || variance <= 0.0) {
+      reader.fail(*sigma,
+                  "must be a number > 0 whose square is a finite, non-zero double" + got(sigma->node));
+    }
+    gaussian.covariance = {variance, 0.0, variance};
+  }
+  if (covariance) {
+    const SymmetricMatrix c = read_symmetric_matrix(reader, *covariance, "m^2");
+    const double determinant = c.xx * c.yy - c.xy * c.xy;
+    if (!(c.xx > 0.0 && c.yy > 0.0 && determinant > 0.0) || !std::isfinite(determinant)) {
+      reader.fail(*covariance, "must be positive definite (xx > 0, yy > 0, xx*yy - xy^2 > 0)" + c.written);
+    }
+    gaussian.covariance = {c.xx, c.xy, c.yy};
+  }
+  return gaussian;
+}
+
+Prior parse_prior(const Reader& reader, const Located& at) {
+  enum class Kind { gaussian, mixture, rectangle, polygon };
+  const Mapping map = reader.mapping(at);
+  Kind kind = Kind::gaussian;
+  if (const auto* v = map.get("type")) {
+    kind = reader.choice<Kind>(*v, {{"gaussian", Kind::gaussian},
+                                    {"mixture", Kind::mixture},
+                                    {"rectangle", Kind::rectangle},
+                                    {"polygon", Kind::polygon}});
+  }
+
+  Prior prior;
+  switch (kind) {
+    case Kind::gaussian: {
+      reader.allow(map, "prior", "gaussian", "for a gaussian prior");
+      prior = parse_gaussian(reader, map);
+      break;
+    }
+    case Kind::mixture: {
+      reader.allow(map, "prior", "mixture", "for a mixture prior");
+      const Located* components = map.get("components");
+      if (!components) reader.fail(at.key_line, at.key, "a mixture prior needs components: [...]");
+      const auto items =
+          reader.list(*components, "must be a non-empty list of {weight, mean, sigma | covariance}");
+      if (items.empty())
+        reader.fail(*components, "must be a non-empty list of {weight, mean, sigma | covariance}");
+      GaussianMixturePrior mixture;
+      for (const auto& item : items) {
+        const Mapping component = reader.mapping(item);
+        reader.allow(component, "prior.components[]", "", "for a mixture component");
+        MixtureComponent c;
+        if (const auto* v = component.get("weight")) c.weight = reader.number(*v);
+        c.gaussian = parse_gaussian(reader, component);
+        mixture.components.push_back(c);
+      }
+      prior = std::move(mixture);
+      break;
+    }
+    case Kind::rectangle: {
+      reader.allow(map, "prior", "rectangle", "for a rectangle prior");
+      RectanglePrior rectangle;
+      const Located* min = map.get("min");
+      const Located* max = map.get("max");
+      if (min) rectangle.min = reader.point(*min);
+      if (max) rectangle.max = reader.point(*max);
+      if (!(rectangle.max[0] > rectangle.min[0] && rectangle.max[1] > rectangle.min[1])) {
+        const Located& where = max ? *max : (min ? *min : at);
+        reader.fail(where.key_line, child_key(at.key, "max"),
+                    "must exceed min in both coordinates (got min [" + format_number(rectangle.min[0]) +
+                        ", " + format_number(rectangle.min[1]) + "], max [" +
+                        format_number(rectangle.max[0]) + ", " + format_number(rectangle.max[1]) + "])");
+      }
+      prior = rectangle;
+      break;
+    }
+    case Kind::polygon: {
+      reader.allow(map, "prior", "polygon", "for a polygon prior");
+      const Located* vertices = map.get("vertices");
+      if (!vertices) reader.fail(at.key_line, at.key, "a polygon prior needs vertices: [[x, y], ...]");
+      const std::string constraint = "must be a list of at least 3 vertices [[x, y], ...]";
+      const auto items = reader.list(*vertices, constraint);
+      if (items.size() < 3) {
+        reader.fail(*vertices, constraint + " (got " + std::to_string(items.size()) + ")");
+      }
+      if (items.size() > PolygonPrior::kMaxVertices) {
+        reader.fail(*vertices, "must have at most " + std::to_string(PolygonPrior::kMaxVertices) +
+                                   " vertices (got " + std::to_string(items.size()) + ")");
+      }
+      PolygonPrior polygon;
+      for (const auto& item : items) polygon.vertices.push_back(reader.point(item));
+      if (const auto crossing = first_self_crossing(polygon.vertices))
+        reader.fail(*vertices, "must be a simple polygon: " + crossing->describe(polygon.vertices.size()));
+      const double area = polygon_area(polygon.vertices);
+      if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
+        reader.fail(*vertices, "must enclose a non-zero, finite area (got " + format_number(area) + " m^2)");
+      }
+      prior = std::move(polygon);
+      break;
+    }
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { std::visit([](const auto& p) { p.validate(); }, prior); }, &map);
+  return prior;
+}
+
+SensorSpec parse_sensor(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  bool disc = false;
+  if (const auto* v = map.get("type")) disc = reader.choice<bool>(*v, {{"radar", false}, {"disc", true}});
+
+  SensorSpec spec;
+  if (disc) {
+    reader.allow(map, "sensor", "disc", "for a disc sensor");
+    DiscParameters p;
+    if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v);
+    if (const auto* v = map.get("radius")) p.radius = reader.number(*v);
+    if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v);
+    reader.backstop(
+        at.key_line, at.key, [&] { p.validate(); }, &map);
+    spec.model = p;
+  } else {
+    reader.allow(map, "sensor", "radar", "for a radar sensor");
+    RadarParameters p;
+    if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v);
+    if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v);
+    // > 0, not >= 0: at zero altitude Eq. (21) is infinite directly below the sensor.
+    if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v);
+    if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v);
+    if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v);
+    reader.backstop(
+        at.key_line, at.key, [&] { p.validate(); }, &map);
+    spec.model = p;
+  }
+  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v);
+  return spec;
+}
+
+double degrees_to_radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+
+//! Of two keys that exclude each other, the one written second (where the error is reported).
+const Located& second_of(const Mapping& map, std::string_view a, std::string_view b) {
+  return map.position(a) > map.position(b) ? *map.get(a) : *map.get(b);
+}
+
+//! The scenario's σθ when none is given [deg]: the paper's value was lost (docs/scenario.md).
+constexpr double kDefaultDirectionSdDeg = 15.0;
+
+WindDrift parse_wind_drift(const Reader& reader, const Located& at, const Mapping& map) {
+  WindDrift drift;  // a, b, v_max and leeway default to the paper's values
+  drift.direction_sd = degrees_to_radians(kDefaultDirectionSdDeg);
+  const Located* from = map.get("wind_from_deg");
+  const Located* towards = map.get("drift_towards_deg");
+  if (from && towards) {
+    const Located& second = second_of(map, "wind_from_deg", "drift_towards_deg");
+    reader.fail(second.key_line, second.key,
+                "give either wind_from_deg (where the wind blows from) or drift_towards_deg (where the "
+                "target drifts to), not both");
+  }
+  if (!from && !towards) {
+    reader.fail(at.key_line, at.key,
+                "a wind_drift target needs its direction: wind_from_deg (where the wind blows from) or "
+                "drift_towards_deg (where the target drifts to), a compass bearing in degrees clockwise "
+                "from north");
+  }
+  drift.direction_mean =
+      from ? drift_direction_from_bearing(reader.number(*from), BearingConvention::wind_from)
+           : drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
+  if (const auto* v = map.get("direction_sd_deg")) {
+    drift.direction_sd = degrees_to_radians(reader.number(*v));
+  }
+  if (const auto* v = map.get("speed_shape_a")) drift.speed_shape_a = reader.number(*v);
+  if (const auto* v = map.get("speed_shape_b")) drift.speed_shape_b = reader.number(*v);
+  if (const auto* v = map.get("max_wind_speed")) drift.max_wind_speed = reader.number(*v);
+  if (const auto* v = map.get("leeway")) drift.leeway = reader.number(*v);
+  reader.backstop(
+      at.key_line, at.key, [&] { drift.validate(); }, &map);
+  return drift;
+}
+
+DriftDiffusionSpec parse_drift_diffusion(const Reader& reader, const Located& at, const Mapping& map) {
+  DriftDiffusionSpec spec;
+  const Located* velocity = map.get("velocity");
+  const Located* towards = map.get("drift_towards_deg");
+  const Located* speed = map.get("drift_speed");
+  if (velocity && (towards || speed)) {
+    const Located& second = second_of(map, "velocity", towards ? "drift_towards_deg" : "drift_speed");
+    reader.fail(second.key_line, second.key,
+                "give the drift either as velocity: [vx, vy] or as drift_towards_deg with drift_speed, "
+                "not both");
+  }
+  if (!velocity && !towards && !speed) {
+    reader.fail(at.key_line, at.key,
+                "a drift_diffusion target needs a drift: velocity: [vx, vy] in m/s, or drift_towards_deg "
+                "(compass degrees) with drift_speed (m/s); velocity: [0, 0] for none");
+  }
+  if (velocity) {
+    spec.velocity = reader.point(*velocity);
+  } else {
+    if (!towards)
+      reader.fail(speed->key_line, speed->key, "needs drift_towards_deg, the direction of the drift");
+    if (!speed)
+      reader.fail(towards->key_line, towards->key, "needs drift_speed, the speed of the drift [m/s]");
+    const double direction =
+        drift_direction_from_bearing(reader.number(*towards), BearingConvention::drift_towards);
+    const double v = reader.number(*speed);
+    spec.velocity = {v * std::cos(direction), v * std::sin(direction)};
+  }
+
+  const Located* isotropic = map.get("diffusion");
+  const Located* covariance = map.get("diffusion_covariance");
+  if (isotropic && covariance) {
+    const Located& second = second_of(map, "diffusion", "diffusion_covariance");
+    reader.fail(second.key_line, second.key, "give either diffusion or diffusion_covariance, not both");
+  }
+  if (!isotropic && !covariance) {
+    reader.fail(at.key_line, at.key,
+                "a drift_diffusion target needs a diffusion: diffusion (isotropic, m^2/s) or "
+                "diffusion_covariance [[xx, xy], [xy, yy]] (m^2/s); diffusion: 0 for none");
+  }
+  if (isotropic) {
+    const double d = reader.number(*isotropic);
+    spec.diffusion = {d, 0.0, d};
+  } else {
+    const SymmetricMatrix c = read_symmetric_matrix(reader, *covariance, "m^2/s");
+    const double determinant = c.xx * c.yy - c.xy * c.xy;
+    if (!(c.xx >= 0.0 && c.yy >= 0.0 && determinant >= 0.0) || !std::isfinite(determinant)) {
+      reader.fail(*covariance,
+                  "must be positive semi-definite (xx >= 0, yy >= 0, xx*yy - xy^2 >= 0)" + c.written);
+    }
+    spec.diffusion = {c.xx, c.xy, c.yy};
+  }
+  reader.backstop(
+      at.key_line, at.key, [&] { spec.validate(); }, &map);
+  return spec;
+}
+
+MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line) {
+  enum class Kind { stationary, wind_drift, drift_diffusion };
+  const Mapping map = reader.mapping(at);
+  Kind kind = Kind::stationary;
+  if (const auto* v = map.get("motion")) {
+    kind = reader.choice<Kind>(*v, {{"static", Kind::stationary},
+                                    {"wind_drift", Kind::wind_drift},
+                                    {"drift_diffusion", Kind::drift_diffusion}});
+  }
+
+  MotionSpec spec;
+  switch (kind) {
+    case Kind::stationary:
+      reader.allow(map, "target", "static", "for a static target");
+      return spec;
+    case Kind::wind_drift:
+      reader.allow(map, "target", "wind_drift", "for a wind_drift target");
+      spec.model = parse_wind_drift(reader, at, map);
+      break;
+    case Kind::drift_diffusion:
+      reader.allow(map, "target", "drift_diffusion", "for a drift_diffusion target");
+      spec.model = parse_drift_diffusion(reader, at, map);
+      break;
+  }
+  if (const auto* v = map.get("convolution")) {
+    spec.convolution = reader.choice<ConvolutionMethod>(*v, {{"automatic", ConvolutionMethod::automatic},
+                                                             {"direct", ConvolutionMethod::direct},
+                                                             {"separable", ConvolutionMethod::separable},
+                                                             {"fft", ConvolutionMethod::fft}});
+    convolution_line = v->line;
+  }
+  if (const auto* v = map.get("follow_drift")) spec.follow_drift = reader.boolean(*v);
+  return spec;
+}
+
+std::unique_ptr<KernelMotion> make_kernel_motion(const MotionSpec& motion) {
+  return std::visit(
+      [&](const auto& model) -> std::unique_ptr<KernelMotion> {
+        using M = std::decay_t<decltype(model)>;
+        if constexpr (std::is_same_v<M, StationaryTargetSpec>) {
+          return nullptr;
+        } else if constexpr (std::is_same_v<M, WindDrift>) {
+          return std::make_unique<KernelMotion>(model, motion.convolution, motion.follow_drift);
+        } else {
+          model.validate();
+          return std::make_unique<KernelMotion>(model.velocity, model.diffusion, motion.convolution,
+                                                motion.follow_drift);
+        }
+      },
+      motion.model);
+}
+
+void check_convolution(const Scenario& s) {
+  if (s.motion.convolution != ConvolutionMethod::separable) return;
+  const auto motion = make_kernel_motion(s.motion);
+  if (!motion || motion->kernel(s.dt, s.grid.cell_size).separable()) return;
+  throw std::invalid_argument(
+      "target.convolution: separable needs a displacement kernel that factors into x and y parts, and "
+      "this one does not for a " +
+      format_number(s.dt) + " s step on " + format_number(s.grid.cell_size) +
+      " m cells (a wind drift with direction_sd_deg > 0, or a correlated diffusion_covariance): use "
+      "automatic, direct or fft");
+}
+
+void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
+                   int& start_line) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "vehicle");
+  if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v);
+  if (const auto* v = map.get("min_speed")) vehicle.min_speed = reader.number(*v);
+  if (const auto* v = map.get("max_speed")) vehicle.max_speed = reader.number(*v);
+  if (const auto* v = map.get("max_turn_rate")) vehicle.max_turn_rate = reader.number(*v);
+  reader.backstop(
+      at.key_line, at.key, [&] { vehicle.validate(); }, &map);
+  if (const auto* s = map.get("start")) {
+    const Mapping pose = reader.mapping(*s);
+    reader.allow(pose, "vehicle.start");
+    if (const auto* v = pose.get("x")) start.x = reader.number(*v);
+    if (const auto* v = pose.get("y")) start.y = reader.number(*v);
+    // Wrapped to [-180°, 180°] in degrees first, where it is exact, so that any finite angle works.
+    if (const auto* v = pose.get("heading_deg"))
+      start.heading = degrees_to_radians(std::remainder(reader.number(*v), 360.0));
+    start_line = s->key_line;
+  }
+}
+
+}  // namespace castaway::detail
