@@ -11,7 +11,7 @@ PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev 
             libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test unit-test sanitize fuzz bench clean
+.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -31,7 +31,7 @@ demo: build
 
 # The whole suite: the Release build, again under AddressSanitizer and UndefinedBehaviorSanitizer,
 # and a bounded libFuzzer run of the scenario parser.
-test: unit-test sanitize fuzz
+test: unit-test sanitize tsan fuzz
 
 unit-test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -46,11 +46,20 @@ sanitize: deps
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
 
+# Two missions sharing one motion model and one detection table, on two threads, under
+# ThreadSanitizer (the core library and its test program only).
+TSAN_BUILD ?= build-tsan
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCASTAWAY_WITH_MPI=OFF \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=thread"
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target castaway_core_tests
+	TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/castaway_core_tests
+
 bench: build
 	$(BUILD)/bench/castaway_bench
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD) out
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(TSAN_BUILD) $(FUZZ_BUILD) out
 
 # libFuzzer on the scenario parser for FUZZ_SECONDS, seeded with the example scenarios; a crash
 # fails the target and leaves its input in $(FUZZ_BUILD)/crash-* (make it a regression test).

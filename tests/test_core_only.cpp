@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
+#include <thread>
 
 #include "castaway/core/evaluation.hpp"
 #include "castaway/core/mission.hpp"
@@ -66,6 +68,49 @@ TEST(CoreOnly, ADriftingSearchBuiltInCodeFlies) {
   }
   EXPECT_GT(previous, 0.05);
   EXPECT_LT(previous, 1.0);
+}
+
+}  // namespace
+}  // namespace castaway
+
+namespace castaway {
+namespace {
+
+//! Two missions that share one motion model and one detection table, flown at the same time on two
+//! threads, give what they give flown one after the other: models are safe to share. The tsan
+//! target of the Makefile runs this under ThreadSanitizer.
+TEST(CoreOnly, TwoMissionsSharingModelsOnTwoThreadsGiveWhatTheyGiveInTurn) {
+  WindDrift drift;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const Search s = paper_search(std::make_shared<KernelMotion>(drift));
+  MissionOptions options;
+  options.duration = 40.0;
+  PiecewiseConstantOptions receding;
+  receding.parameters = 3;
+  receding.steps_per_parameter = 10;
+  receding.replan_period = 10;
+  receding.budget.max_evaluations = 60;
+  const auto fly = [&](int which) {
+    GreedyPlanner greedy;
+    PiecewiseConstantPlanner piecewise(receding);
+    Planner& planner = which == 0 ? static_cast<Planner&>(greedy) : static_cast<Planner&>(piecewise);
+    const Pose start = which == 0 ? Pose{-900.0, -900.0, 0.0} : Pose{900.0, -900.0, 2.0};
+    return run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, start, planner, options);
+  };
+  const MissionResult first = fly(0), second = fly(1);
+  MissionResult together[2];
+  std::thread a([&] { together[0] = fly(0); });
+  std::thread b([&] { together[1] = fly(1); });
+  a.join();
+  b.join();
+  for (int k = 0; k < 2; ++k) {
+    const MissionResult& alone = k == 0 ? first : second;
+    ASSERT_EQ(together[k].steps.size(), alone.steps.size());
+    for (std::size_t i = 0; i < alone.steps.size(); ++i) {
+      EXPECT_EQ(together[k].steps[i].cumulative_pod, alone.steps[i].cumulative_pod) << k << ", scan " << i;
+      EXPECT_EQ(together[k].poses[i + 1].x, alone.poses[i + 1].x) << k << ", scan " << i;
+    }
+  }
 }
 
 }  // namespace
