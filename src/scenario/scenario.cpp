@@ -279,10 +279,10 @@ namespace {
 void check_times(const std::vector<double>& times, const Scenario& s, const std::string& key) {
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double t = times[k];
-    if (!(t <= s.duration) || scan_of(t, s.dt) < 1)
+    if (!(t <= s.duration) || scan_at_or_before(t, s.dt) < 1)
       throw std::invalid_argument(key + ": each must lie in [dt, duration] = [" + format_number(s.dt) + ", " +
                                   format_number(s.duration) + "] s (got " + format_number(t) + ")");
-    if (k > 0 && !(scan_of(t, s.dt) > scan_of(times[k - 1], s.dt)))
+    if (k > 0 && !(scan_at_or_before(t, s.dt) > scan_at_or_before(times[k - 1], s.dt)))
       throw std::invalid_argument(key + ": must be increasing, each on a scan of its own (got " +
                                   format_number(times[k - 1]) + " then " + format_number(t) + " s)");
   }

@@ -18,8 +18,6 @@
 namespace castaway::detail {
 
 [[nodiscard]] double degrees_to_radians(double degrees);
-//! The scan whose result holds at `time` [s] (scan_at_or_before).
-[[nodiscard]] long long scan_of(double time, double dt);
 //! The first of `lines` that is known (> 0), else 0.
 [[nodiscard]] int first_positive(std::initializer_list<int> lines);
 

@@ -221,9 +221,7 @@ void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys) {
   }
 }
 
-long long scan_of(double time, double dt) { return scan_at_or_before(time, dt); }
-
-//! Times in [dt, duration], sorted, duplicates dropped, each on a scan of its own (scan_of): the
+//! Times in [dt, duration], sorted, duplicates dropped, each on a scan of its own (scan_at_or_before): the
 //! first scan comes at dt, and two times on one scan would report one result twice [s].
 std::vector<double> parse_times(const Reader& reader, const Located& at, double duration, double dt) {
   const auto items = reader.list(at, "must be a list of times [s]");
@@ -231,7 +229,7 @@ std::vector<double> parse_times(const Reader& reader, const Located& at, double 
   std::vector<std::pair<double, const Located*>> given;
   for (const auto& item : items) {
     const double t = reader.number(item, range);
-    if (scan_of(t, dt) < 1) {
+    if (scan_at_or_before(t, dt) < 1) {
       reader.fail(item, "must be at least dt = " + format_number(dt) + " s, the time of the first scan" +
                             got(item.node));
     }
@@ -242,11 +240,12 @@ std::vector<double> parse_times(const Reader& reader, const Located& at, double 
   std::vector<double> times;
   for (std::size_t k = 0; k < given.size(); ++k) {
     if (k > 0 && given[k].first == given[k - 1].first) continue;
-    if (k > 0 && scan_of(given[k].first, dt) == scan_of(given[k - 1].first, dt)) {
+    if (k > 0 && scan_at_or_before(given[k].first, dt) == scan_at_or_before(given[k - 1].first, dt)) {
       reader.fail(*given[k].second,
                   "falls on the same scan as " + format_number(given[k - 1].first) + " s (the scan of " +
-                      format_number(static_cast<double>(scan_of(given[k].first, dt)) * dt) + " s, dt = " +
-                      format_number(dt) + " s): give times on distinct scans" + got(given[k].second->node));
+                      format_number(static_cast<double>(scan_at_or_before(given[k].first, dt)) * dt) +
+                      " s, dt = " + format_number(dt) + " s): give times on distinct scans" +
+                      got(given[k].second->node));
     }
     times.push_back(given[k].first);
   }
@@ -257,11 +256,12 @@ std::vector<double> parse_times(const Reader& reader, const Located& at, double 
 std::vector<double> clip_times(const std::vector<double>& defaults, double duration, double dt) {
   std::vector<double> times;
   for (const double t : defaults) {
-    if (t > duration || scan_of(t, dt) < 1) continue;
-    if (!times.empty() && scan_of(t, dt) == scan_of(times.back(), dt)) continue;
+    if (t > duration || scan_at_or_before(t, dt) < 1) continue;
+    if (!times.empty() && scan_at_or_before(t, dt) == scan_at_or_before(times.back(), dt)) continue;
     times.push_back(t);
   }
-  if (!times.empty() && scan_of(times.back(), dt) == scan_of(duration, dt)) times.pop_back();
+  if (!times.empty() && scan_at_or_before(times.back(), dt) == scan_at_or_before(duration, dt))
+    times.pop_back();
   times.push_back(duration);
   return times;
 }
