@@ -130,6 +130,14 @@ TEST(OutputFolder, CreatesTheFolderAndItsParentsAndMarksItAtCommit) {
   EXPECT_EQ(listing(dir).size(), 5u);
 }
 
+TEST(OutputFolder, APathIsFollowedAsWrittenWithDotsAndATrailingSlash) {
+  const fs::path root = fresh("path_forms");
+  for (const std::string form : {"a/b/", "./c/./d", "e/../f"}) {
+    write_results(root / form, {"summary.json"}, form, false);
+    EXPECT_EQ(read((root / form).lexically_normal() / "summary.json"), form + " summary.json") << form;
+  }
+}
+
 TEST(OutputFolder, WithoutCommitNothingIsLeftNotEvenTheFoldersItMade) {
   const fs::path root = fresh("abandon");
   {

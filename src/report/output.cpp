@@ -327,22 +327,17 @@ OutputFolder::OutputFolder(const fs::path& dir, std::vector<std::string> entries
   for (const auto& e : s.entries)
     if (!is_plain_name(e)) throw std::logic_error("output entry '" + printable(e) + "' is not a plain name");
 
-  // The missing parents, then the folder itself: mkdir is the test, so a race cannot slip between.
+  // The missing parents, then the folder itself, along the path as given (not normalised: "a/.."
+  // means a's parent, whatever a is): mkdir is the test, so a race cannot slip between.
   fs::path prefix;
-  const fs::path normal = dir.lexically_normal();
-  for (auto it = normal.begin(); it != normal.end(); ++it) {
-    prefix /= *it;
-    const bool last = std::next(it) == normal.end() || std::next(it)->empty();
-    if (prefix.filename().empty() || prefix.filename() == "." || prefix.filename() == "..") {
-      if (last) break;
-      continue;
-    }
+  for (const auto& part : dir) {
+    prefix /= part;
+    if (part.empty() || part == "." || part == ".." || part == part.root_path()) continue;
     if (::mkdir(prefix.c_str(), 0777) == 0) {
       s.created.push_back(prefix);
     } else if (errno != EEXIST) {
       fail(prefix, "cannot create the output folder", errno);
     }
-    if (last) break;
   }
   struct stat st {};
   if (::lstat(dir.c_str(), &st) != 0) fail(dir, "cannot open the output folder", errno);
