@@ -12,7 +12,9 @@ add_library(castaway_core
   core/greedy_planner.cpp
   core/piecewise_constant_planner.cpp
   core/patterns.cpp
+  core/convolution.cpp
   core/kernel.cpp
+  core/motion.cpp
   core/predict.cpp
   core/mission.cpp
   core/evaluation.cpp

@@ -200,7 +200,11 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   MissionResult result = straight_leg_mission(60, 0.01);
   const fs::path fixed_png = fresh_dir("fixed_frame") / "belief.png";
   save(fixed_png, belief_figure(BeliefSnapshot{60.0, 60, zero}, result, "fixed"));
-  result.frame_velocity = {5.0, 0.0};
+  result.grid_origins.clear();
+  for (std::size_t k = 0; k < result.poses.size(); ++k) {
+    const double t = k == 0 ? 0.0 : result.steps[k - 1].time;
+    result.grid_origins.push_back({kGrid.x_min + 5.0 * t, kGrid.y_min});
+  }
   const fs::path drifting_png = fresh_dir("drifting_frame") / "belief.png";
   save(drifting_png, belief_figure(BeliefSnapshot{60.0, 60, zero}, result, "drifting"));
   const Image fixed(fixed_png), drifting(drifting_png);

@@ -176,7 +176,7 @@ TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
   // After an update the old look-ahead is stale and is made again.
   const Belief expected = [&] {
     Belief b = ahead.belief();
-    motion->predict(b, 1.0);
+    motion->predict(b, 0.0, 1.0);
     return b;
   }();
   EXPECT_EQ(ahead.prediction(1.0).cell_mass(), expected.cell_mass());

@@ -212,7 +212,7 @@ TEST(RolloutEngine, DriftingTargetRolloutsEqualTheFullComputation) {
     for (double turn : u) {
       undetected_time += q;
       pose = advance(pose, turn, vehicle.speed, 1.0);
-      motion.predict(b, 1.0);
+      motion.predict(b, 0.0, 1.0);
       const double p = table.apply_no_detection(b.grid(), b.cell_mass(), pose.x, pose.y);
       detected += p;
       q -= p;
@@ -241,13 +241,13 @@ TEST(RolloutEngine, ThreeWideKernelRolloutsEqualTheFullComputationAtTheGridEdges
     for (std::size_t k = 28; k < 32; ++k) u[k] = -0.39 * side;  // turn towards the middle
     for (bool follow : {true, false}) {
       const KernelMotion motion({3.0, -2.0}, {4.0, 1.0, 6.0}, ConvolutionMethod::automatic, follow);
-      ASSERT_EQ(motion.step_kernel(1.0, g.cell_size)->radius_x(), 1);
+      ASSERT_EQ(motion.kernel(1.0, g.cell_size).radius_x(), 1);
       Belief b = prior;
       Pose pose = start;
       double detected = 0.0;
       for (double turn : u) {
         pose = advance(pose, turn, vehicle.speed, 1.0);
-        motion.predict(b, 1.0);
+        motion.predict(b, 0.0, 1.0);
         detected += table.apply_no_detection(b.grid(), b.cell_mass(), pose.x, pose.y);
       }
       EXPECT_LT(pose.y, -600.0);  // the path did reach the south edge

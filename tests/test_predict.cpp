@@ -76,7 +76,7 @@ TEST(Convolver, ConservesMassAndAccountsForWhatLeavesTheGrid) {
   const double outside0 = b.outside_mass();
   KernelMotion drift(std::array<double, 2>{20.0, 0.0}, std::array<double, 3>{50.0, 0.0, 50.0},
                      ConvolutionMethod::automatic, /*follow_drift=*/false);
-  for (int k = 0; k < 30; ++k) drift.predict(b, 1.0);
+  for (int k = 0; k < 30; ++k) drift.predict(b, k * 1.0, 1.0);
   EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
   for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
   EXPECT_GT(b.outside_mass(), outside0 + 0.2);  // the mass pushed past the east edge is kept
@@ -90,7 +90,7 @@ TEST(Convolver, TranslationMovesTheMeanExactly) {
       const auto m0 = b.grid_mean();
       KernelMotion translate(std::array<double, 2>{speed, -0.5 * speed}, std::array<double, 3>{0.0, 0.0, 0.0},
                              ConvolutionMethod::automatic, follow);
-      for (int k = 0; k < 20; ++k) translate.predict(b, 1.0);
+      for (int k = 0; k < 20; ++k) translate.predict(b, k * 1.0, 1.0);
       const auto m1 = b.grid_mean();
       EXPECT_NEAR(m1[0] - m0[0], 20.0 * speed, 1e-6) << "speed " << speed << " follow " << follow;
       EXPECT_NEAR(m1[1] - m0[1], -10.0 * speed, 1e-6);
@@ -108,8 +108,8 @@ TEST(Convolver, FollowingTheDriftGivesTheSameBeliefAsAFixedGrid) {
   KernelMotion b(std::array<double, 2>{25.0, 0.0}, std::array<double, 3>{40.0, 0.0, 40.0},
                  ConvolutionMethod::automatic, true);
   for (int k = 0; k < 12; ++k) {
-    a.predict(fixed, 1.0);
-    b.predict(moving, 1.0);
+    a.predict(fixed, 0.0, 1.0);
+    b.predict(moving, 0.0, 1.0);
   }
   EXPECT_NEAR(moving.grid().x_min - fixed.grid().x_min, 300.0, 1e-9);
   for (int j = 0; j < g.ny; ++j)
@@ -126,7 +126,7 @@ TEST(MonteCarlo, PredictedBeliefMatchesTheHistogramOfDriftedTargets) {
   Belief b = gaussian_belief(g, -200.0, -100.0, sigma);
   const WindDrift d = test_drift();
   KernelMotion motion(d);
-  motion.predict(b, dt);
+  motion.predict(b, 0.0, dt);
 
   std::mt19937_64 rng(1959);
   std::normal_distribution<double> nx(-200.0, sigma), ny(-100.0, sigma),
@@ -178,7 +178,7 @@ TEST(KernelMotion, ExtremeDriftsAreRefusedBeforeTheMission) {
   const KernelMotion following({1e3, 0.0}, {1.0, 0.0, 1.0}, ConvolutionMethod::automatic, true);
   const Grid g = Grid::centered(0.0, 0.0, 1000.0, 1000.0, 25.0);
   Belief b = gaussian_belief(g, 0.0, 0.0, 100.0);
-  following.predict(b, 1.0);
+  following.predict(b, 0.0, 1.0);
   EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
   EXPECT_NEAR(b.grid().x_min, g.x_min + 1e3, 1e-9);
   // An infinite diffusion is refused at construction, with the field named.

@@ -938,7 +938,7 @@ TEST(ScenarioPrepare, DriftMovesTheBeliefTheStatedWay) {
     const PreparedScenario prepared = prepare(s);
     Belief belief = prepared.prior;
     const auto before = belief.grid_mean();
-    for (int k = 0; k < 10; ++k) prepared.motion->predict(belief, 1.0);
+    for (int k = 0; k < 10; ++k) prepared.motion->predict(belief, k * 1.0, 1.0);
     const auto after = belief.grid_mean();
     const auto v = std::get<WindDrift>(s.motion.model).mean_velocity();
     EXPECT_GT(v[0], 20.0);

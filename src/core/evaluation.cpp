@@ -127,11 +127,15 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
   options.validate();
   const auto started = std::chrono::steady_clock::now();
   const Grid g0 = prior.grid();
-  const DisplacementKernel* kernel = motion.is_stationary() ? nullptr : motion.step_kernel(dt, g0.cell_size);
-  if (!motion.is_stationary() && !kernel)
+  // The truth moves with the transition the filter applied: here one uniform kernel per step,
+  // sampled cell offset by cell offset, on the grid whose origin the mission recorded.
+  MotionWorkspace workspace;
+  const Transition& step = workspace.transition(motion, g0, 0.0, dt);
+  const DisplacementKernel* kernel = step.uniform_kernel();
+  if (!motion.is_uniform() || (!step.is_identity() && !kernel))
     throw std::invalid_argument("evaluate: the motion model '" + motion.name() +
-                                "' has no step kernel to sample");
-  const auto frame = motion.frame_velocity();
+                                "' has no uniform step kernel to sample");
+  const auto frame = step.frame_shift;
   const int steps = static_cast<int>(mission.steps.size());
 
   std::vector<double> weights(prior.cell_mass());
@@ -158,8 +162,15 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
         if (i < 0 || j < 0 || i >= g0.nx || j >= g0.ny)
           return;  // carried off the grid: lost, as in the filter
       }
-      // The grid at scan k has moved k · frame · dt with the mean drift.
-      const double x = g0.center_x(i) + frame[0] * dt * k, y = g0.center_y(j) + frame[1] * dt * k;
+      // The grid at scan k, where the mission recorded it (else moved k frame shifts).
+      double x = 0.0, y = 0.0;
+      if (static_cast<std::size_t>(k) < mission.grid_origins.size()) {
+        x = mission.grid_origins[k][0] + (i + 0.5) * g0.cell_size;
+        y = mission.grid_origins[k][1] + (j + 0.5) * g0.cell_size;
+      } else {
+        x = g0.center_x(i) + frame[0] * k;
+        y = g0.center_y(j) + frame[1] * k;
+      }
       const Pose& p = mission.poses[k];
       const double dx = p.x - x, dy = p.y - y;
       if (uniform(rng) < detection.detection_probability_sq(dx * dx + dy * dy)) {

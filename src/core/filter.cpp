@@ -16,24 +16,30 @@ SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> moti
 }
 
 void SearchFilter::predict(double dt) {
-  if (motion_->is_stationary()) return;
-  if (has_prediction_ && predicted_dt_ == dt) {
-    std::swap(belief_, predicted_);
-  } else {
-    motion_->predict(belief_, dt);
+  if (!motion_->is_stationary()) {
+    if (has_prediction_ && predicted_dt_ == dt) {
+      std::swap(belief_, predicted_);
+    } else {
+      workspace_.predict(*motion_, belief_, time_, dt);
+    }
   }
   has_prediction_ = false;
+  time_ += dt;
 }
 
 const Belief& SearchFilter::prediction(double dt) {
   if (motion_->is_stationary()) return belief_;
   if (!has_prediction_ || predicted_dt_ != dt) {
     predicted_ = belief_;
-    motion_->predict(predicted_, dt);
+    workspace_.predict(*motion_, predicted_, time_, dt);
     has_prediction_ = true;
     predicted_dt_ = dt;
   }
   return predicted_;
+}
+
+const Transition& SearchFilter::transition(double dt) {
+  return workspace_.transition(*motion_, belief_.grid(), time_, dt);
 }
 
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }

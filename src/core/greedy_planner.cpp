@@ -18,7 +18,7 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
     } else {
       // One prediction shared by every candidate turn rate.
       workspace_.scratch = problem.belief;
-      problem.motion.predict(workspace_.scratch, problem.dt);
+      workspace_.motion.predict(problem.motion, workspace_.scratch, problem.time, problem.dt);
       predicted = &workspace_.scratch;
     }
   }

@@ -58,11 +58,13 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   SearchFilter filter(prior, std::move(motion), std::move(detection));
 
   MissionResult result;
-  result.frame_velocity = filter.motion().frame_velocity();
   result.steps.reserve(total_steps);
   result.poses.reserve(total_steps + 1);
   result.turn_rates.reserve(total_steps);
   result.poses.push_back(start);
+  result.grid_origins.reserve(total_steps + 1);
+  const auto origin = [&] { return std::array<double, 2>{filter.belief().grid().x_min, filter.belief().grid().y_min}; };
+  result.grid_origins.push_back(origin());
 
   std::vector<long long> snapshot_steps;
   for (double t : options.snapshot_times) snapshot_steps.push_back(scan_at_or_before(t, options.dt));
@@ -81,6 +83,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
           plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
       PlanningProblem problem{filter.belief(), filter.motion(),     filter.detection(),   vehicle,     pose,
                               options.dt,      total_steps - k + 1, std::move(remaining), options.stop};
+      problem.time = filter.time();
       // The filter predicts this step anyway: its prediction, made now, serves the planner too.
       problem.predicted = &filter.prediction(options.dt);
       Plan p = planner.plan(problem);
@@ -101,6 +104,7 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
     result.steps.push_back(filter.observe_no_detection(pose.x, pose.y, k * options.dt));
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
     result.poses.push_back(pose);
+    result.grid_origins.push_back(origin());
     result.turn_rates.push_back(u);
     if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
       result.snapshots.push_back({k * options.dt, k, filter.belief()});

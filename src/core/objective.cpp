@@ -10,52 +10,119 @@ std::string to_string(Objective objective) {
   return objective == Objective::detection_probability ? "detection_probability" : "mean_time_to_detection";
 }
 
-RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
-                       const VehicleParameters& vehicle, const Pose& start,
-                       std::span<const double> turn_rates, double dt, RolloutWorkspace& workspace) {
-  if (motion.is_stationary() || !motion.step_kernel(dt, belief.grid().cell_size)) {
-    // The copy is held unnormalised: after each scan it is the joint mass "target here and not
-    // yet detected", so the mass a scan removes is exactly p_i (relative to Q_k), Eq. (8).
-    Belief& b = workspace.scratch;
-    b = belief;
-    const double total = b.total_mass();
-    const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
-    RolloutOutcome out;
-    double undetected = 1.0;  // Q_i / Q_k
-    Pose pose = start;
-    for (const double u : turn_rates) {
-      out.expected_undetected_time += undetected * dt;
-      pose = advance(pose, u, vehicle.speed, dt);
-      if (!motion.is_stationary()) motion.predict(b, dt);
-      const double p = detection.apply_no_detection(b.grid(), b.cell_mass(), pose.x, pose.y) * inv_total;
-      out.detection_probability += p;
-      undetected -= p;
+namespace {
+
+//! The columns i0 … i1 of one row; empty when i1 < i0.
+struct RowSpan {
+  int i0 = 0, i1 = -1;
+  [[nodiscard]] bool empty() const { return i1 < i0; }
+  void include(int a, int b) {
+    if (empty()) {
+      i0 = a;
+      i1 = b;
+    } else {
+      i0 = std::min(i0, a);
+      i1 = std::max(i1, b);
     }
-    out.end_pose = pose;
-    return out;
   }
-  RolloutEngine engine(belief, motion, detection, vehicle, start, dt, static_cast<int>(turn_rates.size()));
+};
+
+//! The number of steps every sequence of `controls` has; throws unless there is one per searcher
+//! and they are of one length.
+std::size_t common_length(std::span<const std::span<const double>> controls, std::size_t team) {
+  if (controls.size() != team)
+    throw std::invalid_argument("rollout: " + std::to_string(controls.size()) + " control sequences for " +
+                                std::to_string(team) + " searchers");
+  const std::size_t n = controls.empty() ? 0 : controls.front().size();
+  for (const auto& c : controls)
+    if (c.size() != n) throw std::invalid_argument("rollout: the searchers' control sequences differ in length");
+  return n;
+}
+
+}  // namespace
+
+RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, std::span<const RolloutSearcher> team,
+                       std::span<const std::span<const double>> controls, double time, double dt,
+                       RolloutWorkspace& workspace) {
+  const std::size_t steps = common_length(controls, team.size());
+  // The copy is held unnormalised: after each scan it is the joint mass "target here and not yet
+  // detected", so the mass a scan removes is exactly p_i (relative to Q_k), Eq. (8).
+  Belief& b = workspace.scratch;
+  b = belief;
+  const double total = b.total_mass();
+  const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
+  RolloutOutcome out;
+  double undetected = 1.0;  // Q_i / Q_k
+  std::vector<Pose> poses;
+  poses.reserve(team.size());
+  for (const auto& s : team) poses.push_back(s.start);
+  for (std::size_t n = 0; n < steps; ++n) {
+    out.expected_undetected_time += undetected * dt;
+    if (!motion.is_stationary()) workspace.motion.predict(motion, b, time + static_cast<double>(n) * dt, dt);
+    double p = 0.0;
+    for (std::size_t s = 0; s < team.size(); ++s) {
+      poses[s] = advance(poses[s], controls[s][n], team[s].speed, dt);
+      p += team[s].detection->apply_no_detection(b.grid(), b.cell_mass(), poses[s].x, poses[s].y);
+    }
+    p *= inv_total;
+    out.detection_probability += p;
+    undetected -= p;
+  }
+  if (!poses.empty()) out.end_pose = poses.front();
+  return out;
+}
+
+RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
+                       const VehicleParameters& vehicle, const Pose& start, std::span<const double> turn_rates,
+                       double dt, RolloutWorkspace& workspace) {
+  const RolloutSearcher one{&detection, vehicle.speed, start};
+  const std::span<const double> controls[] = {turn_rates};
+  if (motion.is_stationary() || !motion.is_uniform())
+    return rollout(belief, motion, std::span(&one, 1), controls, 0.0, dt, workspace);
+  RolloutEngine engine(belief, motion, {one}, 0.0, dt, static_cast<int>(turn_rates.size()), workspace.motion);
   return engine.evaluate(turn_rates);
 }
 
-RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
-                             const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
-                             double kernel_threshold)
-    : belief_(belief),
-      motion_(motion),
-      detection_(detection),
-      vehicle_(vehicle),
-      start_(start),
-      dt_(dt),
-      horizon_(horizon),
-      total_(belief.total_mass()) {
-  if (motion.is_stationary()) return;
-  kernel_ = motion.step_kernel(dt, belief.grid().cell_size);
-  if (!kernel_) return;
-  if (kernel_threshold > 0.0) {
-    planning_kernel_ = kernel_->truncated(kernel_threshold);
-    kernel_ = &planning_kernel_;
-  }
+struct RolloutEngine::State {
+  const Belief& belief;
+  const MotionModel& motion;
+  std::vector<RolloutSearcher> team;
+  double time;
+  double dt;
+  int horizon;
+  double total;
+  MotionWorkspace own_workspace;  // when the caller gave none
+  MotionWorkspace& workspace;
+  std::shared_ptr<const DisplacementKernel> kernel;  // the uniform kernel; null: no fast path
+  std::vector<Belief> predicted;                     // a_1 … a_N, each on its (moving) frame
+  std::vector<double> removed, spread;               // e_{n−1} and K e_{n−1}, zero outside their row spans
+  std::vector<RowSpan> removed_rows, spread_rows;
+  std::vector<Pose> poses;
+  RolloutWorkspace scratch;
+
+  State(const Belief& b, const MotionModel& m, std::vector<RolloutSearcher> t, double time0, double step,
+        int steps, MotionWorkspace* given)
+      : belief(b),
+        motion(m),
+        team(std::move(t)),
+        time(time0),
+        dt(step),
+        horizon(steps),
+        total(b.total_mass()),
+        workspace(given != nullptr ? *given : own_workspace) {}
+
+  void prepare(double kernel_threshold);
+  RolloutOutcome evaluate_kernel(std::span<const std::span<const double>> controls, std::size_t steps);
+};
+
+void RolloutEngine::State::prepare(double kernel_threshold) {
+  for (const auto& s : team)
+    if (s.detection == nullptr) throw std::invalid_argument("rollout: a searcher without a detection table");
+  if (motion.is_stationary() || !motion.is_uniform()) return;
+  const Transition& step = workspace.transition(motion, belief.grid(), time, dt);
+  if (!step.uniform_kernel()) return;
+  kernel = step.kernel;
+  if (kernel_threshold > 0.0) kernel = std::make_shared<const DisplacementKernel>(kernel->truncated(kernel_threshold));
   const std::int64_t cells =
       static_cast<std::int64_t>(std::max(0, horizon)) * static_cast<std::int64_t>(belief.grid().cell_count());
   if (cells > kMaxPredictedCells)
@@ -65,60 +132,91 @@ RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, co
         " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
         ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "
         "(planning_cell_factor)");
-  predicted_.reserve(horizon);
+  predicted.reserve(horizon);
   Belief a = belief;
   for (int n = 0; n < horizon; ++n) {
-    motion.predict(a, dt);
-    predicted_.push_back(a);
+    workspace.predict(motion, a, time + n * dt, dt);
+    predicted.push_back(a);
   }
-  removed_.assign(belief.grid().cell_count(), 0.0);
-  spread_.assign(belief.grid().cell_count(), 0.0);
-  removed_rows_.assign(belief.grid().ny, RowSpan{});
-  spread_rows_.assign(belief.grid().ny, RowSpan{});
+  removed.assign(belief.grid().cell_count(), 0.0);
+  spread.assign(belief.grid().cell_count(), 0.0);
+  removed_rows.assign(belief.grid().ny, RowSpan{});
+  spread_rows.assign(belief.grid().ny, RowSpan{});
 }
+
+RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, std::vector<RolloutSearcher> team,
+                             double time, double dt, int horizon, MotionWorkspace& workspace,
+                             double kernel_threshold)
+    : state_(std::make_unique<State>(belief, motion, std::move(team), time, dt, horizon, &workspace)) {
+  state_->prepare(kernel_threshold);
+}
+
+RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
+                             const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
+                             double kernel_threshold)
+    : state_(std::make_unique<State>(belief, motion, std::vector{RolloutSearcher{&detection, vehicle.speed, start}},
+                                     0.0, dt, horizon, nullptr)) {
+  state_->prepare(kernel_threshold);
+}
+
+RolloutEngine::~RolloutEngine() = default;
+RolloutEngine::RolloutEngine(RolloutEngine&&) noexcept = default;
+RolloutEngine& RolloutEngine::operator=(RolloutEngine&&) noexcept = default;
+
+int RolloutEngine::horizon() const { return state_->horizon; }
 
 RolloutOutcome RolloutEngine::evaluate(std::span<const double> turn_rates) {
-  if (kernel_) return evaluate_kernel(turn_rates.first(std::min<std::size_t>(turn_rates.size(), horizon_)));
-  return rollout(belief_, motion_, detection_, vehicle_, start_, turn_rates, dt_, workspace_);
+  const std::span<const double> controls[] = {turn_rates};
+  return evaluate(controls);
 }
 
-RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates) {
-  const Grid& g0 = belief_.grid();
-  const DisplacementKernel& k = *kernel_;
+RolloutOutcome RolloutEngine::evaluate(std::span<const std::span<const double>> controls) {
+  State& s = *state_;
+  const std::size_t steps = std::min<std::size_t>(common_length(controls, s.team.size()), s.horizon);
+  if (s.kernel) return s.evaluate_kernel(controls, steps);
+  std::vector<std::span<const double>> first(controls.begin(), controls.end());
+  for (auto& c : first) c = c.first(steps);
+  return rollout(s.belief, s.motion, s.team, first, s.time, s.dt, s.scratch);
+}
+
+RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<const double>> controls,
+                                                     std::size_t steps) {
+  const Grid& g0 = belief.grid();
+  const DisplacementKernel& k = *kernel;
   const int nx = g0.nx, ny = g0.ny, rx = k.radius_x(), ry = k.radius_y();
-  const double inv_total = total_ > 0.0 ? 1.0 / total_ : 0.0;
+  const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
   RolloutOutcome out;
   double undetected = 1.0;
-  Pose pose = start_;
-  // removed_ (e_{n−1}) may be non-zero only within removed_rows_[j] for rows j0 … j1; every row
-  // span of spread_ is empty at the start of a step.
+  poses.clear();
+  for (const auto& searcher : team) poses.push_back(searcher.start);
+  // removed (e_{n−1}) may be non-zero only within removed_rows[j] for rows j0 … j1; every row
+  // span of spread is empty at the start of a step.
   int j0 = ny, j1 = -1;
-  // Zeroes removed_ over row j's span and empties the span: the buffer stays zero outside spans.
+  // Zeroes removed over row j's span and empties the span: the buffer stays zero outside spans.
   const auto clear_removed_row = [&](int j) {
-    RowSpan& span = removed_rows_[j];
+    RowSpan& span = removed_rows[j];
     if (span.empty()) return;
-    std::fill_n(&removed_[g0.index(span.i0, j)], span.i1 - span.i0 + 1, 0.0);
+    std::fill_n(&removed[g0.index(span.i0, j)], span.i1 - span.i0 + 1, 0.0);
     span = RowSpan{};
   };
-  for (std::size_t n = 0; n < turn_rates.size(); ++n) {
-    out.expected_undetected_time += undetected * dt_;
-    pose = advance(pose, turn_rates[n], vehicle_.speed, dt_);
-    const Belief& a = predicted_[n];
+  for (std::size_t n = 0; n < steps; ++n) {
+    out.expected_undetected_time += undetected * dt;
+    const Belief& a = predicted[n];
     const Grid& g = a.grid();
-    // spread_ = K e_{n−1}, clipped to the grid as the shared prediction is.
+    // spread = K e_{n−1}, clipped to the grid as the shared prediction is.
     int s0 = ny, s1 = -1;
     for (int j = j0; j <= j1; ++j) {
-      RowSpan& src_span = removed_rows_[j];
+      RowSpan& src_span = removed_rows[j];
       if (src_span.empty()) continue;
-      const double* src = &removed_[g0.index(0, j)];
+      const double* src = &removed[g0.index(0, j)];
       const int grown0 = std::max(0, src_span.i0 - rx), grown1 = std::min(nx - 1, src_span.i1 + rx);
       for (int dj = -ry; dj <= ry; ++dj) {
         const int jt = j + dj;
         if (jt < 0 || jt >= ny) continue;
-        spread_rows_[jt].include(grown0, grown1);
+        spread_rows[jt].include(grown0, grown1);
         s0 = std::min(s0, jt);
         s1 = std::max(s1, jt);
-        double* dst = &spread_[g0.index(0, jt)];
+        double* dst = &spread[g0.index(0, jt)];
         if (rx == 1) {
           // One pass per row for the usual 3-wide planning kernel: dst[i] += Σ w(di) src[i − di],
           // reading src beyond its span, where it is zero, but never beyond its row.
@@ -140,24 +238,29 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
       }
       clear_removed_row(j);  // e_{n−1} is consumed
     }
-    // The scan: p_n = Σ P (a_n − K e_{n−1}); e_n = K e_{n−1} + P (a_n − K e_{n−1}).
+    // The scans, one searcher after another: p_n = Σ P (a_n − c), c ← c + P (a_n − c), from
+    // c = K e_{n−1}; what is left in c is e_n.
     double p = 0.0;
     const auto& am = a.cell_mass();
-    detection_.for_each_cell_in_window(
-        g, pose.x, pose.y,
-        [&](int j, int i0, int i1) {
-          spread_rows_[j].include(i0, i1);
-          s0 = std::min(s0, j);
-          s1 = std::max(s1, j);
-        },
-        [&](std::size_t c, double pd) {
-          const double d = pd * (am[c] - spread_[c]);
-          p += d;
-          spread_[c] += d;
-        });
-    // Outside the window spread_ is K e_{n−1} unchanged: it becomes e_n.
-    std::swap(removed_, spread_);
-    std::swap(removed_rows_, spread_rows_);
+    for (std::size_t s = 0; s < team.size(); ++s) {
+      Pose& pose = poses[s];
+      pose = advance(pose, controls[s][n], team[s].speed, dt);
+      team[s].detection->for_each_cell_in_window(
+          g, pose.x, pose.y,
+          [&](int j, int i0, int i1) {
+            spread_rows[j].include(i0, i1);
+            s0 = std::min(s0, j);
+            s1 = std::max(s1, j);
+          },
+          [&](std::size_t c, double pd) {
+            const double d = pd * (am[c] - spread[c]);
+            p += d;
+            spread[c] += d;
+          });
+    }
+    // Outside the windows spread is K e_{n−1} unchanged: it becomes e_n.
+    std::swap(removed, spread);
+    std::swap(removed_rows, spread_rows);
     j0 = s0;
     j1 = s1;
     p *= inv_total;
@@ -165,7 +268,7 @@ RolloutOutcome RolloutEngine::evaluate_kernel(std::span<const double> turn_rates
     undetected -= p;
   }
   for (int j = j0; j <= j1; ++j) clear_removed_row(j);
-  out.end_pose = pose;
+  if (!poses.empty()) out.end_pose = poses.front();
   return out;
 }
 

@@ -227,15 +227,20 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
     options_ = resolve_pattern(options_, problem.detection, problem.vehicle.speed, problem.dt);
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
+    start_origin_ = {problem.belief.grid().x_min, problem.belief.grid().y_min};
   }
-  const auto frame =
-      options_.follow_drift ? problem.motion.frame_velocity() : std::array<double, 2>{0.0, 0.0};
+  // The pattern moves as the belief's grid has moved since the first plan (with the mean drift,
+  // when the grid follows it).
+  const std::array<double, 2> moved =
+      options_.follow_drift ? std::array<double, 2>{problem.belief.grid().x_min - start_origin_[0],
+                                                    problem.belief.grid().y_min - start_origin_[1]}
+                            : std::array<double, 2>{0.0, 0.0};
   const double u_max = problem.vehicle.max_turn_rate;
   const double turn_radius = problem.vehicle.speed / u_max;
   const Pose& pose = problem.pose;
   auto target = [&](std::size_t k) {
     const auto& p = waypoints_[k % waypoints_.size()];
-    return Point{p[0] + frame[0] * elapsed_, p[1] + frame[1] * elapsed_};
+    return Point{p[0] + moved[0], p[1] + moved[1]};
   };
   auto heading_error = [&](const Point& t) {
     return std::remainder(std::atan2(t[1] - pose.y, t[0] - pose.x) - pose.heading, 2.0 * std::numbers::pi);
@@ -252,7 +257,6 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
     break;
   }
   const double u = std::clamp(heading_error(target(next_)) / problem.dt, -u_max, u_max);
-  elapsed_ += problem.dt;
   Plan plan;
   plan.turn_rates = {u};
   return plan;

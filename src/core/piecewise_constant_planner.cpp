@@ -18,13 +18,14 @@ struct BudgetExhausted {};
 //! The optimisation problem in normalised coordinates x ∈ [−1, 1]^n, u = x · u_max.
 class PlanObjective {
  public:
-  PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon)
+  PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon,
+                MotionWorkspace& workspace)
       : problem_(problem),
         options_(options),
         horizon_(horizon),
         started_(clock_type::now()),
-        engine_(problem.belief, problem.motion, problem.detection, problem.vehicle, problem.pose, problem.dt,
-                horizon, options.planning_kernel_threshold),
+        engine_(problem.belief, problem.motion, {{&problem.detection, problem.vehicle.speed, problem.pose}},
+                problem.time, problem.dt, horizon, workspace, options.planning_kernel_threshold),
         controls_(horizon) {}
 
   [[nodiscard]] int dimension() const {
@@ -92,9 +93,10 @@ std::vector<double> block_means(const std::vector<double>& u, int steps_per_para
 
 //! Greedy commands over the horizon, flown on a private copy of the belief: a seed that makes the
 //! optimised plan at least as good as greedy whenever greedy is the better local optimum.
-std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon) {
+std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon, MotionWorkspace& workspace) {
   GreedyPlanner greedy;
   Belief belief = problem.belief;
+  Belief predicted;
   Pose pose = problem.pose;
   std::vector<double> u;
   u.reserve(horizon);
@@ -105,10 +107,17 @@ std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon)
     }
     PlanningProblem step{belief, problem.motion, problem.detection, problem.vehicle,
                          pose,   problem.dt,     horizon - i,       {}};
+    step.time = problem.time + i * problem.dt;
+    if (!problem.motion.is_stationary()) {
+      // One prediction, made with the planner's workspace, for greedy's choice and the next step.
+      predicted = belief;
+      workspace.predict(problem.motion, predicted, step.time, problem.dt);
+      step.predicted = &predicted;
+    }
     const double cmd = greedy.plan(step).turn_rates.front();
     u.push_back(cmd);
     pose = advance(pose, cmd, problem.vehicle.speed, problem.dt);
-    if (!problem.motion.is_stationary()) problem.motion.predict(belief, problem.dt);
+    if (!problem.motion.is_stationary()) std::swap(belief, predicted);
     problem.detection.apply_no_detection(belief.grid(), belief.cell_mass(), pose.x, pose.y);
   }
   return u;
@@ -274,8 +283,9 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
                           full_problem.steps_remaining,
                           full_problem.previous_plan};
   problem.stop = full_problem.stop;
+  problem.time = full_problem.time;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
-  PlanObjective f(problem, options_, horizon);
+  PlanObjective f(problem, options_, horizon, motion_workspace_);
   const int n = f.dimension();
   const double u_max = problem.vehicle.max_turn_rate;
   std::mt19937_64 rng(options_.seed + 0x9E3779B97F4A7C15ULL * plans_made_++);
@@ -287,7 +297,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     warm.resize(horizon, warm.back());
     seeds.push_back(block_means(warm, options_.steps_per_parameter, n, u_max));
   }
-  seeds.push_back(block_means(greedy_commands(problem, horizon), options_.steps_per_parameter, n, u_max));
+  seeds.push_back(block_means(greedy_commands(problem, horizon, motion_workspace_), options_.steps_per_parameter, n, u_max));
   seeds.push_back(std::vector<double>(n, 0.0));
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
                                                          : PiecewiseConstantOptions::kUnlimitedEvaluations;

@@ -229,9 +229,9 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
         ", P = " + format_number(result.steps[static_cast<std::size_t>(snapshot.step) - 1].cumulative_pod, 3);
   }
   if (!(peak > 0.0)) subtitle += ", no probability mass on the grid";
-  // A path drawn in a drifting frame needs each pose's time: one scan record per pose after the start.
-  const bool drifting = (result.frame_velocity[0] != 0.0 || result.frame_velocity[1] != 0.0) &&
-                        result.poses.size() <= result.steps.size() + 1;
+  // A path drawn in a drifting frame needs the grid's origin at each pose and at the snapshot.
+  const bool drifting = result.grid_moved() && result.grid_origins.size() == result.poses.size() &&
+                        static_cast<std::size_t>(snapshot.step) < result.grid_origins.size();
   if (drifting) subtitle += ", path drawn relative to the drifting grid";
 
   Canvas canvas(800, 700);
@@ -255,10 +255,10 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
       std::vector<Pose> relative(
           result.poses.begin(),
           result.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, result.poses.size())));
+      const auto& now = result.grid_origins[last];
       for (std::size_t k = 0; k < relative.size(); ++k) {
-        const double t = k == 0 ? 0.0 : result.steps[k - 1].time;
-        relative[k].x += result.frame_velocity[0] * (snapshot.time - t);
-        relative[k].y += result.frame_velocity[1] * (snapshot.time - t);
+        relative[k].x += now[0] - result.grid_origins[k][0];
+        relative[k].y += now[1] - result.grid_origins[k][1];
       }
       draw_path(cr, ax, relative, last);
     } else {

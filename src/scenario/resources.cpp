@@ -146,7 +146,8 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   double filter_seconds = window * kWindowSecondsPerCell;
   if (moving) {
     const auto motion = make_motion(s);
-    if (const DisplacementKernel* kernel = motion->step_kernel(s.dt, g.cell_size)) {
+    const Transition step = motion->transition(g, 0.0, s.dt);
+    if (const DisplacementKernel* kernel = step.uniform_kernel()) {
       const double weights = static_cast<double>(kernel->weights().size());
       const double padded = (g.nx + 2.0 * kernel->radius_x()) * (g.ny + 2.0 * kernel->radius_y());
       filter_seconds += e.cells * kFilterSecondsPerCell;

@@ -27,12 +27,15 @@ class SearchFilter {
   SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
                std::shared_ptr<const DetectionTable> detection);
 
-  //! Prediction stage over dt [s], Eq. (1). Takes over the prediction() made for this dt, if any.
+  //! Prediction stage over dt [s], from time() to time() + dt, Eq. (1). Takes over the
+  //! prediction() made for this dt, if any.
   void predict(double dt);
   //! The current belief predicted dt [s] ahead, without replacing it: made once and kept until
   //! the belief changes, so a planner can score candidates on it and predict() then reuses it.
   //! For a stationary target it is the belief itself.
   [[nodiscard]] const Belief& prediction(double dt);
+  //! The motion's transition of the next step of dt from time(), as predict() applies it.
+  [[nodiscard]] const Transition& transition(double dt);
   //! Update with a scan from (x, y) that detected nothing, Eq. (2)–(5), and the bookkeeping of
   //! Eq. (6)–(9). `time` is recorded as given [s].
   StepRecord observe_no_detection(double x, double y, double time);
@@ -45,6 +48,7 @@ class SearchFilter {
   [[nodiscard]] const MotionModel& motion() const { return *motion_; }
   [[nodiscard]] const DetectionTable& detection() const { return *detection_; }
   [[nodiscard]] int step() const { return step_; }
+  [[nodiscard]] double time() const { return time_; }  //!< time of the belief [s], from the start
   [[nodiscard]] double log_no_detection() const { return log_q_; }  //!< log Q_k
   [[nodiscard]] double cumulative_pod() const;                      //!< P_k
 
@@ -55,6 +59,8 @@ class SearchFilter {
   double predicted_dt_ = 0.0;
   std::shared_ptr<const MotionModel> motion_;
   std::shared_ptr<const DetectionTable> detection_;
+  MotionWorkspace workspace_;
+  double time_ = 0.0;
   int step_ = 0;
   double log_q_ = 0.0;
 };

@@ -67,8 +67,13 @@ struct MissionResult {
   double filter_seconds = 0.0;
   double wall_seconds = 0.0;
   bool interrupted = false;  //!< stopped on request before the planned duration
-  //! Velocity of the belief's frame [m/s]: the mean drift when the grid follows it, else zero.
-  std::array<double, 2> frame_velocity{0.0, 0.0};
+  //! K + 1 origins {x_min, y_min} of the belief's grid, the start first [m]: the grid moves when
+  //! it follows the target's mean drift.
+  std::vector<std::array<double, 2>> grid_origins;
+  //! Whether the grid moved during the mission.
+  [[nodiscard]] bool grid_moved() const {
+    return !grid_origins.empty() && grid_origins.back() != grid_origins.front();
+  }
   [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
   //! Whether P by `time` [s] is known: every scan up to `time` was flown (an interrupted mission
   //! stops short; its next scan, one period after its last, would have come after `time`).

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,78 +25,79 @@ enum class Objective {
 
 [[nodiscard]] std::string to_string(Objective objective);
 
+//! One searcher as a rollout flies it: the likelihood its scans are scored with, its speed and
+//! its pose when the rollout starts.
+struct RolloutSearcher {
+  const DetectionTable* detection = nullptr;
+  double speed = 0.0;  //!< [m/s]
+  Pose start;
+};
+
 //! What a candidate control sequence would achieve from the current belief (scaled so that the
 //! current undetected probability Q_k is 1: multiply by Q_k for absolute values).
 struct RolloutOutcome {
   double detection_probability = 0.0;     //!< Σ_i p_i over the horizon
   double expected_undetected_time = 0.0;  //!< Σ_{i<N} Q_i dt: E[min(T, N dt)] [s]
-  Pose end_pose;
+  Pose end_pose;                          //!< of the first searcher
 };
 
-//! Scratch memory reused by rollouts so that the hot loop does not allocate.
+//! Scratch memory reused by rollouts so that the hot loop does not allocate, and the motion's
+//! workspace (its transition kept while it stays the same).
 struct RolloutWorkspace {
   Belief scratch;
+  MotionWorkspace motion;
 };
 
 //! Rolls out candidate plans from one belief: prepared once per plan, then evaluated for each
-//! candidate. Three ways, all exact:
-//! - a stationary target: a copy of the belief with the no-detection updates along the path;
-//! - a target predicted by a kernel (MotionModel::step_kernel): the predictions a_n = K^n b of the
-//!   current belief, shared by every candidate, are computed once; a candidate only carries the
-//!   mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n, which lives in a band around
-//!   its path (tracked as one span of columns per row), and detects p_n = Σ P_n (a_n − K e_{n−1}) in the
-//!   sensor window;
+//! candidate, with one sequence of turn rates per searcher. The searchers' scans of one step are
+//! independent given the target, so they apply one after another (the product of their
+//! no-detection likelihoods). Three ways, all exact:
+//! - a stationary target: a copy of the belief with the no-detection updates along the paths;
+//! - a target whose every transition is one uniform kernel (Transition::uniform_kernel): the
+//!   predictions a_n = K^n b of the current belief, shared by every candidate, are computed once; a
+//!   candidate only carries the mass its own scans removed, e_n = (1 − P_n) K e_{n−1} + P_n a_n,
+//!   which lives in a band around its paths (tracked as one span of columns per row), and detects
+//!   p_n = Σ P_n (a_n − K e_{n−1}) in the sensor windows;
 //! - any other motion model: a copy predicted and updated at every step.
 class RolloutEngine {
  public:
   //! Most cells the shared predictions a_1 … a_N may hold together, horizon × grid cells (2 GB):
   //! the memory of a plan grows with its horizon, and a horizon is an untrusted count.
   static constexpr std::int64_t kMaxPredictedCells = std::int64_t{1} << 28;
-  //! `kernel_threshold` > 0 lets the removed mass spread with a truncated copy of the step kernel
-  //! (DisplacementKernel::truncated): cheaper, no longer exact. 0 keeps the rollouts exact.
-  //! Throws std::invalid_argument naming the planner when the shared predictions would exceed
-  //! kMaxPredictedCells.
+  //! `team` in the order its scans apply; `time` of `belief` [s]; `workspace` the caller's, kept
+  //! for the engine's lifetime. `kernel_threshold` > 0 lets the removed mass spread with a truncated
+  //! copy of the step kernel (DisplacementKernel::truncated): cheaper, no longer exact. 0 keeps the
+  //! rollouts exact. Throws std::invalid_argument naming the planner when the shared predictions
+  //! would exceed kMaxPredictedCells.
+  RolloutEngine(const Belief& belief, const MotionModel& motion, std::vector<RolloutSearcher> team, double time,
+                double dt, int horizon, MotionWorkspace& workspace, double kernel_threshold = 0.0);
+  //! A team of one at time 0, with a workspace of its own.
   RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                 const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
                 double kernel_threshold = 0.0);
-  //! The outcome of flying `turn_rates` (at most `horizon` of them).
+  ~RolloutEngine();
+  RolloutEngine(RolloutEngine&&) noexcept;
+  RolloutEngine& operator=(RolloutEngine&&) noexcept;
+
+  //! The outcome of flying `controls`, one sequence per searcher, all of one length (at most
+  //! `horizon` steps are flown). Throws std::invalid_argument for another count or mixed lengths.
+  [[nodiscard]] RolloutOutcome evaluate(std::span<const std::span<const double>> controls);
+  //! The outcome of flying `turn_rates` with a team of one.
   [[nodiscard]] RolloutOutcome evaluate(std::span<const double> turn_rates);
-  [[nodiscard]] int horizon() const { return horizon_; }
+  [[nodiscard]] int horizon() const;
 
  private:
-  //! The columns i0 … i1 of one row; empty when i1 < i0.
-  struct RowSpan {
-    int i0 = 0, i1 = -1;
-    [[nodiscard]] bool empty() const { return i1 < i0; }
-    void include(int a, int b) {
-      if (empty()) {
-        i0 = a;
-        i1 = b;
-      } else {
-        i0 = std::min(i0, a);
-        i1 = std::max(i1, b);
-      }
-    }
-  };
-  RolloutOutcome evaluate_kernel(std::span<const double> turn_rates);
-
-  const Belief& belief_;
-  const MotionModel& motion_;
-  const DetectionTable& detection_;
-  const VehicleParameters& vehicle_;
-  Pose start_;
-  double dt_;
-  int horizon_;
-  double total_;
-  const DisplacementKernel* kernel_ = nullptr;
-  DisplacementKernel planning_kernel_;
-  std::vector<Belief> predicted_;         // a_1 … a_N, each on its (moving) frame
-  std::vector<double> removed_, spread_;  // e_{n−1} and K e_{n−1}, zero outside their row spans
-  std::vector<RowSpan> removed_rows_, spread_rows_;
-  RolloutWorkspace workspace_;
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
-//! Flies `turn_rates` (one per step of dt) from `start`: RolloutEngine for a single candidate.
+//! Flies `controls` (one sequence per searcher, one turn rate per step of dt) from the belief at
+//! `time`: RolloutEngine for a single candidate.
+[[nodiscard]] RolloutOutcome rollout(const Belief& belief, const MotionModel& motion,
+                                     std::span<const RolloutSearcher> team,
+                                     std::span<const std::span<const double>> controls, double time, double dt,
+                                     RolloutWorkspace& workspace);
+//! A team of one from time 0.
 [[nodiscard]] RolloutOutcome rollout(const Belief& belief, const MotionModel& motion,
                                      const DetectionTable& detection, const VehicleParameters& vehicle,
                                      const Pose& start, std::span<const double> turn_rates, double dt,

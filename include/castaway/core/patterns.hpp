@@ -90,7 +90,7 @@ class PatternPlanner final : public Planner {
   PatternOptions options_;
   std::vector<std::array<double, 2>> waypoints_;
   std::size_t next_ = 0;
-  double elapsed_ = 0.0;
+  std::array<double, 2> start_origin_{0.0, 0.0};  // the belief grid's origin at the first plan [m]
   bool spacing_resolved_ = false;
 };
 

@@ -56,9 +56,10 @@ struct PlanningProblem {
   std::vector<double> previous_plan;
   //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
   const std::atomic<bool>* stop = nullptr;
-  //! `belief` predicted dt ahead (motion.predict(belief, dt)), when the caller already has it:
+  //! `belief` predicted dt ahead (the motion's transition from `time`), when the caller already has it:
   //! planners then score on it instead of predicting again. May be null.
   const Belief* predicted = nullptr;
+  double time = 0.0;  //!< of `belief`, from the start of the mission [s]
   [[nodiscard]] bool stop_requested() const {
     return stop != nullptr && stop->load(std::memory_order_relaxed);
   }
@@ -185,6 +186,7 @@ class PiecewiseConstantPlanner final : public Planner {
 
  private:
   PiecewiseConstantOptions options_;
+  MotionWorkspace motion_workspace_;
   std::unique_ptr<DetectionTable> planning_table_;
   const DetectionTable* planning_table_source_ = nullptr;
   std::uint64_t plans_made_ = 0;

@@ -1,0 +1,46 @@
+#pragma once
+//! Convolution of a belief with a displacement kernel: the uniform fast path of a transition.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "castaway/core/belief.hpp"
+#include "castaway/core/kernel.hpp"
+
+namespace castaway {
+
+enum class ConvolutionMethod {
+  automatic,  //!< separable if the kernel factors, direct for small kernels, FFT otherwise
+  direct,     //!< the plain sum over kernel offsets
+  separable,  //!< two one-dimensional passes (the kernel must factor)
+  fft,        //!< real-to-complex FFT (FFTW), plans reused per size
+};
+
+[[nodiscard]] std::string to_string(ConvolutionMethod method);
+
+//! Convolves beliefs with kernels. Mass carried off the grid joins the belief's outside mass: it
+//! is still probability, only no longer detectable. Holds FFTW plans and work buffers, reused while
+//! the sizes stay the same; one Convolver is for one thread at a time.
+class Convolver {
+ public:
+  Convolver();
+  ~Convolver();
+  Convolver(const Convolver&) = delete;
+  Convolver& operator=(const Convolver&) = delete;
+
+  //! Kernels with at most this many cells go to the direct sum under `automatic` (measured
+  //! crossover with the FFT: about 45 cells on 256², 75 on 1024² grids; docs/performance.md).
+  static constexpr int kDirectLimit = 64;
+
+  void apply(Belief& belief, const DisplacementKernel& kernel,
+             ConvolutionMethod method = ConvolutionMethod::automatic);
+  [[nodiscard]] static ConvolutionMethod choose(const DisplacementKernel& kernel);
+
+ private:
+  struct Fft;
+  std::unique_ptr<Fft> fft_;
+  std::vector<double> scratch_;
+};
+
+}  // namespace castaway
