@@ -25,13 +25,19 @@ const PaperSetup& paper() {
   return setup;
 }
 
+SearchProblem with_options(const SearchProblem& problem, const MissionOptions& options) {
+  SearchProblem copy = problem;
+  copy.options = options;
+  return copy;
+}
+
 }  // namespace
 
 static void BM_DetectedMassOneScan(benchmark::State& state) {
   const auto& p = paper().prepared;
   double x = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(p.detection->detected_mass(p.prior.grid(), p.prior.cell_mass(), x, 100.0));
+    benchmark::DoNotOptimize(p.detection().detected_mass(p.prior().grid(), p.prior().cell_mass(), x, 100.0));
     x = x > 500.0 ? 0.0 : x + 7.0;
   }
 }
@@ -40,14 +46,8 @@ BENCHMARK(BM_DetectedMassOneScan);
 static void BM_GreedyStep(benchmark::State& state) {
   const auto& s = paper();
   GreedyPlanner greedy;
-  const PlanningProblem problem{s.prepared.prior,
-                                *s.prepared.motion,
-                                *s.prepared.detection,
-                                s.scenario.vehicle,
-                                s.scenario.start,
-                                s.scenario.dt,
-                                300,
-                                {}};
+  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(), s.scenario.vehicle,
+                                    s.scenario.start, s.scenario.dt, 300);
   int evaluations = 0;
   for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
   state.counters["evaluations"] = evaluations;
@@ -61,8 +61,7 @@ static void BM_GreedyMission300s(benchmark::State& state) {
     GreedyPlanner greedy;
     MissionOptions o;
     o.duration = 300.0;
-    const auto r = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection, s.scenario.vehicle,
-                               s.scenario.start, greedy, o);
+    const auto r = run_mission(with_options(s.prepared.problem, o), greedy);
     pod = r.steps.back().cumulative_pod;
   }
   state.counters["P300"] = pod;
@@ -71,14 +70,8 @@ BENCHMARK(BM_GreedyMission300s)->Unit(benchmark::kMillisecond);
 
 static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   const auto& s = paper();
-  const PlanningProblem problem{s.prepared.prior,
-                                *s.prepared.motion,
-                                *s.prepared.detection,
-                                s.scenario.vehicle,
-                                s.scenario.start,
-                                s.scenario.dt,
-                                120,
-                                {}};
+  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(), s.scenario.vehicle,
+                                    s.scenario.start, s.scenario.dt, 120);
   double utility = 0.0;
   int evaluations = 0;
   for (auto _ : state) {
@@ -98,14 +91,13 @@ static void BM_EvaluationTrialsGreedyStatic(benchmark::State& state) {
   GreedyPlanner greedy;
   MissionOptions o;
   o.duration = 300.0;
-  const auto mission = run_mission(s.prepared.prior, s.prepared.motion, s.prepared.detection,
-                                   s.scenario.vehicle, s.scenario.start, greedy, o);
+  const auto mission = run_mission(with_options(s.prepared.problem, o), greedy);
   TrialOptions t;
   t.trials = static_cast<int>(state.range(0));
   t.threads = 1;
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        evaluate_mission(s.prepared.prior, *s.prepared.motion, *s.prepared.detection, mission, 1.0, t));
+        evaluate_mission(s.prepared.problem, mission, t));
   state.SetItemsProcessed(state.iterations() * state.range(0));  // trials per second
 }
 BENCHMARK(BM_EvaluationTrialsGreedyStatic)
@@ -132,8 +124,8 @@ static void BM_DriftingRollout30s(benchmark::State& state) {
   const Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-drift-receding.yaml");
   const PreparedScenario p = prepare(s);
   const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
-  const DetectionTable table = p.detection->truncated(o.planning_threshold);
-  RolloutEngine engine(p.prior, *p.motion, table, s.vehicle, s.start, s.dt, 30, o.planning_kernel_threshold);
+  const DetectionTable table = p.detection().truncated(o.planning_threshold);
+  RolloutEngine engine(p.prior(), p.motion(), table, s.vehicle, s.start, s.dt, 30, o.planning_kernel_threshold);
   std::vector<double> u(30);
   for (int i = 0; i < 30; ++i) u[i] = (i < 10 ? 0.0 : i < 20 ? 0.3 : -0.2);
   double j = 0.0;

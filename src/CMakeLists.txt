@@ -15,6 +15,7 @@ add_library(castaway_core
   core/convolution.cpp
   core/kernel.cpp
   core/motion.cpp
+  core/searcher.cpp
   core/predict.cpp
   core/mission.cpp
   core/evaluation.cpp

@@ -19,33 +19,29 @@
 namespace castaway {
 namespace {
 
-struct Search {
-  Belief prior;
-  std::shared_ptr<const MotionModel> motion;
-  std::shared_ptr<const DetectionTable> detection;
-};
-
 //! The paper's static case (Sect. 4.4), in code: 4 km × 4 km of 25 m cells, a Gaussian of
-//! σ = 500 m at the origin, the paper's radar.
-Search paper_search(std::shared_ptr<const MotionModel> motion) {
+//! σ = 500 m at the origin, the paper's radar on the paper's aircraft, 300 s of one-second scans.
+SearchProblem paper_search(std::shared_ptr<const MotionModel> motion) {
   const Grid grid;  // the defaults are the paper's grid
   const RadarSensor radar;
-  return {make_prior_belief(grid, GaussianPrior{}), std::move(motion),
-          std::make_shared<const DetectionTable>(radar)};
+  SearchProblem problem;
+  problem.prior = make_prior_belief(grid, GaussianPrior{});
+  problem.motion = std::move(motion);
+  problem.searchers.push_back(make_searcher(VehicleParameters{}, std::make_shared<const DetectionTable>(radar),
+                                            Pose{-900.0, -900.0, 0.0}, "aircraft"));
+  return problem;
 }
 
 TEST(CoreOnly, APaperSearchBuiltInCodeFliesAndAgreesWithItsTrials) {
-  const Search s = paper_search(std::make_shared<StationaryTarget>());
+  const SearchProblem s = paper_search(std::make_shared<StationaryTarget>());
   GreedyPlanner greedy;
-  MissionOptions options;  // 300 s of one-second scans
-  const MissionResult r = run_mission(s.prior, s.motion, s.detection, VehicleParameters{},
-                                      Pose{-900.0, -900.0, 0.0}, greedy, options);
+  const MissionResult r = run_mission(s, greedy);
   ASSERT_EQ(r.steps.size(), 300u);
   // The paper's P_300 = 0.91, in the band its tests accept; castaway's reproduction is 0.925.
   EXPECT_NEAR(r.cumulative_pod_at(300.0), 0.925, 0.005);
   TrialOptions trials;
   trials.trials = 4000;
-  const Evaluation e = evaluate_mission(s.prior, *s.motion, *s.detection, r, options.dt, trials);
+  const Evaluation e = evaluate_mission(s, r, trials);
   const std::size_t k = e.scan_at(300.0);
   EXPECT_GE(e.predicted[k], e.lower[k]);
   EXPECT_LE(e.predicted[k], e.upper[k]);
@@ -54,12 +50,10 @@ TEST(CoreOnly, APaperSearchBuiltInCodeFliesAndAgreesWithItsTrials) {
 TEST(CoreOnly, ADriftingSearchBuiltInCodeFlies) {
   WindDrift drift;  // the paper's Beta(4, 5) on [0, 60] m/s, leeway 1
   drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
-  const Search s = paper_search(std::make_shared<KernelMotion>(drift));
+  SearchProblem s = paper_search(std::make_shared<KernelMotion>(drift));
+  s.options.duration = 60.0;
   GreedyPlanner greedy;
-  MissionOptions options;
-  options.duration = 60.0;
-  const MissionResult r = run_mission(s.prior, s.motion, s.detection, VehicleParameters{},
-                                      Pose{-900.0, -900.0, 0.0}, greedy, options);
+  const MissionResult r = run_mission(s, greedy);
   ASSERT_EQ(r.steps.size(), 60u);
   double previous = 0.0;
   for (const auto& step : r.steps) {
@@ -82,9 +76,7 @@ namespace {
 TEST(CoreOnly, TwoMissionsSharingModelsOnTwoThreadsGiveWhatTheyGiveInTurn) {
   WindDrift drift;
   drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
-  const Search s = paper_search(std::make_shared<KernelMotion>(drift));
-  MissionOptions options;
-  options.duration = 40.0;
+  const SearchProblem s = paper_search(std::make_shared<KernelMotion>(drift));
   PiecewiseConstantOptions receding;
   receding.parameters = 3;
   receding.steps_per_parameter = 10;
@@ -94,8 +86,10 @@ TEST(CoreOnly, TwoMissionsSharingModelsOnTwoThreadsGiveWhatTheyGiveInTurn) {
     GreedyPlanner greedy;
     PiecewiseConstantPlanner piecewise(receding);
     Planner& planner = which == 0 ? static_cast<Planner&>(greedy) : static_cast<Planner&>(piecewise);
-    const Pose start = which == 0 ? Pose{-900.0, -900.0, 0.0} : Pose{900.0, -900.0, 2.0};
-    return run_mission(s.prior, s.motion, s.detection, VehicleParameters{}, start, planner, options);
+    SearchProblem problem = s;  // shares the motion model and the detection table
+    problem.options.duration = 40.0;
+    if (which == 1) problem.searchers.front().start = Pose{900.0, -900.0, 2.0};
+    return run_mission(problem, planner);
   };
   const MissionResult first = fly(0), second = fly(1);
   MissionResult together[2];
@@ -108,7 +102,7 @@ TEST(CoreOnly, TwoMissionsSharingModelsOnTwoThreadsGiveWhatTheyGiveInTurn) {
     ASSERT_EQ(together[k].steps.size(), alone.steps.size());
     for (std::size_t i = 0; i < alone.steps.size(); ++i) {
       EXPECT_EQ(together[k].steps[i].cumulative_pod, alone.steps[i].cumulative_pod) << k << ", scan " << i;
-      EXPECT_EQ(together[k].poses[i + 1].x, alone.poses[i + 1].x) << k << ", scan " << i;
+      EXPECT_EQ(together[k].track().poses[i + 1].x, alone.track().poses[i + 1].x) << k << ", scan " << i;
     }
   }
 }

@@ -21,19 +21,15 @@ struct Flown {
 Flown fly(const std::string& example) {
   Flown f{load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + example), {}, {}};
   f.prepared = prepare(f.scenario);
-  MissionOptions o;
-  o.duration = f.scenario.duration;
-  o.dt = f.scenario.dt;
-  f.mission = run_mission(f.prepared.prior, f.prepared.motion, f.prepared.detection, f.scenario.vehicle,
-                          f.scenario.start, *f.prepared.planner, o);
+  f.prepared.problem.options.snapshot_times.clear();  // the trials draw no beliefs
+  f.mission = run_mission(f.prepared.problem, *f.prepared.planner);
   return f;
 }
 
 void expect_filter_tells_the_truth(const Flown& f) {
   TrialOptions t;
   t.trials = 10000;
-  const Evaluation e = evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection,
-                                        f.mission, f.scenario.dt, t);
+  const Evaluation e = evaluate_mission(f.prepared.problem, f.mission, t);
   ASSERT_EQ(e.time.size(), f.mission.steps.size());
   // 300 correlated comparisons: 4.5 binomial standard errors leaves a false alarm below 1e-3.
   EXPECT_LT(e.largest_z(), 4.5);
@@ -62,14 +58,14 @@ TEST(Evaluation, ResultsDoNotDependOnTheThreadCount) {
   one.threads = 1;
   four.threads = 4;
   const auto a =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, one);
+      evaluate_mission(f.prepared.problem, f.mission, one);
   const auto b =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, four);
+      evaluate_mission(f.prepared.problem, f.mission, four);
   EXPECT_EQ(a.detection_time, b.detection_time);
   TrialOptions other = one;
   other.seed = 2;
   const auto c =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, other);
+      evaluate_mission(f.prepared.problem, f.mission, other);
   EXPECT_NE(a.detection_time, c.detection_time);
 }
 
@@ -78,10 +74,11 @@ TEST(Evaluation, DetectsAFilterThatIsWrong) {
   const Flown f = fly("paper-static-greedy.yaml");
   RadarParameters weaker;
   weaker.p_std = 0.6;
-  const DetectionTable truth(RadarSensor{weaker});
+  SearchProblem truth = f.prepared.problem;
+  truth.searchers.front().detection = std::make_shared<const DetectionTable>(RadarSensor{weaker});
   TrialOptions t;
   t.trials = 10000;
-  const Evaluation e = evaluate_mission(f.prepared.prior, *f.prepared.motion, truth, f.mission, 1.0, t);
+  const Evaluation e = evaluate_mission(truth, f.mission, t);
   EXPECT_GT(e.largest_z(), 6.0);  // well past the 4.5 that the agreement tests allow
 }
 
@@ -91,10 +88,8 @@ TEST(Evaluation, PiecewiseConstantBeatsGreedyAt120sBeyondTheBands) {
   const Flown optimised = fly("paper-static-120s-piecewise.yaml");
   TrialOptions t;
   t.trials = 10000;
-  const auto g = evaluate_mission(greedy.prepared.prior, *greedy.prepared.motion, *greedy.prepared.detection,
-                                  greedy.mission, 1.0, t);
-  const auto o = evaluate_mission(optimised.prepared.prior, *optimised.prepared.motion,
-                                  *optimised.prepared.detection, optimised.mission, 1.0, t);
+  const auto g = evaluate_mission(greedy.prepared.problem, greedy.mission, t);
+  const auto o = evaluate_mission(optimised.prepared.problem, optimised.mission, t);
   EXPECT_GT(o.lower.back(), g.upper.back());
 }
 
@@ -128,15 +123,15 @@ TEST(Evaluation, ThreadAndTrialCountsAreBounded) {
   one.threads = 1;
   many.threads = TrialOptions::kMaxThreads;
   const auto a =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, one);
+      evaluate_mission(f.prepared.problem, f.mission, one);
   const auto b =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, many);
+      evaluate_mission(f.prepared.problem, f.mission, many);
   EXPECT_EQ(a.detection_time, b.detection_time);
   TrialOptions share = many;
   share.partition_count = std::numeric_limits<int>::max();
   share.partition_index = 3;
   const auto c =
-      evaluate_mission(f.prepared.prior, *f.prepared.motion, *f.prepared.detection, f.mission, 1.0, share);
+      evaluate_mission(f.prepared.problem, f.mission, share);
   ASSERT_EQ(c.detection_time.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k)
     EXPECT_EQ(c.detection_time[k], k == 3 ? a.detection_time[k] : Evaluation::kTrialNotRun) << k;

@@ -233,7 +233,7 @@ TEST_P(Extremes, AreRefusedNamingFileAndKeyOrFlyToValidResults) {
         ASSERT_TRUE(std::isfinite(step.log_no_detection) || step.log_no_detection == -INFINITY);
         previous = step.cumulative_pod;
       }
-      for (const auto& pose : r.poses)
+      for (const auto& pose : r.track().poses)
         ASSERT_TRUE(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.heading));
       ASSERT_TRUE(std::isfinite(r.mttd.within_search));
       ++flown;

@@ -93,9 +93,10 @@ Belief blob_belief() {
 MissionResult straight_leg_mission(int scans, double hazard_scale) {
   MissionResult result;
   double q_product = 1.0;
-  result.poses.push_back({-600.0, -500.0, 0.2});
+  result.tracks.resize(1);
+  result.tracks[0].poses.push_back({-600.0, -500.0, 0.2});
   for (int k = 1; k <= scans; ++k) {
-    result.poses.push_back({-600.0 + 15.0 * k, -500.0 + 3.0 * k, 0.2});
+    result.tracks[0].poses.push_back({-600.0 + 15.0 * k, -500.0 + 3.0 * k, 0.2});
     StepRecord r;
     r.step = k;
     r.time = k;
@@ -201,7 +202,7 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   const fs::path fixed_png = fresh_dir("fixed_frame") / "belief.png";
   save(fixed_png, belief_figure(BeliefSnapshot{60.0, 60, zero}, result, "fixed"));
   result.grid_origins.clear();
-  for (std::size_t k = 0; k < result.poses.size(); ++k) {
+  for (std::size_t k = 0; k < result.track().poses.size(); ++k) {
     const double t = k == 0 ? 0.0 : result.steps[k - 1].time;
     result.grid_origins.push_back({kGrid.x_min + 5.0 * t, kGrid.y_min});
   }
@@ -210,7 +211,7 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   const Image fixed(fixed_png), drifting(drifting_png);
   ASSERT_TRUE(fixed.ok() && drifting.ok());
   const PixelBox box = find_heat_map(drifting);
-  const Pose& at30 = result.poses[30];  // (-150, -410)
+  const Pose& at30 = result.track().poses[30];  // (-150, -410)
   const auto [px, py] = world_pixel(box, at30.x, at30.y);
   const auto [qx, qy] = world_pixel(box, at30.x + 150.0, at30.y);
   const Rgb white{255, 255, 255};
@@ -218,7 +219,7 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   EXPECT_TRUE(near(drifting.pixel(qx, qy), white, 40)) << "drifting frame: path 150 m downwind";
   EXPECT_TRUE(near(drifting.pixel(px, py), kColormapBottom)) << "drifting frame: nothing at the pose";
   // The vehicle itself is where it is now: the last pose does not move.
-  const auto [vx, vy] = world_pixel(box, result.poses.back().x, result.poses.back().y);
+  const auto [vx, vy] = world_pixel(box, result.track().poses.back().x, result.track().poses.back().y);
   EXPECT_TRUE(near(drifting.pixel(vx, vy), white, 40));
 }
 

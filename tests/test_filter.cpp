@@ -158,11 +158,12 @@ TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
     const Belief& predicted = ahead.prediction(1.0);
     EXPECT_EQ(&ahead.prediction(1.0), &predicted);  // made once
     EXPECT_NE(predicted.grid().x_min, ahead.belief().grid().x_min);  // the frame moved; the posterior did not
-    PlanningProblem p1{ahead.belief(), *motion, ahead.detection(), vehicle, pose, 1.0, 100, {}};
+    const SearcherState s1{ahead.detection(), vehicle, pose, {}}, s2{in_place.detection(), vehicle, pose, {}};
+    PlanningProblem p1{ahead.belief(), *motion, std::span(&s1, 1), 1.0, 100};
     p1.predicted = &predicted;
-    PlanningProblem p2{in_place.belief(), *motion, in_place.detection(), vehicle, pose, 1.0, 100, {}};
-    const double u = with_prediction.plan(p1).turn_rates.front();
-    ASSERT_EQ(u, without.plan(p2).turn_rates.front()) << "step " << k;
+    PlanningProblem p2{in_place.belief(), *motion, std::span(&s2, 1), 1.0, 100};
+    const double u = with_prediction.plan(p1).controls.front().front();
+    ASSERT_EQ(u, without.plan(p2).controls.front().front()) << "step " << k;
     pose = advance(pose, u, vehicle.speed, 1.0);
     ahead.predict(1.0);
     in_place.predict(1.0);

@@ -25,8 +25,8 @@ TEST(Paper, StaticTargetGreedy300s) {
   // The myopic search spirals out (the "scattering effect"): late in the mission the vehicle is
   // farther from the prior mode than it was on its first pass over it.
   double closest = 1e9;
-  for (int k = 0; k <= 60; ++k) closest = std::min(closest, std::hypot(r.poses[k].x, r.poses[k].y));
-  EXPECT_GT(std::hypot(r.poses[300].x, r.poses[300].y), 3.0 * closest);
+  for (int k = 0; k <= 60; ++k) closest = std::min(closest, std::hypot(r.track().poses[k].x, r.track().poses[k].y));
+  EXPECT_GT(std::hypot(r.track().poses[300].x, r.track().poses[300].y), 3.0 * closest);
 }
 
 TEST(Paper, StaticTarget120sPiecewiseConstantBeatsGreedy) {
@@ -39,10 +39,10 @@ TEST(Paper, StaticTarget120sPiecewiseConstantBeatsGreedy) {
   // Paper: greedy 0.59, 12 × 10 s piecewise-constant 0.77 (+29 %).
   EXPECT_GE(pwc.cumulative_pod_at(120), 0.77);
   EXPECT_GT(pwc.cumulative_pod_at(120), 1.2 * greedy.cumulative_pod_at(120));
-  for (std::size_t k = 1; k < pwc.turn_rates.size(); ++k)
+  for (std::size_t k = 1; k < pwc.track().turn_rates.size(); ++k)
     if (k % 10 != 0) {
-      ASSERT_EQ(pwc.turn_rates[k], pwc.turn_rates[k - 1]);
+      ASSERT_EQ(pwc.track().turn_rates[k], pwc.track().turn_rates[k - 1]);
     }
   // The optimised plan keeps circling the mode instead of scattering: it ends within 1 km of it.
-  EXPECT_LT(std::hypot(pwc.poses.back().x, pwc.poses.back().y), 1000.0);
+  EXPECT_LT(std::hypot(pwc.track().poses.back().x, pwc.track().poses.back().y), 1000.0);
 }

@@ -84,10 +84,10 @@ TEST(Patterns, GreedyBeatsThePatternsOnThePaperScenario) {
   TrialOptions t;
   t.trials = 10000;
   auto empirical_pod = [&](Planner& planner) {
-    const auto r =
-        run_mission(prior, motion, table, VehicleParameters{}, Pose{-900.0, -900.0, 0.0}, planner, mo);
-    for (double u : r.turn_rates) EXPECT_LE(std::abs(u), VehicleParameters{}.max_turn_rate + 1e-12);
-    const auto e = evaluate_mission(prior, *motion, *table, r, 1.0, t);
+    const SearchProblem problem{prior, motion, {make_searcher(VehicleParameters{}, table, Pose{-900.0, -900.0, 0.0})}, mo};
+    const auto r = run_mission(problem, planner);
+    for (double u : r.track().turn_rates) EXPECT_LE(std::abs(u), VehicleParameters{}.max_turn_rate + 1e-12);
+    const auto e = evaluate_mission(problem, r, t);
     return std::array<double, 3>{e.empirical.back(), e.lower.back(), e.upper.back()};
   };
   GreedyPlanner greedy;
@@ -156,7 +156,7 @@ TEST(Patterns, ResolveGivesTheSpacingThePlannerFliesAndRefusesABlindSensor) {
   const StationaryTarget motion;
   const VehicleParameters vehicle;
   PatternPlanner planner(o);
-  (void)planner.plan(PlanningProblem{prior, motion, radar, vehicle, Pose{}, 1.0, 10, {}});
+  (void)planner.plan(SoloPlanningProblem(prior, motion, radar, vehicle, Pose{}, 1.0, 10));
   EXPECT_EQ(planner.waypoints(), pattern_waypoints(resolved));
   // A given spacing is kept as given.
   o.track_spacing = 300.0;
@@ -175,7 +175,7 @@ TEST(Patterns, ResolveGivesTheSpacingThePlannerFliesAndRefusesABlindSensor) {
   }
   PatternPlanner blind_planner(o);
   EXPECT_THROW(
-      (void)blind_planner.plan(PlanningProblem{prior, motion, nothing, vehicle, Pose{}, 1.0, 10, {}}),
+      (void)blind_planner.plan(SoloPlanningProblem(prior, motion, nothing, vehicle, Pose{}, 1.0, 10)),
       std::invalid_argument);
 }
 
@@ -204,7 +204,7 @@ TEST(RandomWalk, AHugeHoldPlansOnlyTheStepsLeft) {
   const StationaryTarget motion;
   const DetectionTable radar(RadarSensor{});
   const VehicleParameters vehicle;
-  const Plan plan = walk.plan(PlanningProblem{prior, motion, radar, vehicle, Pose{}, 1.0, 7, {}});
-  ASSERT_EQ(plan.turn_rates.size(), 7u);
-  for (double u : plan.turn_rates) EXPECT_EQ(u, plan.turn_rates.front());
+  const Plan plan = walk.plan(SoloPlanningProblem(prior, motion, radar, vehicle, Pose{}, 1.0, 7));
+  ASSERT_EQ(plan.controls[0].size(), 7u);
+  for (double u : plan.controls[0]) EXPECT_EQ(u, plan.controls[0].front());
 }

@@ -20,8 +20,8 @@ struct Paper {
   std::shared_ptr<const DetectionTable> table = std::make_shared<DetectionTable>(RadarSensor{});
   VehicleParameters vehicle;
   Pose start{-900.0, -900.0, 0.0};
-  PlanningProblem problem(int steps, std::vector<double> previous = {}) const {
-    return PlanningProblem{prior, *motion, *table, vehicle, start, 1.0, steps, std::move(previous)};
+  SoloPlanningProblem problem(int steps, std::vector<double> previous = {}) const {
+    return SoloPlanningProblem(prior, *motion, *table, vehicle, start, 1.0, steps, std::move(previous));
   }
 };
 
@@ -40,10 +40,10 @@ TEST(GreedyPlanner, FindsTheBestTurnRateOfADenseScan) {
        {Pose{-900, -900, 0.0}, Pose{-300, 200, 2.0}, Pose{100, -50, -1.0}, Pose{600, 600, 3.0}}) {
     GreedyPlanner greedy;
     auto problem = p.problem(10);
-    problem.pose = from;
+    problem.state.pose = from;
     const Plan plan = greedy.plan(problem);
-    ASSERT_EQ(plan.turn_rates.size(), 1u);
-    const double u = plan.turn_rates[0];
+    ASSERT_EQ(plan.controls[0].size(), 1u);
+    const double u = plan.controls[0][0];
     EXPECT_LE(std::abs(u), p.vehicle.max_turn_rate);
     double dense_best = 0.0;
     for (int k = 0; k <= 2000; ++k)
@@ -64,7 +64,7 @@ TEST(GreedyPlanner, RespectsItsEvaluationBudget) {
   const Plan plan = greedy.plan(p.problem(10));
   EXPECT_LE(plan.evaluations, 5);
   EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
-  EXPECT_EQ(plan.turn_rates.size(), 1u);
+  EXPECT_EQ(plan.controls[0].size(), 1u);
 }
 
 TEST(PiecewiseConstantPlanner, PlanIsPiecewiseConstantWithinLimitsAndReproducible) {
@@ -75,19 +75,19 @@ TEST(PiecewiseConstantPlanner, PlanIsPiecewiseConstantWithinLimitsAndReproducibl
   o.budget.max_evaluations = 600;
   PiecewiseConstantPlanner a(o), b(o);
   const Plan pa = a.plan(p.problem(300)), pb = b.plan(p.problem(300));
-  ASSERT_EQ(pa.turn_rates.size(), 40u);
-  EXPECT_EQ(pa.turn_rates, pb.turn_rates);  // same seed, same plan
+  ASSERT_EQ(pa.controls[0].size(), 40u);
+  EXPECT_EQ(pa.controls[0], pb.controls[0]);  // same seed, same plan
   EXPECT_LE(pa.evaluations, 600);
-  for (std::size_t k = 0; k < pa.turn_rates.size(); ++k) {
-    EXPECT_LE(std::abs(pa.turn_rates[k]), p.vehicle.max_turn_rate);
+  for (std::size_t k = 0; k < pa.controls[0].size(); ++k) {
+    EXPECT_LE(std::abs(pa.controls[0][k]), p.vehicle.max_turn_rate);
     if (k % 10 != 0) {
-      EXPECT_EQ(pa.turn_rates[k], pa.turn_rates[k - 1]);
+      EXPECT_EQ(pa.controls[0][k], pa.controls[0][k - 1]);
     }
   }
   // The reported utility is the rollout of the returned plan (with the planner's own window).
   RolloutWorkspace w;
   const DetectionTable planning = p.table->truncated(o.planning_threshold);
-  const auto out = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, pa.turn_rates, 1.0, w);
+  const auto out = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, pa.controls[0], 1.0, w);
   EXPECT_NEAR(out.detection_probability, pa.utility, 1e-12);
 }
 
@@ -108,8 +108,8 @@ TEST(PiecewiseConstantPlanner, IsAtLeastAsGoodAsGreedyAndStraight) {
     Pose pose = p.start;
     GreedyPlanner greedy;
     for (int k = 0; k < 60; ++k) {
-      PlanningProblem step{b, *p.motion, *p.table, p.vehicle, pose, 1.0, 60 - k, {}};
-      greedy_u.push_back(greedy.plan(step).turn_rates[0]);
+      const SoloPlanningProblem step(b, *p.motion, *p.table, p.vehicle, pose, 1.0, 60 - k);
+      greedy_u.push_back(greedy.plan(step).controls[0][0]);
       pose = advance(pose, greedy_u.back(), p.vehicle.speed, 1.0);
       p.table->apply_no_detection(p.grid, b.cell_mass(), pose.x, pose.y);
     }
@@ -134,7 +134,7 @@ TEST(PiecewiseConstantPlanner, MeanTimeObjectiveShortensTheExpectedSearch) {
   const Plan plan = planner.plan(p.problem(60));
   const DetectionTable planning = p.table->truncated(o.planning_threshold);
   RolloutWorkspace w;
-  const auto chosen = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, plan.turn_rates, 1.0, w);
+  const auto chosen = rollout(p.prior, *p.motion, planning, p.vehicle, p.start, plan.controls[0], 1.0, w);
   const auto straight =
       rollout(p.prior, *p.motion, planning, p.vehicle, p.start, std::vector<double>(60, 0.0), 1.0, w);
   EXPECT_NEAR(plan.utility, -chosen.expected_undetected_time, 1e-9);
@@ -154,13 +154,13 @@ TEST(PiecewiseConstantPlanner, RecedingHorizonReplansOnSchedule) {
   PiecewiseConstantPlanner planner(o);
   MissionOptions m;
   m.duration = 60.0;
-  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, planner, m);
+  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, planner);
   EXPECT_EQ(r.plans, 6);
   EXPECT_EQ(r.steps.size(), 60u);
   EXPECT_LE(r.evaluations, 6 * 200);
-  for (std::size_t k = 1; k < r.turn_rates.size(); ++k)
+  for (std::size_t k = 1; k < r.track().turn_rates.size(); ++k)
     if (k % 10 != 0) {
-      EXPECT_EQ(r.turn_rates[k], r.turn_rates[k - 1]) << "command changed mid-block at step " << k;
+      EXPECT_EQ(r.track().turn_rates[k], r.track().turn_rates[k - 1]) << "command changed mid-block at step " << k;
     }
 }
 
@@ -172,7 +172,7 @@ TEST(PiecewiseConstantPlanner, TimeBudgetStopsTheSearch) {
   const Plan plan = planner.plan(p.problem(120));
   EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
   EXPECT_LT(plan.compute_seconds, 1.0);
-  EXPECT_EQ(plan.turn_rates.size(), 120u);
+  EXPECT_EQ(plan.controls[0].size(), 120u);
 }
 
 TEST(PlannerOptions, DefaultsAreValidAndBadValuesNamed) {
@@ -304,10 +304,10 @@ TEST(Mission, StopsBeforeTheNextScanWhenAsked) {
   m.progress = [&](const MissionProgress& progress) {
     if (progress.step == 50) stop = true;
   };
-  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m);
+  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.steps.size(), 50u);
-  EXPECT_EQ(r.poses.size(), 51u);
+  EXPECT_EQ(r.track().poses.size(), 51u);
 }
 
 TEST(PiecewiseConstantPlanner, ReturnsAtOnceWhenAskedToStop) {
@@ -315,9 +315,9 @@ TEST(PiecewiseConstantPlanner, ReturnsAtOnceWhenAskedToStop) {
   std::atomic<bool> stop{true};
   PiecewiseConstantPlanner planner;  // 12 × 10 s, 6000 evaluations: seconds of work
   auto problem = p.problem(120);
-  problem.stop = &stop;
+  problem.problem.stop = &stop;
   const Plan plan = planner.plan(problem);
-  EXPECT_EQ(plan.turn_rates.size(), 120u);
+  EXPECT_EQ(plan.controls[0].size(), 120u);
   EXPECT_EQ(plan.status, PlanStatus::budget_exhausted);
   EXPECT_LT(plan.compute_seconds, 0.5);
   EXPECT_LE(plan.evaluations, 2);
@@ -332,8 +332,8 @@ TEST(GreedyPlanner, RefinementEndsWhenTheBracketCannotShrinkBelowTheTolerance) {
   p.vehicle.max_turn_rate = 1e15;
   GreedyPlanner greedy;
   const Plan plan = greedy.plan(p.problem(10));
-  ASSERT_EQ(plan.turn_rates.size(), 1u);
-  EXPECT_LE(std::abs(plan.turn_rates[0]), 1e15);
+  ASSERT_EQ(plan.controls[0].size(), 1u);
+  EXPECT_LE(std::abs(plan.controls[0][0]), 1e15);
   EXPECT_LE(plan.evaluations, GreedyOptions{}.coarse_samples + 2 + GreedyOptions::kMaxRefinementSteps);
   // The smallest tolerance the options allow is still met by the bracket, well within the count.
   Paper fine;
@@ -358,7 +358,7 @@ TEST(PiecewiseConstantPlanner, AnUnlimitedBudgetStillEndsEveryStage) {
     o.budget = PlanningBudget{0, 0.0};
     PiecewiseConstantPlanner planner(o);
     const Plan plan = planner.plan(p.problem(20));
-    EXPECT_EQ(plan.turn_rates.size(), 20u);
+    EXPECT_EQ(plan.controls[0].size(), 20u);
     EXPECT_GT(plan.evaluations, 100) << to_string(global);
     EXPECT_LE(plan.evaluations, PiecewiseConstantOptions::kUnlimitedEvaluations + 100) << to_string(global);
   }
@@ -465,9 +465,9 @@ TEST(Mission, TheScanCountIsCheckedBeforeItIsConverted) {
   GreedyPlanner greedy;
   m.snapshot_times.clear();
   m.duration = 10.0;
-  const auto r = run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m);
+  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
   EXPECT_EQ(r.steps.size(), 10u);
   m.duration = 4294967306.0;
-  EXPECT_THROW((void)run_mission(p.prior, p.motion, p.table, p.vehicle, p.start, greedy, m),
+  EXPECT_THROW((void)run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy),
                std::invalid_argument);
 }

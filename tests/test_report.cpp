@@ -81,8 +81,8 @@ TEST(Report, AnInterruptedMissionReportsNoProbabilityForTimesItDidNotReach) {
   Scenario s = short_scenario();
   MissionResult r = short_mission(s);
   r.steps.resize(25);  // as if stopped after the scan of 25 s
-  r.poses.resize(26);
-  r.turn_rates.resize(25);
+  r.tracks.at(0).poses.resize(26);
+  r.tracks.at(0).turn_rates.resize(25);
   r.interrupted = true;
   EXPECT_TRUE(r.reached(10.0));
   EXPECT_TRUE(r.reached(25.5));  // the next scan, at 26 s, would have come after it

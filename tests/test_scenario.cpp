@@ -936,9 +936,9 @@ TEST(ScenarioPrepare, DriftMovesTheBeliefTheStatedWay) {
         "w.yaml");
     EXPECT_EQ(s.motion.follow_drift, follow);
     const PreparedScenario prepared = prepare(s);
-    Belief belief = prepared.prior;
+    Belief belief = prepared.prior();
     const auto before = belief.grid_mean();
-    for (int k = 0; k < 10; ++k) prepared.motion->predict(belief, k * 1.0, 1.0);
+    for (int k = 0; k < 10; ++k) prepared.motion().predict(belief, k * 1.0, 1.0);
     const auto after = belief.grid_mean();
     const auto v = std::get<WindDrift>(s.motion.model).mean_velocity();
     EXPECT_GT(v[0], 20.0);
@@ -961,17 +961,18 @@ TEST(ScenarioMake, ModelsAndPlannerMatchTheScenario) {
 
 TEST(ScenarioPrepare, PaperGridHoldsTheStatedShareOfThePrior) {
   const PreparedScenario prepared = prepare(paper_scenario());
-  ASSERT_NE(prepared.motion, nullptr);
+  ASSERT_NE(prepared.problem.motion, nullptr);
   ASSERT_NE(prepared.sensor, nullptr);
-  ASSERT_NE(prepared.detection, nullptr);
+  ASSERT_EQ(prepared.problem.searchers.size(), 1u);
+  ASSERT_NE(prepared.problem.searchers.front().detection, nullptr);
   ASSERT_NE(prepared.planner, nullptr);
-  EXPECT_EQ(prepared.prior.grid().nx, 160);
-  EXPECT_EQ(prepared.detection->threshold(), DetectionTable::kDefaultThreshold);
+  EXPECT_EQ(prepared.prior().grid().nx, 160);
+  EXPECT_EQ(prepared.detection().threshold(), DetectionTable::kDefaultThreshold);
   // erf(2000 / (500 √2))² = 0.999873: docs/scenario.md states 99.987 %.
   const double on_grid = std::pow(std::erf(2000.0 / (500.0 * std::numbers::sqrt2)), 2);
   EXPECT_NEAR(on_grid, 0.999873, 1e-6);
-  EXPECT_NEAR(prepared.prior.grid_mass(), on_grid, 1e-6);
-  EXPECT_NEAR(prepared.prior.total_mass(), 1.0, 1e-9);
+  EXPECT_NEAR(prepared.prior().grid_mass(), on_grid, 1e-6);
+  EXPECT_NEAR(prepared.prior().total_mass(), 1.0, 1e-9);
 }
 
 TEST(ScenarioRun, ShortMissionRunsEveryStep) {
@@ -979,7 +980,7 @@ TEST(ScenarioRun, ShortMissionRunsEveryStep) {
   int calls = 0;
   const MissionResult result = run_scenario(s, [&](const MissionProgress&) { ++calls; });
   EXPECT_EQ(result.steps.size(), 5u);
-  EXPECT_EQ(result.poses.size(), 6u);
+  EXPECT_EQ(result.track().poses.size(), 6u);
   EXPECT_EQ(calls, 5);
 }
 
@@ -988,7 +989,7 @@ TEST(ScenarioRun, ShortDriftingMissionRunsEveryStep) {
       "target:\n  motion: wind_drift\n  drift_towards_deg: 90\nmission:\n  duration: 5\n", "drift.yaml");
   const MissionResult result = run_scenario(s);
   ASSERT_EQ(result.steps.size(), 5u);
-  EXPECT_EQ(result.poses.size(), 6u);
+  EXPECT_EQ(result.track().poses.size(), 6u);
   for (std::size_t k = 1; k < result.steps.size(); ++k) {
     EXPECT_GE(result.cumulative_pod_at(static_cast<double>(k + 1)),
               result.cumulative_pod_at(static_cast<double>(k)));

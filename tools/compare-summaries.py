@@ -1,15 +1,16 @@
 #!/usr/bin/python3
-"""Compares the summary.json files of two trees of castaway outputs (tools/run-examples.sh), field
-by field, every field but the timings: a restructuring must leave every number as it was.
+"""Compares the summary.json and evaluation.json files of two trees of castaway outputs
+(tools/run-examples.sh), field by field, every field but the timings: a restructuring must leave
+every number as it was.
 
 Usage: tools/compare-summaries.py BEFORE_DIR AFTER_DIR
-Exit status 0 when every summary.json under BEFORE_DIR has an identical twin under AFTER_DIR,
+Exit status 0 when every summary.json and evaluation.json under BEFORE_DIR has an identical twin under AFTER_DIR,
 1 otherwise (the differences are listed), 2 for a bad command line."""
 import json
 import pathlib
 import sys
 
-IGNORED = {"timing_s"}  # wall-clock times differ from run to run
+IGNORED = {"timing_s", "seconds"}  # wall-clock times differ from run to run
 
 
 def differences(a, b, path=""):
@@ -35,9 +36,9 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     before, after = pathlib.Path(argv[1]), pathlib.Path(argv[2])
-    files = sorted(before.rglob("summary.json"))
+    files = sorted(list(before.rglob("summary.json")) + list(before.rglob("evaluation.json")))
     if not files:
-        print(f"{before}: no summary.json", file=sys.stderr)
+        print(f"{before}: no summary.json or evaluation.json", file=sys.stderr)
         return 2
     failed = 0
     for old in files:
@@ -52,7 +53,7 @@ def main(argv):
         if len(found) > 20:
             print(f"{old.relative_to(before)}: ... {len(found) - 20} more differences")
         failed += bool(found)
-    print(f"{len(files) - failed} of {len(files)} summaries identical (timings aside)")
+    print(f"{len(files) - failed} of {len(files)} files identical (timings aside)")
     return 1 if failed else 0
 
 

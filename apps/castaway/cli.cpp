@@ -289,15 +289,12 @@ int evaluate(const std::vector<Flown>& flown, TrialOptions trials, OutputFolder*
         std::cerr << "castaway: flying " << printable(scenario.name) << " (" << printable(scenario.source)
                   << ")\n";
       ProgressPrinter progress(!quiet);
-      const auto prepared = prepare(scenario);
-      MissionOptions options = mission_options(scenario);
-      options.progress = std::ref(progress);
-      mission = run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle,
-                            scenario.start, *prepared.planner, options);
+      auto prepared = prepare(scenario);
+      prepared.problem.options.progress = std::ref(progress);
+      mission = run_mission(prepared.problem, *prepared.planner);
       if (!quiet)
         std::cerr << "castaway: " << trials.trials << " trials of " << printable(scenario.name) << "\n";
-      e = evaluate_mission(prepared.prior, *prepared.motion, *prepared.detection, mission, scenario.dt,
-                           trials);
+      e = evaluate_mission(prepared.problem, mission, trials);
       return kSuccess;
     });
     if ((status = agree(status)) != kSuccess) return status;

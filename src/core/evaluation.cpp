@@ -122,9 +122,16 @@ void summarize(Evaluation& e, const MissionResult& mission, double dt, double co
   if (steps > 0) e.restricted_mttd_predicted += std::exp(mission.steps.back().log_no_detection) * end;
 }
 
-Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, const DetectionTable& detection,
-                            const MissionResult& mission, double dt, const TrialOptions& options) {
+Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& mission,
+                            const TrialOptions& options) {
   options.validate();
+  problem.validate();
+  const Belief& prior = problem.prior;
+  const MotionModel& motion = *problem.motion;
+  const double dt = problem.options.dt;
+  if (mission.tracks.size() != problem.searchers.size())
+    throw std::invalid_argument("evaluate: the mission has " + std::to_string(mission.tracks.size()) +
+                                " tracks for a team of " + std::to_string(problem.searchers.size()));
   const auto started = std::chrono::steady_clock::now();
   const Grid g0 = prior.grid();
   // The truth moves with the transition the filter applied: here one uniform kernel per step,
@@ -137,6 +144,11 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
                                 "' has no uniform step kernel to sample");
   const auto frame = step.frame_shift;
   const int steps = static_cast<int>(mission.steps.size());
+  for (const Track& track : mission.tracks)
+    if (track.poses.size() < mission.steps.size() + 1)
+      throw std::invalid_argument("evaluate: the track of " + track.searcher + " has " +
+                                  std::to_string(track.poses.size()) + " poses for " +
+                                  std::to_string(mission.steps.size()) + " scans");
 
   std::vector<double> weights(prior.cell_mass());
   weights.push_back(prior.outside_mass());  // the last index: off the grid, never detected
@@ -171,11 +183,14 @@ Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion, cons
         x = g0.center_x(i) + frame[0] * k;
         y = g0.center_y(j) + frame[1] * k;
       }
-      const Pose& p = mission.poses[k];
-      const double dx = p.x - x, dy = p.y - y;
-      if (uniform(rng) < detection.detection_probability_sq(dx * dx + dy * dy)) {
-        e.detection_time[t] = mission.steps[k - 1].time;
-        return;
+      // Each searcher's scan, independently: the first to detect ends the trial.
+      for (std::size_t s = 0; s < problem.searchers.size(); ++s) {
+        const Pose& p = mission.tracks[s].poses[k];
+        const double dx = p.x - x, dy = p.y - y;
+        if (uniform(rng) < problem.searchers[s].detection->detection_probability_sq(dx * dx + dy * dy)) {
+          e.detection_time[t] = mission.steps[k - 1].time;
+          return;
+        }
       }
     }
   };

@@ -3,16 +3,31 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace castaway {
 
 SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
-                           std::shared_ptr<const DetectionTable> detection)
-    : belief_(std::move(prior)), motion_(std::move(motion)), detection_(std::move(detection)) {
-  if (!motion_ || !detection_)
+                           std::vector<std::shared_ptr<const DetectionTable>> sensors)
+    : belief_(std::move(prior)), motion_(std::move(motion)), detections_(std::move(sensors)) {
+  if (!motion_ || detections_.empty())
     throw std::invalid_argument("SearchFilter: motion and detection models are required");
+  for (const auto& d : detections_)
+    if (!d) throw std::invalid_argument("SearchFilter: motion and detection models are required");
   belief_.normalize();
+}
+
+SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
+                           std::shared_ptr<const DetectionTable> detection)
+    : SearchFilter(std::move(prior), std::move(motion),
+                   std::vector<std::shared_ptr<const DetectionTable>>{std::move(detection)}) {}
+
+const DetectionTable& SearchFilter::detection(int searcher) const {
+  if (searcher < 0 || static_cast<std::size_t>(searcher) >= detections_.size())
+    throw std::out_of_range("SearchFilter: no searcher " + std::to_string(searcher) + " among " +
+                            std::to_string(detections_.size()));
+  return *detections_[static_cast<std::size_t>(searcher)];
 }
 
 void SearchFilter::predict(double dt) {
@@ -45,13 +60,25 @@ const Transition& SearchFilter::transition(double dt) {
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
 
 StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
+  const Scan scan{time, 0, Pose{x, y, 0.0}};
+  return observe(std::span(&scan, 1));
+}
+
+StepRecord SearchFilter::observe(std::span<const Scan> scans) {
+  for (const Scan& s : scans) (void)detection(s.searcher);  // every searcher known, before any change
   has_prediction_ = false;
   ++step_;
   auto& mass = belief_.cell_mass();
   // The belief is normalised, so the detected mass is 1 − q_k exactly, Eq. (5); computing it
-  // directly keeps its precision when q_k is close to one.
+  // directly keeps its precision when q_k is close to one. The scans are independent given the
+  // target: applied one after another, their no-detection likelihoods multiply.
   const double total_before = belief_.total_mass();
-  const double detected = detection_->apply_no_detection(belief_.grid(), mass, x, y) / total_before;
+  double removed = 0.0;
+  for (const Scan& s : scans)
+    removed += detections_[static_cast<std::size_t>(s.searcher)]->apply_no_detection(belief_.grid(), mass, s.pose.x,
+                                                                                     s.pose.y);
+  const double detected = removed / total_before;
+  const double time = scans.empty() ? time_ : scans.front().time;
   const double q = 1.0 - detected;
   StepRecord rec;
   rec.step = step_;
@@ -73,11 +100,14 @@ StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
   return rec;
 }
 
-double SearchFilter::observe_detection(double x, double y) {
+double SearchFilter::observe_detection(double x, double y) { return observe_detection(Scan{time_, 0, Pose{x, y, 0.0}}); }
+
+double SearchFilter::observe_detection(const Scan& scan) {
+  const DetectionTable& table = detection(scan.searcher);
   has_prediction_ = false;
   auto& mass = belief_.cell_mass();
   const double total_before = belief_.total_mass();
-  const double p = detection_->apply_detection(belief_.grid(), mass, x, y) / total_before;
+  const double p = table.apply_detection(belief_.grid(), mass, scan.pose.x, scan.pose.y) / total_before;
   belief_.set_outside_mass(0.0);  // a detection rules out the undetectable region
   if (p > 0.0) belief_.normalize();
   return p;

@@ -6,11 +6,15 @@
 
 namespace castaway {
 
-GreedyPlanner::GreedyPlanner(GreedyOptions options) : options_(options) { options_.validate(); }
+GreedyPlanner::GreedyPlanner(GreedyOptions options)
+    : options_(options), planning_tables_(options.planning_threshold) {
+  options_.validate();
+}
 
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
+  const SearcherState& me = problem.only_searcher(name());
   const Belief* predicted = &problem.belief;  // a stationary target's prediction is itself
   if (!problem.motion.is_stationary()) {
     if (problem.predicted != nullptr) {
@@ -22,10 +26,9 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
       predicted = &workspace_.scratch;
     }
   }
-  const DetectionTable& table =
-      planning_table(problem.detection, options_.planning_threshold, planning_table_, planning_table_source_);
+  const DetectionTable& table = planning_tables_.of(me.detection);
   const double total = predicted->total_mass();
-  const double u_max = problem.vehicle.max_turn_rate;
+  const double u_max = me.vehicle.max_turn_rate;
   Plan plan;
   auto out_of_budget = [&] {
     if (problem.stop_requested()) return true;
@@ -37,7 +40,7 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   // 1 − q_{k+1} for turn rate u: maximising it is minimising q, Sect. 3.2.
   auto detected = [&](double u) {
     ++plan.evaluations;
-    const Pose next = advance(problem.pose, u, problem.vehicle.speed, problem.dt);
+    const Pose next = advance(me.pose, u, me.vehicle.speed, problem.dt);
     return table.detected_mass(predicted->grid(), predicted->cell_mass(), next.x, next.y);
   };
 
@@ -96,7 +99,7 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
       best_u = u;
     }
   }
-  plan.turn_rates = {best_u};
+  plan.controls = {{best_u}};
   plan.utility = total > 0.0 ? best / total : 0.0;
   plan.compute_seconds = std::chrono::duration<double>(clock::now() - started).count();
   return plan;

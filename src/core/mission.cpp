@@ -47,21 +47,36 @@ double MissionResult::cumulative_pod_at(double time) const {
   return p;
 }
 
-MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel> motion,
-                          std::shared_ptr<const DetectionTable> detection, const VehicleParameters& vehicle,
-                          const Pose& start, Planner& planner, const MissionOptions& options) {
-  using clock = std::chrono::steady_clock;
+void SearchProblem::validate() const {
   options.validate();
-  vehicle.validate();
+  if (!motion) throw std::invalid_argument("target: a search problem needs a motion model");
+  if (prior.grid().cell_count() == 0 || prior.cell_mass().size() != prior.grid().cell_count())
+    throw std::invalid_argument("prior: a search problem needs a prior belief on a grid with cells");
+  if (searchers.empty()) throw std::invalid_argument("searchers: a search needs at least one searcher");
+  for (const auto& s : searchers) s.validate();
+}
+
+MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
+  using clock = std::chrono::steady_clock;
+  problem.validate();
+  const MissionOptions& options = problem.options;
+  const auto& team = problem.searchers;
+  const std::size_t n = team.size();
   const auto started = clock::now();
   const int total_steps = options.scans();
-  SearchFilter filter(prior, std::move(motion), std::move(detection));
+  std::vector<std::shared_ptr<const DetectionTable>> sensors;
+  for (const auto& s : team) sensors.push_back(s.detection);
+  SearchFilter filter(problem.prior, problem.motion, std::move(sensors));
 
   MissionResult result;
   result.steps.reserve(total_steps);
-  result.poses.reserve(total_steps + 1);
-  result.turn_rates.reserve(total_steps);
-  result.poses.push_back(start);
+  for (const auto& s : team) {
+    Track& track = result.tracks.emplace_back();
+    track.searcher = s.name;
+    track.poses.reserve(total_steps + 1);
+    track.turn_rates.reserve(total_steps);
+    track.poses.push_back(s.start);
+  }
   result.grid_origins.reserve(total_steps + 1);
   const auto origin = [&] { return std::array<double, 2>{filter.belief().grid().x_min, filter.belief().grid().y_min}; };
   result.grid_origins.push_back(origin());
@@ -69,8 +84,10 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
   std::vector<long long> snapshot_steps;
   for (double t : options.snapshot_times) snapshot_steps.push_back(scan_at_or_before(t, options.dt));
 
-  Pose pose = start;
-  std::vector<double> plan;
+  std::vector<Pose> poses;
+  for (const auto& s : team) poses.push_back(s.start);
+  std::vector<Scan> scans(n);
+  std::vector<std::vector<double>> plan(n);  // the commands of the current plan, per searcher
   std::size_t next_command = 0;
   int executed_since_plan = 0;
   for (int k = 1; k <= total_steps; ++k) {
@@ -78,34 +95,48 @@ MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel
       result.interrupted = true;
       break;
     }
-    if (next_command >= plan.size() || executed_since_plan >= planner.replan_period()) {
-      std::vector<double> remaining(
-          plan.begin() + static_cast<std::ptrdiff_t>(std::min(next_command, plan.size())), plan.end());
-      PlanningProblem problem{filter.belief(), filter.motion(),     filter.detection(),   vehicle,     pose,
-                              options.dt,      total_steps - k + 1, std::move(remaining), options.stop};
-      problem.time = filter.time();
+    if (next_command >= plan.front().size() || executed_since_plan >= planner.replan_period()) {
+      std::vector<SearcherState> states;
+      states.reserve(n);
+      for (std::size_t s = 0; s < n; ++s)
+        states.push_back({filter.detection(static_cast<int>(s)), team[s].vehicle, poses[s],
+                          std::vector<double>(plan[s].begin() + static_cast<std::ptrdiff_t>(
+                                                                    std::min(next_command, plan[s].size())),
+                                              plan[s].end())});
+      PlanningProblem planning{filter.belief(), filter.motion(), states,      options.dt,
+                               total_steps - k + 1, options.stop};
+      planning.time = filter.time();
       // The filter predicts this step anyway: its prediction, made now, serves the planner too.
-      problem.predicted = &filter.prediction(options.dt);
-      Plan p = planner.plan(problem);
-      if (p.turn_rates.empty())
-        throw std::logic_error("planner " + planner.name() + " returned an empty plan");
+      planning.predicted = &filter.prediction(options.dt);
+      Plan p = planner.plan(planning);
+      if (p.controls.size() != n)
+        throw std::logic_error("planner " + planner.name() + " returned " + std::to_string(p.controls.size()) +
+                               " control sequences for " + std::to_string(n) + " searchers");
+      for (const auto& c : p.controls)
+        if (c.size() != p.controls.front().size() || c.empty())
+          throw std::logic_error("planner " + planner.name() + " returned an empty plan");
       ++result.plans;
       result.evaluations += p.evaluations;
       result.planning_seconds += p.compute_seconds;
-      plan = std::move(p.turn_rates);
+      plan = std::move(p.controls);
       next_command = 0;
       executed_since_plan = 0;
     }
-    const double u = std::clamp(plan[next_command++], -vehicle.max_turn_rate, vehicle.max_turn_rate);
-    ++executed_since_plan;
     const auto filter_started = clock::now();
-    pose = advance(pose, u, vehicle.speed, options.dt);
+    for (std::size_t s = 0; s < n; ++s) {
+      const VehicleParameters& v = team[s].vehicle;
+      const double u = std::clamp(plan[s][next_command], -v.max_turn_rate, v.max_turn_rate);
+      poses[s] = advance(poses[s], u, v.speed, options.dt);
+      scans[s] = Scan{k * options.dt, static_cast<int>(s), poses[s]};
+      result.tracks[s].turn_rates.push_back(u);
+    }
+    ++next_command;
+    ++executed_since_plan;
     filter.predict(options.dt);
-    result.steps.push_back(filter.observe_no_detection(pose.x, pose.y, k * options.dt));
+    result.steps.push_back(filter.observe(scans));
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
-    result.poses.push_back(pose);
+    for (std::size_t s = 0; s < n; ++s) result.tracks[s].poses.push_back(poses[s]);
     result.grid_origins.push_back(origin());
-    result.turn_rates.push_back(u);
     if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
       result.snapshots.push_back({k * options.dt, k, filter.belief()});
     if (options.progress)

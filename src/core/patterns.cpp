@@ -222,9 +222,10 @@ PatternPlanner::PatternPlanner(PatternOptions options) : options_(options) {
 }
 
 Plan PatternPlanner::plan(const PlanningProblem& problem) {
+  const SearcherState& me = problem.only_searcher(name());
   if (!spacing_resolved_) {
     // The same resolution a caller can run before the mission (resolve_pattern).
-    options_ = resolve_pattern(options_, problem.detection, problem.vehicle.speed, problem.dt);
+    options_ = resolve_pattern(options_, me.detection, me.vehicle.speed, problem.dt);
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
     start_origin_ = {problem.belief.grid().x_min, problem.belief.grid().y_min};
@@ -235,9 +236,9 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
       options_.follow_drift ? std::array<double, 2>{problem.belief.grid().x_min - start_origin_[0],
                                                     problem.belief.grid().y_min - start_origin_[1]}
                             : std::array<double, 2>{0.0, 0.0};
-  const double u_max = problem.vehicle.max_turn_rate;
-  const double turn_radius = problem.vehicle.speed / u_max;
-  const Pose& pose = problem.pose;
+  const double u_max = me.vehicle.max_turn_rate;
+  const double turn_radius = me.vehicle.speed / u_max;
+  const Pose& pose = me.pose;
   auto target = [&](std::size_t k) {
     const auto& p = waypoints_[k % waypoints_.size()];
     return Point{p[0] + moved[0], p[1] + moved[1]};
@@ -258,7 +259,7 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
   }
   const double u = std::clamp(heading_error(target(next_)) / problem.dt, -u_max, u_max);
   Plan plan;
-  plan.turn_rates = {u};
+  plan.controls = {{u}};
   return plan;
 }
 
@@ -267,10 +268,11 @@ RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : rng_(seed),
 }
 
 Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
-  std::uniform_real_distribution<double> u(-problem.vehicle.max_turn_rate, problem.vehicle.max_turn_rate);
+  const SearcherState& me = problem.only_searcher(name());
+  std::uniform_real_distribution<double> u(-me.vehicle.max_turn_rate, me.vehicle.max_turn_rate);
   Plan plan;
   // Commands past the mission's end would never be flown: a huge hold must not allocate them.
-  plan.turn_rates.assign(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_));
+  plan.controls.assign(1, std::vector<double>(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_)));
   return plan;
 }
 

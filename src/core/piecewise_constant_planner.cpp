@@ -24,7 +24,8 @@ class PlanObjective {
         options_(options),
         horizon_(horizon),
         started_(clock_type::now()),
-        engine_(problem.belief, problem.motion, {{&problem.detection, problem.vehicle.speed, problem.pose}},
+        engine_(problem.belief, problem.motion,
+                {{&problem.team.front().detection, problem.team.front().vehicle.speed, problem.team.front().pose}},
                 problem.time, problem.dt, horizon, workspace, options.planning_kernel_threshold),
         controls_(horizon) {}
 
@@ -36,7 +37,7 @@ class PlanObjective {
   void expand(const std::vector<double>& x, std::vector<double>& u) const {
     u.resize(horizon_);
     for (int i = 0; i < horizon_; ++i)
-      u[i] = std::clamp(x[i / options_.steps_per_parameter], -1.0, 1.0) * problem_.vehicle.max_turn_rate;
+      u[i] = std::clamp(x[i / options_.steps_per_parameter], -1.0, 1.0) * problem_.team.front().vehicle.max_turn_rate;
   }
 
   //! Utility of x; throws BudgetExhausted once the budget is spent (the best so far is kept).
@@ -94,10 +95,11 @@ std::vector<double> block_means(const std::vector<double>& u, int steps_per_para
 //! Greedy commands over the horizon, flown on a private copy of the belief: a seed that makes the
 //! optimised plan at least as good as greedy whenever greedy is the better local optimum.
 std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon, MotionWorkspace& workspace) {
+  const SearcherState& me = problem.team.front();
   GreedyPlanner greedy;
   Belief belief = problem.belief;
   Belief predicted;
-  Pose pose = problem.pose;
+  Pose pose = me.pose;
   std::vector<double> u;
   u.reserve(horizon);
   for (int i = 0; i < horizon; ++i) {
@@ -105,8 +107,8 @@ std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon,
       u.resize(horizon, u.empty() ? 0.0 : u.back());
       break;
     }
-    PlanningProblem step{belief, problem.motion, problem.detection, problem.vehicle,
-                         pose,   problem.dt,     horizon - i,       {}};
+    const SearcherState now{me.detection, me.vehicle, pose, {}};
+    PlanningProblem step{belief, problem.motion, std::span(&now, 1), problem.dt, horizon - i};
     step.time = problem.time + i * problem.dt;
     if (!problem.motion.is_stationary()) {
       // One prediction, made with the planner's workspace, for greedy's choice and the next step.
@@ -114,11 +116,11 @@ std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon,
       workspace.predict(problem.motion, predicted, step.time, problem.dt);
       step.predicted = &predicted;
     }
-    const double cmd = greedy.plan(step).turn_rates.front();
+    const double cmd = greedy.plan(step).controls.front().front();
     u.push_back(cmd);
-    pose = advance(pose, cmd, problem.vehicle.speed, problem.dt);
+    pose = advance(pose, cmd, me.vehicle.speed, problem.dt);
     if (!problem.motion.is_stationary()) std::swap(belief, predicted);
-    problem.detection.apply_no_detection(belief.grid(), belief.cell_mass(), pose.x, pose.y);
+    me.detection.apply_no_detection(belief.grid(), belief.cell_mass(), pose.x, pose.y);
   }
   return u;
 }
@@ -253,7 +255,8 @@ void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int ma
 
 }  // namespace
 
-PiecewiseConstantPlanner::PiecewiseConstantPlanner(PiecewiseConstantOptions options) : options_(options) {
+PiecewiseConstantPlanner::PiecewiseConstantPlanner(PiecewiseConstantOptions options)
+    : options_(options), planning_tables_(options.planning_threshold) {
   options_.validate();
 }
 
@@ -270,30 +273,29 @@ std::string PiecewiseConstantPlanner::name() const {
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
+  const SearcherState& given = full_problem.only_searcher(name());
   const Belief planning_belief = options_.planning_cell_factor > 1
                                      ? full_problem.belief.coarsened(options_.planning_cell_factor)
                                      : Belief{};
+  const SearcherState planned{planning_tables_.of(given.detection), given.vehicle, given.pose, given.previous_plan};
   PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
-                          planning_table(full_problem.detection, options_.planning_threshold, planning_table_,
-                                         planning_table_source_),
-                          full_problem.vehicle,
-                          full_problem.pose,
+                          std::span(&planned, 1),
                           full_problem.dt,
                           full_problem.steps_remaining,
-                          full_problem.previous_plan};
-  problem.stop = full_problem.stop;
+                          full_problem.stop};
   problem.time = full_problem.time;
+  const SearcherState& me = problem.team.front();
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
   PlanObjective f(problem, options_, horizon, motion_workspace_);
   const int n = f.dimension();
-  const double u_max = problem.vehicle.max_turn_rate;
+  const double u_max = me.vehicle.max_turn_rate;
   std::mt19937_64 rng(options_.seed + 0x9E3779B97F4A7C15ULL * plans_made_++);
 
   // Seeds: the previous plan's remaining commands (receding horizon), the greedy commands, straight.
   std::vector<std::vector<double>> seeds;
-  if (!problem.previous_plan.empty()) {
-    std::vector<double> warm = problem.previous_plan;
+  if (!me.previous_plan.empty()) {
+    std::vector<double> warm = me.previous_plan;
     warm.resize(horizon, warm.back());
     seeds.push_back(block_means(warm, options_.steps_per_parameter, n, u_max));
   }
@@ -353,7 +355,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   }
 
   Plan plan;
-  f.expand(f.best_x(), plan.turn_rates);
+  plan.controls.resize(1);
+  f.expand(f.best_x(), plan.controls.front());
   plan.utility = f.best_value();
   plan.evaluations = f.evaluations();
   plan.compute_seconds = f.elapsed();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "checks.hpp"
 
@@ -23,6 +24,13 @@ std::string to_string(GlobalOptimizer optimizer) {
   return "unknown";
 }
 
+const SearcherState& PlanningProblem::only_searcher(const std::string& planner) const {
+  if (team.size() != 1)
+    throw std::invalid_argument("planner " + planner + ": plans for one searcher, and the team has " +
+                                std::to_string(team.size()));
+  return team.front();
+}
+
 void PlanningBudget::validate() const {
   detail::require_integer_in(max_evaluations, "planner.max_evaluations", 0, kMaxEvaluations);
   detail::require_in(max_seconds, "planner.max_seconds", 0.0, true, kMaxSeconds, true, "s");
@@ -36,14 +44,22 @@ void validate_planning_threshold(double t) {
 }
 }  // namespace
 
-const DetectionTable& planning_table(const DetectionTable& filter_table, double threshold,
-                                     std::unique_ptr<DetectionTable>& cache, const DetectionTable*& source) {
-  if (!cache || source != &filter_table) {
-    cache = std::make_unique<DetectionTable>(filter_table.truncated(threshold));
-    source = &filter_table;
-  }
-  return *cache;
+PlanningTables::PlanningTables(double threshold) : threshold_(threshold) {}
+
+const DetectionTable& PlanningTables::of(const DetectionTable& filter_table) {
+  // Keyed on the table's address and what it holds, so that another table at a reused address is
+  // never mistaken for the one kept.
+  for (const Entry& e : entries_)
+    if (e.source == &filter_table && e.window_radius == filter_table.window_radius() &&
+        e.sweep_area == filter_table.sweep_area() && e.threshold == filter_table.threshold())
+      return *e.table;
+  entries_.push_back({&filter_table, filter_table.window_radius(), filter_table.sweep_area(),
+                      filter_table.threshold(),
+                      std::make_unique<DetectionTable>(filter_table.truncated(threshold_))});
+  return *entries_.back().table;
 }
+
+void PlanningTables::clear() { entries_.clear(); }
 
 void GreedyOptions::validate() const {
   detail::require_integer_in(coarse_samples, "planner.coarse_samples", kMinCoarseSamples, kMaxCoarseSamples);

@@ -230,7 +230,8 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   }
   if (!(peak > 0.0)) subtitle += ", no probability mass on the grid";
   // A path drawn in a drifting frame needs the grid's origin at each pose and at the snapshot.
-  const bool drifting = result.grid_moved() && result.grid_origins.size() == result.poses.size() &&
+  const std::size_t pose_count = result.tracks.empty() ? 0 : result.tracks.front().poses.size();
+  const bool drifting = result.grid_moved() && result.grid_origins.size() == pose_count &&
                         static_cast<std::size_t>(snapshot.step) < result.grid_origins.size();
   if (drifting) subtitle += ", path drawn relative to the drifting grid";
 
@@ -249,20 +250,22 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   draw_heat_map(cr, ax, belief, colour_scale);
   if (snapshot.step >= 0) {
     const auto last = static_cast<std::size_t>(snapshot.step);
-    if (drifting) {
-      // The grid has moved with the mean drift since each scan: so has the band that scan swept.
-      // Drawn in the grid's frame, the path lies on its bands.
-      std::vector<Pose> relative(
-          result.poses.begin(),
-          result.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, result.poses.size())));
-      const auto& now = result.grid_origins[last];
-      for (std::size_t k = 0; k < relative.size(); ++k) {
-        relative[k].x += now[0] - result.grid_origins[k][0];
-        relative[k].y += now[1] - result.grid_origins[k][1];
+    for (const Track& track : result.tracks) {
+      if (drifting && track.poses.size() == pose_count) {
+        // The grid has moved with the mean drift since each scan: so has the band that scan swept.
+        // Drawn in the grid's frame, the path lies on its bands.
+        std::vector<Pose> relative(
+            track.poses.begin(),
+            track.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, track.poses.size())));
+        const auto& now = result.grid_origins[last];
+        for (std::size_t k = 0; k < relative.size(); ++k) {
+          relative[k].x += now[0] - result.grid_origins[k][0];
+          relative[k].y += now[1] - result.grid_origins[k][1];
+        }
+        draw_path(cr, ax, relative, last);
+      } else {
+        draw_path(cr, ax, track.poses, last);
       }
-      draw_path(cr, ax, relative, last);
-    } else {
-      draw_path(cr, ax, result.poses, last);
     }
   }
   draw_frame(cr, ax);

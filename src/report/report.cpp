@@ -9,6 +9,12 @@
 namespace castaway {
 
 namespace {
+
+//! The first searcher's track, or an empty one for a result without tracks.
+const Track& first_track(const MissionResult& r) {
+  static const Track none;
+  return r.tracks.empty() ? none : r.tracks.front();
+}
 nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -82,12 +88,14 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   steps["P"] = P;
   steps["log_Q"] = logq;
   steps["outside_mass"] = outside;
+  // A team of one today: its track is the summary's poses and turn rates.
+  const Track& track = first_track(r);
   json poses = json::array();
-  for (std::size_t k = 0; k < r.poses.size(); ++k)
+  for (std::size_t k = 0; k < track.poses.size(); ++k)
     poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt},
-                     {"x_m", r.poses[k].x},
-                     {"y_m", r.poses[k].y},
-                     {"heading_rad", r.poses[k].heading}});
+                     {"x_m", track.poses[k].x},
+                     {"y_m", track.poses[k].y},
+                     {"heading_rad", track.poses[k].heading}});
   // P by a time the mission did not reach (it was interrupted) is not known: null.
   json at = json::object();
   for (double time : scenario.report_times)
@@ -116,7 +124,7 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
                      {"objective_evaluations", r.evaluations}};
   out["steps"] = steps;
   out["poses"] = poses;
-  out["turn_rates_rad_s"] = r.turn_rates;
+  out["turn_rates_rad_s"] = track.turn_rates;
   return out;
 }
 
@@ -124,15 +132,16 @@ std::string trajectory_csv(const MissionResult& r) {
   std::ostringstream s;
   s << std::setprecision(10);
   s << "step,time_s,x_m,y_m,heading_rad,turn_rate_rad_s,q,p,P\n";
-  for (std::size_t k = 0; k < r.poses.size(); ++k) {
-    const auto& pose = r.poses[k];
+  const Track& track = first_track(r);
+  for (std::size_t k = 0; k < track.poses.size(); ++k) {
+    const auto& pose = track.poses[k];
     const double time = k == 0 ? 0.0 : r.steps[k - 1].time;
     s << k << ',' << time << ',' << pose.x << ',' << pose.y << ',' << pose.heading << ',';
     if (k == 0) {
       s << ",1,0,0\n";
     } else {
       const auto& st = r.steps[k - 1];
-      s << r.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ','
+      s << track.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ','
         << st.cumulative_pod << '\n';
     }
   }

@@ -52,14 +52,13 @@ std::vector<ComparisonRow> compare_planners(const std::vector<Scenario>& scenari
     for (const auto& name : planners) {
       const Scenario s = with_named_planner(base, name);
       if (progress) progress(s.name);
-      const PreparedScenario p = prepare(s);
-      MissionOptions mo = mission_options(s);
-      mo.snapshot_times.clear();  // the comparison draws no beliefs
+      PreparedScenario p = prepare(s);
+      p.problem.options.snapshot_times.clear();  // the comparison draws no beliefs
       ComparisonRow row;
       row.scenario = base.name;
       row.planner = name;
-      row.mission = run_mission(p.prior, p.motion, p.detection, s.vehicle, s.start, *p.planner, mo);
-      const Evaluation e = evaluate_mission(p.prior, *p.motion, *p.detection, row.mission, s.dt, trials);
+      row.mission = run_mission(p.problem, *p.planner);
+      const Evaluation e = evaluate_mission(p.problem, row.mission, trials);
       for (double t : s.report_times) {
         const std::size_t k = e.scan_at(t);
         row.times.push_back(e.time[k]);

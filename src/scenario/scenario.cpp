@@ -318,20 +318,23 @@ PreparedScenario prepare(const Scenario& scenario) {
     return 0;
   });
   PreparedScenario prepared;
-  prepared.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
-  prepared.motion = at_key("target", [&] {
+  SearchProblem& problem = prepared.problem;
+  problem.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
+  problem.motion = at_key("target", [&] {
     check_convolution(scenario);
     return std::shared_ptr<const MotionModel>(make_motion(scenario));
   });
   prepared.sensor =
       at_key("sensor", [&] { return std::shared_ptr<const SensorModel>(make_sensor(scenario)); });
-  prepared.detection = at_key("sensor", [&] {
+  auto detection = at_key("sensor", [&] {
     return std::make_shared<const DetectionTable>(*prepared.sensor, scenario.sensor.threshold);
   });
+  problem.searchers.push_back(make_searcher(scenario.vehicle, detection, scenario.start, "vehicle"));
+  problem.options = mission_options(scenario);
   prepared.planner = at_key("planner", [&] {
     // A pattern's spacing comes from its sensor's sweep width: one that sweeps nothing is refused now.
     if (const auto* pattern = std::get_if<PatternOptions>(&scenario.planner.options))
-      (void)resolve_pattern(*pattern, *prepared.detection, scenario.vehicle.speed, scenario.dt);
+      (void)resolve_pattern(*pattern, *detection, scenario.vehicle.speed, scenario.dt);
     return make_planner(scenario);
   });
   return prepared;
@@ -340,11 +343,9 @@ PreparedScenario prepare(const Scenario& scenario) {
 MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress,
                            const std::atomic<bool>* stop) {
   PreparedScenario prepared = prepare(scenario);
-  MissionOptions options = mission_options(scenario);
-  options.progress = std::move(progress);
-  options.stop = stop;
-  return run_mission(prepared.prior, prepared.motion, prepared.detection, scenario.vehicle, scenario.start,
-                     *prepared.planner, options);
+  prepared.problem.options.progress = std::move(progress);
+  prepared.problem.options.stop = stop;
+  return run_mission(prepared.problem, *prepared.planner);
 }
 
 }  // namespace castaway

@@ -32,8 +32,8 @@ struct TrialOptions {
 //! Every trial samples a true target from the prior (a cell by its mass, the mass off the grid
 //! never detectable), moves it with the motion model's own step kernel (a cell offset drawn by its
 //! weights, the frame moving with the mean drift as the filter's does), and draws each scan's
-//! detection from the sensor's likelihood at the target's cell; the first detection ends the
-//! trial. A planner sees only its own no-detection history, which is the same in every trial until
+//! detection of every searcher from its sensor's likelihood at the target's cell; the first
+//! detection ends the trial. A planner sees only its own no-detection history, which is the same in every trial until
 //! it ends, so the path is the mission's: planners are flown once, and the trials sample the truth
 //! along that path. Trial i draws from its own generator seeded by (seed, i), so the results do not
 //! depend on the number of threads.
@@ -63,8 +63,9 @@ struct Evaluation {
 //! partitioned evaluation have been merged into it).
 void summarize(Evaluation& e, const MissionResult& mission, double dt, double confidence);
 
-[[nodiscard]] Evaluation evaluate_mission(const Belief& prior, const MotionModel& motion,
-                                          const DetectionTable& detection, const MissionResult& mission,
-                                          double dt, const TrialOptions& options);
+//! The trials of `mission`, flown on `problem` by run_mission. Throws std::invalid_argument for
+//! invalid options, a problem that fails validate(), or a mission with another number of tracks.
+[[nodiscard]] Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& mission,
+                                          const TrialOptions& options);
 
 }  // namespace castaway

@@ -7,6 +7,7 @@
 
 #include "castaway/core/belief.hpp"
 #include "castaway/core/motion.hpp"
+#include "castaway/core/searcher.hpp"
 #include "castaway/core/sensor.hpp"
 
 namespace castaway {
@@ -24,6 +25,10 @@ struct StepRecord {
 
 class SearchFilter {
  public:
+  //! `sensors`: the detection table of each searcher of the team, by index (Scan::searcher).
+  SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
+               std::vector<std::shared_ptr<const DetectionTable>> sensors);
+  //! A team of one.
   SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
                std::shared_ptr<const DetectionTable> detection);
 
@@ -36,17 +41,25 @@ class SearchFilter {
   [[nodiscard]] const Belief& prediction(double dt);
   //! The motion's transition of the next step of dt from time(), as predict() applies it.
   [[nodiscard]] const Transition& transition(double dt);
-  //! Update with a scan from (x, y) that detected nothing, Eq. (2)–(5), and the bookkeeping of
-  //! Eq. (6)–(9). `time` is recorded as given [s].
+  //! Update with the scans of one step, none of which detected anything, Eq. (2)–(5): one q_k for
+  //! all of them (the product of their no-detection likelihoods), and the bookkeeping of
+  //! Eq. (6)–(9). The first scan's time is recorded [s]. Throws std::out_of_range for a scan by a
+  //! searcher the filter has no sensor for, before changing anything.
+  StepRecord observe(std::span<const Scan> scans);
+  //! observe() with one scan of searcher 0 from (x, y) at `time` [s].
   StepRecord observe_no_detection(double x, double y, double time);
   //! Update with a scan from (x, y) that detected the target: the posterior ∝ prior · P(D | x).
   //! Returns the probability of that detection, 1 − q_k. The no-detection bookkeeping stops
   //! being meaningful after a detection.
+  double observe_detection(const Scan& scan);
+  //! observe_detection() of searcher 0 from (x, y).
   double observe_detection(double x, double y);
 
   [[nodiscard]] const Belief& belief() const { return belief_; }
   [[nodiscard]] const MotionModel& motion() const { return *motion_; }
-  [[nodiscard]] const DetectionTable& detection() const { return *detection_; }
+  //! The detection table of a searcher (throws std::out_of_range for an unknown one).
+  [[nodiscard]] const DetectionTable& detection(int searcher = 0) const;
+  [[nodiscard]] int searchers() const { return static_cast<int>(detections_.size()); }
   [[nodiscard]] int step() const { return step_; }
   [[nodiscard]] double time() const { return time_; }  //!< time of the belief [s], from the start
   [[nodiscard]] double log_no_detection() const { return log_q_; }  //!< log Q_k
@@ -58,7 +71,7 @@ class SearchFilter {
   bool has_prediction_ = false;
   double predicted_dt_ = 0.0;
   std::shared_ptr<const MotionModel> motion_;
-  std::shared_ptr<const DetectionTable> detection_;
+  std::vector<std::shared_ptr<const DetectionTable>> detections_;
   MotionWorkspace workspace_;
   double time_ = 0.0;
   int step_ = 0;

@@ -5,10 +5,13 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "castaway/core/filter.hpp"
 #include "castaway/core/planner.hpp"
+#include "castaway/core/searcher.hpp"
 
 namespace castaway {
 
@@ -55,10 +58,16 @@ struct BeliefSnapshot {
   Belief belief;  //!< posterior after the scan at `time`
 };
 
-struct MissionResult {
-  std::vector<StepRecord> steps;   //!< one per scan, k = 1..K
+//! What one searcher flew.
+struct Track {
+  std::string searcher;            //!< the searcher's name
   std::vector<Pose> poses;         //!< K + 1 poses, the start first
   std::vector<double> turn_rates;  //!< K commands [rad/s]
+};
+
+struct MissionResult {
+  std::vector<StepRecord> steps;  //!< one per scan of the team, k = 1..K
+  std::vector<Track> tracks;      //!< one per searcher, in the team's order
   std::vector<BeliefSnapshot> snapshots;
   MeanTimeToDetection mttd;
   int plans = 0;
@@ -74,6 +83,8 @@ struct MissionResult {
   [[nodiscard]] bool grid_moved() const {
     return !grid_origins.empty() && grid_origins.back() != grid_origins.front();
   }
+  //! The track of one searcher (throws std::out_of_range for another index).
+  [[nodiscard]] const Track& track(std::size_t searcher = 0) const { return tracks.at(searcher); }
   [[nodiscard]] double cumulative_pod_at(double time) const;  //!< P at the scan at or before time
   //! Whether P by `time` [s] is known: every scan up to `time` was flown (an interrupted mission
   //! stops short; its next scan, one period after its last, would have come after `time`).
@@ -83,9 +94,20 @@ struct MissionResult {
   }
 };
 
-[[nodiscard]] MissionResult run_mission(const Belief& prior, std::shared_ptr<const MotionModel> motion,
-                                        std::shared_ptr<const DetectionTable> detection,
-                                        const VehicleParameters& vehicle, const Pose& start, Planner& planner,
-                                        const MissionOptions& options);
+//! A whole search problem: what is known of the target (the prior and how it moves), the team
+//! that looks for it, and the mission's timing. Flown by run_mission, evaluated by
+//! evaluate_mission.
+struct SearchProblem {
+  Belief prior;
+  std::shared_ptr<const MotionModel> motion;
+  std::vector<Searcher> searchers;  //!< the team, at least one
+  MissionOptions options;
+  //! Throws std::invalid_argument naming the field: valid options and searchers, a motion model
+  //! and a prior with cells.
+  void validate() const;
+};
+
+//! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.
+[[nodiscard]] MissionResult run_mission(const SearchProblem& problem, Planner& planner);
 
 }  // namespace castaway

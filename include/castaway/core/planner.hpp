@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,33 +37,56 @@ enum class PlanStatus {
 [[nodiscard]] std::string to_string(PlanStatus status);
 
 struct Plan {
-  std::vector<double> turn_rates;  //!< one command per step [rad/s]
-  double utility = 0.0;            //!< objective of the plan, relative to the current Q_k
-  int evaluations = 0;             //!< objective rollouts spent
+  //! One sequence of commands per searcher, in the team's order, one command per step [rad/s].
+  std::vector<std::vector<double>> controls;
+  double utility = 0.0;  //!< objective of the plan, relative to the current Q_k
+  int evaluations = 0;   //!< objective rollouts spent
   double compute_seconds = 0.0;
   PlanStatus status = PlanStatus::converged;
+};
+
+//! What a planner knows of one searcher of the team.
+struct SearcherState {
+  const DetectionTable& detection;  //!< its sensor's likelihood, as the filter applies it
+  const VehicleParameters& vehicle;
+  Pose pose;  //!< where it is now
+  //! Its commands of the previous plan not yet executed, for warm starts (may be empty).
+  std::vector<double> previous_plan;
 };
 
 //! Everything a planner may look at. Planners never own or modify the belief.
 struct PlanningProblem {
   const Belief& belief;  //!< posterior after the latest scan
   const MotionModel& motion;
-  const DetectionTable& detection;
-  const VehicleParameters& vehicle;
-  Pose pose;                //!< current vehicle pose
-  double dt = 1.0;          //!< scan period [s]
-  int steps_remaining = 0;  //!< scans left in the mission
-  //! Commands of the previous plan not yet executed, for warm starts (may be empty).
-  std::vector<double> previous_plan;
+  std::span<const SearcherState> team;  //!< every searcher, in the team's order
+  double dt = 1.0;                      //!< scan period [s]
+  int steps_remaining = 0;              //!< scans left in the mission
   //! Set by the caller to ask for the best plan so far at once (an interrupted run); may be null.
   const std::atomic<bool>* stop = nullptr;
-  //! `belief` predicted dt ahead (the motion's transition from `time`), when the caller already has it:
-  //! planners then score on it instead of predicting again. May be null.
+  //! `belief` predicted dt ahead (the motion's transition from `time`), when the caller already
+  //! has it: planners then score on it instead of predicting again. May be null.
   const Belief* predicted = nullptr;
   double time = 0.0;  //!< of `belief`, from the start of the mission [s]
   [[nodiscard]] bool stop_requested() const {
     return stop != nullptr && stop->load(std::memory_order_relaxed);
   }
+  //! The one searcher of a team of one; throws std::invalid_argument naming `planner` otherwise.
+  [[nodiscard]] const SearcherState& only_searcher(const std::string& planner) const;
+};
+
+//! A planning problem for a team of one that holds its searcher's state: for callers that ask a
+//! planner by hand (the problem refers to the state, so this value neither copies nor moves).
+struct SoloPlanningProblem {
+  SearcherState state;
+  PlanningProblem problem;
+  SoloPlanningProblem(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
+                      const VehicleParameters& vehicle, const Pose& pose, double dt, int steps_remaining,
+                      std::vector<double> previous_plan = {})
+      : state{detection, vehicle, pose, std::move(previous_plan)},
+        problem{belief, motion, std::span(&state, 1), dt, steps_remaining} {}
+  SoloPlanningProblem(const SoloPlanningProblem&) = delete;
+  SoloPlanningProblem& operator=(const SoloPlanningProblem&) = delete;
+  operator const PlanningProblem&() const { return problem; }  // NOLINT(google-explicit-constructor)
 };
 
 class Planner {
@@ -74,10 +98,24 @@ class Planner {
   [[nodiscard]] virtual std::string name() const = 0;
 };
 
-//! The filter's table truncated at `threshold` for planning, cached in `cache` while the filter's
-//! table stays the same object.
-const DetectionTable& planning_table(const DetectionTable& filter_table, double threshold,
-                                     std::unique_ptr<DetectionTable>& cache, const DetectionTable*& source);
+//! The filter's tables truncated at one threshold for planning (DetectionTable::truncated), one per
+//! sensor, made when a table is first asked for and kept until clear().
+class PlanningTables {
+ public:
+  explicit PlanningTables(double threshold);
+  //! The planning copy of `filter_table`.
+  [[nodiscard]] const DetectionTable& of(const DetectionTable& filter_table);
+  void clear();
+
+ private:
+  struct Entry {
+    const DetectionTable* source;
+    double window_radius, sweep_area, threshold;
+    std::unique_ptr<DetectionTable> table;
+  };
+  double threshold_;
+  std::vector<Entry> entries_;
+};
 
 //! One-step lookahead, Sect. 3.2: minimise q_{k+1} over the continuous turn rate by a coarse
 //! scan followed by golden-section refinement around the best sample.
@@ -113,8 +151,7 @@ class GreedyPlanner final : public Planner {
  private:
   GreedyOptions options_;
   RolloutWorkspace workspace_;
-  std::unique_ptr<DetectionTable> planning_table_;
-  const DetectionTable* planning_table_source_ = nullptr;
+  PlanningTables planning_tables_;
 };
 
 enum class GlobalOptimizer {
@@ -187,8 +224,7 @@ class PiecewiseConstantPlanner final : public Planner {
  private:
   PiecewiseConstantOptions options_;
   MotionWorkspace motion_workspace_;
-  std::unique_ptr<DetectionTable> planning_table_;
-  const DetectionTable* planning_table_source_ = nullptr;
+  PlanningTables planning_tables_;
   std::uint64_t plans_made_ = 0;
 };
 

@@ -123,16 +123,20 @@ struct Scenario {
 [[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
 [[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
 
+//! A scenario ready to fly: the search problem (prior, motion, the team of one and the mission's
+//! timing, without progress or stop), the sensor model and the planner.
 struct PreparedScenario {
-  Belief prior;
-  std::shared_ptr<const MotionModel> motion;
+  SearchProblem problem;
   std::shared_ptr<const SensorModel> sensor;
-  std::shared_ptr<const DetectionTable> detection;
   std::unique_ptr<Planner> planner;
+  [[nodiscard]] const Belief& prior() const { return problem.prior; }
+  [[nodiscard]] const MotionModel& motion() const { return *problem.motion; }
+  [[nodiscard]] const DetectionTable& detection() const { return *problem.searchers.front().detection; }
 };
-//! Builds the prior belief, the models and the planner; throws ScenarioError (line 0) for what
-//! parsing would refuse: a value outside its model's range, a start outside the grid, report or
-//! snapshot times outside the mission or two on one scan, a prior with no mass on the grid.
+//! Builds the prior belief, the models, the team of one and the planner; throws ScenarioError
+//! (line 0) for what parsing would refuse: a value outside its model's range, a start outside the
+//! grid, report or snapshot times outside the mission or two on one scan, a prior with no mass on
+//! the grid.
 [[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
 //! Names of the planners `with_named_planner` knows.
 [[nodiscard]] const std::vector<std::string>& planner_names();
