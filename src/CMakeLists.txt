@@ -16,6 +16,7 @@ add_library(castaway_core
   core/kernel.cpp
   core/motion.cpp
   core/searcher.cpp
+  core/termination.cpp
   core/predict.cpp
   core/mission.cpp
   core/evaluation.cpp

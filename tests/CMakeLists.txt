@@ -13,6 +13,7 @@ add_executable(castaway_tests
   test_predict.cpp
   test_evaluation.cpp
   test_patterns.cpp
+  test_team.cpp
   test_compare.cpp
   test_report.cpp
   test_output.cpp

@@ -1,8 +1,8 @@
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "castaway/core/planner.hpp"
+#include "castaway/core/termination.hpp"
 
 namespace castaway {
 
@@ -11,9 +11,12 @@ GreedyPlanner::GreedyPlanner(GreedyOptions options)
   options_.validate();
 }
 
+void GreedyPlanner::reset() {
+  workspace_ = RolloutWorkspace{};
+  planning_tables_.clear();
+}
+
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
-  using clock = std::chrono::steady_clock;
-  const auto started = clock::now();
   const SearcherState& me = problem.only_searcher(name());
   const Belief* predicted = &problem.belief;  // a stationary target's prediction is itself
   if (!problem.motion.is_stationary()) {
@@ -30,13 +33,8 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const double total = predicted->total_mass();
   const double u_max = me.vehicle.max_turn_rate;
   Plan plan;
-  auto out_of_budget = [&] {
-    if (problem.stop_requested()) return true;
-    const auto& b = options_.budget;
-    if (b.max_evaluations > 0 && plan.evaluations >= b.max_evaluations) return true;
-    return b.max_seconds > 0.0 &&
-           std::chrono::duration<double>(clock::now() - started).count() >= b.max_seconds;
-  };
+  const Termination done = Termination::of(options_.budget, problem.stop);
+  auto out_of_budget = [&] { return done.reached(plan.evaluations); };
   // 1 − q_{k+1} for turn rate u: maximising it is minimising q, Sect. 3.2.
   auto detected = [&](double u) {
     ++plan.evaluations;
@@ -101,7 +99,7 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   }
   plan.controls = {{best_u}};
   plan.utility = total > 0.0 ? best / total : 0.0;
-  plan.compute_seconds = std::chrono::duration<double>(clock::now() - started).count();
+  plan.compute_seconds = done.elapsed();
   return plan;
 }
 

@@ -67,6 +67,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::vector<std::shared_ptr<const DetectionTable>> sensors;
   for (const auto& s : team) sensors.push_back(s.detection);
   SearchFilter filter(problem.prior, problem.motion, std::move(sensors));
+  planner.reset();
 
   MissionResult result;
   result.steps.reserve(total_steps);

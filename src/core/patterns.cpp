@@ -213,8 +213,18 @@ std::vector<Point> pattern_waypoints(const PatternOptions& o) {
   return w;
 }
 
-PatternPlanner::PatternPlanner(PatternOptions options) : options_(options) {
-  options_.validate();
+PatternPlanner::PatternPlanner(PatternOptions options) : given_(options) {
+  given_.validate();
+  reset();
+}
+
+void PatternPlanner::reset() {
+  options_ = given_;
+  waypoints_.clear();
+  next_ = 0;
+  start_origin_ = {0.0, 0.0};
+  origin_known_ = false;
+  spacing_resolved_ = false;
   if (options_.track_spacing > 0.0) {
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
@@ -228,7 +238,10 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
     options_ = resolve_pattern(options_, me.detection, me.vehicle.speed, problem.dt);
     waypoints_ = pattern_waypoints(options_);
     spacing_resolved_ = true;
+  }
+  if (!origin_known_) {
     start_origin_ = {problem.belief.grid().x_min, problem.belief.grid().y_min};
+    origin_known_ = true;
   }
   // The pattern moves as the belief's grid has moved since the first plan (with the mean drift,
   // when the grid follows it).
@@ -263,7 +276,7 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
   return plan;
 }
 
-RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : rng_(seed), hold_(hold) {
+RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : seed_(seed), rng_(seed), hold_(hold) {
   detail::require_integer_in(hold, "planner.hold", 1, kMaxHold);
 }
 

@@ -7,11 +7,10 @@
 #include <random>
 
 #include "castaway/core/planner.hpp"
+#include "castaway/core/termination.hpp"
 
 namespace castaway {
 namespace {
-
-using clock_type = std::chrono::steady_clock;
 
 struct BudgetExhausted {};
 
@@ -23,7 +22,7 @@ class PlanObjective {
       : problem_(problem),
         options_(options),
         horizon_(horizon),
-        started_(clock_type::now()),
+        done_(Termination::of(options.budget, problem.stop)),
         engine_(problem.belief, problem.motion,
                 {{&problem.team.front().detection, problem.team.front().vehicle.speed, problem.team.front().pose}},
                 problem.time, problem.dt, horizon, workspace, options.planning_kernel_threshold),
@@ -53,15 +52,8 @@ class PlanObjective {
     return j;
   }
 
-  [[nodiscard]] bool exhausted() const {
-    if (problem_.stop_requested()) return true;
-    const auto& b = options_.budget;
-    if (b.max_evaluations > 0 && evaluations_ >= b.max_evaluations) return true;
-    return b.max_seconds > 0.0 && elapsed() >= b.max_seconds;
-  }
-  [[nodiscard]] double elapsed() const {
-    return std::chrono::duration<double>(clock_type::now() - started_).count();
-  }
+  [[nodiscard]] bool exhausted() const { return done_.reached(evaluations_); }
+  [[nodiscard]] double elapsed() const { return done_.elapsed(); }
   [[nodiscard]] int evaluations() const { return evaluations_; }
   [[nodiscard]] double best_value() const { return best_value_; }
   [[nodiscard]] const std::vector<double>& best_x() const { return best_x_; }
@@ -70,7 +62,7 @@ class PlanObjective {
   const PlanningProblem& problem_;
   const PiecewiseConstantOptions& options_;
   int horizon_;
-  clock_type::time_point started_;
+  Termination done_;
   RolloutEngine engine_;
   std::vector<double> controls_;
   int evaluations_ = 0;
@@ -258,6 +250,12 @@ void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int ma
 PiecewiseConstantPlanner::PiecewiseConstantPlanner(PiecewiseConstantOptions options)
     : options_(options), planning_tables_(options.planning_threshold) {
   options_.validate();
+}
+
+void PiecewiseConstantPlanner::reset() {
+  motion_workspace_ = MotionWorkspace{};
+  planning_tables_.clear();
+  plans_made_ = 0;
 }
 
 int PiecewiseConstantPlanner::replan_period() const {

@@ -82,15 +82,18 @@ class PatternPlanner final : public Planner {
  public:
   explicit PatternPlanner(PatternOptions options);
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  void reset() override;
   [[nodiscard]] int replan_period() const override { return 1; }
   [[nodiscard]] std::string name() const override { return to_string(options_.pattern); }
   [[nodiscard]] const std::vector<std::array<double, 2>>& waypoints() const { return waypoints_; }
 
  private:
+  PatternOptions given_;  // as constructed: reset() starts from it
   PatternOptions options_;
   std::vector<std::array<double, 2>> waypoints_;
   std::size_t next_ = 0;
   std::array<double, 2> start_origin_{0.0, 0.0};  // the belief grid's origin at the first plan [m]
+  bool origin_known_ = false;
   bool spacing_resolved_ = false;
 };
 
@@ -103,10 +106,12 @@ class RandomWalkPlanner final : public Planner {
   //! Throws std::invalid_argument naming planner.hold unless hold is in [1, kMaxHold].
   explicit RandomWalkPlanner(std::uint64_t seed = 1, int hold = 10);
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  void reset() override { rng_.seed(seed_); }
   [[nodiscard]] int replan_period() const override { return hold_; }
   [[nodiscard]] std::string name() const override { return "random_walk"; }
 
  private:
+  std::uint64_t seed_;
   std::mt19937_64 rng_;
   int hold_;
 };

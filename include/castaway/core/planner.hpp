@@ -93,6 +93,9 @@ class Planner {
  public:
   virtual ~Planner() = default;
   [[nodiscard]] virtual Plan plan(const PlanningProblem& problem) = 0;
+  //! Forgets every mission so far (caches, counters, progress along a pattern): the next plan is
+  //! made as by a new planner of the same options. run_mission calls it before its first plan.
+  virtual void reset() = 0;
   //! Number of the plan's commands executed before the planner is asked again.
   [[nodiscard]] virtual int replan_period() const = 0;
   [[nodiscard]] virtual std::string name() const = 0;
@@ -145,6 +148,7 @@ class GreedyPlanner final : public Planner {
  public:
   explicit GreedyPlanner(GreedyOptions options = {});
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  void reset() override;
   [[nodiscard]] int replan_period() const override { return 1; }
   [[nodiscard]] std::string name() const override { return "greedy"; }
 
@@ -217,6 +221,7 @@ class PiecewiseConstantPlanner final : public Planner {
  public:
   explicit PiecewiseConstantPlanner(PiecewiseConstantOptions options = {});
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
+  void reset() override;
   [[nodiscard]] int replan_period() const override;
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] const PiecewiseConstantOptions& options() const { return options_; }
