@@ -33,6 +33,7 @@ add_library(castaway_scenario
   scenario/scenario.cpp
   scenario/yaml_reader.cpp
   scenario/sections_models.cpp
+  scenario/sections_sensors.cpp
   scenario/sections_planning.cpp
   scenario/scenario_keys.cpp
   scenario/resources.cpp

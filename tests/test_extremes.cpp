@@ -60,7 +60,7 @@ std::string section_form(const std::string& section, const std::string& variant)
     if (variant == "rectangle") return "{type: rectangle, min: [-300, -300], max: [300, 300]}";
     if (variant == "polygon") return "{type: polygon, vertices: [[-300, -300], [300, -300], [0, 300]]}";
   }
-  if (section == "sensor" && variant == "disc") return "{type: disc}";
+  if (section == "sensor" && !variant.empty()) return "{type: " + variant + "}";
   if (section == "target") {
     if (variant == "wind_drift")
       return "{motion: wind_drift, drift_towards_deg: 90, max_wind_speed: 10, leeway: 0.5}";

@@ -368,9 +368,9 @@ TEST(ScenarioPrepare, AScenarioBuiltInCodeIsRefusedForWhatAFileWouldBe) {
     EXPECT_THROW((void)run_scenario(s), ScenarioError) << key;
   };
   // A radar whose detection probability directly below it exceeds 1.
-  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).altitude = 200.0; }, "sensor");
-  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).p_std = 1.5; }, "sensor.p_std");
-  refused([](Scenario& s) { std::get<RadarParameters>(s.sensor.model).altitude = -1.0; }, "sensor.altitude");
+  refused([](Scenario& s) { s.sensor.model.get<RadarParameters>().altitude = 200.0; }, "sensor");
+  refused([](Scenario& s) { s.sensor.model.get<RadarParameters>().p_std = 1.5; }, "sensor.p_std");
+  refused([](Scenario& s) { s.sensor.model.get<RadarParameters>().altitude = -1.0; }, "sensor.altitude");
   refused([](Scenario& s) { s.sensor.model = DiscParameters{0.9, -5.0, 100.0}; }, "sensor.radius");
   refused([](Scenario& s) { s.start.x = 1e6; }, "vehicle.start");
   refused([](Scenario& s) { s.vehicle.speed = -50.0; }, "vehicle.speed");
@@ -456,7 +456,7 @@ TEST(ScenarioParse, EmbeddedScenarioHasThePaperDefaults) {
   EXPECT_EQ(prior->mean, (std::array<double, 2>{0.0, 0.0}));
   EXPECT_EQ(prior->covariance, GaussianPrior{}.covariance);
 
-  const auto* radar = std::get_if<RadarParameters>(&s.sensor.model);
+  const auto* radar = s.sensor.model.get_if<RadarParameters>();
   ASSERT_NE(radar, nullptr);
   const RadarParameters paper_radar;
   EXPECT_EQ(radar->p_std, paper_radar.p_std);
@@ -511,7 +511,7 @@ TEST(ScenarioParse, AYamlDirectiveBeforeTheDocumentIsRead) {
 TEST(ScenarioParse, CoreSchemaTagsAreHonoured) {
   const Scenario s = parse_scenario("name: !!str 250\nsensor:\n  altitude: !!float 300\n", "t.yaml");
   EXPECT_EQ(s.name, "250");
-  EXPECT_EQ(std::get<RadarParameters>(s.sensor.model).altitude, 300.0);
+  EXPECT_EQ(s.sensor.model.get<RadarParameters>().altitude, 300.0);
   EXPECT_THROW((void)parse_scenario("sensor:\n  altitude: !!str 300\n", "t.yaml"), ScenarioError);
 }
 
@@ -623,7 +623,7 @@ TEST(ScenarioParse, DiscSensorAndPiecewisePlanner) {
       "planning_threshold: 0\n  planning_cell_factor: 3\n  seed: 18446744073709551615\n"
       "  max_evaluations: 500\n  max_seconds: 2.5\n",
       "d.yaml");
-  const auto& disc = std::get<DiscParameters>(s.sensor.model);
+  const auto& disc = s.sensor.model.get<DiscParameters>();
   EXPECT_EQ(disc.p_max, 0.7);
   EXPECT_EQ(disc.radius, 150.0);
   EXPECT_EQ(disc.edge_width, 50.0);
@@ -780,7 +780,7 @@ TEST(ScenarioParse, TimesAreSortedWithoutDuplicates) {
 TEST(ScenarioParse, NumbersInYamlSpellings) {
   const Scenario s = parse_scenario(
       "sensor:\n  alpha: 4e-3\n  alpha_std: .004\n  d_std: +250.\n  threshold: !!float 1e-5\n", "n.yaml");
-  const auto& radar = std::get<RadarParameters>(s.sensor.model);
+  const auto& radar = s.sensor.model.get<RadarParameters>();
   EXPECT_EQ(radar.alpha, 0.004);
   EXPECT_EQ(radar.alpha_std, 0.004);
   EXPECT_EQ(radar.d_std, 250.0);
@@ -1039,7 +1039,7 @@ TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
     EXPECT_EQ(s->start.y, paper.start.y);
     EXPECT_EQ(s->start.heading, paper.start.heading);
     EXPECT_EQ(std::get<GaussianPrior>(s->prior).covariance, std::get<GaussianPrior>(paper.prior).covariance);
-    EXPECT_EQ(std::get<RadarParameters>(s->sensor.model).altitude, 250.0);
+    EXPECT_EQ(s->sensor.model.get<RadarParameters>().altitude, 250.0);
   }
   EXPECT_TRUE(std::holds_alternative<GreedyOptions>(greedy.planner.options));
   const auto& o = std::get<PiecewiseConstantOptions>(piecewise.planner.options);
@@ -1109,8 +1109,8 @@ TEST(ScenarioExamples, PaperDriftingTarget) {
     const auto& prior = std::get<GaussianPrior>(s->prior);
     EXPECT_EQ(prior.mean, (std::array<double, 2>{0.0, 0.0}));
     EXPECT_EQ(prior.covariance, std::get<GaussianPrior>(paper.prior).covariance);
-    const auto& radar = std::get<RadarParameters>(s->sensor.model);
-    const auto& paper_radar = std::get<RadarParameters>(paper.sensor.model);
+    const auto& radar = s->sensor.model.get<RadarParameters>();
+    const auto& paper_radar = paper.sensor.model.get<RadarParameters>();
     EXPECT_EQ(radar.altitude, paper_radar.altitude);
     EXPECT_EQ(radar.p_std, paper_radar.p_std);
     EXPECT_EQ(radar.d_std, paper_radar.d_std);

@@ -31,49 +31,61 @@ std::string to_string(Pattern pattern) {
   return "unknown";
 }
 
-double sweep_width(const DetectionTable& detection, double speed, double dt) {
+namespace {
+
+constexpr int kLateral = 800, kPhases = 16;
+
+void check_pass(double speed, double dt, const char* what) {
   if (!(speed > 0.0) || !std::isfinite(speed) || !(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("sweep_width: speed and dt must be finite numbers > 0");
+    throw std::invalid_argument(std::string(what) + ": speed and dt must be finite numbers > 0");
+}
+
+//! LRC(x) without the checks of lateral_range().
+double lateral_range_at(const DetectionTable& detection, double spacing, double x) {
   const double r = detection.window_radius();
-  const double spacing = speed * dt;  // between scans along the track
-  constexpr int kLateral = 800, kPhases = 16;
-  const double dx = r / kLateral;
   // Scans a side within the window, counted in double: a slow vehicle scans the window so densely
   // that their count would overflow an int, and the work would have no bound.
   const double scans = std::ceil(r / spacing) + 1.0;
-  double width = 0.0;
   if (scans <= kMaxSweepScans) {
     const int reach = static_cast<int>(scans);
-    for (int i = 0; i < kLateral; ++i) {
-      const double x = (i + 0.5) * dx;
-      double lrc = 0.0;
-      for (int f = 0; f < kPhases; ++f) {
-        const double phase = (f + 0.5) / kPhases * spacing;
-        double miss = 1.0;
-        for (int k = -reach; k <= reach; ++k) {
-          const double y = k * spacing + phase;
-          miss *= 1.0 - detection.detection_probability_sq(x * x + y * y);
-        }
-        lrc += 1.0 - miss;
+    double lrc = 0.0;
+    for (int f = 0; f < kPhases; ++f) {
+      const double phase = (f + 0.5) / kPhases * spacing;
+      double miss = 1.0;
+      for (int k = -reach; k <= reach; ++k) {
+        const double y = k * spacing + phase;
+        miss *= 1.0 - detection.detection_probability_sq(x * x + y * y);
       }
-      width += 2.0 * (lrc / kPhases) * dx;  // both sides of the track
+      lrc += 1.0 - miss;
     }
-    return width;
+    return lrc / kPhases;
   }
   // Dense scans: Σ_k log(1 − P(x, y_k)) → (1 / spacing) ∫ log(1 − P(x, y)) dy, by the midpoint rule
   // on kMaxSweepScans points a side, each standing for h / spacing scans (h > spacing here).
   const double h = r / kMaxSweepScans;
   const double scans_per_point = h / spacing;
-  for (int i = 0; i < kLateral; ++i) {
-    const double x = (i + 0.5) * dx;
-    double log_miss = 0.0;
-    for (int k = 0; k < kMaxSweepScans; ++k) {
-      const double y = (k + 0.5) * h;
-      log_miss += 2.0 * std::log1p(-detection.detection_probability_sq(x * x + y * y));  // y and −y
-    }
-    width += 2.0 * -std::expm1(scans_per_point * log_miss) * dx;
+  double log_miss = 0.0;
+  for (int k = 0; k < kMaxSweepScans; ++k) {
+    const double y = (k + 0.5) * h;
+    log_miss += 2.0 * std::log1p(-detection.detection_probability_sq(x * x + y * y));  // y and −y
   }
-  return width;
+  return -std::expm1(scans_per_point * log_miss);
+}
+
+}  // namespace
+
+double lateral_range(const DetectionTable& detection, double speed, double dt, double x) {
+  check_pass(speed, dt, "lateral_range");
+  if (!std::isfinite(x)) throw std::invalid_argument("lateral_range: x must be finite");
+  return lateral_range_at(detection, speed * dt, std::abs(x));
+}
+
+double sweep_width(const DetectionTable& detection, double speed, double dt) {
+  check_pass(speed, dt, "sweep_width");
+  const double dx = detection.window_radius() / kLateral;
+  double width = 0.0;
+  for (int i = 0; i < kLateral; ++i) width += 2.0 * lateral_range_at(detection, speed * dt, (i + 0.5) * dx) * dx;
+  return width;  // both sides of the track
 }
 
 namespace {

@@ -238,18 +238,7 @@ Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
   return s;
 }
 
-std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) {
-  return std::visit(
-      [](const auto& parameters) -> std::unique_ptr<SensorModel> {
-        using P = std::decay_t<decltype(parameters)>;
-        if constexpr (std::is_same_v<P, RadarParameters>) {
-          return std::make_unique<RadarSensor>(parameters);
-        } else {
-          return std::make_unique<DiscSensor>(parameters);
-        }
-      },
-      scenario.sensor.model);
-}
+std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) { return scenario.sensor.model.make(); }
 
 std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
   if (auto motion = make_kernel_motion(scenario.motion)) return motion;

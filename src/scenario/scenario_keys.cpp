@@ -15,6 +15,7 @@
 #include "castaway/core/sensor.hpp"
 #include "castaway/core/vehicle.hpp"
 #include "castaway/scenario/scenario.hpp"
+#include "sections.hpp"
 
 namespace castaway {
 
@@ -42,17 +43,13 @@ std::string format_bound(double value) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-constexpr NumberRange closed(double lo, double hi) { return {lo, true, hi, true}; }
-constexpr NumberRange open_closed(double lo, double hi) { return {lo, false, hi, true}; }
-constexpr NumberRange closed_open(double lo, double hi) { return {lo, true, hi, false}; }
-constexpr NumberRange open(double lo, double hi) { return {lo, false, hi, false}; }
-constexpr NumberRange any() { return {}; }
+using namespace key_range;
 
 constexpr double kCoordinate = Grid::kMaxCoordinate;
 
 using K = KeyKind;
 
-const std::vector<ScenarioKey> kKeys{
+const std::vector<ScenarioKey> kCommonKeys{
     // Top level
     {"name", "", K::text},
     {"description", "", K::text},
@@ -93,15 +90,8 @@ const std::vector<ScenarioKey> kKeys{
     {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m"},
     // sensor
     {"sensor.type", "", K::choice},
-    {"sensor.p_std", "radar", K::number, open_closed(0, 1)},
-    {"sensor.d_std", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
-    {"sensor.altitude", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
-    {"sensor.alpha", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"},
-    {"sensor.alpha_std", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"},
-    {"sensor.p_max", "disc", K::number, open_closed(0, 1)},
-    {"sensor.radius", "disc", K::number, closed(0, DiscParameters::kMaxRange), "m"},
-    {"sensor.edge_width", "disc", K::number, open_closed(0, DiscParameters::kMaxRange), "m"},
-    {"sensor.threshold", "radar|disc", K::number, open(0, 0.1)},
+    // sensor.<key> of each sensor type: sections_sensors.cpp (sensor_types())
+    {"sensor.threshold", "", K::number, open(0, 0.1)},
     // target
     {"target.motion", "", K::choice},
     {"target.wind_from_deg", "wind_drift", K::number, any(), "deg"},
@@ -175,6 +165,19 @@ const std::vector<ScenarioKey> kKeys{
     {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
     {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
 };
+
+//! The common keys with each sensor type's keys after sensor.type, in the order of the docs.
+std::vector<ScenarioKey> all_keys() {
+  std::vector<ScenarioKey> keys;
+  for (const auto& key : kCommonKeys) {
+    keys.push_back(key);
+    if (key.path == "sensor.type")
+      for (const auto& type : detail::sensor_types()) keys.insert(keys.end(), type.keys.begin(), type.keys.end());
+  }
+  return keys;
+}
+
+const std::vector<ScenarioKey> kKeys = all_keys();
 
 //! "prior.components[2].weight" → "prior.components[].weight"; an item of a point, matrix or
 //! list ("prior.mean[0]", "prior.covariance[1][0]", "mission.report_times[3]") → its key.

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to castaway::scenario: the parsers of the scenario file's sections, each turning its
-// YAML mapping into the library's values (sections_models.cpp: grid, prior, sensor, target,
-// vehicle; sections_planning.cpp: planner, mission, and the defaults that follow the prior and the
+// YAML mapping into the library's values (sections_models.cpp: grid, prior, target, vehicle;
+// sections_sensors.cpp: sensor; sections_planning.cpp: planner, mission, and the defaults that follow the prior and the
 // drift). scenario.cpp composes them into a Scenario.
 
 #include <array>
@@ -13,6 +13,7 @@
 
 #include "castaway/core/predict.hpp"
 #include "castaway/scenario/scenario.hpp"
+#include "castaway/scenario/scenario_keys.hpp"
 #include "yaml_reader.hpp"
 
 namespace castaway::detail {
@@ -24,6 +25,16 @@ namespace castaway::detail {
 [[nodiscard]] Grid parse_grid(const Reader& reader, const Located& at);
 [[nodiscard]] Prior parse_prior(const Reader& reader, const Located& at);
 [[nodiscard]] SensorSpec parse_sensor(const Reader& reader, const Located& at);
+
+//! A sensor model as the file names it (sensor.type): its keys, for the table of keys
+//! (scenario_keys(), each "sensor.<key>" with this type as its variant), and the parser of its
+//! mapping. sections_sensors.cpp lists every type; adding a sensor model adds one entry there.
+struct SensorType {
+  std::string_view name;
+  std::vector<ScenarioKey> keys;
+  SensorParameters (*parse)(const Reader& reader, const Mapping& map);
+};
+[[nodiscard]] const std::vector<SensorType>& sensor_types();
 //! `convolution_line`: where target.convolution was written (0 when not), for the check across
 //! sections.
 [[nodiscard]] MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line);

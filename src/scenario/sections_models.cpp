@@ -227,38 +227,6 @@ Prior parse_prior(const Reader& reader, const Located& at) {
   return prior;
 }
 
-SensorSpec parse_sensor(const Reader& reader, const Located& at) {
-  const Mapping map = reader.mapping(at);
-  bool disc = false;
-  if (const auto* v = map.get("type")) disc = reader.choice<bool>(*v, {{"radar", false}, {"disc", true}});
-
-  SensorSpec spec;
-  if (disc) {
-    reader.allow(map, "sensor", "disc", "for a disc sensor");
-    DiscParameters p;
-    if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v);
-    if (const auto* v = map.get("radius")) p.radius = reader.number(*v);
-    if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v);
-    reader.backstop(
-        at.key_line, at.key, [&] { p.validate(); }, &map);
-    spec.model = p;
-  } else {
-    reader.allow(map, "sensor", "radar", "for a radar sensor");
-    RadarParameters p;
-    if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v);
-    if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v);
-    // > 0, not >= 0: at zero altitude Eq. (21) is infinite directly below the sensor.
-    if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v);
-    if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v);
-    if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v);
-    reader.backstop(
-        at.key_line, at.key, [&] { p.validate(); }, &map);
-    spec.model = p;
-  }
-  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v);
-  return spec;
-}
-
 double degrees_to_radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 //! Of two keys that exclude each other, the one written second (where the error is reported).

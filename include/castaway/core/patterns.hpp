@@ -20,6 +20,10 @@ namespace castaway {
 //! side fall within the sensor's window (a slow vehicle, a short period), Σ_k log(1 − P) is taken as
 //! the integral it tends to, sampled at kMaxSweepScans points a side: the work stays bounded.
 [[nodiscard]] double sweep_width(const DetectionTable& detection, double speed, double dt);
+//! The lateral range curve LRC(x) that sweep_width integrates: the probability that one straight
+//! pass at `speed` [m/s], scanning every `dt` [s], detects a target at lateral range `x` [m],
+//! averaged over 16 phases of the scans along the track.
+[[nodiscard]] double lateral_range(const DetectionTable& detection, double speed, double dt, double x);
 inline constexpr int kMaxSweepScans = 1024;
 
 enum class Pattern {

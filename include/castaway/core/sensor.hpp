@@ -30,9 +30,15 @@ class SensorModel {
   [[nodiscard]] virtual std::unique_ptr<SensorModel> clone() const = 0;
 };
 
+class RadarSensor;
+class DiscSensor;
+
 //! The paper's downward-looking millimetre-wave radar, Eq. (19)–(21):
 //! P(D | r) = P_std (d_std / d)^4 exp(−2 (α d − α_std d_std)), d = √(h² + r²).
+//! Each sensor's parameters name their model (Model), so that code holding parameters of any
+//! sensor (the scenario layer's SensorParameters) builds it without a list of every sensor.
 struct RadarParameters {
+  using Model = RadarSensor;
   //! Limits of validate(). 100 km of reference distance or altitude is beyond any airborne radar's
   //! range; an attenuation of 1/m already hides a target a few metres away.
   static constexpr double kMaxDistance = 1e5;     //!< of d_std and altitude [m]
@@ -62,6 +68,7 @@ class RadarSensor final : public SensorModel {
 //! A simple alternative: constant probability inside a radius, falling to zero over an edge of
 //! given width with a raised-cosine taper (continuous with a continuous derivative).
 struct DiscParameters {
+  using Model = DiscSensor;
   //! Limit of validate() on radius and edge_width [m]: 1000 km, beyond any sensor's horizon.
   static constexpr double kMaxRange = 1e6;
 

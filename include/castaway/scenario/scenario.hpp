@@ -38,8 +38,74 @@ class ScenarioError : public std::runtime_error {
   std::string constraint_;
 };
 
+//! The parameters of one sensor model, of any type P that names its model (P::Model, built from
+//! P) and validates itself (P::validate()): a new sensor model needs no change here.
+class SensorParameters {
+ public:
+  template <class P>
+    requires requires(const P& p) {
+      typename P::Model;
+      p.validate();
+    }
+  SensorParameters(P parameters)  // NOLINT(google-explicit-constructor): as a variant converts
+      : held_(std::make_unique<Held<P>>(std::move(parameters))) {}
+  SensorParameters(const SensorParameters& other) : held_(other.held_ ? other.held_->copy() : nullptr) {}
+  SensorParameters& operator=(const SensorParameters& other) {
+    if (this != &other) held_ = other.held_ ? other.held_->copy() : nullptr;
+    return *this;
+  }
+  SensorParameters(SensorParameters&&) noexcept = default;
+  SensorParameters& operator=(SensorParameters&&) noexcept = default;
+  ~SensorParameters() = default;
+
+  //! The parameters, when they are of type P; nullptr otherwise.
+  template <class P>
+  [[nodiscard]] P* get_if() {
+    auto* held = dynamic_cast<Held<P>*>(held_.get());
+    return held ? &held->value : nullptr;
+  }
+  template <class P>
+  [[nodiscard]] const P* get_if() const {
+    const auto* held = dynamic_cast<const Held<P>*>(held_.get());
+    return held ? &held->value : nullptr;
+  }
+  //! The parameters as P; throws std::invalid_argument when they are of another type.
+  template <class P>
+  [[nodiscard]] P& get() {
+    if (P* p = get_if<P>()) return *p;
+    throw std::invalid_argument("sensor: the parameters are of another sensor model");
+  }
+  template <class P>
+  [[nodiscard]] const P& get() const {
+    if (const P* p = get_if<P>()) return *p;
+    throw std::invalid_argument("sensor: the parameters are of another sensor model");
+  }
+  //! The model these parameters describe; throws std::invalid_argument as its validate() does.
+  [[nodiscard]] std::unique_ptr<SensorModel> make() const {
+    if (!held_) throw std::invalid_argument("sensor: no parameters (a moved-from value)");
+    return held_->make();
+  }
+
+ private:
+  struct Base {
+    virtual ~Base() = default;
+    [[nodiscard]] virtual std::unique_ptr<Base> copy() const = 0;
+    [[nodiscard]] virtual std::unique_ptr<SensorModel> make() const = 0;
+  };
+  template <class P>
+  struct Held final : Base {
+    explicit Held(P p) : value(std::move(p)) {}
+    [[nodiscard]] std::unique_ptr<Base> copy() const override { return std::make_unique<Held>(value); }
+    [[nodiscard]] std::unique_ptr<SensorModel> make() const override {
+      return std::make_unique<typename P::Model>(value);
+    }
+    P value;
+  };
+  std::unique_ptr<Base> held_;
+};
+
 struct SensorSpec {
-  std::variant<RadarParameters, DiscParameters> model = RadarParameters{};
+  SensorParameters model = RadarParameters{};
   double threshold = DetectionTable::kDefaultThreshold;  //!< likelihood neglected below this
 };
 

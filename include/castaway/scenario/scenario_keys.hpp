@@ -37,6 +37,15 @@ struct NumberRange {
   [[nodiscard]] std::string describe() const;
 };
 
+//! Ranges as the table of keys writes them.
+namespace key_range {
+inline constexpr NumberRange closed(double lo, double hi) { return {lo, true, hi, true}; }
+inline constexpr NumberRange open_closed(double lo, double hi) { return {lo, false, hi, true}; }
+inline constexpr NumberRange closed_open(double lo, double hi) { return {lo, true, hi, false}; }
+inline constexpr NumberRange open(double lo, double hi) { return {lo, false, hi, false}; }
+inline constexpr NumberRange any() { return {}; }
+}  // namespace key_range
+
 struct ScenarioKey {
   std::string_view path;      //!< dotted; list items as []: "prior.components[].weight"
   std::string_view variants;  //!< values of the section's choice key it belongs to, '|'-separated ("" = any)

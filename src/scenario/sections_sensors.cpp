@@ -1,0 +1,74 @@
+// The sensor section: one parser per sensor model, and the table of the models a file may name.
+#include <string>
+#include <string_view>
+
+#include "castaway/core/sensor.hpp"
+#include "sections.hpp"
+
+namespace castaway::detail {
+namespace {
+
+using K = KeyKind;
+using namespace key_range;
+
+SensorParameters parse_radar(const Reader& reader, const Mapping& map) {
+  RadarParameters p;
+  if (const auto* v = map.get("p_std")) p.p_std = reader.number(*v);
+  if (const auto* v = map.get("d_std")) p.d_std = reader.number(*v);
+  // > 0, not >= 0: at zero altitude Eq. (21) is infinite directly below the sensor.
+  if (const auto* v = map.get("altitude")) p.altitude = reader.number(*v);
+  if (const auto* v = map.get("alpha")) p.alpha = reader.number(*v);
+  if (const auto* v = map.get("alpha_std")) p.alpha_std = reader.number(*v);
+  return p;
+}
+
+SensorParameters parse_disc(const Reader& reader, const Mapping& map) {
+  DiscParameters p;
+  if (const auto* v = map.get("p_max")) p.p_max = reader.number(*v);
+  if (const auto* v = map.get("radius")) p.radius = reader.number(*v);
+  if (const auto* v = map.get("edge_width")) p.edge_width = reader.number(*v);
+  return p;
+}
+
+}  // namespace
+
+const std::vector<SensorType>& sensor_types() {
+  static const std::vector<SensorType> types{
+      {"radar",
+       {{"sensor.p_std", "radar", K::number, open_closed(0, 1)},
+        {"sensor.d_std", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
+        {"sensor.altitude", "radar", K::number, open_closed(0, RadarParameters::kMaxDistance), "m"},
+        {"sensor.alpha", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"},
+        {"sensor.alpha_std", "radar", K::number, closed(0, RadarParameters::kMaxAttenuation), "1/m"}},
+       parse_radar},
+      {"disc",
+       {{"sensor.p_max", "disc", K::number, open_closed(0, 1)},
+        {"sensor.radius", "disc", K::number, closed(0, DiscParameters::kMaxRange), "m"},
+        {"sensor.edge_width", "disc", K::number, open_closed(0, DiscParameters::kMaxRange), "m"}},
+       parse_disc},
+  };
+  return types;
+}
+
+SensorSpec parse_sensor(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  const SensorType* type = &sensor_types().front();  // the paper's radar unless named
+  if (const auto* v = map.get("type")) {
+    type = nullptr;
+    std::string names;
+    for (const auto& t : sensor_types()) {
+      names += (names.empty() ? "" : ", ") + std::string(t.name);
+      if (v->node.IsScalar() && v->node.Scalar() == t.name) type = &t;
+    }
+    if (type == nullptr) reader.fail(*v, "must be one of: " + names + got(v->node));
+  }
+  const std::string name(type->name);
+  reader.allow(map, "sensor", name, "for a " + name + " sensor");
+  SensorSpec spec{type->parse(reader, map)};
+  reader.backstop(
+      at.key_line, at.key, [&] { (void)spec.model.make(); }, &map);
+  if (const auto* v = map.get("threshold")) spec.threshold = reader.number(*v);
+  return spec;
+}
+
+}  // namespace castaway::detail
