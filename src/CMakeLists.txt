@@ -13,6 +13,7 @@ add_library(castaway_core
   core/piecewise_constant_planner.cpp
   core/patterns.cpp
   core/convolution.cpp
+  core/definite_range_sensor.cpp
   core/kernel.cpp
   core/motion.cpp
   core/searcher.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(castaway_tests
   test_grid_prior.cpp
   test_sensor.cpp
+  test_definite_range_sensor.cpp
   test_vehicle.cpp
   test_filter.cpp
   test_monte_carlo.cpp

@@ -2,6 +2,7 @@
 #include <string>
 #include <string_view>
 
+#include "castaway/core/definite_range_sensor.hpp"
 #include "castaway/core/sensor.hpp"
 #include "sections.hpp"
 
@@ -30,6 +31,13 @@ SensorParameters parse_disc(const Reader& reader, const Mapping& map) {
   return p;
 }
 
+SensorParameters parse_definite_range(const Reader& reader, const Mapping& map) {
+  DefiniteRangeParameters p;
+  if (const auto* v = map.get("probability")) p.probability = reader.number(*v);
+  if (const auto* v = map.get("range")) p.range = reader.number(*v);
+  return p;
+}
+
 }  // namespace
 
 const std::vector<SensorType>& sensor_types() {
@@ -46,6 +54,10 @@ const std::vector<SensorType>& sensor_types() {
         {"sensor.radius", "disc", K::number, closed(0, DiscParameters::kMaxRange), "m"},
         {"sensor.edge_width", "disc", K::number, open_closed(0, DiscParameters::kMaxRange), "m"}},
        parse_disc},
+      {"definite_range",
+       {{"sensor.probability", "definite_range", K::number, open_closed(0, 1)},
+        {"sensor.range", "definite_range", K::number, open_closed(0, DefiniteRangeParameters::kMaxRange), "m"}},
+       parse_definite_range},
   };
   return types;
 }
