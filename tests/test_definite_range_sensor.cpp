@@ -43,11 +43,11 @@ TEST(DefiniteRangeSensor, DetectsWithProbabilityPInsideItsRangeAndNeverBeyond) {
 TEST(DefiniteRangeSensor, RefusesParametersOutsideTheirRangesNamingTheKey) {
   EXPECT_EQ(refusal({0.5, 100.0}), "");
   EXPECT_EQ(refusal({1.0, DefiniteRangeParameters::kMaxRange}), "");
-  EXPECT_NE(refusal({0.0, 100.0}).find("sensor.probability"), std::string::npos);
-  EXPECT_NE(refusal({1.5, 100.0}).find("sensor.probability"), std::string::npos);
-  EXPECT_NE(refusal({std::nan(""), 100.0}).find("sensor.probability"), std::string::npos);
-  EXPECT_NE(refusal({0.5, 0.0}).find("sensor.range"), std::string::npos);
-  EXPECT_NE(refusal({0.5, 2e6}).find("sensor.range"), std::string::npos);
+  EXPECT_NE(refusal({0.0, 100.0}).find("DefiniteRangeParameters.probability"), std::string::npos);
+  EXPECT_NE(refusal({1.5, 100.0}).find("DefiniteRangeParameters.probability"), std::string::npos);
+  EXPECT_NE(refusal({std::nan(""), 100.0}).find("DefiniteRangeParameters.probability"), std::string::npos);
+  EXPECT_NE(refusal({0.5, 0.0}).find("DefiniteRangeParameters.range"), std::string::npos);
+  EXPECT_NE(refusal({0.5, 2e6}).find("DefiniteRangeParameters.range"), std::string::npos);
   EXPECT_THROW(sensor(0.5, -1.0), std::invalid_argument);
 }
 

@@ -107,13 +107,13 @@ TEST(Evaluation, ThreadAndTrialCountsAreBounded) {
   TrialOptions t;
   EXPECT_EQ(key(t), "");
   t.threads = std::numeric_limits<int>::max();
-  EXPECT_EQ(key(t), "threads");
+  EXPECT_EQ(key(t), "TrialOptions.threads");
   t.threads = TrialOptions::kMaxThreads;
   EXPECT_EQ(key(t), "");
   t.trials = TrialOptions::kMaxTrials + 1;
-  EXPECT_EQ(key(t), "trials");
+  EXPECT_EQ(key(t), "TrialOptions.trials");
   t.trials = 0;
-  EXPECT_EQ(key(t), "trials");
+  EXPECT_EQ(key(t), "TrialOptions.trials");
 
   // At most min(threads, trials) workers, and the same trials whatever the count; a share of the
   // trials one in 2^31 − 1 (threads × partitions past an int) still runs its own.

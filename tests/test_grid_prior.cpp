@@ -32,7 +32,7 @@ TEST(Grid, ValidateNamesTheField) {
     g.validate();
     FAIL() << "negative cell size accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("grid.cell_size"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("Grid.cell_size"), std::string::npos);
   }
   g = Grid{};
   g.nx = 0;
@@ -193,20 +193,20 @@ TEST(Grid, ValidateKeepsEachValueInItsPhysicalRange) {
   Grid g;
   EXPECT_EQ(key(g), "");
   g.cell_size = 1e-3;
-  EXPECT_EQ(key(g), "grid.cell_size");
+  EXPECT_EQ(key(g), "Grid.cell_size");
   g.cell_size = 1e6;
-  EXPECT_EQ(key(g), "grid.cell_size");
+  EXPECT_EQ(key(g), "Grid.cell_size");
   g = Grid{};
   g.x_min = 1e8;
-  EXPECT_EQ(key(g), "grid.x_min");
+  EXPECT_EQ(key(g), "Grid.x_min");
   g = Grid{};
   g.y_min = -std::numeric_limits<double>::max();
-  EXPECT_EQ(key(g), "grid.y_min");
+  EXPECT_EQ(key(g), "Grid.y_min");
   g = Grid{};
   g.nx = g.ny = 20000;  // 4e8 cells
-  EXPECT_EQ(key(g), "grid");
+  EXPECT_EQ(key(g), "Grid");
   g.nx = 5001;  // just above 10^8 cells
-  EXPECT_EQ(key(g), "grid");
+  EXPECT_EQ(key(g), "Grid");
   g.nx = 5000;  // 10^8 cells: the limit itself
   EXPECT_EQ(key(g), "");
 }
@@ -216,7 +216,7 @@ TEST(Grid, CenteredCountsItsCellsBeforeConvertingThem) {
     (void)Grid::centered(0.0, 0.0, 1e300, 1000.0, 25.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("grid.width:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("Grid.width:", 0), 0u) << e.what();
   }
   EXPECT_THROW((void)Grid::centered(0.0, 0.0, 1000.0, std::nan(""), 25.0), std::invalid_argument);
   // No cell size: no cells, and validate() names the cell size, not the columns.
@@ -225,7 +225,7 @@ TEST(Grid, CenteredCountsItsCellsBeforeConvertingThem) {
     none.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("grid.cell_size:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("Grid.cell_size:", 0), 0u) << e.what();
   }
 }
 

@@ -134,19 +134,19 @@ TEST(WindDrift, ValidateRefusesWhatIsNotPhysical) {
   EXPECT_EQ(message(WindDrift{}), "");
   WindDrift d;
   d.max_wind_speed = 1e15;
-  EXPECT_EQ(message(d), "target.max_wind_speed: must be in (0, 150] m/s (got 1e+15)");
+  EXPECT_EQ(message(d), "WindDrift.max_wind_speed: must be in (0, 150] m/s (got 1e+15)");
   d = WindDrift{};
   d.leeway = 1e10;
-  EXPECT_EQ(message(d).rfind("target.leeway: must be in (0, 2]", 0), 0u) << message(d);
+  EXPECT_EQ(message(d).rfind("WindDrift.leeway: must be in (0, 2]", 0), 0u) << message(d);
   d = WindDrift{};
   d.direction_sd = 4.0;  // beyond π
-  EXPECT_EQ(message(d).rfind("target.direction_sd:", 0), 0u) << message(d);
+  EXPECT_EQ(message(d).rfind("WindDrift.direction_sd:", 0), 0u) << message(d);
   d = WindDrift{};
   d.speed_shape_a = 0.5;  // an infinite density at calm
-  EXPECT_EQ(message(d).rfind("target.speed_shape_a:", 0), 0u) << message(d);
+  EXPECT_EQ(message(d).rfind("WindDrift.speed_shape_a:", 0), 0u) << message(d);
   d = WindDrift{};
   d.speed_shape_b = 1001.0;
-  EXPECT_EQ(message(d).rfind("target.speed_shape_b:", 0), 0u) << message(d);
+  EXPECT_EQ(message(d).rfind("WindDrift.speed_shape_b:", 0), 0u) << message(d);
   d = WindDrift{};
   d.leeway = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(message(d).find("finite"), std::string::npos) << message(d);
@@ -187,7 +187,7 @@ TEST(WindDriftKernel, AKernelBeyondItsCapIsRefusedNotOverflowed) {
     (void)wind_drift_kernel(d, 3600.0, 0.01);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("target: the displacement kernel", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("KernelMotion: the displacement kernel", 0), 0u) << e.what();
   }
   // A frame velocity that moves the kernel far off its centre is counted too.
   EXPECT_THROW((void)wind_drift_kernel(WindDrift{}, 1.0, 25.0, kKernelTruncation, {1e12, 0.0}),
@@ -206,7 +206,7 @@ TEST(GaussianKernel, AKernelBeyondItsCapOrWithoutMassIsRefused) {
                                        25.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("target.diffusion", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("KernelMotion.diffusion", 0), 0u) << e.what();
   }
   // Both products of the determinant overflow: still positive definite, and refused only for size.
   EXPECT_NO_THROW(validate_diffusion({1e200, 1e199, 1e200}));

@@ -115,7 +115,7 @@ TEST(Patterns, ASpacingThatWouldTakeTooManyWaypointsIsRefusedNamingIt) {
       o.validate();
       FAIL() << to_string(p);
     } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("planner.track_spacing:", 0), 0u) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("PatternOptions.track_spacing:", 0), 0u) << e.what();
     }
     EXPECT_THROW(PatternPlanner{o}, std::invalid_argument);
     EXPECT_THROW((void)pattern_waypoints(o), std::invalid_argument);
@@ -139,7 +139,7 @@ TEST(Patterns, ASpacingThatWouldTakeTooManyWaypointsIsRefusedNamingIt) {
     far.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("planner.half_extent:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("PatternOptions.half_extent:", 0), 0u) << e.what();
   }
 }
 
@@ -170,7 +170,7 @@ TEST(Patterns, ResolveGivesTheSpacingThePlannerFliesAndRefusesABlindSensor) {
     (void)resolve_pattern(o, nothing, 50.0, 1.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("planner.track_spacing:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("PatternOptions.track_spacing:", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("sweeps nothing"), std::string::npos) << e.what();
   }
   PatternPlanner blind_planner(o);

@@ -184,7 +184,7 @@ TEST(PlannerOptions, DefaultsAreValidAndBadValuesNamed) {
     o.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.replan_period"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("PiecewiseConstantOptions.replan_period"), std::string::npos);
   }
   GreedyOptions g;
   g.coarse_samples = 2;
@@ -376,19 +376,19 @@ TEST(PlannerOptions, ValidateKeepsEachValueInItsRange) {
   };
   GreedyOptions g;
   g.turn_rate_tolerance = 1e-17;
-  EXPECT_EQ(key(g), "planner.turn_rate_tolerance");
+  EXPECT_EQ(key(g), "GreedyOptions.turn_rate_tolerance");
   g = GreedyOptions{};
   g.turn_rate_tolerance = 2.0;
-  EXPECT_EQ(key(g), "planner.turn_rate_tolerance");
+  EXPECT_EQ(key(g), "GreedyOptions.turn_rate_tolerance");
   g = GreedyOptions{};
   g.coarse_samples = 1002;
-  EXPECT_EQ(key(g), "planner.coarse_samples");
+  EXPECT_EQ(key(g), "GreedyOptions.coarse_samples");
   g = GreedyOptions{};
   g.budget.max_evaluations = std::numeric_limits<int>::max();
-  EXPECT_EQ(key(g), "planner.max_evaluations");
+  EXPECT_EQ(key(g), "PlanningBudget.max_evaluations");
   g = GreedyOptions{};
   g.budget.max_seconds = 1e7;
-  EXPECT_EQ(key(g), "planner.max_seconds");
+  EXPECT_EQ(key(g), "PlanningBudget.max_seconds");
 
   using O = PiecewiseConstantOptions;
   const auto with = [](auto change) {
@@ -397,28 +397,28 @@ TEST(PlannerOptions, ValidateKeepsEachValueInItsRange) {
     return o;
   };
   EXPECT_EQ(key(O{}), "");
-  EXPECT_EQ(key(with([](O& o) { o.parameters = 201; })), "planner.parameters");
+  EXPECT_EQ(key(with([](O& o) { o.parameters = 201; })), "PiecewiseConstantOptions.parameters");
   // Factors whose product overflows an int are refused before it is formed.
   EXPECT_EQ(key(with([](O& o) { o.parameters = o.steps_per_parameter = std::numeric_limits<int>::max(); })),
-            "planner.parameters");
-  EXPECT_EQ(key(with([](O& o) { o.steps_per_parameter = 100'001; })), "planner.steps_per_parameter");
+            "PiecewiseConstantOptions.parameters");
+  EXPECT_EQ(key(with([](O& o) { o.steps_per_parameter = 100'001; })), "PiecewiseConstantOptions.steps_per_parameter");
   EXPECT_EQ(key(with([](O& o) {
               o.parameters = 200;
               o.steps_per_parameter = 100'000;  // a horizon of 2·10^7 steps
             })),
-            "planner.steps_per_parameter");
+            "PiecewiseConstantOptions.steps_per_parameter");
   EXPECT_EQ(key(with([](O& o) {
               o.parameters = 100;
               o.steps_per_parameter = 10'000;  // 10^6 steps: the limit itself
             })),
             "");
-  EXPECT_EQ(key(with([](O& o) { o.population = 10'001; })), "planner.population");
-  EXPECT_EQ(key(with([](O& o) { o.restarts = 1001; })), "planner.restarts");
-  EXPECT_EQ(key(with([](O& o) { o.local_tolerance = 1e-13; })), "planner.local_tolerance");
-  EXPECT_EQ(key(with([](O& o) { o.elite_fraction = 1.0; })), "planner.elite_fraction");
-  EXPECT_EQ(key(with([](O& o) { o.global_share = std::nan(""); })), "planner.global_share");
-  EXPECT_EQ(key(with([](O& o) { o.planning_threshold = 1.0; })), "planner.planning_threshold");
-  EXPECT_EQ(key(with([](O& o) { o.budget.max_evaluations = -1; })), "planner.max_evaluations");
+  EXPECT_EQ(key(with([](O& o) { o.population = 10'001; })), "PiecewiseConstantOptions.population");
+  EXPECT_EQ(key(with([](O& o) { o.restarts = 1001; })), "PiecewiseConstantOptions.restarts");
+  EXPECT_EQ(key(with([](O& o) { o.local_tolerance = 1e-13; })), "PiecewiseConstantOptions.local_tolerance");
+  EXPECT_EQ(key(with([](O& o) { o.elite_fraction = 1.0; })), "PiecewiseConstantOptions.elite_fraction");
+  EXPECT_EQ(key(with([](O& o) { o.global_share = std::nan(""); })), "PiecewiseConstantOptions.global_share");
+  EXPECT_EQ(key(with([](O& o) { o.planning_threshold = 1.0; })), "PiecewiseConstantOptions.planning_threshold");
+  EXPECT_EQ(key(with([](O& o) { o.budget.max_evaluations = -1; })), "PlanningBudget.max_evaluations");
 }
 
 TEST(RolloutEngine, RefusesAHorizonWhoseSharedPredictionsWouldNotFit) {
@@ -429,7 +429,7 @@ TEST(RolloutEngine, RefusesAHorizonWhoseSharedPredictionsWouldNotFit) {
     const RolloutEngine engine(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 1'000'000);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("planner:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("PiecewiseConstantOptions:", 0), 0u) << e.what();
   }
   EXPECT_NO_THROW(RolloutEngine(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 30));
 }
@@ -447,13 +447,13 @@ TEST(Mission, TheScanCountIsCheckedBeforeItIsConverted) {
     return std::string();
   };
   // 4294967306 s used to wrap around to 10 scans; 1e308 s to none.
-  EXPECT_EQ(message(4294967306.0, 1.0), "mission.duration: must be in (0, 1e+07] s (got 4294967306)");
-  EXPECT_EQ(message(1e308, 1.0), "mission.duration: must be in (0, 1e+07] s (got 1e+308)");
-  EXPECT_EQ(message(1e7, 0.5).rfind("mission.duration: must give between 1 and 10000000 scans", 0), 0u)
+  EXPECT_EQ(message(4294967306.0, 1.0), "MissionOptions.duration: must be in (0, 1e+07] s (got 4294967306)");
+  EXPECT_EQ(message(1e308, 1.0), "MissionOptions.duration: must be in (0, 1e+07] s (got 1e+308)");
+  EXPECT_EQ(message(1e7, 0.5).rfind("MissionOptions.duration: must give between 1 and 10000000 scans", 0), 0u)
       << message(1e7, 0.5);
-  EXPECT_EQ(message(0.4, 1.0).rfind("mission.duration: must give between 1 and", 0), 0u) << message(0.4, 1.0);
-  EXPECT_EQ(message(300.0, 3601.0).rfind("mission.dt:", 0), 0u);
-  EXPECT_EQ(message(300.0, std::numeric_limits<double>::denorm_min()).rfind("mission.duration:", 0), 0u);
+  EXPECT_EQ(message(0.4, 1.0).rfind("MissionOptions.duration: must give between 1 and", 0), 0u) << message(0.4, 1.0);
+  EXPECT_EQ(message(300.0, 3601.0).rfind("MissionOptions.dt:", 0), 0u);
+  EXPECT_EQ(message(300.0, std::numeric_limits<double>::denorm_min()).rfind("MissionOptions.duration:", 0), 0u);
   EXPECT_EQ(message(1e7, 1.0), "");
   MissionOptions m;
   m.duration = 10.4;

@@ -172,7 +172,7 @@ TEST(KernelMotion, ExtremeDriftsAreRefusedBeforeTheMission) {
     (void)gaussian.kernel(1.0, 25.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("target:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("KernelMotion:", 0), 0u) << e.what();
   }
   // Following the drift, the same velocity only spreads the mass: the kernel is small and works.
   const KernelMotion following({1e3, 0.0}, {1.0, 0.0, 1.0}, ConvolutionMethod::automatic, true);
@@ -186,7 +186,7 @@ TEST(KernelMotion, ExtremeDriftsAreRefusedBeforeTheMission) {
     const KernelMotion bad({0.0, 0.0}, {std::numeric_limits<double>::infinity(), 0.0, 1.0});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("target.diffusion", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("KernelMotion.diffusion", 0), 0u) << e.what();
   }
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "castaway/scenario/scenario.hpp"
+#include "castaway/scenario/scenario_keys.hpp"
 
 namespace castaway {
 namespace {
@@ -377,6 +378,49 @@ TEST(ScenarioPrepare, AScenarioBuiltInCodeIsRefusedForWhatAFileWouldBe) {
   refused([](Scenario& s) { s.report_times = {60.2, 60.7}; }, "mission.report_times");
   refused([](Scenario& s) { s.snapshot_times = {400.0}; }, "mission.snapshot_times");
   refused([](Scenario& s) { s.duration = 1e308; }, "mission.duration");
+}
+
+TEST(ScenarioPrepare, ErrorsOfAScenarioBuiltInCodeNameKeysOfTheFileFormat) {
+  // The models name their own fields (ParameterError); the scenario layer reports each at the key
+  // of the file format that sets it, or at its section when no key does.
+  const auto key_of = [](const std::function<void(Scenario&)>& change) {
+    Scenario s = paper_scenario();
+    change(s);
+    try {
+      (void)prepare(s);
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(find_scenario_key(e.key()), nullptr) << e.what();
+      return e.key() + ": " + e.constraint();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(key_of([](Scenario& s) {
+              WindDrift drift;
+              drift.direction_sd = 5.0;  // radians in code
+              s.motion.model = drift;
+            }),
+            "target.direction_sd_deg: WindDrift.direction_sd must be in [0, 3.14159] rad (got 5)");
+  EXPECT_EQ(key_of([](Scenario& s) {
+              WindDrift drift;
+              drift.direction_mean = std::numeric_limits<double>::infinity();
+              s.motion.model = drift;
+            }).rfind("target.wind_from_deg: WindDrift.direction_mean must be a finite number", 0),
+            0u);
+  EXPECT_EQ(key_of([](Scenario& s) {
+              PatternOptions pattern;
+              pattern.datum = {1e9, 0.0};
+              s.planner.options = pattern;
+            }),
+            "planner.datum: must be in [-1e+07, 1e+07] m (got 1e+09)");
+  EXPECT_EQ(key_of([](Scenario& s) {
+              PiecewiseConstantOptions o;
+              o.planning_kernel_threshold = 0.5;  // no key of the file sets it
+              s.planner.options = o;
+            }),
+            "planner: PiecewiseConstantOptions.planning_kernel_threshold: must be in [0, 0.1) (got 0.5)");
+  EXPECT_EQ(key_of([](Scenario& s) { s.vehicle.max_turn_rate = 0.0; }),
+            "vehicle.max_turn_rate: must be in (0, 6.28319] rad/s (got 0)");
+  EXPECT_EQ(key_of([](Scenario& s) { s.grid.cell_size = 0.0; }), "grid.cell_size: must be in [0.01, 100000] m (got 0)");
 }
 
 TEST(ScenarioPrepare, ADefaultScenarioSaysItWasBuiltInCode) {

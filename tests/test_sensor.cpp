@@ -155,7 +155,7 @@ TEST(DetectionTable, AWindowWiderThanTheGridCoversAllOfIt) {
     DiscParameters{0.9, 6e10, 100.0}.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "sensor.radius: must be in [0, 1e+06] m (got 6e+10)");
+    EXPECT_STREQ(e.what(), "DiscParameters.radius: must be in [0, 1e+06] m (got 6e+10)");
   }
   EXPECT_THROW(DiscSensor(DiscParameters{0.9, 6e10, 100.0}), std::invalid_argument);
   EXPECT_THROW(RadarSensor(RadarParameters{1.5}), std::invalid_argument);
@@ -181,7 +181,7 @@ TEST(DetectionTable, ExtremeSensorsGiveATableOrAClearError) {
     const DetectionTable t{Everywhere{}};
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("sensor.threshold:", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("DetectionTable.threshold:", 0), 0u) << e.what();
   }
   // More nodes than the table allows are refused before they are allocated.
   EXPECT_THROW(
@@ -202,26 +202,26 @@ TEST(SensorParameters, ValidateKeepsEachValueInItsPhysicalRange) {
   RadarParameters r;
   EXPECT_EQ(key(r), "");
   r.p_std = 1.5;
-  EXPECT_EQ(key(r), "sensor.p_std");
+  EXPECT_EQ(key(r), "RadarParameters.p_std");
   r = RadarParameters{};
   r.altitude = 1e6;
-  EXPECT_EQ(key(r), "sensor.altitude");
+  EXPECT_EQ(key(r), "RadarParameters.altitude");
   r = RadarParameters{};
   r.d_std = -0.0;
-  EXPECT_EQ(key(r), "sensor.d_std");
+  EXPECT_EQ(key(r), "RadarParameters.d_std");
   r = RadarParameters{};
   r.alpha = 2.0;
-  EXPECT_EQ(key(r), "sensor.alpha");
+  EXPECT_EQ(key(r), "RadarParameters.alpha");
   r = RadarParameters{};
   r.alpha_std = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(key(r), "sensor.alpha_std");
+  EXPECT_EQ(key(r), "RadarParameters.alpha_std");
   DiscParameters d;
   EXPECT_EQ(key(d), "");
   d.edge_width = 0.0;
-  EXPECT_EQ(key(d), "sensor.edge_width");
+  EXPECT_EQ(key(d), "DiscParameters.edge_width");
   d = DiscParameters{};
   d.p_max = std::numeric_limits<double>::denorm_min();
   EXPECT_EQ(key(d), "");  // tiny, but a probability
   d.p_max = 1.0 + 1e-15;
-  EXPECT_EQ(key(d), "sensor.p_max");
+  EXPECT_EQ(key(d), "DiscParameters.p_max");
 }

@@ -67,7 +67,7 @@ TEST(Vehicle, ValidateNamesTheField) {
     v.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("vehicle.max_turn_rate"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("VehicleParameters.max_turn_rate"), std::string::npos);
   }
   v = VehicleParameters{};
   v.speed = 60.0;
@@ -94,20 +94,20 @@ TEST(Vehicle, ValidateKeepsEachValueInItsPhysicalRange) {
   };
   VehicleParameters v;
   v.max_turn_rate = 1e15;  // hung the greedy planner's refinement
-  EXPECT_EQ(message(v), "vehicle.max_turn_rate: must be in (0, 6.28319] rad/s (got 1e+15)");
+  EXPECT_EQ(message(v), "VehicleParameters.max_turn_rate: must be in (0, 6.28319] rad/s (got 1e+15)");
   v.max_turn_rate = VehicleParameters::kMaxTurnRate;
   EXPECT_EQ(message(v), "");
   v = VehicleParameters{};
   v.speed = 1001.0;
-  EXPECT_EQ(message(v).rfind("vehicle.speed: must be in (0, 1000] m/s", 0), 0u) << message(v);
+  EXPECT_EQ(message(v).rfind("VehicleParameters.speed: must be in (0, 1000] m/s", 0), 0u) << message(v);
   v.speed = std::numeric_limits<double>::denorm_min();
   EXPECT_EQ(message(v), "");
   v.speed = -0.0;
-  EXPECT_EQ(message(v).rfind("vehicle.speed:", 0), 0u) << message(v);
+  EXPECT_EQ(message(v).rfind("VehicleParameters.speed:", 0), 0u) << message(v);
   v = VehicleParameters{};
   v.min_speed = 1e9;
-  EXPECT_EQ(message(v).rfind("vehicle.min_speed:", 0), 0u) << message(v);
+  EXPECT_EQ(message(v).rfind("VehicleParameters.min_speed:", 0), 0u) << message(v);
   v = VehicleParameters{};
   v.max_speed = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(message(v).rfind("vehicle.max_speed: must be a finite number", 0), 0u) << message(v);
+  EXPECT_EQ(message(v).rfind("VehicleParameters.max_speed: must be a finite number", 0), 0u) << message(v);
 }

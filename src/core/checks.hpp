@@ -1,12 +1,15 @@
 #pragma once
-// Internal: the range checks of the option structs' validate(), with one message form,
-// "section.key: must be in (lo, hi] unit (got v)", that the scenario reader maps back to its key.
+// Internal: the range checks of the option structs' validate(), thrown as ParameterError with the
+// field ("RadarParameters.p_std") and the constraint ("must be in (lo, hi] unit (got v)") apart,
+// which the scenario layer maps to its keys.
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "castaway/core/parameter_error.hpp"
 
 namespace castaway::detail {
 
@@ -46,38 +49,36 @@ inline std::string describe_interval(double lo, bool lo_closed, double hi, bool 
   return text;
 }
 
-//! Throws std::invalid_argument "key: must be in (lo, hi] unit (got v)" unless `value` is a finite
-//! number in the interval. `unit` may be empty.
-inline void require_in(double value, const std::string& key, double lo, bool lo_closed, double hi,
+//! Throws ParameterError(field, "must be in (lo, hi] unit (got v)") unless `value` is a finite number
+//! in the interval. `unit` may be empty.
+inline void require_in(double value, const std::string& field, double lo, bool lo_closed, double hi,
                        bool hi_closed, const std::string& unit = "") {
   const bool above = lo_closed ? value >= lo : value > lo;
   const bool below = hi_closed ? value <= hi : value < hi;
   if (above && below && std::isfinite(value)) return;
-  std::string message = key;
-  message += std::isfinite(value) ? ": must be in " : ": must be a finite number in ";
-  message += describe_interval(lo, lo_closed, hi, hi_closed);
+  std::string constraint = std::isfinite(value) ? "must be in " : "must be a finite number in ";
+  constraint += describe_interval(lo, lo_closed, hi, hi_closed);
   if (!unit.empty()) {
-    message += ' ';
-    message += unit;
+    constraint += ' ';
+    constraint += unit;
   }
-  message += " (got ";
-  message += format_value(value);
-  message += ')';
-  throw std::invalid_argument(message);
+  constraint += " (got ";
+  constraint += format_value(value);
+  constraint += ')';
+  throw ParameterError(field, constraint);
 }
 
-//! Throws std::invalid_argument "key: must be an integer in [lo, hi] (got v)" unless lo <= value <= hi.
-inline void require_integer_in(long long value, const std::string& key, long long lo, long long hi) {
+//! Throws ParameterError(field, "must be an integer in [lo, hi] (got v)") unless lo <= value <= hi.
+inline void require_integer_in(long long value, const std::string& field, long long lo, long long hi) {
   if (value >= lo && value <= hi) return;
-  std::string message = key;
-  message += ": must be an integer in [";
-  message += std::to_string(lo);
-  message += ", ";
-  message += std::to_string(hi);
-  message += "] (got ";
-  message += std::to_string(value);
-  message += ')';
-  throw std::invalid_argument(message);
+  std::string constraint = "must be an integer in [";
+  constraint += std::to_string(lo);
+  constraint += ", ";
+  constraint += std::to_string(hi);
+  constraint += "] (got ";
+  constraint += std::to_string(value);
+  constraint += ')';
+  throw ParameterError(field, constraint);
 }
 
 }  // namespace castaway::detail

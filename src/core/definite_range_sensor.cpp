@@ -8,8 +8,8 @@
 namespace castaway {
 
 void DefiniteRangeParameters::validate() const {
-  detail::require_in(probability, "sensor.probability", 0.0, false, 1.0, true);
-  detail::require_in(range, "sensor.range", 0.0, false, kMaxRange, true, "m");
+  detail::require_in(probability, "DefiniteRangeParameters.probability", 0.0, false, 1.0, true);
+  detail::require_in(range, "DefiniteRangeParameters.range", 0.0, false, kMaxRange, true, "m");
 }
 
 DefiniteRangeSensor::DefiniteRangeSensor(DefiniteRangeParameters parameters) : p_(parameters) { p_.validate(); }

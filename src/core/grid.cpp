@@ -10,16 +10,16 @@
 namespace castaway {
 
 void Grid::validate() const {
-  detail::require_in(x_min, "grid.x_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
-  detail::require_in(y_min, "grid.y_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
-  detail::require_in(cell_size, "grid.cell_size", kMinCellSize, true, kMaxCellSize, true, "m");
+  detail::require_in(x_min, "Grid.x_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
+  detail::require_in(y_min, "Grid.y_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
+  detail::require_in(cell_size, "Grid.cell_size", kMinCellSize, true, kMaxCellSize, true, "m");
   if (nx <= 0)
-    throw std::invalid_argument("grid.columns: must be an integer > 0 (got " + std::to_string(nx) + ")");
+    throw ParameterError("Grid.nx", "must be an integer > 0 (got " + std::to_string(nx) + ")");
   if (ny <= 0)
-    throw std::invalid_argument("grid.rows: must be an integer > 0 (got " + std::to_string(ny) + ")");
+    throw ParameterError("Grid.ny", "must be an integer > 0 (got " + std::to_string(ny) + ")");
   const double cells = static_cast<double>(nx) * ny;
   if (cells > kMaxCells)
-    throw std::invalid_argument("grid: columns × rows must be at most " + detail::format_bound(kMaxCells) +
+    throw ParameterError("Grid", "columns × rows must be at most " + detail::format_bound(kMaxCells) +
                                 " cells (got " + detail::format_count(cells) + ")");
 }
 
@@ -42,13 +42,13 @@ Grid Grid::centered(double cx, double cy, double width, double height, double ce
   auto count = [&](double extent, const char* key) {
     const double n = std::ceil(extent / cell_size - 1e-9);
     if (!(n <= kMaxCells))
-      throw std::invalid_argument(
-          std::string(key) + ": must span at most " + detail::format_bound(kMaxCells) + " cells of " +
+      throw ParameterError(
+          std::string(key), "must span at most " + detail::format_bound(kMaxCells) + " cells of " +
           detail::format_value(cell_size) + " m (got " + detail::format_count(n) + " cells)");
     return static_cast<int>(std::max(0.0, n));
   };
-  g.nx = count(width, "grid.width");
-  g.ny = count(height, "grid.height");
+  g.nx = count(width, "Grid.width");
+  g.ny = count(height, "Grid.height");
   g.x_min = cx - 0.5 * g.nx * cell_size;
   g.y_min = cy - 0.5 * g.ny * cell_size;
   return g;

@@ -35,7 +35,7 @@ class TentDeposit {
     double total = 0.0;
     for (const auto& [key, w] : cells_) total += w;
     if (!(total > 0.0) || !std::isfinite(total))
-      throw std::invalid_argument(field + ": the displacement kernel has no mass (total weight " +
+      throw ParameterError(field, "the displacement kernel has no mass (total weight " +
                                   detail::format_value(total) + ")");
     int rx = 0, ry = 0;
     double dropped = 0.0;
@@ -68,11 +68,11 @@ void check_kernel_box(double u0, double u1, double v0, double v1, double dt, dou
   const double ry = std::max(std::abs(std::floor(v0)), std::abs(std::floor(v1) + 1.0));
   const double cells = (2.0 * rx + 1.0) * (2.0 * ry + 1.0);
   if (!(cells <= static_cast<double>(DisplacementKernel::kMaxCells)))
-    throw std::invalid_argument(
-        "target: the displacement kernel of one " + detail::format_value(dt) + " s step on " +
+    throw ParameterError(
+        "KernelMotion", "the displacement kernel of one " + detail::format_value(dt) + " s step on " +
         detail::format_value(cell_size) + " m cells would have " + detail::format_count(cells) +
         " cells, more than " + std::to_string(DisplacementKernel::kMaxCells) +
-        ": the target crosses too many cells in a step (use larger cells or a shorter mission.dt)");
+        ": the target crosses too many cells in a step (use larger cells or a shorter MissionOptions.dt)");
 }
 
 //! E[tent(X − i)] for X ~ N(mu, s²), all in cells, for every integer i with non-negligible weight.
@@ -100,24 +100,24 @@ std::map<int, double> tent_weights_1d(double mu, double s) {
 
 void WindDrift::validate() const {
   if (!std::isfinite(direction_mean))
-    throw std::invalid_argument("target.direction: must be a finite number (got " +
+    throw ParameterError("WindDrift.direction_mean", "must be a finite number (got " +
                                 detail::format_value(direction_mean) + ")");
-  detail::require_in(direction_sd, "target.direction_sd", 0.0, true, kMaxDirectionSd, true, "rad");
-  detail::require_in(speed_shape_a, "target.speed_shape_a", kMinSpeedShape, true, kMaxSpeedShape, true);
-  detail::require_in(speed_shape_b, "target.speed_shape_b", kMinSpeedShape, true, kMaxSpeedShape, true);
-  detail::require_in(max_wind_speed, "target.max_wind_speed", 0.0, false, kMaxWindSpeed, true, "m/s");
-  detail::require_in(leeway, "target.leeway", 0.0, false, kMaxLeeway, true);
+  detail::require_in(direction_sd, "WindDrift.direction_sd", 0.0, true, kMaxDirectionSd, true, "rad");
+  detail::require_in(speed_shape_a, "WindDrift.speed_shape_a", kMinSpeedShape, true, kMaxSpeedShape, true);
+  detail::require_in(speed_shape_b, "WindDrift.speed_shape_b", kMinSpeedShape, true, kMaxSpeedShape, true);
+  detail::require_in(max_wind_speed, "WindDrift.max_wind_speed", 0.0, false, kMaxWindSpeed, true, "m/s");
+  detail::require_in(leeway, "WindDrift.leeway", 0.0, false, kMaxLeeway, true);
 }
 
 void validate_diffusion(const std::array<double, 3>& diffusion) {
   const auto [dxx, dxy, dyy] = diffusion;
   if (!std::isfinite(dxx) || !std::isfinite(dxy) || !std::isfinite(dyy))
-    throw std::invalid_argument("target.diffusion: must be finite [m²/s]");
+    throw ParameterError("KernelMotion.diffusion", "must be finite [m²/s]");
   // Both products can overflow to infinity, their difference to NaN: then compare square roots.
   const double det = dxx * dyy - dxy * dxy;
   const bool definite = std::isnan(det) ? std::abs(dxy) <= std::sqrt(dxx) * std::sqrt(dyy) : det >= 0.0;
   if (!(dxx >= 0.0) || !(dyy >= 0.0) || !definite)
-    throw std::invalid_argument("target.diffusion: must be a positive semi-definite covariance rate [m²/s]");
+    throw ParameterError("KernelMotion.diffusion", "must be a positive semi-definite covariance rate [m²/s]");
 }
 
 std::array<double, 2> WindDrift::mean_velocity() const {
@@ -143,18 +143,18 @@ DisplacementKernel::DisplacementKernel(int rx, int ry, std::vector<double> weigh
   // Sizes in 64 bits: 2 rx + 1 must not overflow before it is compared.
   const std::int64_t cells = (2 * std::int64_t{rx} + 1) * (2 * std::int64_t{ry} + 1);
   if (rx < 0 || ry < 0 || cells > kMaxCells)
-    throw std::invalid_argument("DisplacementKernel: radii must be >= 0 and the box at most " +
+    throw ParameterError("DisplacementKernel", "radii must be >= 0 and the box at most " +
                                 std::to_string(kMaxCells) + " cells");
   if (w_.size() != static_cast<std::size_t>(cells))
-    throw std::invalid_argument("DisplacementKernel: weights must hold (2 ry + 1) × (2 rx + 1) values");
+    throw ParameterError("DisplacementKernel", "weights must hold (2 ry + 1) × (2 rx + 1) values");
   double total = 0.0;
   for (const double w : w_) {
     if (!(w >= 0.0) || !std::isfinite(w))
-      throw std::invalid_argument("DisplacementKernel: weights must be finite and >= 0");
+      throw ParameterError("DisplacementKernel", "weights must be finite and >= 0");
     total += w;
   }
   if (!(total > 0.0) || !std::isfinite(total))
-    throw std::invalid_argument("DisplacementKernel: the weights move no mass (total " +
+    throw ParameterError("DisplacementKernel", "the weights move no mass (total " +
                                 detail::format_value(total) + ")");
   find_factors();
 }
@@ -281,7 +281,7 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
     for (const auto& dir : directions)
       deposit.add(r * dir.cos - fu, r * dir.sin - fv, ws * density * dir.weight);
   }
-  return deposit.finish(truncation, "target.speed_shape_a");
+  return deposit.finish(truncation, "WindDrift.speed_shape_a");
 }
 
 DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
@@ -292,7 +292,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
   if (!(truncation >= 0.0 && truncation < 1.0))
     throw std::invalid_argument("gaussian_displacement_kernel: truncation must be in [0, 1)");
   if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1]))
-    throw std::invalid_argument("target.velocity: must be finite [m/s]");
+    throw ParameterError("KernelMotion.velocity", "must be finite [m/s]");
   validate_diffusion(diffusion);
   const auto [dxx, dxy, dyy] = diffusion;
   const double mx = velocity[0] * dt / cell_size, my = velocity[1] * dt / cell_size;
@@ -316,7 +316,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
         }
       }
       if (!(kept > 0.0) || !std::isfinite(kept))
-        throw std::invalid_argument("target.diffusion: the displacement kernel has no mass (total weight " +
+        throw ParameterError("KernelMotion.diffusion", "the displacement kernel has no mass (total weight " +
                                     detail::format_value(kept) + ")");
       for (auto& [i, v] : w) v /= kept;
       return std::make_pair(w, dropped / (kept + dropped));
@@ -351,7 +351,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
       const double v = my + s * s1 * z1 + c * s2 * z2;
       deposit.add(u, v, w1 * normal_pdf(z1) * w2 * normal_pdf(z2));
     }
-  return deposit.finish(truncation, "target.diffusion");
+  return deposit.finish(truncation, "KernelMotion.diffusion");
 }
 
 DisplacementKernel compose(const DisplacementKernel& p, const DisplacementKernel& q) {

@@ -11,21 +11,21 @@
 namespace castaway {
 
 void MissionOptions::validate() const {
-  detail::require_in(duration, "mission.duration", 0.0, false, kMaxDuration, true, "s");
-  detail::require_in(dt, "mission.dt", 0.0, false, kMaxDt, true, "s");
+  detail::require_in(duration, "MissionOptions.duration", 0.0, false, kMaxDuration, true, "s");
+  detail::require_in(dt, "MissionOptions.dt", 0.0, false, kMaxDt, true, "s");
   // The count in double first: a ratio beyond an int's range must be refused, not wrapped around.
   const double count = std::round(duration / dt);
   if (!(count >= 1.0 && count <= kMaxScans))
-    throw std::invalid_argument("mission.duration: must give between 1 and " + std::to_string(kMaxScans) +
+    throw ParameterError("MissionOptions.duration", "must give between 1 and " + std::to_string(kMaxScans) +
                                 " scans of dt = " + detail::format_value(dt) + " s (got " +
                                 detail::format_value(duration) + " s, " + detail::format_count(count) +
                                 " scans)");
   if (snapshot_times.size() > kMaxSnapshots)
-    throw std::invalid_argument("mission.snapshot_times: must hold at most " + std::to_string(kMaxSnapshots) +
+    throw ParameterError("MissionOptions.snapshot_times", "must hold at most " + std::to_string(kMaxSnapshots) +
                                 " times (got " + std::to_string(snapshot_times.size()) + ")");
   for (double t : snapshot_times)
     if (!(t > 0.0) || !(t <= duration))
-      throw std::invalid_argument("mission.snapshot_times: each must lie in (0, duration]");
+      throw ParameterError("MissionOptions.snapshot_times", "each must lie in (0, duration]");
 }
 
 int MissionOptions::scans() const {
@@ -49,10 +49,10 @@ double MissionResult::cumulative_pod_at(double time) const {
 
 void SearchProblem::validate() const {
   options.validate();
-  if (!motion) throw std::invalid_argument("target: a search problem needs a motion model");
+  if (!motion) throw ParameterError("SearchProblem.motion", "a search problem needs a motion model");
   if (prior.grid().cell_count() == 0 || prior.cell_mass().size() != prior.grid().cell_count())
-    throw std::invalid_argument("prior: a search problem needs a prior belief on a grid with cells");
-  if (searchers.empty()) throw std::invalid_argument("searchers: a search needs at least one searcher");
+    throw ParameterError("SearchProblem.prior", "a search problem needs a prior belief on a grid with cells");
+  if (searchers.empty()) throw ParameterError("SearchProblem.searchers", "a search needs at least one searcher");
   for (const auto& s : searchers) s.validate();
 }
 

@@ -1,4 +1,5 @@
 #include "castaway/core/objective.hpp"
+#include "castaway/core/parameter_error.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -126,8 +127,8 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
   const std::int64_t cells =
       static_cast<std::int64_t>(std::max(0, horizon)) * static_cast<std::int64_t>(belief.grid().cell_count());
   if (cells > kMaxPredictedCells)
-    throw std::invalid_argument(
-        "planner: a rollout horizon of " + std::to_string(horizon) + " steps on a grid of " +
+    throw ParameterError(
+        "PiecewiseConstantOptions", "a rollout horizon of " + std::to_string(horizon) + " steps on a grid of " +
         std::to_string(belief.grid().cell_count()) + " cells keeps " + std::to_string(cells) +
         " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
         ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "

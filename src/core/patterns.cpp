@@ -94,20 +94,20 @@ namespace {
 //! and allowed past the user's limits (a sweep width is the sensor's, not a typing error).
 void check_layout(const PatternOptions& o) {
   const double d = PatternOptions::kMaxDatum;
-  detail::require_in(o.datum[0], "planner.datum", -d, true, d, true, "m");
-  detail::require_in(o.datum[1], "planner.datum", -d, true, d, true, "m");
+  detail::require_in(o.datum[0], "PatternOptions.datum", -d, true, d, true, "m");
+  detail::require_in(o.datum[1], "PatternOptions.datum", -d, true, d, true, "m");
   if (!std::isfinite(o.orientation))
-    throw std::invalid_argument("planner.orientation: must be finite (got " +
+    throw ParameterError("PatternOptions.orientation", "must be finite (got " +
                                 detail::format_value(o.orientation) + ")");
   for (const double e : o.half_extent)
-    detail::require_in(e, "planner.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true, "m");
+    detail::require_in(e, "PatternOptions.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true, "m");
   if (!(o.track_spacing >= 0.0) || !std::isfinite(o.track_spacing))
-    throw std::invalid_argument(
-        "planner.track_spacing: must be a finite number >= 0 (0 = the sweep width) (got " +
+    throw ParameterError(
+        "PatternOptions.track_spacing", "must be a finite number >= 0 (0 = the sweep width) (got " +
         detail::format_value(o.track_spacing) + ")");
   if (!(o.sector_radius >= 0.0) || !std::isfinite(o.sector_radius))
-    throw std::invalid_argument(
-        "planner.sector_radius: must be a finite number >= 0 (0 = 3 track spacings) (got " +
+    throw ParameterError(
+        "PatternOptions.sector_radius", "must be a finite number >= 0 (0 = 3 track spacings) (got " +
         detail::format_value(o.sector_radius) + ")");
 }
 
@@ -133,7 +133,7 @@ double waypoint_count(const PatternOptions& o) {
 void check_waypoint_count(const PatternOptions& o) {
   const double count = waypoint_count(o);
   if (!(count <= static_cast<double>(PatternOptions::kMaxWaypoints)))
-    throw std::invalid_argument("planner.track_spacing: the " + to_string(o.pattern) +
+    throw ParameterError("PatternOptions.track_spacing", "the " + to_string(o.pattern) +
                                 " pattern would take " + detail::format_count(count) +
                                 " waypoints, more than " + std::to_string(PatternOptions::kMaxWaypoints) +
                                 ": widen the spacing or shrink the area (got " +
@@ -144,8 +144,8 @@ void check_waypoint_count(const PatternOptions& o) {
 
 void PatternOptions::validate() const {
   check_layout(*this);
-  detail::require_in(track_spacing, "planner.track_spacing", 0.0, true, kMaxTrackSpacing, true, "m");
-  detail::require_in(sector_radius, "planner.sector_radius", 0.0, true, kMaxSectorRadius, true, "m");
+  detail::require_in(track_spacing, "PatternOptions.track_spacing", 0.0, true, kMaxTrackSpacing, true, "m");
+  detail::require_in(sector_radius, "PatternOptions.sector_radius", 0.0, true, kMaxSectorRadius, true, "m");
   if (track_spacing > 0.0) check_waypoint_count(*this);
 }
 
@@ -156,8 +156,8 @@ PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTab
   if (resolved.track_spacing == 0.0) {
     const double width = sweep_width(detection, speed, dt);
     if (!(width > 0.0) || !std::isfinite(width))
-      throw std::invalid_argument(
-          "planner.track_spacing: 0 lays the tracks one sweep width apart, but the sensor flown at " +
+      throw ParameterError(
+          "PatternOptions.track_spacing", "0 lays the tracks one sweep width apart, but the sensor flown at " +
           detail::format_value(speed) + " m/s with a scan every " + detail::format_value(dt) +
           " s sweeps nothing (a pattern whose sensor sweeps nothing): give a track_spacing > 0");
     resolved.track_spacing = width;
@@ -289,7 +289,7 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
 }
 
 RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : seed_(seed), rng_(seed), hold_(hold) {
-  detail::require_integer_in(hold, "planner.hold", 1, kMaxHold);
+  detail::require_integer_in(hold, "RandomWalkPlanner.hold", 1, kMaxHold);
 }
 
 Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {

@@ -1,4 +1,5 @@
 #include "castaway/core/predict.hpp"
+#include "castaway/core/parameter_error.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -19,7 +20,7 @@ KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3>
       method_(method),
       follow_(follow_drift) {
   if (!std::isfinite(velocity[0]) || !std::isfinite(velocity[1]))
-    throw std::invalid_argument("target.velocity: must be finite [m/s]");
+    throw ParameterError("KernelMotion.velocity", "must be finite [m/s]");
   validate_diffusion(diffusion);
   if (follow_) frame_velocity_ = velocity_;
 }

@@ -1,4 +1,5 @@
 #include "castaway/core/prior.hpp"
+#include "castaway/core/parameter_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -108,46 +109,46 @@ void add_prior(const Grid& g, const Prior& prior, double weight, std::vector<dou
 }  // namespace
 
 void GaussianPrior::validate() const {
-  if (!finite2(mean)) throw std::invalid_argument("prior.mean: must be two finite numbers [m]");
+  if (!finite2(mean)) throw ParameterError("GaussianPrior.mean", "must be two finite numbers [m]");
   const auto [sxx, sxy, syy] = covariance;
   if (!std::isfinite(sxx) || !std::isfinite(sxy) || !std::isfinite(syy))
-    throw std::invalid_argument("prior.covariance: must be finite [m²]");
+    throw ParameterError("GaussianPrior.covariance", "must be finite [m²]");
   if (sxx > kMaxSigma * kMaxSigma || syy > kMaxSigma * kMaxSigma)
-    throw std::invalid_argument("prior.covariance: a standard deviation must be at most 1e7 m");
+    throw ParameterError("GaussianPrior.covariance", "a standard deviation must be at most 1e7 m");
   if (!(sxx > 0.0) || !(syy > 0.0) || !(sxx * syy - sxy * sxy > 0.0))
-    throw std::invalid_argument("prior.covariance: must be symmetric positive definite [m²]");
+    throw ParameterError("GaussianPrior.covariance", "must be symmetric positive definite [m²]");
 }
 
 void GaussianMixturePrior::validate() const {
-  if (components.empty()) throw std::invalid_argument("prior.components: must hold at least one component");
+  if (components.empty()) throw ParameterError("GaussianMixturePrior.components", "must hold at least one component");
   if (components.size() > kMaxComponents)
-    throw std::invalid_argument("prior.components: may hold at most " + std::to_string(kMaxComponents) +
+    throw ParameterError("GaussianMixturePrior.components", "may hold at most " + std::to_string(kMaxComponents) +
                                 " components (got " + std::to_string(components.size()) + ")");
   for (const auto& c : components) {
     if (!(c.weight > 0.0) || !(c.weight <= MixtureComponent::kMaxWeight))
-      throw std::invalid_argument("prior.components.weight: must be a number in (0, 1e9]");
+      throw ParameterError("MixtureComponent.weight", "must be a number in (0, 1e9]");
     c.gaussian.validate();
   }
 }
 
 void RectanglePrior::validate() const {
-  if (!finite2(min) || !finite2(max)) throw std::invalid_argument("prior.min/max: must be finite [m]");
+  if (!finite2(min) || !finite2(max)) throw ParameterError("RectanglePrior.min", "must be finite [m]");
   if (!(max[0] > min[0]) || !(max[1] > min[1]))
-    throw std::invalid_argument("prior.max: must exceed prior.min in both x and y");
+    throw ParameterError("RectanglePrior.max", "must exceed min in both x and y");
 }
 
 void PolygonPrior::validate() const {
-  if (vertices.size() < 3) throw std::invalid_argument("prior.vertices: a polygon needs at least 3 vertices");
+  if (vertices.size() < 3) throw ParameterError("PolygonPrior.vertices", "a polygon needs at least 3 vertices");
   if (vertices.size() > kMaxVertices)
-    throw std::invalid_argument("prior.vertices: a polygon may have at most " + std::to_string(kMaxVertices) +
+    throw ParameterError("PolygonPrior.vertices", "a polygon may have at most " + std::to_string(kMaxVertices) +
                                 " vertices (got " + std::to_string(vertices.size()) + ")");
   for (const auto& v : vertices)
-    if (!finite2(v)) throw std::invalid_argument("prior.vertices: must be finite [m]");
+    if (!finite2(v)) throw ParameterError("PolygonPrior.vertices", "must be finite [m]");
   if (const auto crossing = first_self_crossing(vertices))
-    throw std::invalid_argument("prior.vertices: must be a simple polygon: " +
+    throw ParameterError("PolygonPrior.vertices", "must be a simple polygon: " +
                                 crossing->describe(vertices.size()));
   if (!(std::abs(polygon_area(vertices)) > 0.0))
-    throw std::invalid_argument("prior.vertices: the polygon has zero area");
+    throw ParameterError("PolygonPrior.vertices", "the polygon has zero area");
 }
 
 namespace {
@@ -269,7 +270,7 @@ Belief make_prior_belief(const Grid& grid, const Prior& prior) {
   double inside = 0.0;
   for (double m : mass) inside += m;
   if (!(inside > 1e-12))
-    throw std::invalid_argument("prior: puts no probability mass on the grid (mass on grid " +
+    throw ParameterError("Prior", "puts no probability mass on the grid (mass on grid " +
                                 std::to_string(inside) + "); move the grid or the prior");
   if (inside > 1.0) {  // quadrature rounding: never create mass
     for (double& m : mass) m /= inside;

@@ -14,7 +14,7 @@ double SensorModel::range_below(double threshold) const {
   while (detection_probability(hi) >= threshold) {
     hi *= 2.0;
     if (hi > 1e8)
-      throw std::invalid_argument("sensor.threshold: the detection likelihood stays at or above " +
+      throw ParameterError("DetectionTable.threshold", "the detection likelihood stays at or above " +
                                   detail::format_value(threshold) + " beyond 1e8 m; raise the threshold");
   }
   double lo = 0.0;
@@ -36,14 +36,14 @@ double radar_detection_probability(const RadarParameters& p, double ground_range
 }  // namespace
 
 void RadarParameters::validate() const {
-  detail::require_in(p_std, "sensor.p_std", 0.0, false, 1.0, true);
-  detail::require_in(d_std, "sensor.d_std", 0.0, false, kMaxDistance, true, "m");
-  detail::require_in(altitude, "sensor.altitude", 0.0, false, kMaxDistance, true, "m");
-  detail::require_in(alpha, "sensor.alpha", 0.0, true, kMaxAttenuation, true, "1/m");
-  detail::require_in(alpha_std, "sensor.alpha_std", 0.0, true, kMaxAttenuation, true, "1/m");
+  detail::require_in(p_std, "RadarParameters.p_std", 0.0, false, 1.0, true);
+  detail::require_in(d_std, "RadarParameters.d_std", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(altitude, "RadarParameters.altitude", 0.0, false, kMaxDistance, true, "m");
+  detail::require_in(alpha, "RadarParameters.alpha", 0.0, true, kMaxAttenuation, true, "1/m");
+  detail::require_in(alpha_std, "RadarParameters.alpha_std", 0.0, true, kMaxAttenuation, true, "1/m");
   const double p0 = radar_detection_probability(*this, 0.0);
   if (!(p0 <= 1.0))
-    throw std::invalid_argument("sensor: the radar's detection probability directly below it is " +
+    throw ParameterError("RadarParameters", "the radar's detection probability directly below it is " +
                                 std::to_string(p0) + ", must be <= 1 (raise altitude or lower p_std)");
 }
 
@@ -58,9 +58,9 @@ double RadarSensor::detection_probability(double ground_range) const {
 std::unique_ptr<SensorModel> RadarSensor::clone() const { return std::make_unique<RadarSensor>(*this); }
 
 void DiscParameters::validate() const {
-  detail::require_in(p_max, "sensor.p_max", 0.0, false, 1.0, true);
-  detail::require_in(radius, "sensor.radius", 0.0, true, kMaxRange, true, "m");
-  detail::require_in(edge_width, "sensor.edge_width", 0.0, false, kMaxRange, true, "m");
+  detail::require_in(p_max, "DiscParameters.p_max", 0.0, false, 1.0, true);
+  detail::require_in(radius, "DiscParameters.radius", 0.0, true, kMaxRange, true, "m");
+  detail::require_in(edge_width, "DiscParameters.edge_width", 0.0, false, kMaxRange, true, "m");
 }
 
 DiscSensor::DiscSensor(DiscParameters parameters) : p_(parameters) { p_.validate(); }
@@ -98,8 +98,8 @@ double sweep_integral(const SensorModel& s, double a, double b, int n = 4000) {
 DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int samples)
     : threshold_(threshold) {
   if (!(threshold > 0.0) || !(threshold < 1.0))
-    throw std::invalid_argument("sensor.threshold: must be in (0, 1)");
-  detail::require_integer_in(samples, "DetectionTable samples", 16, kMaxSamples);
+    throw ParameterError("DetectionTable.threshold", "must be in (0, 1)");
+  detail::require_integer_in(samples, "DetectionTable.samples", 16, kMaxSamples);
   radius_ = sensor.range_below(threshold);
   radius_sq_ = radius_ * radius_;
   table_.assign(samples, Node{0.0, 0.0});

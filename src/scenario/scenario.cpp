@@ -284,7 +284,7 @@ PreparedScenario prepare(const Scenario& scenario) {
     try {
       return build();
     } catch (const std::invalid_argument& e) {
-      auto [named, constraint] = split_message(e.what(), key, /*any_section=*/true);
+      auto [named, constraint] = split_error(e, key, /*any_section=*/true);
       throw ScenarioError(scenario.source, 0, std::move(named), std::move(constraint));
     }
   };

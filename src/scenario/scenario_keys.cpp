@@ -53,117 +53,97 @@ const std::vector<ScenarioKey> kCommonKeys{
     // Top level
     {"name", "", K::text},
     {"description", "", K::text},
-    {"grid", "", K::section},
-    {"prior", "", K::section},
+    {"grid", "", K::section, {}, "", "Grid"},
+    {"prior", "", K::section, {}, "", "Prior"},
     {"sensor", "", K::section},
     {"target", "", K::section},
     {"vehicle", "", K::section},
     {"planner", "", K::section},
     {"mission", "", K::section},
     // grid: the corner form and the centred form
-    {"grid.x_min", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
-    {"grid.y_min", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
-    {"grid.cell_size", "", K::number, closed(Grid::kMinCellSize, Grid::kMaxCellSize), "m"},
-    {"grid.columns", "", K::integer, closed(1, Grid::kMaxCells)},
-    {"grid.rows", "", K::integer, closed(1, Grid::kMaxCells)},
+    {"grid.x_min", "", K::number, closed(-kCoordinate, kCoordinate), "m", "Grid.x_min"},
+    {"grid.y_min", "", K::number, closed(-kCoordinate, kCoordinate), "m", "Grid.y_min"},
+    {"grid.cell_size", "", K::number, closed(Grid::kMinCellSize, Grid::kMaxCellSize), "m", "Grid.cell_size"},
+    {"grid.columns", "", K::integer, closed(1, Grid::kMaxCells), "", "Grid.nx"},
+    {"grid.rows", "", K::integer, closed(1, Grid::kMaxCells), "", "Grid.ny"},
     {"grid.center", "", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"grid.width", "", K::number, open_closed(0, 2 * kCoordinate), "m"},
-    {"grid.height", "", K::number, open_closed(0, 2 * kCoordinate), "m"},
+    {"grid.width", "", K::number, open_closed(0, 2 * kCoordinate), "m", "Grid.width"},
+    {"grid.height", "", K::number, open_closed(0, 2 * kCoordinate), "m", "Grid.height"},
     // prior
     {"prior.type", "", K::choice},
-    {"prior.mean", "gaussian", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"prior.sigma", "gaussian", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m"},
-    {"prior.covariance", "gaussian", K::matrix,
-     closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
-            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma),
-     "m^2"},
-    {"prior.components", "mixture", K::list},
-    {"prior.components[].weight", "", K::number, open_closed(0, MixtureComponent::kMaxWeight)},
-    {"prior.components[].mean", "", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"prior.components[].sigma", "", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m"},
-    {"prior.components[].covariance", "", K::matrix,
-     closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
-            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma),
-     "m^2"},
-    {"prior.min", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"prior.max", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.mean", "gaussian", K::point, closed(-kCoordinate, kCoordinate), "m", "GaussianPrior.mean"},
+    {"prior.sigma", "gaussian", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m", "GaussianPrior.covariance"},
+    {"prior.covariance", "gaussian", K::matrix, closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
+            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma), "m^2", "GaussianPrior.covariance"},
+    {"prior.components", "mixture", K::list, {}, "", "GaussianMixturePrior.components"},
+    {"prior.components[].weight", "", K::number, open_closed(0, MixtureComponent::kMaxWeight), "", "MixtureComponent.weight"},
+    {"prior.components[].mean", "", K::point, closed(-kCoordinate, kCoordinate), "m", "MixtureComponent.mean"},
+    {"prior.components[].sigma", "", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m", "MixtureComponent.covariance"},
+    {"prior.components[].covariance", "", K::matrix, closed(-GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma,
+            GaussianPrior::kMaxSigma* GaussianPrior::kMaxSigma), "m^2", "MixtureComponent.covariance"},
+    {"prior.min", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m", "RectanglePrior.min"},
+    {"prior.max", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m", "RectanglePrior.max"},
+    {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m", "PolygonPrior.vertices"},
     // sensor
     {"sensor.type", "", K::choice},
     // sensor.<key> of each sensor type: sections_sensors.cpp (sensor_types())
-    {"sensor.threshold", "", K::number, open(0, 0.1)},
+    {"sensor.threshold", "", K::number, open(0, 0.1), "", "DetectionTable.threshold"},
     // target
     {"target.motion", "", K::choice},
-    {"target.wind_from_deg", "wind_drift", K::number, any(), "deg"},
-    {"target.drift_towards_deg", "wind_drift|drift_diffusion", K::number, any(), "deg"},
-    {"target.direction_sd_deg", "wind_drift", K::number, closed(0, 180), "deg"},
-    {"target.speed_shape_a", "wind_drift", K::number,
-     closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape)},
-    {"target.speed_shape_b", "wind_drift", K::number,
-     closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape)},
-    {"target.max_wind_speed", "wind_drift", K::number, open_closed(0, WindDrift::kMaxWindSpeed), "m/s"},
-    {"target.leeway", "wind_drift", K::number, open_closed(0, WindDrift::kMaxLeeway)},
-    {"target.drift_speed", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxSpeed), "m/s"},
-    {"target.velocity", "drift_diffusion", K::point,
-     closed(-DriftDiffusionSpec::kMaxSpeed, DriftDiffusionSpec::kMaxSpeed), "m/s"},
-    {"target.diffusion", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxDiffusion), "m^2/s"},
-    {"target.diffusion_covariance", "drift_diffusion", K::matrix,
-     closed(-DriftDiffusionSpec::kMaxDiffusion, DriftDiffusionSpec::kMaxDiffusion), "m^2/s"},
+    {"target.wind_from_deg", "wind_drift", K::number, any(), "deg", "WindDrift.direction_mean"},
+    {"target.drift_towards_deg", "wind_drift|drift_diffusion", K::number, any(), "deg", "WindDrift.direction_mean"},
+    {"target.direction_sd_deg", "wind_drift", K::number, closed(0, 180), "deg", "WindDrift.direction_sd"},
+    {"target.speed_shape_a", "wind_drift", K::number, closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape), "", "WindDrift.speed_shape_a"},
+    {"target.speed_shape_b", "wind_drift", K::number, closed(WindDrift::kMinSpeedShape, WindDrift::kMaxSpeedShape), "", "WindDrift.speed_shape_b"},
+    {"target.max_wind_speed", "wind_drift", K::number, open_closed(0, WindDrift::kMaxWindSpeed), "m/s", "WindDrift.max_wind_speed"},
+    {"target.leeway", "wind_drift", K::number, open_closed(0, WindDrift::kMaxLeeway), "", "WindDrift.leeway"},
+    {"target.drift_speed", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxSpeed), "m/s", "KernelMotion.velocity"},
+    {"target.velocity", "drift_diffusion", K::point, closed(-DriftDiffusionSpec::kMaxSpeed, DriftDiffusionSpec::kMaxSpeed), "m/s", "KernelMotion.velocity"},
+    {"target.diffusion", "drift_diffusion", K::number, closed(0, DriftDiffusionSpec::kMaxDiffusion), "m^2/s", "KernelMotion.diffusion"},
+    {"target.diffusion_covariance", "drift_diffusion", K::matrix, closed(-DriftDiffusionSpec::kMaxDiffusion, DriftDiffusionSpec::kMaxDiffusion), "m^2/s", "KernelMotion.diffusion"},
     {"target.convolution", "wind_drift|drift_diffusion", K::choice},
     {"target.follow_drift", "wind_drift|drift_diffusion", K::boolean},
     // vehicle
-    {"vehicle.speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s"},
-    {"vehicle.max_turn_rate", "", K::number, open_closed(0, VehicleParameters::kMaxTurnRate), "rad/s"},
-    {"vehicle.min_speed", "", K::number, closed(0, VehicleParameters::kMaxSpeed), "m/s"},
-    {"vehicle.max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s"},
+    {"vehicle.speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s", "VehicleParameters.speed"},
+    {"vehicle.max_turn_rate", "", K::number, open_closed(0, VehicleParameters::kMaxTurnRate), "rad/s", "VehicleParameters.max_turn_rate"},
+    {"vehicle.min_speed", "", K::number, closed(0, VehicleParameters::kMaxSpeed), "m/s", "VehicleParameters.min_speed"},
+    {"vehicle.max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s", "VehicleParameters.max_speed"},
     {"vehicle.start", "", K::section},
     {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.heading_deg", "", K::number, any(), "deg"},
     // planner
     {"planner.type", "", K::choice},
-    {"planner.coarse_samples", "greedy", K::integer,
-     closed(GreedyOptions::kMinCoarseSamples, GreedyOptions::kMaxCoarseSamples)},
-    {"planner.turn_rate_tolerance", "greedy", K::number,
-     closed(GreedyOptions::kMinTurnRateTolerance, GreedyOptions::kMaxTurnRateTolerance), "rad/s"},
-    {"planner.parameters", "piecewise_constant", K::integer,
-     closed(1, PiecewiseConstantOptions::kMaxParameters)},
-    {"planner.steps_per_parameter", "piecewise_constant", K::integer,
-     closed(1, PiecewiseConstantOptions::kMaxStepsPerParameter)},
-    {"planner.objective", "piecewise_constant", K::choice},
-    {"planner.replan_period", "piecewise_constant", K::integer,
-     closed(0, PiecewiseConstantOptions::kMaxHorizonSteps)},
-    {"planner.global", "piecewise_constant", K::choice},
-    {"planner.population", "piecewise_constant", K::integer,
-     closed(4, PiecewiseConstantOptions::kMaxPopulation)},
-    {"planner.elite_fraction", "piecewise_constant", K::number, open(0, 1)},
-    {"planner.global_share", "piecewise_constant", K::number, closed(0, 1)},
-    {"planner.restarts", "piecewise_constant", K::integer, closed(0, PiecewiseConstantOptions::kMaxRestarts)},
-    {"planner.local_tolerance", "piecewise_constant", K::number,
-     closed(PiecewiseConstantOptions::kMinLocalTolerance, PiecewiseConstantOptions::kMaxLocalTolerance),
-     "rad/s"},
-    {"planner.planning_threshold", "greedy|piecewise_constant", K::number, closed_open(0, 1)},
-    {"planner.planning_cell_factor", "piecewise_constant", K::integer,
-     closed(1, PiecewiseConstantOptions::kMaxPlanningCellFactor)},
-    {"planner.seed", "piecewise_constant|random_walk", K::seed},
-    {"planner.max_evaluations", "greedy|piecewise_constant", K::integer,
-     closed(0, PlanningBudget::kMaxEvaluations)},
-    {"planner.max_seconds", "greedy|piecewise_constant", K::number, closed(0, PlanningBudget::kMaxSeconds),
-     "s"},
+    {"planner.coarse_samples", "greedy", K::integer, closed(GreedyOptions::kMinCoarseSamples, GreedyOptions::kMaxCoarseSamples), "", "GreedyOptions.coarse_samples"},
+    {"planner.turn_rate_tolerance", "greedy", K::number, closed(GreedyOptions::kMinTurnRateTolerance, GreedyOptions::kMaxTurnRateTolerance), "rad/s", "GreedyOptions.turn_rate_tolerance"},
+    {"planner.parameters", "piecewise_constant", K::integer, closed(1, PiecewiseConstantOptions::kMaxParameters), "", "PiecewiseConstantOptions.parameters"},
+    {"planner.steps_per_parameter", "piecewise_constant", K::integer, closed(1, PiecewiseConstantOptions::kMaxStepsPerParameter), "", "PiecewiseConstantOptions.steps_per_parameter"},
+    {"planner.objective", "piecewise_constant", K::choice, {}, "", "PiecewiseConstantOptions.objective"},
+    {"planner.replan_period", "piecewise_constant", K::integer, closed(0, PiecewiseConstantOptions::kMaxHorizonSteps), "", "PiecewiseConstantOptions.replan_period"},
+    {"planner.global", "piecewise_constant", K::choice, {}, "", "PiecewiseConstantOptions.global"},
+    {"planner.population", "piecewise_constant", K::integer, closed(4, PiecewiseConstantOptions::kMaxPopulation), "", "PiecewiseConstantOptions.population"},
+    {"planner.elite_fraction", "piecewise_constant", K::number, open(0, 1), "", "PiecewiseConstantOptions.elite_fraction"},
+    {"planner.global_share", "piecewise_constant", K::number, closed(0, 1), "", "PiecewiseConstantOptions.global_share"},
+    {"planner.restarts", "piecewise_constant", K::integer, closed(0, PiecewiseConstantOptions::kMaxRestarts), "", "PiecewiseConstantOptions.restarts"},
+    {"planner.local_tolerance", "piecewise_constant", K::number, closed(PiecewiseConstantOptions::kMinLocalTolerance, PiecewiseConstantOptions::kMaxLocalTolerance), "rad/s", "PiecewiseConstantOptions.local_tolerance"},
+    {"planner.planning_threshold", "greedy|piecewise_constant", K::number, closed_open(0, 1), "", "GreedyOptions.planning_threshold|PiecewiseConstantOptions.planning_threshold"},
+    {"planner.planning_cell_factor", "piecewise_constant", K::integer, closed(1, PiecewiseConstantOptions::kMaxPlanningCellFactor), "", "PiecewiseConstantOptions.planning_cell_factor"},
+    {"planner.seed", "piecewise_constant|random_walk", K::seed, {}, "", "PiecewiseConstantOptions.seed"},
+    {"planner.max_evaluations", "greedy|piecewise_constant", K::integer, closed(0, PlanningBudget::kMaxEvaluations), "", "PlanningBudget.max_evaluations"},
+    {"planner.max_seconds", "greedy|piecewise_constant", K::number, closed(0, PlanningBudget::kMaxSeconds), "s", "PlanningBudget.max_seconds"},
     {"planner.pattern", "pattern", K::choice},
-    {"planner.datum", "pattern", K::point, closed(-PatternOptions::kMaxDatum, PatternOptions::kMaxDatum),
-     "m"},
-    {"planner.orientation_deg", "pattern", K::number, any(), "deg"},
-    {"planner.track_spacing", "pattern", K::number, closed(0, PatternOptions::kMaxTrackSpacing), "m"},
-    {"planner.sector_radius", "pattern", K::number, closed(0, PatternOptions::kMaxSectorRadius), "m"},
-    {"planner.half_extent", "pattern", K::pair, open_closed(0, PatternOptions::kMaxHalfExtent), "m"},
-    {"planner.follow_drift", "pattern", K::boolean},
-    {"planner.hold", "random_walk", K::integer, closed(1, RandomWalkPlanner::kMaxHold)},
+    {"planner.datum", "pattern", K::point, closed(-PatternOptions::kMaxDatum, PatternOptions::kMaxDatum), "m", "PatternOptions.datum"},
+    {"planner.orientation_deg", "pattern", K::number, any(), "deg", "PatternOptions.orientation"},
+    {"planner.track_spacing", "pattern", K::number, closed(0, PatternOptions::kMaxTrackSpacing), "m", "PatternOptions.track_spacing"},
+    {"planner.sector_radius", "pattern", K::number, closed(0, PatternOptions::kMaxSectorRadius), "m", "PatternOptions.sector_radius"},
+    {"planner.half_extent", "pattern", K::pair, open_closed(0, PatternOptions::kMaxHalfExtent), "m", "PatternOptions.half_extent"},
+    {"planner.follow_drift", "pattern", K::boolean, {}, "", "PatternOptions.follow_drift"},
+    {"planner.hold", "random_walk", K::integer, closed(1, RandomWalkPlanner::kMaxHold), "", "RandomWalkPlanner.hold"},
     // mission
-    {"mission.duration", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s"},
-    {"mission.dt", "", K::number, open_closed(0, MissionOptions::kMaxDt), "s"},
+    {"mission.duration", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s", "MissionOptions.duration"},
+    {"mission.dt", "", K::number, open_closed(0, MissionOptions::kMaxDt), "s", "MissionOptions.dt"},
     {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
-    {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
+    {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s", "MissionOptions.snapshot_times"},
 };
 
 //! The common keys with each sensor type's keys after sensor.type, in the order of the docs.
@@ -227,6 +207,29 @@ const ScenarioKey* find_scenario_key(std::string_view path) {
   for (const auto& k : kKeys)
     if (k.path == key) return &k;
   return nullptr;
+}
+
+std::string key_of_field(std::string_view field, const std::function<bool(std::string_view)>& written) {
+  const std::string_view type = field.substr(0, field.find('.'));
+  const ScenarioKey* first = nullptr;
+  const ScenarioKey* of_type = nullptr;
+  for (const auto& k : kKeys) {
+    for (std::size_t begin = 0; begin < k.fields.size();) {
+      const std::size_t end = std::min(k.fields.find('|', begin), k.fields.size());
+      const std::string_view f = k.fields.substr(begin, end - begin);
+      begin = end + 1;
+      if (f == field) {
+        if (written && written(k.path)) return std::string(k.path);
+        if (first == nullptr) first = &k;
+      } else if (of_type == nullptr && (f == type || (f.size() > type.size() && f.starts_with(type) &&
+                                                       f[type.size()] == '.'))) {
+        of_type = &k;
+      }
+    }
+  }
+  if (first != nullptr) return std::string(first->path);
+  if (of_type != nullptr) return std::string(of_type->path.substr(0, of_type->path.find('.')));
+  return "";
 }
 
 std::vector<std::string_view> allowed_keys(std::string_view section, std::string_view variant) {

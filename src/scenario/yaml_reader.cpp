@@ -1,6 +1,8 @@
 // Internal to castaway::scenario: the YAML mechanics (yaml_reader.hpp).
 #include "yaml_reader.hpp"
 
+#include "castaway/core/parameter_error.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -210,6 +212,25 @@ std::pair<std::string, std::string> split_message(const std::string& message, co
     }
   }
   return {section, message};
+}
+
+std::pair<std::string, std::string> split_error(const std::logic_error& error, const std::string& section,
+                                                bool any_section,
+                                                const std::function<bool(std::string_view)>& written) {
+  if (const auto* p = dynamic_cast<const ParameterError*>(&error)) {
+    std::string key = key_of_field(p->field(), written);
+    if (key.empty() || !(any_section || key == section || key.starts_with(section + ".")))
+      return {section, p->field() + ": " + p->constraint()};
+    // A key the file gives in degrees for a field the library keeps in radians: the constraint
+    // is the field's, and says so.
+    const ScenarioKey* spec = find_scenario_key(key);
+    if (spec != nullptr && spec->unit == "deg") return {key, p->field() + " " + p->constraint()};
+    // A field no key sets, reported at its section: the constraint names it.
+    if (spec != nullptr && spec->kind == KeyKind::section && p->field().find('.') != std::string::npos)
+      return {key, p->field() + ": " + p->constraint()};
+    return {key, p->constraint()};
+  }
+  return split_message(error.what(), section, any_section);
 }
 
 // ---------------------------------------------------------------------------------------------

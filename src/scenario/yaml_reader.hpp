@@ -77,6 +77,12 @@ struct ParsedNumber {
 [[nodiscard]] std::pair<std::string, std::string> split_message(const std::string& message,
                                                                 const std::string& section,
                                                                 bool any_section = false);
+//! The key and constraint of an error thrown while building `section`'s values: a ParameterError's
+//! field mapped to its key (key_of_field, preferring a key `written` says the file has; the section
+//! itself when the key lies outside it, unless `any_section`), else split_message().
+[[nodiscard]] std::pair<std::string, std::string> split_error(const std::logic_error& error,
+                                                            const std::string& section, bool any_section,
+                                                            const std::function<bool(std::string_view)>& written = {});
 //! The range of a key, from the table of keys (scenario_keys.hpp); std::logic_error if missing.
 [[nodiscard]] const NumberRange& range_of(const std::string& key);
 //! 1-based line of a mark; 0 when unknown.
@@ -153,7 +159,9 @@ class Reader {
     try {
       validate();
     } catch (const std::logic_error& e) {
-      const auto [key, constraint] = split_message(e.what(), section);
+      const auto [key, constraint] = split_error(e, section, /*any_section=*/false, [&](std::string_view path) {
+        return map && path.starts_with(section + ".") && map->get(path.substr(section.size() + 1)) != nullptr;
+      });
       int key_line = line;
       if (map && key.size() > section.size()) {
         if (const Located* v = map->get(std::string_view(key).substr(section.size() + 1))) key_line = v->line;

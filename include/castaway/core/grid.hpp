@@ -47,7 +47,7 @@ struct Grid {
   [[nodiscard]] std::optional<CellIndex> cell_of(double x, double y) const;
 
   //! A grid of square cells centred on (cx, cy) covering at least width × height. Throws
-  //! std::invalid_argument naming grid.width or grid.height when that takes more than kMaxCells
+  //! ParameterError naming Grid.width or Grid.height when that takes more than kMaxCells
   //! cells; the rest is validate()'s to check (no cells at all for a cell size that is not > 0).
   static Grid centered(double cx, double cy, double width, double height, double cell_size);
 };

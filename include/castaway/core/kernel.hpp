@@ -114,7 +114,7 @@ inline constexpr double kKernelTruncation = 1e-12;
                                                               double cell_size,
                                                               double truncation = kKernelTruncation);
 
-//! Throws std::invalid_argument naming target.diffusion unless `diffusion` {xx, xy, yy} is a finite
+//! Throws ParameterError naming KernelMotion.diffusion unless `diffusion` {xx, xy, yy} is a finite
 //! positive semi-definite covariance rate [m²/s].
 void validate_diffusion(const std::array<double, 3>& diffusion);
 

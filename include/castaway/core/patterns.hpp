@@ -46,7 +46,7 @@ struct PatternOptions {
   static constexpr double kMaxHalfExtent = 1e7;    //!< [m]
   static constexpr double kMaxDatum = 1e7;         //!< of |x| and |y| [m]
   //! Most waypoints a pattern may have (16 MB): a spacing so fine that the area takes more legs is
-  //! refused (naming planner.track_spacing) instead of laid.
+  //! refused (naming PatternOptions.track_spacing) instead of laid.
   static constexpr std::size_t kMaxWaypoints = 1'000'000;
 
   Pattern pattern = Pattern::expanding_square;
@@ -61,13 +61,13 @@ struct PatternOptions {
   //! Waypoints move with the belief's frame (the mean drift), so the pattern is flown relative to
   //! the drifting datum.
   bool follow_drift = true;
-  //! Throws std::invalid_argument "planner.key: …" unless every field is within its limits.
+  //! Throws ParameterError naming the field (PatternOptions.<field>) unless every field is within its limits.
   void validate() const;
 };
 
 //! `options` with track_spacing 0 replaced by the sensor's sweep_width(detection, speed, dt) and
 //! sector_radius 0 by 3 track spacings, checked so that a mission can refuse the pattern before it
-//! starts: throws std::invalid_argument "planner.track_spacing: …" when the spacing is 0 and the
+//! starts: throws ParameterError naming PatternOptions.track_spacing when the spacing is 0 and the
 //! sensor sweeps nothing (a pattern whose sensor sweeps nothing), or when the pattern would take
 //! more than PatternOptions::kMaxWaypoints waypoints; otherwise as PatternOptions::validate().
 [[nodiscard]] PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTable& detection,
@@ -75,7 +75,7 @@ struct PatternOptions {
 
 //! The pattern's waypoints in the frame of the datum at the start [m], the commence search point
 //! first. The track spacing must be resolved (> 0); throws std::invalid_argument naming
-//! planner.track_spacing when the pattern would take more than PatternOptions::kMaxWaypoints.
+//! PatternOptions.track_spacing when the pattern would take more than PatternOptions::kMaxWaypoints.
 [[nodiscard]] std::vector<std::array<double, 2>> pattern_waypoints(const PatternOptions& options);
 
 //! Flies a pattern's waypoints in order with the vehicle's turn-rate limit: the command turns the
@@ -107,7 +107,7 @@ class RandomWalkPlanner final : public Planner {
  public:
   //! Most steps a turn rate may be held (10^9 s is 30 years at 1 s).
   static constexpr int kMaxHold = 1'000'000'000;
-  //! Throws std::invalid_argument naming planner.hold unless hold is in [1, kMaxHold].
+  //! Throws ParameterError naming RandomWalkPlanner.hold unless hold is in [1, kMaxHold].
   explicit RandomWalkPlanner(std::uint64_t seed = 1, int hold = 10);
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
   void reset() override { rng_.seed(seed_); }

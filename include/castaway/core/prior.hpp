@@ -44,7 +44,7 @@ struct PolygonPrior {
   //! Most vertices: the simplicity check compares every pair of edges.
   static constexpr std::size_t kMaxVertices = 10000;
   std::vector<std::array<double, 2>> vertices;  //!< simple polygon, either orientation [m]
-  //! Throws std::invalid_argument naming prior.vertices unless there are 3 to kMaxVertices finite
+  //! Throws ParameterError naming PolygonPrior.vertices unless there are 3 to kMaxVertices finite
   //! vertices forming a simple polygon (first_self_crossing) with a non-zero area.
   void validate() const;
 };

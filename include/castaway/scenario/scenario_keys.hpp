@@ -3,6 +3,7 @@
 //! holds and, for numbers, the range it must lie in. The parser takes its allowed keys and ranges
 //! from here, the docs list the same ranges, and the tests sweep every key listed.
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -52,6 +53,9 @@ struct ScenarioKey {
   KeyKind kind;
   NumberRange range{};      //!< numbers: the value, or each item of a point, pair, matrix, times or points
   std::string_view unit{};  //!< SI unit of the number, or degrees for keys ending in _deg
+  //! The library's fields this key sets, '|'-separated ("RadarParameters.p_std"): a
+  //! ParameterError naming one of them is reported at this key.
+  std::string_view fields{};
 };
 
 //! Every key of the format, sections first, in the order of docs/scenario.md.
@@ -59,6 +63,11 @@ struct ScenarioKey {
 //! The key at `path` (list indices written [] or [n]; an item of a point, matrix or list of times
 //! is its key's own range); nullptr when there is none.
 [[nodiscard]] const ScenarioKey* find_scenario_key(std::string_view path);
+//! The key a ParameterError's `field` is reported at: a key that sets the field (of several, the
+//! first for which `written` is true, else the first), else the section of a key that sets another
+//! field of the same type ("RadarParameters" → "sensor"); empty when no key knows the type.
+[[nodiscard]] std::string key_of_field(std::string_view field,
+                                       const std::function<bool(std::string_view)>& written = {});
 //! The names of the keys a section (its path: "" for the top level, "grid", "prior.components[]",
 //! "vehicle.start") allows when its choice key has the value `variant` (empty for sections without).
 [[nodiscard]] std::vector<std::string_view> allowed_keys(std::string_view section,
