@@ -301,28 +301,16 @@ int evaluate(const std::vector<Flown>& flown, TrialOptions trials, OutputFolder*
     merge_trials(e, mission, scenario.dt, trials.confidence);
     if (ranks.leader()) {
       status = reporting_errors([&] {
-        folder->write(where + "/evaluation.json", json_text(evaluation_json(scenario, e, trials)));
-        folder->write(where + "/evaluation.png", evaluation_figure(e, scenario.name));
+        write_evaluation_outputs(*folder, where + "/", scenario, e, trials);
         return kSuccess;
       });
     }
     if ((status = agree(status)) != kSuccess) return status;
     if (quiet) continue;
-    std::printf("%s: %d trials in %.2f s on %d process%s, %d detected\n", printable(scenario.name).c_str(),
-                e.trials, e.seconds, ranks.count, ranks.count == 1 ? "" : "es", e.detected);
-    std::printf("  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band");
-    for (double t : scenario.report_times) {
-      if (e.time.empty()) break;
-      const std::size_t k = e.scan_at(t);
-      std::printf("  %8s  %9.3f  %9.3f  [%.3f, %.3f]\n", time_label(e.time[k]).c_str(), e.predicted[k],
-                  e.empirical[k], e.lower[k], e.upper[k]);
-    }
-    std::printf(
-        "  mean time to detection within the search (undetected count the whole search): "
-        "predicted %.1f s, trials %.1f ± %.1f s\n",
-        e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error);
-    std::printf("  largest |empirical - predicted| = %.2f standard errors\n  outputs %s/\n", e.largest_z(),
-                printable((folder->path() / where).string()).c_str());
+    Scenario shown = scenario;
+    shown.name = printable(scenario.name);
+    std::cout << evaluation_report(shown, e, ranks.count) << "  outputs " << printable((folder->path() / where).string())
+              << "/\n";
   }
   int status = kSuccess;
   if (ranks.leader())

@@ -1,5 +1,6 @@
 #include "castaway/report/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -255,6 +256,34 @@ void write_mission_outputs(OutputFolder& folder, const std::string& prefix, cons
   for (const auto& snap : r.snapshots)
     folder.write(prefix + snapshot_file(snap.time, scenario.dt), belief_figure(snap, r, scenario.name));
   folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
+}
+
+std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int processes) {
+  std::string out;
+  char line[512];
+  const auto add = [&](int n) { out.append(line, static_cast<std::size_t>(std::clamp(n, 0, int{sizeof line} - 1))); };
+  out += scenario.name;
+  add(std::snprintf(line, sizeof line, ": %d trials in %.2f s on %d process%s, %d detected\n", e.trials, e.seconds,
+                    processes, processes == 1 ? "" : "es", e.detected));
+  add(std::snprintf(line, sizeof line, "  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band"));
+  for (double t : scenario.report_times) {
+    if (e.time.empty()) break;
+    const std::size_t k = e.scan_at(t);
+    add(std::snprintf(line, sizeof line, "  %8s  %9.3f  %9.3f  [%.3f, %.3f]\n", time_label(e.time[k]).c_str(),
+                      e.predicted[k], e.empirical[k], e.lower[k], e.upper[k]));
+  }
+  add(std::snprintf(line, sizeof line,
+                    "  mean time to detection within the search (undetected count the whole search): "
+                    "predicted %.1f s, trials %.1f ± %.1f s\n",
+                    e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error));
+  add(std::snprintf(line, sizeof line, "  largest |empirical - predicted| = %.2f standard errors\n", e.largest_z()));
+  return out;
+}
+
+void write_evaluation_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
+                              const Evaluation& e, const TrialOptions& options) {
+  folder.write(prefix + "evaluation.json", json_text(evaluation_json(scenario, e, options)));
+  folder.write(prefix + "evaluation.png", evaluation_figure(e, scenario.name));
 }
 
 }  // namespace castaway

@@ -44,6 +44,14 @@ namespace castaway {
 [[nodiscard]] nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& evaluation,
                                              const TrialOptions& options);
 
+//! The evaluation as `castaway evaluate` prints it: the trials, predicted against empirical P at
+//! the report times with the band, the restricted MTTD and the largest deviation. `processes`:
+//! how many shared the trials.
+[[nodiscard]] std::string evaluation_report(const Scenario& scenario, const Evaluation& evaluation, int processes);
+//! Stages evaluation.json and evaluation.png in `folder`, under `prefix` ("" or "<name>/").
+void write_evaluation_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
+                              const Evaluation& evaluation, const TrialOptions& options);
+
 //! The comparison as a Markdown table and as CSV (RFC 4180). Names are escaped: a `|`, `\`, `*`,
 //! backquote or bracket in Markdown, a comma, quote or line break in CSV.
 [[nodiscard]] std::string comparison_markdown(const std::vector<ComparisonRow>& rows);
