@@ -208,3 +208,29 @@ TEST(RandomWalk, AHugeHoldPlansOnlyTheStepsLeft) {
   ASSERT_EQ(plan.controls[0].size(), 7u);
   for (double u : plan.controls[0]) EXPECT_EQ(u, plan.controls[0].front());
 }
+
+TEST(Patterns, PlacedOverThePriorAlongTheDrift) {
+  // IAMSAR's placement, with no scenario file: the datum at the prior's mean, the legs along the
+  // drift, the area two standard deviations along and across them.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  const GaussianPrior gaussian{{300.0, -200.0}, {400.0 * 400.0, 0.0, 100.0 * 100.0}};
+  PatternOptions square;
+  const PatternOptions north = place_pattern(square, gaussian, g, std::numbers::pi / 2);
+  EXPECT_EQ(north.datum, (std::array<double, 2>{300.0, -200.0}));
+  EXPECT_DOUBLE_EQ(north.orientation, std::numbers::pi / 2);
+  EXPECT_NEAR(north.half_extent[0], 200.0, 1e-9);  // along the tracks: north, σ_y = 100 m
+  EXPECT_NEAR(north.half_extent[1], 800.0, 1e-9);  // across: east, σ_x = 400 m
+  PatternOptions mower;
+  mower.pattern = Pattern::lawnmower;
+  const PatternOptions east = place_pattern(mower, gaussian, g, std::numbers::pi / 2);
+  EXPECT_EQ(east.orientation, 0.0);  // a lawnmower's tracks run east whatever the drift
+  EXPECT_NEAR(east.half_extent[0], 800.0, 1e-9);
+  EXPECT_EQ(place_pattern(square, gaussian, g, std::nullopt).orientation, 0.0);  // no drift: east
+  // A rectangle's centre; the fields not placed keep their values.
+  square.half_extent = {123.0, 456.0};
+  const PatternOptions kept =
+      place_pattern(square, RectanglePrior{{-500.0, 100.0}, {300.0, 500.0}}, g, 1.0, {true, false, false});
+  EXPECT_EQ(kept.datum, (std::array<double, 2>{-100.0, 300.0}));
+  EXPECT_EQ(kept.orientation, 0.0);
+  EXPECT_EQ(kept.half_extent, (std::array<double, 2>{123.0, 456.0}));
+}

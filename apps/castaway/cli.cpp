@@ -20,7 +20,6 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <thread>
 #include <vector>
 #ifdef CASTAWAY_WITH_MPI
 #include <mpi.h>
@@ -236,7 +235,6 @@ void check_before_flying(const Scenario& scenario) { (void)prepare(scenario); }
 void check_estimates(const std::vector<Scenario>& scenarios, int trials, int threads, bool allow_long) {
   const MemoryLimit limit = memory_limit();
   const double max_seconds = allow_long ? 0.0 : kLongRunSeconds;
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double total = 0.0;
   for (const auto& s : scenarios) {
     const WorkEstimate e = estimate_work(s, trials, threads);
@@ -524,7 +522,7 @@ int run_commands(int argc, char** argv) {
         for (const auto& f : flown) check_before_flying(f.scenario);
         std::vector<Scenario> all;
         for (const auto& f : flown) all.push_back(f.scenario);
-        check_estimates(all, trials.trials, trials.threads, allow_long);
+        check_estimates(all, trials.trials, trials.resolved_threads(), allow_long);
         std::vector<std::string> entries;
         for (const auto& s : scenarios) entries.push_back(output_name(s.name));
         if (ranks.leader()) folder.emplace(evaluate_out, entries, force);
@@ -542,7 +540,7 @@ int run_commands(int argc, char** argv) {
         for (const auto& s : scenarios)
           for (const auto& p : planners) all.push_back(with_named_planner(s, p));
         for (const auto& s : all) check_before_flying(s);
-        check_estimates(all, compare_trials.trials, compare_trials.threads, allow_long);
+        check_estimates(all, compare_trials.trials, compare_trials.resolved_threads(), allow_long);
         std::vector<std::string> entries{"compare.md", "compare.csv"};
         for (const auto& s : scenarios) entries.push_back(output_name(s.name) + ".png");
         if (ranks.leader()) folder.emplace(compare_out, entries, force);

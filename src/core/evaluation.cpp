@@ -122,6 +122,12 @@ void summarize(Evaluation& e, const MissionResult& mission, double dt, double co
   if (steps > 0) e.restricted_mttd_predicted += std::exp(mission.steps.back().log_no_detection) * end;
 }
 
+int TrialOptions::resolved_threads() const {
+  const long long wanted =
+      threads > 0 ? threads : static_cast<long long>(std::max(1u, std::thread::hardware_concurrency()));
+  return static_cast<int>(std::min<long long>(wanted, kMaxThreads));
+}
+
 Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& mission,
                             const TrialOptions& options) {
   options.validate();
@@ -199,9 +205,7 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
   const long long share_trials =
       (static_cast<long long>(options.trials) - options.partition_index + options.partition_count - 1) /
       options.partition_count;
-  const long long wanted = options.threads > 0
-                               ? options.threads
-                               : static_cast<long long>(std::max(1u, std::thread::hardware_concurrency()));
+  const long long wanted = options.resolved_threads();
   const int threads = static_cast<int>(
       std::max(1LL, std::min({wanted, share_trials, static_cast<long long>(TrialOptions::kMaxThreads)})));
   std::vector<std::thread> pool;

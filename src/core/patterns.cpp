@@ -167,6 +167,33 @@ PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTab
   return resolved;
 }
 
+PatternOptions place_pattern(PatternOptions o, const Prior& prior, const Grid& grid,
+                             std::optional<double> drift_direction, PatternPlacement which) {
+  if (which.datum) o.datum = prior_mean(prior);
+  if (which.orientation) {
+    o.orientation = 0.0;  // east
+    if (o.pattern != Pattern::lawnmower) o.orientation = drift_direction.value_or(0.0);
+  }
+  if (which.half_extent) {
+    std::array<double, 3> c{};
+    if (const auto* gaussian = std::get_if<GaussianPrior>(&prior)) {
+      c = gaussian->covariance;
+    } else {
+      c = make_prior_belief(grid, prior).grid_covariance();
+    }
+    const auto [xx, xy, yy] = c;
+    const double cs = std::cos(o.orientation);
+    const double sn = std::sin(o.orientation);
+    const double along = xx * cs * cs + 2.0 * xy * cs * sn + yy * sn * sn;
+    const double across = xx * sn * sn - 2.0 * xy * cs * sn + yy * cs * cs;
+    // A prior of one cell has no spread: keep half a cell, so the area is not empty.
+    const double floor = 0.5 * grid.cell_size;
+    o.half_extent = {std::max(2.0 * std::sqrt(std::max(along, 0.0)), floor),
+                     std::max(2.0 * std::sqrt(std::max(across, 0.0)), floor)};
+  }
+  return o;
+}
+
 std::vector<Point> pattern_waypoints(const PatternOptions& o) {
   check_layout(o);
   const double s = o.track_spacing;

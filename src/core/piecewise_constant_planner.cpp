@@ -258,6 +258,24 @@ void PiecewiseConstantPlanner::reset() {
   plans_made_ = 0;
 }
 
+PlanningWork PiecewiseConstantPlanner::work(const PlanningShape& shape) const {
+  // Each plan spends its evaluations on rollouts over the horizon, a window per step on the
+  // planning grid (cells planning_cell_factor² times larger); a drifting target's rollout also
+  // spreads the mass it removed (about three times the work), and keeps the horizon's shared
+  // predictions.
+  const double evaluations = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
+                                                                 : PiecewiseConstantOptions::kUnlimitedEvaluations;
+  const double f = options_.planning_cell_factor;
+  const double per_plan = evaluations * options_.horizon_steps() * std::max(1.0, shape.window_cells / (f * f)) *
+                          (shape.moving ? 3.0 : 1.0);
+  const double period = replan_period();
+  PlanningWork w;
+  if (shape.moving) w.beliefs = options_.horizon_steps();
+  w.window_cells_per_scan = per_plan / period;
+  if (options_.budget.max_seconds > 0.0) w.max_seconds_per_scan = options_.budget.max_seconds / period;
+  return w;
+}
+
 int PiecewiseConstantPlanner::replan_period() const {
   return options_.replan_period > 0 ? options_.replan_period : options_.horizon_steps();
 }

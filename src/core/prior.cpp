@@ -279,4 +279,38 @@ Belief make_prior_belief(const Grid& grid, const Prior& prior) {
   return Belief(grid, std::move(mass), std::max(0.0, 1.0 - inside));
 }
 
+std::array<double, 2> prior_mean(const Prior& prior) {
+  return std::visit(
+      [](const auto& p) -> std::array<double, 2> {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, GaussianPrior>) {
+          return p.mean;
+        } else if constexpr (std::is_same_v<P, GaussianMixturePrior>) {
+          double total = 0.0;
+          std::array<double, 2> mean{0.0, 0.0};
+          for (const auto& c : p.components) {
+            total += c.weight;
+            mean[0] += c.weight * c.gaussian.mean[0];
+            mean[1] += c.weight * c.gaussian.mean[1];
+          }
+          return {mean[0] / total, mean[1] / total};
+        } else if constexpr (std::is_same_v<P, RectanglePrior>) {
+          return {0.5 * (p.min[0] + p.max[0]), 0.5 * (p.min[1] + p.max[1])};
+        } else {
+          const auto& v = p.vertices;
+          const double area = polygon_area(v);
+          std::array<double, 2> centroid{0.0, 0.0};
+          for (std::size_t k = 0; k < v.size(); ++k) {
+            const auto& a = v[k];
+            const auto& b = v[(k + 1) % v.size()];
+            const double cross = a[0] * b[1] - b[0] * a[1];
+            centroid[0] += (a[0] + b[0]) * cross;
+            centroid[1] += (a[1] + b[1]) * cross;
+          }
+          return {centroid[0] / (6.0 * area), centroid[1] / (6.0 * area)};
+        }
+      },
+      prior);
+}
+
 }  // namespace castaway

@@ -137,9 +137,7 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   e.cells = static_cast<double>(g.cell_count());
   e.scans = std::max(1.0, std::round(s.duration / s.dt));
   e.beliefs = kFixedBeliefs + static_cast<double>(s.snapshot_times.size());
-  const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options);
   const bool moving = !s.motion.is_stationary();
-  if (pc && moving) e.beliefs += pc->horizon_steps();
 
   // The filter's update, and its prediction with the kernel the prediction will use.
   const double window = window_cells(DetectionTable(*make_sensor(s), s.sensor.threshold).window_radius(), g);
@@ -164,29 +162,11 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
     }
   }
 
-  // Planning: the objective evaluations per scan, each scoring a sensor window per step it looks ahead.
-  double planning_seconds = 0.0;
-  if (const auto* greedy = std::get_if<GreedyOptions>(&s.planner.options)) {
-    const double bracket = 4.0 * s.vehicle.max_turn_rate / std::max(1, greedy->coarse_samples - 1);
-    const double steps =
-        std::clamp(std::ceil(std::log(bracket / greedy->turn_rate_tolerance) / std::log(1.618)), 0.0,
-                   static_cast<double>(GreedyOptions::kMaxRefinementSteps));
-    double evaluations = greedy->coarse_samples + 2.0 * steps;
-    if (greedy->budget.max_evaluations > 0)
-      evaluations = std::min(evaluations, 1.0 * greedy->budget.max_evaluations);
-    planning_seconds = evaluations * window * kWindowSecondsPerCell;
-  } else if (pc) {
-    const double evaluations = pc->budget.max_evaluations > 0
-                                   ? pc->budget.max_evaluations
-                                   : PiecewiseConstantOptions::kUnlimitedEvaluations;
-    const double f = pc->planning_cell_factor;
-    const double per_plan = evaluations * pc->horizon_steps() * std::max(1.0, window / (f * f)) *
-                            kWindowSecondsPerCell * (moving ? 3.0 : 1.0);
-    const double period = pc->replan_period > 0 ? pc->replan_period : pc->horizon_steps();
-    const double plan_seconds =
-        pc->budget.max_seconds > 0.0 ? std::min(per_plan, pc->budget.max_seconds) : per_plan;
-    planning_seconds = plan_seconds / period;
-  }
+  // Planning: the planner's own estimate of the windows it scores and the beliefs it keeps.
+  const PlanningWork work = make_planner(s)->work({window, moving, s.vehicle.max_turn_rate});
+  e.beliefs += work.beliefs;
+  const double planning_seconds =
+      std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
   e.mission_seconds = kStartSeconds + e.scans * (filter_seconds + planning_seconds);
   e.log_bytes = e.scans * kLogBytesPerScan;
   if (trials > 0) {

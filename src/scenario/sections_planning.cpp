@@ -142,42 +142,6 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
   return spec;
 }
 
-//! The mean of the prior [m]: a Gaussian's mean, the weighted mean of a mixture's means, a
-//! rectangle's centre, a polygon's area centroid.
-std::array<double, 2> prior_mean(const Prior& prior) {
-  return std::visit(
-      [](const auto& p) -> std::array<double, 2> {
-        using P = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<P, GaussianPrior>) {
-          return p.mean;
-        } else if constexpr (std::is_same_v<P, GaussianMixturePrior>) {
-          double total = 0.0;
-          std::array<double, 2> mean{0.0, 0.0};
-          for (const auto& c : p.components) {
-            total += c.weight;
-            mean[0] += c.weight * c.gaussian.mean[0];
-            mean[1] += c.weight * c.gaussian.mean[1];
-          }
-          return {mean[0] / total, mean[1] / total};
-        } else if constexpr (std::is_same_v<P, RectanglePrior>) {
-          return {0.5 * (p.min[0] + p.max[0]), 0.5 * (p.min[1] + p.max[1])};
-        } else {
-          const auto& v = p.vertices;
-          const double area = polygon_area(v);
-          std::array<double, 2> centroid{0.0, 0.0};
-          for (std::size_t k = 0; k < v.size(); ++k) {
-            const auto& a = v[k];
-            const auto& b = v[(k + 1) % v.size()];
-            const double cross = a[0] * b[1] - b[0] * a[1];
-            centroid[0] += (a[0] + b[0]) * cross;
-            centroid[1] += (a[1] + b[1]) * cross;
-          }
-          return {centroid[0] / (6.0 * area), centroid[1] / (6.0 * area)};
-        }
-      },
-      prior);
-}
-
 //! Direction of the target's mean drift, counter-clockwise from east [rad]; nullopt for a static
 //! target or a drift_diffusion target without drift.
 std::optional<double> drift_direction(const MotionSpec& motion) {
@@ -190,35 +154,12 @@ std::optional<double> drift_direction(const MotionSpec& motion) {
   return std::nullopt;
 }
 
-//! The placement keys a pattern planner was not given: the datum at the prior's mean; the first
-//! leg / the tracks along the drift (the lawnmower's, and a static target's, east); the area 2 σ
-//! of the prior along and across the tracks (the Gaussian's own covariance, else the covariance of
-//! the prior's mass on the grid). Runs after the prior is known to put mass on the grid.
+//! The placement keys a pattern planner was not given, laid by place_pattern() over the prior
+//! and along the target's drift. Runs after the prior is known to put mass on the grid.
 void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys) {
   auto* o = std::get_if<PatternOptions>(&s.planner.options);
   if (!o) return;
-  if (!keys.datum) o->datum = prior_mean(s.prior);
-  if (!keys.orientation) {
-    o->orientation = 0.0;  // east
-    if (o->pattern != Pattern::lawnmower) o->orientation = drift_direction(s.motion).value_or(0.0);
-  }
-  if (!keys.half_extent) {
-    std::array<double, 3> c{};
-    if (const auto* gaussian = std::get_if<GaussianPrior>(&s.prior)) {
-      c = gaussian->covariance;
-    } else {
-      c = make_prior_belief(s.grid, s.prior).grid_covariance();
-    }
-    const auto [xx, xy, yy] = c;
-    const double cs = std::cos(o->orientation);
-    const double sn = std::sin(o->orientation);
-    const double along = xx * cs * cs + 2.0 * xy * cs * sn + yy * sn * sn;
-    const double across = xx * sn * sn - 2.0 * xy * cs * sn + yy * cs * cs;
-    // A prior of one cell has no spread: keep half a cell, so the area is not empty.
-    const double floor = 0.5 * s.grid.cell_size;
-    o->half_extent = {std::max(2.0 * std::sqrt(std::max(along, 0.0)), floor),
-                      std::max(2.0 * std::sqrt(std::max(across, 0.0)), floor)};
-  }
+  *o = place_pattern(*o, s.prior, s.grid, drift_direction(s.motion), {!keys.datum, !keys.orientation, !keys.half_extent});
 }
 
 //! Times in [dt, duration], sorted, duplicates dropped, each on a scan of its own (scan_at_or_before): the

@@ -25,6 +25,9 @@ struct TrialOptions {
   int partition_index = 0;
   int partition_count = 1;
   void validate() const;
+  //! The threads asked for: `threads`, or every hardware thread for 0 (at least 1, at most
+  //! kMaxThreads). The trials of a share run on at most as many workers as it has trials.
+  [[nodiscard]] int resolved_threads() const;
 };
 
 //! Empirical against predicted detection, trial by trial.

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "castaway/core/planner.hpp"
+#include "castaway/core/prior.hpp"
 
 namespace castaway {
 
@@ -64,6 +66,21 @@ struct PatternOptions {
   //! Throws ParameterError naming the field (PatternOptions.<field>) unless every field is within its limits.
   void validate() const;
 };
+
+//! Which of a pattern's placement fields place_pattern() lays (the others are kept as given).
+struct PatternPlacement {
+  bool datum = true;
+  bool orientation = true;
+  bool half_extent = true;
+};
+
+//! A pattern laid over the search as IAMSAR lays it: the datum at the prior's mean (prior_mean);
+//! the first leg / the tracks along `drift_direction` [rad, counter-clockwise from east] (east for
+//! the lawnmower, and for a target without drift); the area 2 σ of the prior along and across the
+//! tracks (a Gaussian's own covariance, else the covariance of the prior's mass on `grid`, at
+//! least half a cell). Throws as make_prior_belief() does when the covariance needs the grid.
+[[nodiscard]] PatternOptions place_pattern(PatternOptions options, const Prior& prior, const Grid& grid,
+                                           std::optional<double> drift_direction, PatternPlacement which = {});
 
 //! `options` with track_spacing 0 replaced by the sensor's sweep_width(detection, speed, dt) and
 //! sector_radius 0 by 3 track spacings, checked so that a mission can refuse the pattern before it

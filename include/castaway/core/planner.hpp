@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -89,6 +90,22 @@ struct SoloPlanningProblem {
   operator const PlanningProblem&() const { return problem; }  // NOLINT(google-explicit-constructor)
 };
 
+//! What a mission asks of its planner, for the checks made before it flies.
+struct PlanningShape {
+  double window_cells = 1.0;  //!< grid cells one sensor window covers
+  bool moving = false;        //!< the target drifts (rollouts then also carry the removed mass)
+  double max_turn_rate = 0.0;  //!< of the vehicle [rad/s]
+};
+
+//! A planner's own estimate of what it needs over a mission, in machine-independent units.
+struct PlanningWork {
+  double beliefs = 0.0;  //!< grid-sized beliefs it holds at once, besides the filter's
+  //! Grid cells of sensor windows it scores per scan, on average (the cost of its rollouts).
+  double window_cells_per_scan = 0.0;
+  //! Its time budget per scan [s] (infinite when it has none): the rollouts stop there.
+  double max_seconds_per_scan = std::numeric_limits<double>::infinity();
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -96,6 +113,8 @@ class Planner {
   //! Forgets every mission so far (caches, counters, progress along a pattern): the next plan is
   //! made as by a new planner of the same options. run_mission calls it before its first plan.
   virtual void reset() = 0;
+  //! What it needs to plan a mission of this shape (no work at all by default).
+  [[nodiscard]] virtual PlanningWork work(const PlanningShape& /*shape*/) const { return {}; }
   //! Number of the plan's commands executed before the planner is asked again.
   [[nodiscard]] virtual int replan_period() const = 0;
   [[nodiscard]] virtual std::string name() const = 0;
@@ -149,6 +168,7 @@ class GreedyPlanner final : public Planner {
   explicit GreedyPlanner(GreedyOptions options = {});
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
   void reset() override;
+  [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
   [[nodiscard]] int replan_period() const override { return 1; }
   [[nodiscard]] std::string name() const override { return "greedy"; }
 
@@ -222,6 +242,7 @@ class PiecewiseConstantPlanner final : public Planner {
   explicit PiecewiseConstantPlanner(PiecewiseConstantOptions options = {});
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
   void reset() override;
+  [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
   [[nodiscard]] int replan_period() const override;
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] const PiecewiseConstantOptions& options() const { return options_; }

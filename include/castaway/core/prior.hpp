@@ -57,6 +57,10 @@ using Prior = std::variant<GaussianPrior, GaussianMixturePrior, RectanglePrior, 
 //! grid becomes Belief::outside_mass(). Throws std::invalid_argument if no mass lies on the grid.
 [[nodiscard]] Belief make_prior_belief(const Grid& grid, const Prior& prior);
 
+//! The mean of the prior [m]: a Gaussian's mean, the weighted mean of a mixture's means, a
+//! rectangle's centre, a polygon's area centroid.
+[[nodiscard]] std::array<double, 2> prior_mean(const Prior& prior);
+
 //! Area of the intersection of a simple polygon with an axis-aligned rectangle [m²].
 [[nodiscard]] double polygon_rectangle_overlap(const std::vector<std::array<double, 2>>& polygon, double x0,
                                                double y0, double x1, double y1);
