@@ -13,6 +13,13 @@
 namespace castaway {
 namespace {
 
+//! log Γ(x) for x > 0. std::lgamma writes the sign of Γ to the global signgam, a data race when
+//! two threads build kernels at once; glibc's lgamma_r returns it instead.
+double log_gamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
 using detail::composite_gauss_rule;
 using detail::normal_cdf;
 using detail::normal_pdf;
@@ -250,7 +257,7 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
   const double arc = reach * 16.0 * d.direction_sd;
   const int direction_panels =
       d.direction_sd == 0.0 ? 0 : static_cast<int>(std::clamp(std::ceil(2.0 * arc) + 8.0, 8.0, 400.0));
-  const double log_norm = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b);
+  const double log_norm = log_gamma(a + b) - log_gamma(a) - log_gamma(b);
   struct Direction {
     double cos, sin, weight;
   };
