@@ -30,6 +30,7 @@ PlanningWork GreedyPlanner::work(const PlanningShape& shape) const {
 }
 
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
+  const Termination done = Termination::of(options_.budget, problem.stop);  // its clock times the plan
   const SearcherState& me = problem.only_searcher(name());
   const Belief* predicted = &problem.belief;  // a stationary target's prediction is itself
   if (!problem.motion.is_stationary()) {
@@ -46,7 +47,6 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const double total = predicted->total_mass();
   const double u_max = me.vehicle.max_turn_rate;
   Plan plan;
-  const Termination done = Termination::of(options_.budget, problem.stop);
   auto out_of_budget = [&] { return done.reached(plan.evaluations); };
   // 1 − q_{k+1} for turn rate u: maximising it is minimising q, Sect. 3.2.
   auto detected = [&](double u) {
