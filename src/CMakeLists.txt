@@ -32,6 +32,7 @@ target_link_libraries(castaway_core PRIVATE castaway_warnings NLopt::nlopt PkgCo
 # a search's memory and time, and the comparison of planners over scenarios.
 add_library(castaway_scenario
   scenario/scenario.cpp
+  scenario/scenario_file.cpp
   scenario/yaml_reader.cpp
   scenario/sections_models.cpp
   scenario/sections_sensors.cpp

@@ -14,11 +14,11 @@
 #include "castaway/core/predict.hpp"
 #include "castaway/scenario/scenario.hpp"
 #include "castaway/scenario/scenario_keys.hpp"
+#include "scenario_detail.hpp"
 #include "yaml_reader.hpp"
 
 namespace castaway::detail {
 
-[[nodiscard]] double degrees_to_radians(double degrees);
 //! The first of `lines` that is known (> 0), else 0.
 [[nodiscard]] int first_positive(std::initializer_list<int> lines);
 
@@ -41,25 +41,8 @@ struct SensorType {
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
                    int& start_line);
 
-//! Which of a pattern's placement keys were written: those not written are resolved from the
-//! prior and the target once all sections are read (resolve_pattern_defaults).
-struct PatternKeys {
-  bool datum = false;
-  bool orientation = false;
-  bool half_extent = false;
-};
-
 //! `pattern_keys`: which placement keys a pattern planner was given (unused for other types).
 [[nodiscard]] PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& pattern_keys);
 void parse_mission(const Reader& reader, const Located& at, Scenario& s);
-
-//! The kernel model of a drifting target; nullptr for a stationary one. Throws
-//! std::invalid_argument for invalid parameters.
-[[nodiscard]] std::unique_ptr<KernelMotion> make_kernel_motion(const MotionSpec& motion);
-//! convolution: separable needs a kernel that factors into an x and a y part at the scenario's
-//! step and cell size; otherwise the first prediction would fail mid-mission.
-void check_convolution(const Scenario& s);
-//! The placement keys a pattern planner was not given, from the prior and the target's drift.
-void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys);
 
 }  // namespace castaway::detail

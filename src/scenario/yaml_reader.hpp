@@ -25,6 +25,7 @@
 
 #include "castaway/scenario/scenario.hpp"
 #include "castaway/scenario/scenario_keys.hpp"
+#include "scenario_detail.hpp"
 
 namespace castaway::detail {
 
@@ -35,8 +36,6 @@ inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;
 inline constexpr std::size_t kMaxNameLength = 100;
 inline constexpr std::size_t kMaxDescriptionLength = 10000;
 
-//! Shortest text that reads back as the same double; whole numbers without an exponent.
-[[nodiscard]] std::string format_number(double value);
 //! Offset of the first byte where `text` stops being UTF-8 (RFC 3629: no overlong form, no
 //! surrogate, nothing beyond U+10FFFF), or npos. Code points go to `out` when given.
 [[nodiscard]] std::size_t invalid_utf8_at(std::string_view text, std::u32string* out = nullptr);
@@ -71,18 +70,6 @@ struct ParsedNumber {
 [[nodiscard]] std::string tag_as_written(const std::string& tag);
 //! How a value reads in a message: " (got X)".
 [[nodiscard]] std::string got(const YAML::Node& node);
-//! The validate() methods of the option structs write "section.key: constraint": that split into
-//! key and constraint when the key lies within `section` (or names any key, with `any_section`),
-//! else the message whole under `section`.
-[[nodiscard]] std::pair<std::string, std::string> split_message(const std::string& message,
-                                                                const std::string& section,
-                                                                bool any_section = false);
-//! The key and constraint of an error thrown while building `section`'s values: a ParameterError's
-//! field mapped to its key (key_of_field, preferring a key `written` says the file has; the section
-//! itself when the key lies outside it, unless `any_section`), else split_message().
-[[nodiscard]] std::pair<std::string, std::string> split_error(const std::logic_error& error,
-                                                            const std::string& section, bool any_section,
-                                                            const std::function<bool(std::string_view)>& written = {});
 //! The range of a key, from the table of keys (scenario_keys.hpp); std::logic_error if missing.
 [[nodiscard]] const NumberRange& range_of(const std::string& key);
 //! 1-based line of a mark; 0 when unknown.
