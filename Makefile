@@ -6,6 +6,11 @@ BUILD    ?= build
 JOBS     ?= $(shell nproc)
 # castaway evaluate over MPI ranks (OpenMPI); `make MPI=OFF test` builds without it
 MPI      ?= ON
+# Unity builds (CMake compiles its sources in batches of 8) take about half the compile time of the
+# Release and sanitizer builds; the ThreadSanitizer and fuzzing builds compile each source alone,
+# so a source that misses an include still fails the suite. `make UNITY=OFF …` builds file by file.
+UNITY    ?= ON
+UNITY_FLAGS := -DCMAKE_UNITY_BUILD=$(UNITY) -DCMAKE_UNITY_BUILD_BATCH_SIZE=8
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
             libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev
@@ -21,7 +26,8 @@ deps:
 	fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI) -DCASTAWAY_BUILD_BENCHMARKS=ON
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI) -DCASTAWAY_BUILD_BENCHMARKS=ON \
+	  $(UNITY_FLAGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -39,7 +45,7 @@ unit-test: build
 SANITIZE_BUILD ?= build-sanitize
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCASTAWAY_WITH_MPI=OFF \
-	  -DCASTAWAY_BUILD_BENCHMARKS=OFF \
+	  -DCASTAWAY_BUILD_BENCHMARKS=OFF $(UNITY_FLAGS) \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
