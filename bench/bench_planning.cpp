@@ -46,8 +46,8 @@ BENCHMARK(BM_DetectedMassOneScan);
 static void BM_GreedyStep(benchmark::State& state) {
   const auto& s = paper();
   GreedyPlanner greedy;
-  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(), s.scenario.vehicle,
-                                    s.scenario.start, s.scenario.dt, 300);
+  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(),
+                                    s.scenario.vehicle, s.scenario.start, s.scenario.dt, 300);
   int evaluations = 0;
   for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
   state.counters["evaluations"] = evaluations;
@@ -70,8 +70,8 @@ BENCHMARK(BM_GreedyMission300s)->Unit(benchmark::kMillisecond);
 
 static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   const auto& s = paper();
-  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(), s.scenario.vehicle,
-                                    s.scenario.start, s.scenario.dt, 120);
+  const SoloPlanningProblem problem(s.prepared.prior(), s.prepared.motion(), s.prepared.detection(),
+                                    s.scenario.vehicle, s.scenario.start, s.scenario.dt, 120);
   double utility = 0.0;
   int evaluations = 0;
   for (auto _ : state) {
@@ -95,9 +95,7 @@ static void BM_EvaluationTrialsGreedyStatic(benchmark::State& state) {
   TrialOptions t;
   t.trials = static_cast<int>(state.range(0));
   t.threads = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(
-        evaluate_mission(s.prepared.problem, mission, t));
+  for (auto _ : state) benchmark::DoNotOptimize(evaluate_mission(s.prepared.problem, mission, t));
   state.SetItemsProcessed(state.iterations() * state.range(0));  // trials per second
 }
 BENCHMARK(BM_EvaluationTrialsGreedyStatic)
@@ -121,11 +119,13 @@ static void BM_DriftingRecedingHorizon300s(benchmark::State& state) {
 // One 30 s rollout of a candidate plan (three turn rates held 10 s) against the paper's drifting
 // target, as the receding-horizon planner scores it: the cost of one objective evaluation.
 static void BM_DriftingRollout30s(benchmark::State& state) {
-  const Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-drift-receding.yaml");
+  const Scenario s =
+      load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-drift-receding.yaml");
   const PreparedScenario p = prepare(s);
   const auto& o = std::get<PiecewiseConstantOptions>(s.planner.options);
   const DetectionTable table = p.detection().truncated(o.planning_threshold);
-  RolloutEngine engine(p.prior(), p.motion(), table, s.vehicle, s.start, s.dt, 30, o.planning_kernel_threshold);
+  RolloutEngine engine(p.prior(), p.motion(), table, s.vehicle, s.start, s.dt, 30,
+                       o.planning_kernel_threshold);
   std::vector<double> u(30);
   for (int i = 0; i < 30; ++i) u[i] = (i < 10 ? 0.0 : i < 20 ? 0.3 : -0.2);
   double j = 0.0;

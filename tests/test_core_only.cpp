@@ -27,7 +27,8 @@ SearchProblem paper_search(std::shared_ptr<const MotionModel> motion) {
   SearchProblem problem;
   problem.prior = make_prior_belief(grid, GaussianPrior{});
   problem.motion = std::move(motion);
-  problem.searchers.push_back(make_searcher(VehicleParameters{}, std::make_shared<const DetectionTable>(radar),
+  problem.searchers.push_back(make_searcher(VehicleParameters{},
+                                            std::make_shared<const DetectionTable>(radar),
                                             Pose{-900.0, -900.0, 0.0}, "aircraft"));
   return problem;
 }

@@ -132,6 +132,7 @@ TEST(DefiniteRangeSensor, AScenarioRefusesItsBadKeysAtTheirLines) {
   };
   EXPECT_EQ(error_of("  probability: 0\n"), "4 sensor.probability: must be a number in (0, 1] (got 0)");
   EXPECT_EQ(error_of("  range: 0\n"), "4 sensor.range: must be a number in (0, 1e6] (got 0)");
-  EXPECT_EQ(error_of("  p_max: 0.5\n").rfind("4 sensor.p_max: unknown key for a definite_range sensor", 0), 0u)
+  EXPECT_EQ(error_of("  p_max: 0.5\n").rfind("4 sensor.p_max: unknown key for a definite_range sensor", 0),
+            0u)
       << error_of("  p_max: 0.5\n");
 }

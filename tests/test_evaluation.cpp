@@ -57,15 +57,12 @@ TEST(Evaluation, ResultsDoNotDependOnTheThreadCount) {
   one.trials = four.trials = 2000;
   one.threads = 1;
   four.threads = 4;
-  const auto a =
-      evaluate_mission(f.prepared.problem, f.mission, one);
-  const auto b =
-      evaluate_mission(f.prepared.problem, f.mission, four);
+  const auto a = evaluate_mission(f.prepared.problem, f.mission, one);
+  const auto b = evaluate_mission(f.prepared.problem, f.mission, four);
   EXPECT_EQ(a.detection_time, b.detection_time);
   TrialOptions other = one;
   other.seed = 2;
-  const auto c =
-      evaluate_mission(f.prepared.problem, f.mission, other);
+  const auto c = evaluate_mission(f.prepared.problem, f.mission, other);
   EXPECT_NE(a.detection_time, c.detection_time);
 }
 
@@ -122,16 +119,13 @@ TEST(Evaluation, ThreadAndTrialCountsAreBounded) {
   one.trials = many.trials = 5;
   one.threads = 1;
   many.threads = TrialOptions::kMaxThreads;
-  const auto a =
-      evaluate_mission(f.prepared.problem, f.mission, one);
-  const auto b =
-      evaluate_mission(f.prepared.problem, f.mission, many);
+  const auto a = evaluate_mission(f.prepared.problem, f.mission, one);
+  const auto b = evaluate_mission(f.prepared.problem, f.mission, many);
   EXPECT_EQ(a.detection_time, b.detection_time);
   TrialOptions share = many;
   share.partition_count = std::numeric_limits<int>::max();
   share.partition_index = 3;
-  const auto c =
-      evaluate_mission(f.prepared.problem, f.mission, share);
+  const auto c = evaluate_mission(f.prepared.problem, f.mission, share);
   ASSERT_EQ(c.detection_time.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k)
     EXPECT_EQ(c.detection_time[k], k == 3 ? a.detection_time[k] : Evaluation::kTrialNotRun) << k;

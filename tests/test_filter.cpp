@@ -156,7 +156,7 @@ TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
   Pose pose{-900.0, -900.0, 0.0};
   for (int k = 1; k <= 20; ++k) {
     const Belief& predicted = ahead.prediction(1.0);
-    EXPECT_EQ(&ahead.prediction(1.0), &predicted);  // made once
+    EXPECT_EQ(&ahead.prediction(1.0), &predicted);                   // made once
     EXPECT_NE(predicted.grid().x_min, ahead.belief().grid().x_min);  // the frame moved; the posterior did not
     const SearcherState s1{ahead.detection(), vehicle, pose, {}}, s2{in_place.detection(), vehicle, pose, {}};
     PlanningProblem p1{ahead.belief(), *motion, std::span(&s1, 1), 1.0, 100};

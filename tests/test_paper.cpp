@@ -25,7 +25,8 @@ TEST(Paper, StaticTargetGreedy300s) {
   // The myopic search spirals out (the "scattering effect"): late in the mission the vehicle is
   // farther from the prior mode than it was on its first pass over it.
   double closest = 1e9;
-  for (int k = 0; k <= 60; ++k) closest = std::min(closest, std::hypot(r.track().poses[k].x, r.track().poses[k].y));
+  for (int k = 0; k <= 60; ++k)
+    closest = std::min(closest, std::hypot(r.track().poses[k].x, r.track().poses[k].y));
   EXPECT_GT(std::hypot(r.track().poses[300].x, r.track().poses[300].y), 3.0 * closest);
 }
 

@@ -84,7 +84,8 @@ TEST(Patterns, GreedyBeatsThePatternsOnThePaperScenario) {
   TrialOptions t;
   t.trials = 10000;
   auto empirical_pod = [&](Planner& planner) {
-    const SearchProblem problem{prior, motion, {make_searcher(VehicleParameters{}, table, Pose{-900.0, -900.0, 0.0})}, mo};
+    const SearchProblem problem{
+        prior, motion, {make_searcher(VehicleParameters{}, table, Pose{-900.0, -900.0, 0.0})}, mo};
     const auto r = run_mission(problem, planner);
     for (double u : r.track().turn_rates) EXPECT_LE(std::abs(u), VehicleParameters{}.max_turn_rate + 1e-12);
     const auto e = evaluate_mission(problem, r, t);

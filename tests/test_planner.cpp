@@ -154,13 +154,15 @@ TEST(PiecewiseConstantPlanner, RecedingHorizonReplansOnSchedule) {
   PiecewiseConstantPlanner planner(o);
   MissionOptions m;
   m.duration = 60.0;
-  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, planner);
+  const auto r =
+      run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, planner);
   EXPECT_EQ(r.plans, 6);
   EXPECT_EQ(r.steps.size(), 60u);
   EXPECT_LE(r.evaluations, 6 * 200);
   for (std::size_t k = 1; k < r.track().turn_rates.size(); ++k)
     if (k % 10 != 0) {
-      EXPECT_EQ(r.track().turn_rates[k], r.track().turn_rates[k - 1]) << "command changed mid-block at step " << k;
+      EXPECT_EQ(r.track().turn_rates[k], r.track().turn_rates[k - 1])
+          << "command changed mid-block at step " << k;
     }
 }
 
@@ -304,7 +306,8 @@ TEST(Mission, StopsBeforeTheNextScanWhenAsked) {
   m.progress = [&](const MissionProgress& progress) {
     if (progress.step == 50) stop = true;
   };
-  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
+  const auto r =
+      run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.steps.size(), 50u);
   EXPECT_EQ(r.track().poses.size(), 51u);
@@ -401,7 +404,8 @@ TEST(PlannerOptions, ValidateKeepsEachValueInItsRange) {
   // Factors whose product overflows an int are refused before it is formed.
   EXPECT_EQ(key(with([](O& o) { o.parameters = o.steps_per_parameter = std::numeric_limits<int>::max(); })),
             "PiecewiseConstantOptions.parameters");
-  EXPECT_EQ(key(with([](O& o) { o.steps_per_parameter = 100'001; })), "PiecewiseConstantOptions.steps_per_parameter");
+  EXPECT_EQ(key(with([](O& o) { o.steps_per_parameter = 100'001; })),
+            "PiecewiseConstantOptions.steps_per_parameter");
   EXPECT_EQ(key(with([](O& o) {
               o.parameters = 200;
               o.steps_per_parameter = 100'000;  // a horizon of 2·10^7 steps
@@ -417,7 +421,8 @@ TEST(PlannerOptions, ValidateKeepsEachValueInItsRange) {
   EXPECT_EQ(key(with([](O& o) { o.local_tolerance = 1e-13; })), "PiecewiseConstantOptions.local_tolerance");
   EXPECT_EQ(key(with([](O& o) { o.elite_fraction = 1.0; })), "PiecewiseConstantOptions.elite_fraction");
   EXPECT_EQ(key(with([](O& o) { o.global_share = std::nan(""); })), "PiecewiseConstantOptions.global_share");
-  EXPECT_EQ(key(with([](O& o) { o.planning_threshold = 1.0; })), "PiecewiseConstantOptions.planning_threshold");
+  EXPECT_EQ(key(with([](O& o) { o.planning_threshold = 1.0; })),
+            "PiecewiseConstantOptions.planning_threshold");
   EXPECT_EQ(key(with([](O& o) { o.budget.max_evaluations = -1; })), "PlanningBudget.max_evaluations");
 }
 
@@ -451,9 +456,11 @@ TEST(Mission, TheScanCountIsCheckedBeforeItIsConverted) {
   EXPECT_EQ(message(1e308, 1.0), "MissionOptions.duration: must be in (0, 1e+07] s (got 1e+308)");
   EXPECT_EQ(message(1e7, 0.5).rfind("MissionOptions.duration: must give between 1 and 10000000 scans", 0), 0u)
       << message(1e7, 0.5);
-  EXPECT_EQ(message(0.4, 1.0).rfind("MissionOptions.duration: must give between 1 and", 0), 0u) << message(0.4, 1.0);
+  EXPECT_EQ(message(0.4, 1.0).rfind("MissionOptions.duration: must give between 1 and", 0), 0u)
+      << message(0.4, 1.0);
   EXPECT_EQ(message(300.0, 3601.0).rfind("MissionOptions.dt:", 0), 0u);
-  EXPECT_EQ(message(300.0, std::numeric_limits<double>::denorm_min()).rfind("MissionOptions.duration:", 0), 0u);
+  EXPECT_EQ(message(300.0, std::numeric_limits<double>::denorm_min()).rfind("MissionOptions.duration:", 0),
+            0u);
   EXPECT_EQ(message(1e7, 1.0), "");
   MissionOptions m;
   m.duration = 10.4;
@@ -465,9 +472,11 @@ TEST(Mission, TheScanCountIsCheckedBeforeItIsConverted) {
   GreedyPlanner greedy;
   m.snapshot_times.clear();
   m.duration = 10.0;
-  const auto r = run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
+  const auto r =
+      run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy);
   EXPECT_EQ(r.steps.size(), 10u);
   m.duration = 4294967306.0;
-  EXPECT_THROW((void)run_mission(SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy),
+  EXPECT_THROW((void)run_mission(
+                   SearchProblem{p.prior, p.motion, {make_searcher(p.vehicle, p.table, p.start)}, m}, greedy),
                std::invalid_argument);
 }

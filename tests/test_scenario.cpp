@@ -420,7 +420,8 @@ TEST(ScenarioPrepare, ErrorsOfAScenarioBuiltInCodeNameKeysOfTheFileFormat) {
             "planner: PiecewiseConstantOptions.planning_kernel_threshold: must be in [0, 0.1) (got 0.5)");
   EXPECT_EQ(key_of([](Scenario& s) { s.vehicle.max_turn_rate = 0.0; }),
             "vehicle.max_turn_rate: must be in (0, 6.28319] rad/s (got 0)");
-  EXPECT_EQ(key_of([](Scenario& s) { s.grid.cell_size = 0.0; }), "grid.cell_size: must be in [0.01, 100000] m (got 0)");
+  EXPECT_EQ(key_of([](Scenario& s) { s.grid.cell_size = 0.0; }),
+            "grid.cell_size: must be in [0.01, 100000] m (got 0)");
 }
 
 TEST(ScenarioPrepare, ADefaultScenarioSaysItWasBuiltInCode) {

@@ -26,7 +26,9 @@ namespace {
 
 const Grid kGrid = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
 
-std::shared_ptr<const DetectionTable> radar() { return std::make_shared<const DetectionTable>(RadarSensor{}); }
+std::shared_ptr<const DetectionTable> radar() {
+  return std::make_shared<const DetectionTable>(RadarSensor{});
+}
 
 std::shared_ptr<const DetectionTable> disc() {
   DiscParameters d;
@@ -56,7 +58,8 @@ SearchProblem pair(std::shared_ptr<const MotionModel> motion, double duration) {
   problem.motion = std::move(motion);
   VehicleParameters helicopter;
   helicopter.speed = 30.0;
-  problem.searchers.push_back(make_searcher(VehicleParameters{}, radar(), Pose{-900.0, -300.0, 0.0}, "aircraft"));
+  problem.searchers.push_back(
+      make_searcher(VehicleParameters{}, radar(), Pose{-900.0, -300.0, 0.0}, "aircraft"));
   problem.searchers.push_back(
       make_searcher(helicopter, disc(), Pose{900.0, 300.0, std::numbers::pi}, "helicopter"));
   problem.options.duration = duration;
@@ -167,7 +170,8 @@ TEST(Mission, PlannersOfOneSearcherRefuseATeam) {
     (void)run_mission(problem, greedy);
     FAIL() << "a team of two flew with greedy";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planner greedy: plans for one searcher"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("planner greedy: plans for one searcher"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -25,9 +25,9 @@
 #include <mpi.h>
 #endif
 
-#include "castaway/scenario/compare.hpp"
 #include "castaway/report/output.hpp"
 #include "castaway/report/report.hpp"
+#include "castaway/scenario/compare.hpp"
 #include "castaway/scenario/resources.hpp"
 #include "castaway/scenario/scenario.hpp"
 
@@ -307,8 +307,8 @@ int evaluate(const std::vector<Flown>& flown, TrialOptions trials, OutputFolder*
     if (quiet) continue;
     Scenario shown = scenario;
     shown.name = printable(scenario.name);
-    std::cout << evaluation_report(shown, e, ranks.count) << "  outputs " << printable((folder->path() / where).string())
-              << "/\n";
+    std::cout << evaluation_report(shown, e, ranks.count) << "  outputs "
+              << printable((folder->path() / where).string()) << "/\n";
   }
   int status = kSuccess;
   if (ranks.leader())

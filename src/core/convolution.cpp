@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <new>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 
 namespace castaway {

@@ -12,7 +12,9 @@ void DefiniteRangeParameters::validate() const {
   detail::require_in(range, "DefiniteRangeParameters.range", 0.0, false, kMaxRange, true, "m");
 }
 
-DefiniteRangeSensor::DefiniteRangeSensor(DefiniteRangeParameters parameters) : p_(parameters) { p_.validate(); }
+DefiniteRangeSensor::DefiniteRangeSensor(DefiniteRangeParameters parameters) : p_(parameters) {
+  p_.validate();
+}
 
 double DefiniteRangeSensor::detection_probability(double ground_range) const {
   return ground_range <= p_.range ? p_.probability : 0.0;

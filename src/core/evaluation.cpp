@@ -50,8 +50,10 @@ void TrialOptions::validate() const {
   detail::require_integer_in(trials, "TrialOptions.trials", 1, kMaxTrials);
   if (threads < 0 || threads > kMaxThreads)
     throw ParameterError("TrialOptions.threads", "must be an integer in [0, " + std::to_string(kMaxThreads) +
-                                "] (0 = every hardware thread) (got " + std::to_string(threads) + ")");
-  if (!(confidence > 0.0 && confidence < 1.0)) throw ParameterError("TrialOptions.confidence", "must be in (0, 1)");
+                                                     "] (0 = every hardware thread) (got " +
+                                                     std::to_string(threads) + ")");
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw ParameterError("TrialOptions.confidence", "must be in (0, 1)");
   if (partition_count < 1 || partition_index < 0 || partition_index >= partition_count)
     throw std::invalid_argument("partition_index: must be in [0, partition_count)");
 }

@@ -75,8 +75,8 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans) {
   const double total_before = belief_.total_mass();
   double removed = 0.0;
   for (const Scan& s : scans)
-    removed += detections_[static_cast<std::size_t>(s.searcher)]->apply_no_detection(belief_.grid(), mass, s.pose.x,
-                                                                                     s.pose.y);
+    removed += detections_[static_cast<std::size_t>(s.searcher)]->apply_no_detection(belief_.grid(), mass,
+                                                                                     s.pose.x, s.pose.y);
   const double detected = removed / total_before;
   const double time = scans.empty() ? time_ : scans.front().time;
   const double q = 1.0 - detected;
@@ -100,7 +100,9 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans) {
   return rec;
 }
 
-double SearchFilter::observe_detection(double x, double y) { return observe_detection(Scan{time_, 0, Pose{x, y, 0.0}}); }
+double SearchFilter::observe_detection(double x, double y) {
+  return observe_detection(Scan{time_, 0, Pose{x, y, 0.0}});
+}
 
 double SearchFilter::observe_detection(const Scan& scan) {
   const DetectionTable& table = detection(scan.searcher);

@@ -20,10 +20,12 @@ PlanningWork GreedyPlanner::work(const PlanningShape& shape) const {
   // The coarse samples, then the golden section down to the tolerance from the bracket around the
   // best sample, two evaluations a step at most; each scores one window on the prediction.
   const double bracket = 4.0 * shape.max_turn_rate / std::max(1, options_.coarse_samples - 1);
-  const double steps = std::clamp(std::ceil(std::log(bracket / options_.turn_rate_tolerance) / std::log(1.618)),
-                                  0.0, static_cast<double>(GreedyOptions::kMaxRefinementSteps));
+  const double steps =
+      std::clamp(std::ceil(std::log(bracket / options_.turn_rate_tolerance) / std::log(1.618)), 0.0,
+                 static_cast<double>(GreedyOptions::kMaxRefinementSteps));
   double evaluations = options_.coarse_samples + 2.0 * steps;
-  if (options_.budget.max_evaluations > 0) evaluations = std::min(evaluations, 1.0 * options_.budget.max_evaluations);
+  if (options_.budget.max_evaluations > 0)
+    evaluations = std::min(evaluations, 1.0 * options_.budget.max_evaluations);
   PlanningWork w;
   w.window_cells_per_scan = evaluations * shape.window_cells;
   return w;

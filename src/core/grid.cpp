@@ -13,14 +13,12 @@ void Grid::validate() const {
   detail::require_in(x_min, "Grid.x_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
   detail::require_in(y_min, "Grid.y_min", -kMaxCoordinate, true, kMaxCoordinate, true, "m");
   detail::require_in(cell_size, "Grid.cell_size", kMinCellSize, true, kMaxCellSize, true, "m");
-  if (nx <= 0)
-    throw ParameterError("Grid.nx", "must be an integer > 0 (got " + std::to_string(nx) + ")");
-  if (ny <= 0)
-    throw ParameterError("Grid.ny", "must be an integer > 0 (got " + std::to_string(ny) + ")");
+  if (nx <= 0) throw ParameterError("Grid.nx", "must be an integer > 0 (got " + std::to_string(nx) + ")");
+  if (ny <= 0) throw ParameterError("Grid.ny", "must be an integer > 0 (got " + std::to_string(ny) + ")");
   const double cells = static_cast<double>(nx) * ny;
   if (cells > kMaxCells)
     throw ParameterError("Grid", "columns × rows must be at most " + detail::format_bound(kMaxCells) +
-                                " cells (got " + detail::format_count(cells) + ")");
+                                     " cells (got " + detail::format_count(cells) + ")");
 }
 
 std::optional<CellIndex> Grid::cell_of(double x, double y) const {
@@ -42,9 +40,9 @@ Grid Grid::centered(double cx, double cy, double width, double height, double ce
   auto count = [&](double extent, const char* key) {
     const double n = std::ceil(extent / cell_size - 1e-9);
     if (!(n <= kMaxCells))
-      throw ParameterError(
-          std::string(key), "must span at most " + detail::format_bound(kMaxCells) + " cells of " +
-          detail::format_value(cell_size) + " m (got " + detail::format_count(n) + " cells)");
+      throw ParameterError(std::string(key), "must span at most " + detail::format_bound(kMaxCells) +
+                                                 " cells of " + detail::format_value(cell_size) + " m (got " +
+                                                 detail::format_count(n) + " cells)");
     return static_cast<int>(std::max(0.0, n));
   };
   g.nx = count(width, "Grid.width");

@@ -42,8 +42,8 @@ class TentDeposit {
     double total = 0.0;
     for (const auto& [key, w] : cells_) total += w;
     if (!(total > 0.0) || !std::isfinite(total))
-      throw ParameterError(field, "the displacement kernel has no mass (total weight " +
-                                  detail::format_value(total) + ")");
+      throw ParameterError(
+          field, "the displacement kernel has no mass (total weight " + detail::format_value(total) + ")");
     int rx = 0, ry = 0;
     double dropped = 0.0;
     for (const auto& [key, w] : cells_) {
@@ -75,11 +75,13 @@ void check_kernel_box(double u0, double u1, double v0, double v1, double dt, dou
   const double ry = std::max(std::abs(std::floor(v0)), std::abs(std::floor(v1) + 1.0));
   const double cells = (2.0 * rx + 1.0) * (2.0 * ry + 1.0);
   if (!(cells <= static_cast<double>(DisplacementKernel::kMaxCells)))
-    throw ParameterError(
-        "KernelMotion", "the displacement kernel of one " + detail::format_value(dt) + " s step on " +
-        detail::format_value(cell_size) + " m cells would have " + detail::format_count(cells) +
-        " cells, more than " + std::to_string(DisplacementKernel::kMaxCells) +
-        ": the target crosses too many cells in a step (use larger cells or a shorter MissionOptions.dt)");
+    throw ParameterError("KernelMotion", "the displacement kernel of one " + detail::format_value(dt) +
+                                             " s step on " + detail::format_value(cell_size) +
+                                             " m cells would have " + detail::format_count(cells) +
+                                             " cells, more than " +
+                                             std::to_string(DisplacementKernel::kMaxCells) +
+                                             ": the target crosses too many cells in a step (use larger "
+                                             "cells or a shorter MissionOptions.dt)");
 }
 
 //! E[tent(X − i)] for X ~ N(mu, s²), all in cells, for every integer i with non-negligible weight.
@@ -107,8 +109,8 @@ std::map<int, double> tent_weights_1d(double mu, double s) {
 
 void WindDrift::validate() const {
   if (!std::isfinite(direction_mean))
-    throw ParameterError("WindDrift.direction_mean", "must be a finite number (got " +
-                                detail::format_value(direction_mean) + ")");
+    throw ParameterError("WindDrift.direction_mean",
+                         "must be a finite number (got " + detail::format_value(direction_mean) + ")");
   detail::require_in(direction_sd, "WindDrift.direction_sd", 0.0, true, kMaxDirectionSd, true, "rad");
   detail::require_in(speed_shape_a, "WindDrift.speed_shape_a", kMinSpeedShape, true, kMaxSpeedShape, true);
   detail::require_in(speed_shape_b, "WindDrift.speed_shape_b", kMinSpeedShape, true, kMaxSpeedShape, true);
@@ -150,8 +152,8 @@ DisplacementKernel::DisplacementKernel(int rx, int ry, std::vector<double> weigh
   // Sizes in 64 bits: 2 rx + 1 must not overflow before it is compared.
   const std::int64_t cells = (2 * std::int64_t{rx} + 1) * (2 * std::int64_t{ry} + 1);
   if (rx < 0 || ry < 0 || cells > kMaxCells)
-    throw ParameterError("DisplacementKernel", "radii must be >= 0 and the box at most " +
-                                std::to_string(kMaxCells) + " cells");
+    throw ParameterError("DisplacementKernel",
+                         "radii must be >= 0 and the box at most " + std::to_string(kMaxCells) + " cells");
   if (w_.size() != static_cast<std::size_t>(cells))
     throw ParameterError("DisplacementKernel", "weights must hold (2 ry + 1) × (2 rx + 1) values");
   double total = 0.0;
@@ -161,8 +163,8 @@ DisplacementKernel::DisplacementKernel(int rx, int ry, std::vector<double> weigh
     total += w;
   }
   if (!(total > 0.0) || !std::isfinite(total))
-    throw ParameterError("DisplacementKernel", "the weights move no mass (total " +
-                                detail::format_value(total) + ")");
+    throw ParameterError("DisplacementKernel",
+                         "the weights move no mass (total " + detail::format_value(total) + ")");
   find_factors();
 }
 
@@ -324,7 +326,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
       }
       if (!(kept > 0.0) || !std::isfinite(kept))
         throw ParameterError("KernelMotion.diffusion", "the displacement kernel has no mass (total weight " +
-                                    detail::format_value(kept) + ")");
+                                                           detail::format_value(kept) + ")");
       for (auto& [i, v] : w) v /= kept;
       return std::make_pair(w, dropped / (kept + dropped));
     };

@@ -17,12 +17,13 @@ void MissionOptions::validate() const {
   const double count = std::round(duration / dt);
   if (!(count >= 1.0 && count <= kMaxScans))
     throw ParameterError("MissionOptions.duration", "must give between 1 and " + std::to_string(kMaxScans) +
-                                " scans of dt = " + detail::format_value(dt) + " s (got " +
-                                detail::format_value(duration) + " s, " + detail::format_count(count) +
-                                " scans)");
+                                                        " scans of dt = " + detail::format_value(dt) +
+                                                        " s (got " + detail::format_value(duration) + " s, " +
+                                                        detail::format_count(count) + " scans)");
   if (snapshot_times.size() > kMaxSnapshots)
-    throw ParameterError("MissionOptions.snapshot_times", "must hold at most " + std::to_string(kMaxSnapshots) +
-                                " times (got " + std::to_string(snapshot_times.size()) + ")");
+    throw ParameterError("MissionOptions.snapshot_times", "must hold at most " +
+                                                              std::to_string(kMaxSnapshots) + " times (got " +
+                                                              std::to_string(snapshot_times.size()) + ")");
   for (double t : snapshot_times)
     if (!(t > 0.0) || !(t <= duration))
       throw ParameterError("MissionOptions.snapshot_times", "each must lie in (0, duration]");
@@ -52,7 +53,8 @@ void SearchProblem::validate() const {
   if (!motion) throw ParameterError("SearchProblem.motion", "a search problem needs a motion model");
   if (prior.grid().cell_count() == 0 || prior.cell_mass().size() != prior.grid().cell_count())
     throw ParameterError("SearchProblem.prior", "a search problem needs a prior belief on a grid with cells");
-  if (searchers.empty()) throw ParameterError("SearchProblem.searchers", "a search needs at least one searcher");
+  if (searchers.empty())
+    throw ParameterError("SearchProblem.searchers", "a search needs at least one searcher");
   for (const auto& s : searchers) s.validate();
 }
 
@@ -79,7 +81,9 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     track.poses.push_back(s.start);
   }
   result.grid_origins.reserve(total_steps + 1);
-  const auto origin = [&] { return std::array<double, 2>{filter.belief().grid().x_min, filter.belief().grid().y_min}; };
+  const auto origin = [&] {
+    return std::array<double, 2>{filter.belief().grid().x_min, filter.belief().grid().y_min};
+  };
   result.grid_origins.push_back(origin());
 
   std::vector<long long> snapshot_steps;
@@ -104,15 +108,16 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                           std::vector<double>(plan[s].begin() + static_cast<std::ptrdiff_t>(
                                                                     std::min(next_command, plan[s].size())),
                                               plan[s].end())});
-      PlanningProblem planning{filter.belief(), filter.motion(), states,      options.dt,
-                               total_steps - k + 1, options.stop};
+      PlanningProblem planning{filter.belief(), filter.motion(),     states,
+                               options.dt,      total_steps - k + 1, options.stop};
       planning.time = filter.time();
       // The filter predicts this step anyway: its prediction, made now, serves the planner too.
       planning.predicted = &filter.prediction(options.dt);
       Plan p = planner.plan(planning);
       if (p.controls.size() != n)
-        throw std::logic_error("planner " + planner.name() + " returned " + std::to_string(p.controls.size()) +
-                               " control sequences for " + std::to_string(n) + " searchers");
+        throw std::logic_error("planner " + planner.name() + " returned " +
+                               std::to_string(p.controls.size()) + " control sequences for " +
+                               std::to_string(n) + " searchers");
       for (const auto& c : p.controls)
         if (c.size() != p.controls.front().size() || c.empty())
           throw std::logic_error("planner " + planner.name() + " returned an empty plan");

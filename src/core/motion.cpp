@@ -33,7 +33,8 @@ MotionWorkspace::~MotionWorkspace() = default;
 MotionWorkspace::MotionWorkspace(MotionWorkspace&&) noexcept = default;
 MotionWorkspace& MotionWorkspace::operator=(MotionWorkspace&&) noexcept = default;
 
-const Transition& MotionWorkspace::transition(const MotionModel& model, const Grid& grid, double t, double dt) {
+const Transition& MotionWorkspace::transition(const MotionModel& model, const Grid& grid, double t,
+                                              double dt) {
   if (kept_model_ == model.identity() && model.is_uniform() && kept_dt_ == dt &&
       kept_cell_size_ == grid.cell_size)
     return kept_;

@@ -1,9 +1,10 @@
 #include "castaway/core/objective.hpp"
-#include "castaway/core/parameter_error.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+
+#include "castaway/core/parameter_error.hpp"
 
 namespace castaway {
 
@@ -36,7 +37,8 @@ std::size_t common_length(std::span<const std::span<const double>> controls, std
                                 std::to_string(team) + " searchers");
   const std::size_t n = controls.empty() ? 0 : controls.front().size();
   for (const auto& c : controls)
-    if (c.size() != n) throw std::invalid_argument("rollout: the searchers' control sequences differ in length");
+    if (c.size() != n)
+      throw std::invalid_argument("rollout: the searchers' control sequences differ in length");
   return n;
 }
 
@@ -74,8 +76,8 @@ RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, std::spa
 }
 
 RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
-                       const VehicleParameters& vehicle, const Pose& start, std::span<const double> turn_rates,
-                       double dt, RolloutWorkspace& workspace) {
+                       const VehicleParameters& vehicle, const Pose& start,
+                       std::span<const double> turn_rates, double dt, RolloutWorkspace& workspace) {
   const RolloutSearcher one{&detection, vehicle.speed, start};
   const std::span<const double> controls[] = {turn_rates};
   if (motion.is_stationary() || !motion.is_uniform())
@@ -96,7 +98,7 @@ struct RolloutEngine::State {
   MotionWorkspace& workspace;
   std::shared_ptr<const DisplacementKernel> kernel;  // the uniform kernel; null: no fast path
   std::vector<Belief> predicted;                     // a_1 … a_N, each on its (moving) frame
-  std::vector<double> removed, spread;               // e_{n−1} and K e_{n−1}, zero outside their row spans
+  std::vector<double> removed, spread;  // e_{n−1} and K e_{n−1}, zero outside their row spans
   std::vector<RowSpan> removed_rows, spread_rows;
   std::vector<Pose> poses;
   RolloutWorkspace scratch;
@@ -123,16 +125,18 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
   const Transition& step = workspace.transition(motion, belief.grid(), time, dt);
   if (!step.uniform_kernel()) return;
   kernel = step.kernel;
-  if (kernel_threshold > 0.0) kernel = std::make_shared<const DisplacementKernel>(kernel->truncated(kernel_threshold));
+  if (kernel_threshold > 0.0)
+    kernel = std::make_shared<const DisplacementKernel>(kernel->truncated(kernel_threshold));
   const std::int64_t cells =
       static_cast<std::int64_t>(std::max(0, horizon)) * static_cast<std::int64_t>(belief.grid().cell_count());
   if (cells > kMaxPredictedCells)
     throw ParameterError(
-        "PiecewiseConstantOptions", "a rollout horizon of " + std::to_string(horizon) + " steps on a grid of " +
-        std::to_string(belief.grid().cell_count()) + " cells keeps " + std::to_string(cells) +
-        " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
-        ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "
-        "(planning_cell_factor)");
+        "PiecewiseConstantOptions",
+        "a rollout horizon of " + std::to_string(horizon) + " steps on a grid of " +
+            std::to_string(belief.grid().cell_count()) + " cells keeps " + std::to_string(cells) +
+            " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
+            ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "
+            "(planning_cell_factor)");
   predicted.reserve(horizon);
   Belief a = belief;
   for (int n = 0; n < horizon; ++n) {
@@ -145,9 +149,9 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
   spread_rows.assign(belief.grid().ny, RowSpan{});
 }
 
-RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, std::vector<RolloutSearcher> team,
-                             double time, double dt, int horizon, MotionWorkspace& workspace,
-                             double kernel_threshold)
+RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion,
+                             std::vector<RolloutSearcher> team, double time, double dt, int horizon,
+                             MotionWorkspace& workspace, double kernel_threshold)
     : state_(std::make_unique<State>(belief, motion, std::move(team), time, dt, horizon, &workspace)) {
   state_->prepare(kernel_threshold);
 }
@@ -155,8 +159,9 @@ RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, st
 RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                              const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
                              double kernel_threshold)
-    : state_(std::make_unique<State>(belief, motion, std::vector{RolloutSearcher{&detection, vehicle.speed, start}},
-                                     0.0, dt, horizon, nullptr)) {
+    : state_(std::make_unique<State>(belief, motion,
+                                     std::vector{RolloutSearcher{&detection, vehicle.speed, start}}, 0.0, dt,
+                                     horizon, nullptr)) {
   state_->prepare(kernel_threshold);
 }
 

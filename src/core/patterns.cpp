@@ -84,7 +84,8 @@ double sweep_width(const DetectionTable& detection, double speed, double dt) {
   check_pass(speed, dt, "sweep_width");
   const double dx = detection.window_radius() / kLateral;
   double width = 0.0;
-  for (int i = 0; i < kLateral; ++i) width += 2.0 * lateral_range_at(detection, speed * dt, (i + 0.5) * dx) * dx;
+  for (int i = 0; i < kLateral; ++i)
+    width += 2.0 * lateral_range_at(detection, speed * dt, (i + 0.5) * dx) * dx;
   return width;  // both sides of the track
 }
 
@@ -97,18 +98,19 @@ void check_layout(const PatternOptions& o) {
   detail::require_in(o.datum[0], "PatternOptions.datum", -d, true, d, true, "m");
   detail::require_in(o.datum[1], "PatternOptions.datum", -d, true, d, true, "m");
   if (!std::isfinite(o.orientation))
-    throw ParameterError("PatternOptions.orientation", "must be finite (got " +
-                                detail::format_value(o.orientation) + ")");
+    throw ParameterError("PatternOptions.orientation",
+                         "must be finite (got " + detail::format_value(o.orientation) + ")");
   for (const double e : o.half_extent)
-    detail::require_in(e, "PatternOptions.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true, "m");
+    detail::require_in(e, "PatternOptions.half_extent", 0.0, false, PatternOptions::kMaxHalfExtent, true,
+                       "m");
   if (!(o.track_spacing >= 0.0) || !std::isfinite(o.track_spacing))
-    throw ParameterError(
-        "PatternOptions.track_spacing", "must be a finite number >= 0 (0 = the sweep width) (got " +
-        detail::format_value(o.track_spacing) + ")");
+    throw ParameterError("PatternOptions.track_spacing",
+                         "must be a finite number >= 0 (0 = the sweep width) (got " +
+                             detail::format_value(o.track_spacing) + ")");
   if (!(o.sector_radius >= 0.0) || !std::isfinite(o.sector_radius))
-    throw ParameterError(
-        "PatternOptions.sector_radius", "must be a finite number >= 0 (0 = 3 track spacings) (got " +
-        detail::format_value(o.sector_radius) + ")");
+    throw ParameterError("PatternOptions.sector_radius",
+                         "must be a finite number >= 0 (0 = 3 track spacings) (got " +
+                             detail::format_value(o.sector_radius) + ")");
 }
 
 //! How many waypoints pattern_waypoints() lays for a resolved spacing S > 0, counted in double (to
@@ -133,11 +135,11 @@ double waypoint_count(const PatternOptions& o) {
 void check_waypoint_count(const PatternOptions& o) {
   const double count = waypoint_count(o);
   if (!(count <= static_cast<double>(PatternOptions::kMaxWaypoints)))
-    throw ParameterError("PatternOptions.track_spacing", "the " + to_string(o.pattern) +
-                                " pattern would take " + detail::format_count(count) +
-                                " waypoints, more than " + std::to_string(PatternOptions::kMaxWaypoints) +
-                                ": widen the spacing or shrink the area (got " +
-                                detail::format_value(o.track_spacing) + " m)");
+    throw ParameterError(
+        "PatternOptions.track_spacing",
+        "the " + to_string(o.pattern) + " pattern would take " + detail::format_count(count) +
+            " waypoints, more than " + std::to_string(PatternOptions::kMaxWaypoints) +
+            ": widen the spacing or shrink the area (got " + detail::format_value(o.track_spacing) + " m)");
 }
 
 }  // namespace
@@ -157,9 +159,10 @@ PatternOptions resolve_pattern(const PatternOptions& options, const DetectionTab
     const double width = sweep_width(detection, speed, dt);
     if (!(width > 0.0) || !std::isfinite(width))
       throw ParameterError(
-          "PatternOptions.track_spacing", "0 lays the tracks one sweep width apart, but the sensor flown at " +
-          detail::format_value(speed) + " m/s with a scan every " + detail::format_value(dt) +
-          " s sweeps nothing (a pattern whose sensor sweeps nothing): give a track_spacing > 0");
+          "PatternOptions.track_spacing",
+          "0 lays the tracks one sweep width apart, but the sensor flown at " + detail::format_value(speed) +
+              " m/s with a scan every " + detail::format_value(dt) +
+              " s sweeps nothing (a pattern whose sensor sweeps nothing): give a track_spacing > 0");
     resolved.track_spacing = width;
   }
   if (resolved.sector_radius == 0.0) resolved.sector_radius = 3.0 * resolved.track_spacing;
@@ -324,7 +327,9 @@ Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
   std::uniform_real_distribution<double> u(-me.vehicle.max_turn_rate, me.vehicle.max_turn_rate);
   Plan plan;
   // Commands past the mission's end would never be flown: a huge hold must not allocate them.
-  plan.controls.assign(1, std::vector<double>(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_)));
+  plan.controls.assign(
+      1,
+      std::vector<double>(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_)));
   return plan;
 }
 

@@ -24,7 +24,8 @@ class PlanObjective {
         horizon_(horizon),
         done_(Termination::of(options.budget, problem.stop)),
         engine_(problem.belief, problem.motion,
-                {{&problem.team.front().detection, problem.team.front().vehicle.speed, problem.team.front().pose}},
+                {{&problem.team.front().detection, problem.team.front().vehicle.speed,
+                  problem.team.front().pose}},
                 problem.time, problem.dt, horizon, workspace, options.planning_kernel_threshold),
         controls_(horizon) {}
 
@@ -36,7 +37,8 @@ class PlanObjective {
   void expand(const std::vector<double>& x, std::vector<double>& u) const {
     u.resize(horizon_);
     for (int i = 0; i < horizon_; ++i)
-      u[i] = std::clamp(x[i / options_.steps_per_parameter], -1.0, 1.0) * problem_.team.front().vehicle.max_turn_rate;
+      u[i] = std::clamp(x[i / options_.steps_per_parameter], -1.0, 1.0) *
+             problem_.team.front().vehicle.max_turn_rate;
   }
 
   //! Utility of x; throws BudgetExhausted once the budget is spent (the best so far is kept).
@@ -263,11 +265,12 @@ PlanningWork PiecewiseConstantPlanner::work(const PlanningShape& shape) const {
   // planning grid (cells planning_cell_factor² times larger); a drifting target's rollout also
   // spreads the mass it removed (about three times the work), and keeps the horizon's shared
   // predictions.
-  const double evaluations = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
-                                                                 : PiecewiseConstantOptions::kUnlimitedEvaluations;
+  const double evaluations = options_.budget.max_evaluations > 0
+                                 ? options_.budget.max_evaluations
+                                 : PiecewiseConstantOptions::kUnlimitedEvaluations;
   const double f = options_.planning_cell_factor;
-  const double per_plan = evaluations * options_.horizon_steps() * std::max(1.0, shape.window_cells / (f * f)) *
-                          (shape.moving ? 3.0 : 1.0);
+  const double per_plan = evaluations * options_.horizon_steps() *
+                          std::max(1.0, shape.window_cells / (f * f)) * (shape.moving ? 3.0 : 1.0);
   const double period = replan_period();
   PlanningWork w;
   if (shape.moving) w.beliefs = options_.horizon_steps();
@@ -293,7 +296,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   const Belief planning_belief = options_.planning_cell_factor > 1
                                      ? full_problem.belief.coarsened(options_.planning_cell_factor)
                                      : Belief{};
-  const SearcherState planned{planning_tables_.of(given.detection), given.vehicle, given.pose, given.previous_plan};
+  const SearcherState planned{planning_tables_.of(given.detection), given.vehicle, given.pose,
+                              given.previous_plan};
   PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
                           std::span(&planned, 1),
@@ -315,7 +319,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     warm.resize(horizon, warm.back());
     seeds.push_back(block_means(warm, options_.steps_per_parameter, n, u_max));
   }
-  seeds.push_back(block_means(greedy_commands(problem, horizon, motion_workspace_), options_.steps_per_parameter, n, u_max));
+  seeds.push_back(block_means(greedy_commands(problem, horizon, motion_workspace_),
+                              options_.steps_per_parameter, n, u_max));
   seeds.push_back(std::vector<double>(n, 0.0));
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
                                                          : PiecewiseConstantOptions::kUnlimitedEvaluations;

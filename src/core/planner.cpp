@@ -39,7 +39,8 @@ void PlanningBudget::validate() const {
 namespace {
 void validate_planning_threshold(double t, const char* field) {
   if (!(t == 0.0 || (t > 0.0 && t < 1.0)))
-    throw ParameterError(field, "must be 0 (the filter's) or in (0, 1) (got " + detail::format_value(t) + ")");
+    throw ParameterError(field,
+                         "must be 0 (the filter's) or in (0, 1) (got " + detail::format_value(t) + ")");
 }
 }  // namespace
 
@@ -61,7 +62,8 @@ const DetectionTable& PlanningTables::of(const DetectionTable& filter_table) {
 void PlanningTables::clear() { entries_.clear(); }
 
 void GreedyOptions::validate() const {
-  detail::require_integer_in(coarse_samples, "GreedyOptions.coarse_samples", kMinCoarseSamples, kMaxCoarseSamples);
+  detail::require_integer_in(coarse_samples, "GreedyOptions.coarse_samples", kMinCoarseSamples,
+                             kMaxCoarseSamples);
   detail::require_in(turn_rate_tolerance, "GreedyOptions.turn_rate_tolerance", kMinTurnRateTolerance, true,
                      kMaxTurnRateTolerance, true, "rad/s");
   validate_planning_threshold(planning_threshold, "GreedyOptions.planning_threshold");
@@ -70,30 +72,34 @@ void GreedyOptions::validate() const {
 
 void PiecewiseConstantOptions::validate() const {
   detail::require_integer_in(parameters, "PiecewiseConstantOptions.parameters", 1, kMaxParameters);
-  detail::require_integer_in(steps_per_parameter, "PiecewiseConstantOptions.steps_per_parameter", 1, kMaxStepsPerParameter);
+  detail::require_integer_in(steps_per_parameter, "PiecewiseConstantOptions.steps_per_parameter", 1,
+                             kMaxStepsPerParameter);
   // Both factors are bounded above, so the product cannot overflow an int.
   if (horizon_steps() > kMaxHorizonSteps)
-    throw ParameterError(
-        "PiecewiseConstantOptions.steps_per_parameter", "parameters × steps_per_parameter must be at most " +
-        std::to_string(kMaxHorizonSteps) + " steps (got " + std::to_string(horizon_steps()) + ")");
-  if (replan_period < 0) throw ParameterError("PiecewiseConstantOptions.replan_period", "must be an integer >= 0");
+    throw ParameterError("PiecewiseConstantOptions.steps_per_parameter",
+                         "parameters × steps_per_parameter must be at most " +
+                             std::to_string(kMaxHorizonSteps) + " steps (got " +
+                             std::to_string(horizon_steps()) + ")");
+  if (replan_period < 0)
+    throw ParameterError("PiecewiseConstantOptions.replan_period", "must be an integer >= 0");
   if (replan_period > horizon_steps())
-    throw ParameterError(
-        "PiecewiseConstantOptions.replan_period", "must not exceed the horizon (parameters × steps_per_parameter = " +
-        std::to_string(horizon_steps()) + " steps)");
+    throw ParameterError("PiecewiseConstantOptions.replan_period",
+                         "must not exceed the horizon (parameters × steps_per_parameter = " +
+                             std::to_string(horizon_steps()) + " steps)");
   detail::require_integer_in(population, "PiecewiseConstantOptions.population", 4, kMaxPopulation);
   detail::require_in(elite_fraction, "PiecewiseConstantOptions.elite_fraction", 0.0, false, 1.0, false);
   detail::require_in(global_share, "PiecewiseConstantOptions.global_share", 0.0, true, 1.0, true);
   detail::require_integer_in(restarts, "PiecewiseConstantOptions.restarts", 0, kMaxRestarts);
-  detail::require_in(local_tolerance, "PiecewiseConstantOptions.local_tolerance", kMinLocalTolerance, true, kMaxLocalTolerance,
-                     true, "rad/s");
+  detail::require_in(local_tolerance, "PiecewiseConstantOptions.local_tolerance", kMinLocalTolerance, true,
+                     kMaxLocalTolerance, true, "rad/s");
   validate_planning_threshold(planning_threshold, "PiecewiseConstantOptions.planning_threshold");
   // Below 0.1 (not 1): a kernel truncated at a tenth keeps at most its ten heaviest offsets, and
   // one truncated above its heaviest weight would keep nothing.
-  detail::require_in(planning_kernel_threshold, "PiecewiseConstantOptions.planning_kernel_threshold", 0.0, true, 0.1, false);
+  detail::require_in(planning_kernel_threshold, "PiecewiseConstantOptions.planning_kernel_threshold", 0.0,
+                     true, 0.1, false);
   if (planning_cell_factor < 1 || planning_cell_factor > kMaxPlanningCellFactor)
-    throw ParameterError("PiecewiseConstantOptions.planning_cell_factor", "must be an integer in [1, " +
-                                std::to_string(kMaxPlanningCellFactor) + "]");
+    throw ParameterError("PiecewiseConstantOptions.planning_cell_factor",
+                         "must be an integer in [1, " + std::to_string(kMaxPlanningCellFactor) + "]");
   budget.validate();
 }
 

@@ -1,8 +1,9 @@
 #include "castaway/core/predict.hpp"
-#include "castaway/core/parameter_error.hpp"
 
 #include <cmath>
 #include <stdexcept>
+
+#include "castaway/core/parameter_error.hpp"
 
 namespace castaway {
 
@@ -28,8 +29,9 @@ KernelMotion::KernelMotion(std::array<double, 2> velocity, std::array<double, 3>
 DisplacementKernel KernelMotion::kernel(double dt, double cell_size) const {
   return kind_ == Kind::wind_drift
              ? wind_drift_kernel(drift_, dt, cell_size, kKernelTruncation, frame_velocity_)
-             : gaussian_displacement_kernel({velocity_[0] - frame_velocity_[0], velocity_[1] - frame_velocity_[1]},
-                                            diffusion_, dt, cell_size);
+             : gaussian_displacement_kernel(
+                   {velocity_[0] - frame_velocity_[0], velocity_[1] - frame_velocity_[1]}, diffusion_, dt,
+                   cell_size);
 }
 
 Transition KernelMotion::transition(const Grid& grid, double /*t*/, double dt) const {

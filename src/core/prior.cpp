@@ -1,5 +1,4 @@
 #include "castaway/core/prior.hpp"
-#include "castaway/core/parameter_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "castaway/core/parameter_error.hpp"
 #include "quadrature.hpp"
 
 namespace castaway {
@@ -120,10 +120,12 @@ void GaussianPrior::validate() const {
 }
 
 void GaussianMixturePrior::validate() const {
-  if (components.empty()) throw ParameterError("GaussianMixturePrior.components", "must hold at least one component");
+  if (components.empty())
+    throw ParameterError("GaussianMixturePrior.components", "must hold at least one component");
   if (components.size() > kMaxComponents)
-    throw ParameterError("GaussianMixturePrior.components", "may hold at most " + std::to_string(kMaxComponents) +
-                                " components (got " + std::to_string(components.size()) + ")");
+    throw ParameterError("GaussianMixturePrior.components",
+                         "may hold at most " + std::to_string(kMaxComponents) + " components (got " +
+                             std::to_string(components.size()) + ")");
   for (const auto& c : components) {
     if (!(c.weight > 0.0) || !(c.weight <= MixtureComponent::kMaxWeight))
       throw ParameterError("MixtureComponent.weight", "must be a number in (0, 1e9]");
@@ -138,15 +140,17 @@ void RectanglePrior::validate() const {
 }
 
 void PolygonPrior::validate() const {
-  if (vertices.size() < 3) throw ParameterError("PolygonPrior.vertices", "a polygon needs at least 3 vertices");
+  if (vertices.size() < 3)
+    throw ParameterError("PolygonPrior.vertices", "a polygon needs at least 3 vertices");
   if (vertices.size() > kMaxVertices)
-    throw ParameterError("PolygonPrior.vertices", "a polygon may have at most " + std::to_string(kMaxVertices) +
-                                " vertices (got " + std::to_string(vertices.size()) + ")");
+    throw ParameterError("PolygonPrior.vertices", "a polygon may have at most " +
+                                                      std::to_string(kMaxVertices) + " vertices (got " +
+                                                      std::to_string(vertices.size()) + ")");
   for (const auto& v : vertices)
     if (!finite2(v)) throw ParameterError("PolygonPrior.vertices", "must be finite [m]");
   if (const auto crossing = first_self_crossing(vertices))
-    throw ParameterError("PolygonPrior.vertices", "must be a simple polygon: " +
-                                crossing->describe(vertices.size()));
+    throw ParameterError("PolygonPrior.vertices",
+                         "must be a simple polygon: " + crossing->describe(vertices.size()));
   if (!(std::abs(polygon_area(vertices)) > 0.0))
     throw ParameterError("PolygonPrior.vertices", "the polygon has zero area");
 }
@@ -271,7 +275,7 @@ Belief make_prior_belief(const Grid& grid, const Prior& prior) {
   for (double m : mass) inside += m;
   if (!(inside > 1e-12))
     throw ParameterError("Prior", "puts no probability mass on the grid (mass on grid " +
-                                std::to_string(inside) + "); move the grid or the prior");
+                                      std::to_string(inside) + "); move the grid or the prior");
   if (inside > 1.0) {  // quadrature rounding: never create mass
     for (double& m : mass) m /= inside;
     inside = 1.0;

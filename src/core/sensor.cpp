@@ -15,7 +15,8 @@ double SensorModel::range_below(double threshold) const {
     hi *= 2.0;
     if (hi > 1e8)
       throw ParameterError("DetectionTable.threshold", "the detection likelihood stays at or above " +
-                                  detail::format_value(threshold) + " beyond 1e8 m; raise the threshold");
+                                                           detail::format_value(threshold) +
+                                                           " beyond 1e8 m; raise the threshold");
   }
   double lo = 0.0;
   for (int it = 0; it < 200 && hi - lo > 1e-9 * hi; ++it) {
@@ -44,7 +45,8 @@ void RadarParameters::validate() const {
   const double p0 = radar_detection_probability(*this, 0.0);
   if (!(p0 <= 1.0))
     throw ParameterError("RadarParameters", "the radar's detection probability directly below it is " +
-                                std::to_string(p0) + ", must be <= 1 (raise altitude or lower p_std)");
+                                                std::to_string(p0) +
+                                                ", must be <= 1 (raise altitude or lower p_std)");
 }
 
 // A sensor refuses parameters its validate() refuses: a model built in code is checked as one read

@@ -18,17 +18,18 @@ std::string format(double v) {
 
 void VehicleParameters::validate() const {
   detail::require_in(speed, "VehicleParameters.speed", 0.0, false, kMaxSpeed, true, "m/s");
-  detail::require_in(max_turn_rate, "VehicleParameters.max_turn_rate", 0.0, false, kMaxTurnRate, true, "rad/s");
-  if (min_speed) detail::require_in(*min_speed, "VehicleParameters.min_speed", 0.0, true, kMaxSpeed, true, "m/s");
-  if (max_speed) detail::require_in(*max_speed, "VehicleParameters.max_speed", 0.0, true, kMaxSpeed, true, "m/s");
+  detail::require_in(max_turn_rate, "VehicleParameters.max_turn_rate", 0.0, false, kMaxTurnRate, true,
+                     "rad/s");
+  if (min_speed)
+    detail::require_in(*min_speed, "VehicleParameters.min_speed", 0.0, true, kMaxSpeed, true, "m/s");
+  if (max_speed)
+    detail::require_in(*max_speed, "VehicleParameters.max_speed", 0.0, true, kMaxSpeed, true, "m/s");
   if (min_speed && max_speed && *max_speed < *min_speed)
     throw ParameterError("VehicleParameters.max_speed", "must be >= min_speed [m/s]");
   if (min_speed && speed < *min_speed)
-    throw ParameterError("VehicleParameters.speed", "must be >= min_speed (" + format(*min_speed) +
-                                " m/s)");
+    throw ParameterError("VehicleParameters.speed", "must be >= min_speed (" + format(*min_speed) + " m/s)");
   if (max_speed && speed > *max_speed)
-    throw ParameterError("VehicleParameters.speed", "must be <= max_speed (" + format(*max_speed) +
-                                " m/s)");
+    throw ParameterError("VehicleParameters.speed", "must be <= max_speed (" + format(*max_speed) + " m/s)");
 }
 
 Pose advance(const Pose& pose, double turn_rate, double speed, double dt) {

@@ -261,11 +261,14 @@ void write_mission_outputs(OutputFolder& folder, const std::string& prefix, cons
 std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int processes) {
   std::string out;
   char line[512];
-  const auto add = [&](int n) { out.append(line, static_cast<std::size_t>(std::clamp(n, 0, int{sizeof line} - 1))); };
+  const auto add = [&](int n) {
+    out.append(line, static_cast<std::size_t>(std::clamp(n, 0, int{sizeof line} - 1)));
+  };
   out += scenario.name;
-  add(std::snprintf(line, sizeof line, ": %d trials in %.2f s on %d process%s, %d detected\n", e.trials, e.seconds,
-                    processes, processes == 1 ? "" : "es", e.detected));
-  add(std::snprintf(line, sizeof line, "  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical", "95 % band"));
+  add(std::snprintf(line, sizeof line, ": %d trials in %.2f s on %d process%s, %d detected\n", e.trials,
+                    e.seconds, processes, processes == 1 ? "" : "es", e.detected));
+  add(std::snprintf(line, sizeof line, "  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical",
+                    "95 % band"));
   for (double t : scenario.report_times) {
     if (e.time.empty()) break;
     const std::size_t k = e.scan_at(t);
@@ -275,8 +278,10 @@ std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int
   add(std::snprintf(line, sizeof line,
                     "  mean time to detection within the search (undetected count the whole search): "
                     "predicted %.1f s, trials %.1f ± %.1f s\n",
-                    e.restricted_mttd_predicted, e.restricted_mttd_empirical, e.restricted_mttd_standard_error));
-  add(std::snprintf(line, sizeof line, "  largest |empirical - predicted| = %.2f standard errors\n", e.largest_z()));
+                    e.restricted_mttd_predicted, e.restricted_mttd_empirical,
+                    e.restricted_mttd_standard_error));
+  add(std::snprintf(line, sizeof line, "  largest |empirical - predicted| = %.2f standard errors\n",
+                    e.largest_z()));
   return out;
 }
 

@@ -1,6 +1,5 @@
 #include "castaway/scenario/scenario.hpp"
 
-
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -27,9 +27,9 @@ namespace castaway::detail {
 //! The key and constraint of an error thrown while building `section`'s values: a ParameterError's
 //! field mapped to its key (key_of_field, preferring a key `written` says the file has; the section
 //! itself when the key lies outside it, unless `any_section`), else split_message().
-[[nodiscard]] std::pair<std::string, std::string> split_error(const std::logic_error& error,
-                                                            const std::string& section, bool any_section,
-                                                            const std::function<bool(std::string_view)>& written = {});
+[[nodiscard]] std::pair<std::string, std::string> split_error(
+    const std::logic_error& error, const std::string& section, bool any_section,
+    const std::function<bool(std::string_view)>& written = {});
 //! Which of a pattern's placement keys were written: those not written are resolved from the
 //! prior and the target once all sections are read (resolve_pattern_defaults).
 struct PatternKeys {

@@ -1,8 +1,6 @@
 // The scenario file: its YAML read section by section into a Scenario (the composition of the
 // section parsers, sections_*.cpp, over the YAML mechanics of yaml_reader.hpp). scenario.cpp
 // builds the library's values from a Scenario, without YAML.
-#include "castaway/scenario/scenario.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -20,6 +18,7 @@
 
 #include "castaway/core/motion.hpp"
 #include "castaway/scenario/resources.hpp"
+#include "castaway/scenario/scenario.hpp"
 #include "castaway/scenario/scenario_keys.hpp"
 #include "sections.hpp"
 #include "yaml_reader.hpp"

@@ -1,8 +1,8 @@
 #pragma once
 // Internal to castaway::scenario: the parsers of the scenario file's sections, each turning its
 // YAML mapping into the library's values (sections_models.cpp: grid, prior, target, vehicle;
-// sections_sensors.cpp: sensor; sections_planning.cpp: planner, mission, and the defaults that follow the prior and the
-// drift). scenario.cpp composes them into a Scenario.
+// sections_sensors.cpp: sensor; sections_planning.cpp: planner, mission, and the defaults that follow the
+// prior and the drift). scenario.cpp composes them into a Scenario.
 
 #include <array>
 #include <initializer_list>

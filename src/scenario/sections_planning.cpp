@@ -159,7 +159,8 @@ std::optional<double> drift_direction(const MotionSpec& motion) {
 void resolve_pattern_defaults(Scenario& s, const PatternKeys& keys) {
   auto* o = std::get_if<PatternOptions>(&s.planner.options);
   if (!o) return;
-  *o = place_pattern(*o, s.prior, s.grid, drift_direction(s.motion), {!keys.datum, !keys.orientation, !keys.half_extent});
+  *o = place_pattern(*o, s.prior, s.grid, drift_direction(s.motion),
+                     {!keys.datum, !keys.orientation, !keys.half_extent});
 }
 
 //! Times in [dt, duration], sorted, duplicates dropped, each on a scan of its own (scan_at_or_before): the

@@ -1,11 +1,11 @@
 // Internal to castaway::scenario: the YAML mechanics (yaml_reader.hpp).
 #include "yaml_reader.hpp"
 
-#include "castaway/core/parameter_error.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "castaway/core/parameter_error.hpp"
 
 namespace castaway::detail {
 

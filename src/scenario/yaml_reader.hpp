@@ -146,7 +146,8 @@ class Reader {
     try {
       validate();
     } catch (const std::logic_error& e) {
-      const auto [key, constraint] = split_error(e, section, /*any_section=*/false, [&](std::string_view path) {
+      const auto [key,
+                  constraint] = split_error(e, section, /*any_section=*/false, [&](std::string_view path) {
         return map && path.starts_with(section + ".") && map->get(path.substr(section.size() + 1)) != nullptr;
       });
       int key_line = line;

@@ -36,9 +36,9 @@ struct TrialOptions {
 //! never detectable), moves it with the motion model's own step kernel (a cell offset drawn by its
 //! weights, the frame moving with the mean drift as the filter's does), and draws each scan's
 //! detection of every searcher from its sensor's likelihood at the target's cell; the first
-//! detection ends the trial. A planner sees only its own no-detection history, which is the same in every trial until
-//! it ends, so the path is the mission's: planners are flown once, and the trials sample the truth
-//! along that path. Trial i draws from its own generator seeded by (seed, i), so the results do not
+//! detection ends the trial. A planner sees only its own no-detection history, which is the same in every
+//! trial until it ends, so the path is the mission's: planners are flown once, and the trials sample the
+//! truth along that path. Trial i draws from its own generator seeded by (seed, i), so the results do not
 //! depend on the number of threads.
 struct Evaluation {
   static constexpr double kTrialNotRun = -2.0;  //!< detection_time of a trial another share ran

@@ -67,7 +67,7 @@ class SearchFilter {
 
  private:
   Belief belief_;
-  Belief predicted_;                  // belief_ predicted predicted_dt_ ahead, while has_prediction_
+  Belief predicted_;  // belief_ predicted predicted_dt_ ahead, while has_prediction_
   bool has_prediction_ = false;
   double predicted_dt_ = 0.0;
   std::shared_ptr<const MotionModel> motion_;

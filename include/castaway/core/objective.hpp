@@ -69,8 +69,9 @@ class RolloutEngine {
   //! copy of the step kernel (DisplacementKernel::truncated): cheaper, no longer exact. 0 keeps the
   //! rollouts exact. Throws std::invalid_argument naming the planner when the shared predictions
   //! would exceed kMaxPredictedCells.
-  RolloutEngine(const Belief& belief, const MotionModel& motion, std::vector<RolloutSearcher> team, double time,
-                double dt, int horizon, MotionWorkspace& workspace, double kernel_threshold = 0.0);
+  RolloutEngine(const Belief& belief, const MotionModel& motion, std::vector<RolloutSearcher> team,
+                double time, double dt, int horizon, MotionWorkspace& workspace,
+                double kernel_threshold = 0.0);
   //! A team of one at time 0, with a workspace of its own.
   RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                 const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
@@ -95,8 +96,8 @@ class RolloutEngine {
 //! `time`: RolloutEngine for a single candidate.
 [[nodiscard]] RolloutOutcome rollout(const Belief& belief, const MotionModel& motion,
                                      std::span<const RolloutSearcher> team,
-                                     std::span<const std::span<const double>> controls, double time, double dt,
-                                     RolloutWorkspace& workspace);
+                                     std::span<const std::span<const double>> controls, double time,
+                                     double dt, RolloutWorkspace& workspace);
 //! A team of one from time 0.
 [[nodiscard]] RolloutOutcome rollout(const Belief& belief, const MotionModel& motion,
                                      const DetectionTable& detection, const VehicleParameters& vehicle,

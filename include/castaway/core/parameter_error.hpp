@@ -13,7 +13,9 @@ namespace castaway {
 class ParameterError : public std::invalid_argument {
  public:
   ParameterError(std::string field, std::string constraint)
-      : std::invalid_argument(field + ": " + constraint), field_(std::move(field)), constraint_(std::move(constraint)) {}
+      : std::invalid_argument(field + ": " + constraint),
+        field_(std::move(field)),
+        constraint_(std::move(constraint)) {}
   [[nodiscard]] const std::string& field() const { return field_; }
   [[nodiscard]] const std::string& constraint() const { return constraint_; }
 

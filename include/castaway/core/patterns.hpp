@@ -5,9 +5,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
-#include <optional>
 #include <vector>
 
 #include "castaway/core/planner.hpp"
@@ -80,7 +80,8 @@ struct PatternPlacement {
 //! tracks (a Gaussian's own covariance, else the covariance of the prior's mass on `grid`, at
 //! least half a cell). Throws as make_prior_belief() does when the covariance needs the grid.
 [[nodiscard]] PatternOptions place_pattern(PatternOptions options, const Prior& prior, const Grid& grid,
-                                           std::optional<double> drift_direction, PatternPlacement which = {});
+                                           std::optional<double> drift_direction,
+                                           PatternPlacement which = {});
 
 //! `options` with track_spacing 0 replaced by the sensor's sweep_width(detection, speed, dt) and
 //! sector_radius 0 by 3 track spacings, checked so that a mission can refuse the pattern before it

@@ -92,8 +92,8 @@ struct SoloPlanningProblem {
 
 //! What a mission asks of its planner, for the checks made before it flies.
 struct PlanningShape {
-  double window_cells = 1.0;  //!< grid cells one sensor window covers
-  bool moving = false;        //!< the target drifts (rollouts then also carry the removed mass)
+  double window_cells = 1.0;   //!< grid cells one sensor window covers
+  bool moving = false;         //!< the target drifts (rollouts then also carry the removed mass)
   double max_turn_rate = 0.0;  //!< of the vehicle [rad/s]
 };
 

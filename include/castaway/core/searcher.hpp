@@ -29,7 +29,8 @@ struct Scan {
 };
 
 //! A team of one searcher.
-[[nodiscard]] Searcher make_searcher(const VehicleParameters& vehicle, std::shared_ptr<const DetectionTable> detection,
-                                     const Pose& start, std::string name = "searcher");
+[[nodiscard]] Searcher make_searcher(const VehicleParameters& vehicle,
+                                     std::shared_ptr<const DetectionTable> detection, const Pose& start,
+                                     std::string name = "searcher");
 
 }  // namespace castaway

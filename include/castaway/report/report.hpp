@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include "castaway/scenario/compare.hpp"
 #include "castaway/core/evaluation.hpp"
 #include "castaway/core/mission.hpp"
 #include "castaway/report/output.hpp"
+#include "castaway/scenario/compare.hpp"
 #include "castaway/scenario/scenario.hpp"
 
 namespace castaway {
@@ -47,7 +47,8 @@ namespace castaway {
 //! The evaluation as `castaway evaluate` prints it: the trials, predicted against empirical P at
 //! the report times with the band, the restricted MTTD and the largest deviation. `processes`:
 //! how many shared the trials.
-[[nodiscard]] std::string evaluation_report(const Scenario& scenario, const Evaluation& evaluation, int processes);
+[[nodiscard]] std::string evaluation_report(const Scenario& scenario, const Evaluation& evaluation,
+                                            int processes);
 //! Stages evaluation.json and evaluation.png in `folder`, under `prefix` ("" or "<name>/").
 void write_evaluation_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
                               const Evaluation& evaluation, const TrialOptions& options);

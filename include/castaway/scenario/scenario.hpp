@@ -43,10 +43,10 @@ class ScenarioError : public std::runtime_error {
 class SensorParameters {
  public:
   template <class P>
-    requires requires(const P& p) {
-      typename P::Model;
-      p.validate();
-    }
+  requires requires(const P& p) {
+    typename P::Model;
+    p.validate();
+  }
   SensorParameters(P parameters)  // NOLINT(google-explicit-constructor): as a variant converts
       : held_(std::make_unique<Held<P>>(std::move(parameters))) {}
   SensorParameters(const SensorParameters& other) : held_(other.held_ ? other.held_->copy() : nullptr) {}
