@@ -305,9 +305,7 @@ int evaluate(const std::vector<Flown>& flown, TrialOptions trials, OutputFolder*
     }
     if ((status = agree(status)) != kSuccess) return status;
     if (quiet) continue;
-    Scenario shown = scenario;
-    shown.name = printable(scenario.name);
-    std::cout << evaluation_report(shown, e, ranks.count) << "  outputs "
+    std::cout << evaluation_report(scenario, e, ranks.count) << "  outputs "
               << printable((folder->path() / where).string()) << "/\n";
   }
   int status = kSuccess;

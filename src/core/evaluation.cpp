@@ -207,9 +207,8 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
   const long long share_trials =
       (static_cast<long long>(options.trials) - options.partition_index + options.partition_count - 1) /
       options.partition_count;
-  const long long wanted = options.resolved_threads();
-  const int threads = static_cast<int>(
-      std::max(1LL, std::min({wanted, share_trials, static_cast<long long>(TrialOptions::kMaxThreads)})));
+  const int threads =
+      static_cast<int>(std::max(1LL, std::min<long long>(options.resolved_threads(), share_trials)));
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {

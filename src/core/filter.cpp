@@ -1,5 +1,6 @@
 #include "castaway/core/filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,10 +12,8 @@ namespace castaway {
 SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
                            std::vector<std::shared_ptr<const DetectionTable>> sensors)
     : belief_(std::move(prior)), motion_(std::move(motion)), detections_(std::move(sensors)) {
-  if (!motion_ || detections_.empty())
+  if (!motion_ || detections_.empty() || std::ranges::any_of(detections_, [](const auto& d) { return !d; }))
     throw std::invalid_argument("SearchFilter: motion and detection models are required");
-  for (const auto& d : detections_)
-    if (!d) throw std::invalid_argument("SearchFilter: motion and detection models are required");
   belief_.normalize();
 }
 
@@ -51,10 +50,6 @@ const Belief& SearchFilter::prediction(double dt) {
     predicted_dt_ = dt;
   }
   return predicted_;
-}
-
-const Transition& SearchFilter::transition(double dt) {
-  return workspace_.transition(*motion_, belief_.grid(), time_, dt);
 }
 
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }

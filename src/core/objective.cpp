@@ -56,8 +56,8 @@ RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, std::spa
   const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
   RolloutOutcome out;
   double undetected = 1.0;  // Q_i / Q_k
-  std::vector<Pose> poses;
-  poses.reserve(team.size());
+  std::vector<Pose>& poses = workspace.poses;
+  poses.clear();
   for (const auto& s : team) poses.push_back(s.start);
   for (std::size_t n = 0; n < steps; ++n) {
     out.expected_undetected_time += undetected * dt;
@@ -100,7 +100,7 @@ struct RolloutEngine::State {
   std::vector<Belief> predicted;                     // a_1 … a_N, each on its (moving) frame
   std::vector<double> removed, spread;  // e_{n−1} and K e_{n−1}, zero outside their row spans
   std::vector<RowSpan> removed_rows, spread_rows;
-  std::vector<Pose> poses;
+  std::vector<std::span<const double>> first_steps;  // the controls cut to the horizon
   RolloutWorkspace scratch;
 
   State(const Belief& b, const MotionModel& m, std::vector<RolloutSearcher> t, double time0, double step,
@@ -180,9 +180,9 @@ RolloutOutcome RolloutEngine::evaluate(std::span<const std::span<const double>> 
   State& s = *state_;
   const std::size_t steps = std::min<std::size_t>(common_length(controls, s.team.size()), s.horizon);
   if (s.kernel) return s.evaluate_kernel(controls, steps);
-  std::vector<std::span<const double>> first(controls.begin(), controls.end());
-  for (auto& c : first) c = c.first(steps);
-  return rollout(s.belief, s.motion, s.team, first, s.time, s.dt, s.scratch);
+  s.first_steps.assign(controls.begin(), controls.end());
+  for (auto& c : s.first_steps) c = c.first(steps);
+  return rollout(s.belief, s.motion, s.team, s.first_steps, s.time, s.dt, s.scratch);
 }
 
 RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<const double>> controls,
@@ -193,6 +193,7 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
   const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
   RolloutOutcome out;
   double undetected = 1.0;
+  std::vector<Pose>& poses = scratch.poses;
   poses.clear();
   for (const auto& searcher : team) poses.push_back(searcher.start);
   // removed (e_{n−1}) may be non-zero only within removed_rows[j] for rows j0 … j1; every row

@@ -18,9 +18,9 @@ Termination Termination::after_evaluations(int max) {
 
 Termination Termination::after_seconds(double max) {
   if (!(max > 0.0)) return {};
-  const auto deadline = std::chrono::steady_clock::now();
-  return Termination([deadline, max](int) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - deadline).count() >= max;
+  const auto start = std::chrono::steady_clock::now();
+  return Termination([start, max](int) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= max;
   });
 }
 

@@ -264,7 +264,7 @@ std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int
   const auto add = [&](int n) {
     out.append(line, static_cast<std::size_t>(std::clamp(n, 0, int{sizeof line} - 1)));
   };
-  out += scenario.name;
+  out += printable(scenario.name);
   add(std::snprintf(line, sizeof line, ": %d trials in %.2f s on %d process%s, %d detected\n", e.trials,
                     e.seconds, processes, processes == 1 ? "" : "es", e.detected));
   add(std::snprintf(line, sizeof line, "  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical",

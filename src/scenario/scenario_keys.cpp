@@ -220,14 +220,19 @@ std::string normalised(std::string_view path) {
   return out;
 }
 
-bool in_variants(std::string_view variants, std::string_view variant) {
-  if (variants.empty()) return true;
-  for (std::size_t begin = 0; begin <= variants.size();) {
-    const std::size_t end = std::min(variants.find('|', begin), variants.size());
-    if (variants.substr(begin, end - begin) == variant) return true;
+//! Whether `pred` holds for an item of a '|'-separated list ("greedy|piecewise_constant").
+template <class Pred>
+bool any_item(std::string_view list, Pred pred) {
+  for (std::size_t begin = 0; begin <= list.size();) {
+    const std::size_t end = std::min(list.find('|', begin), list.size());
+    if (pred(list.substr(begin, end - begin))) return true;
     begin = end + 1;
   }
   return false;
+}
+
+bool in_variants(std::string_view variants, std::string_view variant) {
+  return variants.empty() || any_item(variants, [&](std::string_view v) { return v == variant; });
 }
 
 }  // namespace
@@ -259,20 +264,18 @@ const ScenarioKey* find_scenario_key(std::string_view path) {
 
 std::string key_of_field(std::string_view field, const std::function<bool(std::string_view)>& written) {
   const std::string_view type = field.substr(0, field.find('.'));
+  const auto same_type = [&](std::string_view f) {
+    return f == type || (f.size() > type.size() && f.starts_with(type) && f[type.size()] == '.');
+  };
   const ScenarioKey* first = nullptr;
   const ScenarioKey* of_type = nullptr;
   for (const auto& k : kKeys) {
-    for (std::size_t begin = 0; begin < k.fields.size();) {
-      const std::size_t end = std::min(k.fields.find('|', begin), k.fields.size());
-      const std::string_view f = k.fields.substr(begin, end - begin);
-      begin = end + 1;
-      if (f == field) {
-        if (written && written(k.path)) return std::string(k.path);
-        if (first == nullptr) first = &k;
-      } else if (of_type == nullptr &&
-                 (f == type || (f.size() > type.size() && f.starts_with(type) && f[type.size()] == '.'))) {
-        of_type = &k;
-      }
+    if (k.fields.empty()) continue;
+    if (any_item(k.fields, [&](std::string_view f) { return f == field; })) {
+      if (written && written(k.path)) return std::string(k.path);
+      if (first == nullptr) first = &k;
+    } else if (of_type == nullptr && any_item(k.fields, same_type)) {
+      of_type = &k;
     }
   }
   if (first != nullptr) return std::string(first->path);

@@ -74,13 +74,9 @@ SensorSpec parse_sensor(const Reader& reader, const Located& at) {
   const Mapping map = reader.mapping(at);
   const SensorType* type = &sensor_types().front();  // the paper's radar unless named
   if (const auto* v = map.get("type")) {
-    type = nullptr;
-    std::string names;
-    for (const auto& t : sensor_types()) {
-      names += (names.empty() ? "" : ", ") + std::string(t.name);
-      if (v->node.IsScalar() && v->node.Scalar() == t.name) type = &t;
-    }
-    if (type == nullptr) reader.fail(*v, "must be one of: " + names + got(v->node));
+    std::vector<std::pair<std::string_view, const SensorType*>> names;
+    for (const auto& t : sensor_types()) names.emplace_back(t.name, &t);
+    type = reader.choice<const SensorType*>(*v, names);
   }
   const std::string name(type->name);
   reader.allow(map, "sensor", name, "for a " + name + " sensor");

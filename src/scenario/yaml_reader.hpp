@@ -17,6 +17,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -279,6 +280,12 @@ class Reader {
   template <class Choice>
   [[nodiscard]] Choice choice(const Located& at,
                               std::initializer_list<std::pair<std::string_view, Choice>> options) const {
+    return choice(at, std::span<const std::pair<std::string_view, Choice>>(options.begin(), options.size()));
+  }
+  //! The value of the word `at` names, of `options`; refused naming every word otherwise.
+  template <class Choice>
+  [[nodiscard]] Choice choice(const Located& at,
+                              std::span<const std::pair<std::string_view, Choice>> options) const {
     std::string names;
     for (const auto& [name, value] : options) names += (names.empty() ? "" : ", ") + std::string(name);
     if (at.node.IsScalar()) {

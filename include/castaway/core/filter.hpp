@@ -39,8 +39,6 @@ class SearchFilter {
   //! the belief changes, so a planner can score candidates on it and predict() then reuses it.
   //! For a stationary target it is the belief itself.
   [[nodiscard]] const Belief& prediction(double dt);
-  //! The motion's transition of the next step of dt from time(), as predict() applies it.
-  [[nodiscard]] const Transition& transition(double dt);
   //! Update with the scans of one step, none of which detected anything, Eq. (2)–(5): one q_k for
   //! all of them (the product of their no-detection likelihoods), and the bookkeeping of
   //! Eq. (6)–(9). The first scan's time is recorded [s]. Throws std::out_of_range for a scan by a

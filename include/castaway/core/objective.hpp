@@ -46,6 +46,7 @@ struct RolloutOutcome {
 struct RolloutWorkspace {
   Belief scratch;
   MotionWorkspace motion;
+  std::vector<Pose> poses;  //!< of each searcher along the rollout
 };
 
 //! Rolls out candidate plans from one belief: prepared once per plan, then evaluated for each

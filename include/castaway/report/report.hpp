@@ -45,8 +45,8 @@ namespace castaway {
                                              const TrialOptions& options);
 
 //! The evaluation as `castaway evaluate` prints it: the trials, predicted against empirical P at
-//! the report times with the band, the restricted MTTD and the largest deviation. `processes`:
-//! how many shared the trials.
+//! the report times with the band, the restricted MTTD and the largest deviation, the name made
+//! printable(). `processes`: how many shared the trials.
 [[nodiscard]] std::string evaluation_report(const Scenario& scenario, const Evaluation& evaluation,
                                             int processes);
 //! Stages evaluation.json and evaluation.png in `folder`, under `prefix` ("" or "<name>/").
