@@ -20,6 +20,7 @@ add_library(castaway_core
   core/termination.cpp
   core/predict.cpp
   core/mission.cpp
+  core/team_beliefs.cpp
   core/evaluation.cpp
 )
 add_library(castaway::core ALIAS castaway_core)

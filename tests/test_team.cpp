@@ -163,18 +163,6 @@ TEST(Mission, ATeamOfTwoFliesAndItsTrialsAgreeWithTheFilter) {
   EXPECT_GT(evaluate_mission(alone, one_track, t).largest_z(), 6.0);
 }
 
-TEST(Mission, PlannersOfOneSearcherRefuseATeam) {
-  const SearchProblem problem = pair(std::make_shared<StationaryTarget>(), 10.0);
-  GreedyPlanner greedy;
-  try {
-    (void)run_mission(problem, greedy);
-    FAIL() << "a team of two flew with greedy";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planner greedy: plans for one searcher"), std::string::npos)
-        << e.what();
-  }
-}
-
 TEST(Planner, ResetFliesASecondMissionAsTheFirst) {
   WindDrift drift;
   drift.direction_sd = 0.2;

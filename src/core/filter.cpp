@@ -59,8 +59,18 @@ StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {
   return observe(std::span(&scan, 1));
 }
 
-StepRecord SearchFilter::observe(std::span<const Scan> scans) {
+StepRecord SearchFilter::observe(std::span<const Scan> scans) { return observe(scans, {}); }
+
+StepRecord SearchFilter::observe(std::span<const Scan> scans, std::span<double> shares) {
   for (const Scan& s : scans) (void)detection(s.searcher);  // every searcher known, before any change
+  if (!shares.empty() && shares.size() != scans.size())
+    throw std::invalid_argument("SearchFilter::observe: " + std::to_string(shares.size()) + " shares for " +
+                                std::to_string(scans.size()) + " scans");
+  // What each scan alone would detect, before any is applied: the weights of the shares.
+  if (shares.size() > 1)
+    for (std::size_t k = 0; k < scans.size(); ++k)
+      shares[k] = detections_[static_cast<std::size_t>(scans[k].searcher)]->detected_mass(
+          belief_.grid(), belief_.cell_mass(), scans[k].pose.x, scans[k].pose.y);
   has_prediction_ = false;
   ++step_;
   auto& mass = belief_.cell_mass();
@@ -92,6 +102,13 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans) {
   rec.log_no_detection = log_q_;
   rec.cumulative_pod = -std::expm1(log_q_);  // Eq. (7)
   rec.outside_mass = belief_.outside_mass();
+  if (shares.size() == 1) {
+    shares[0] = rec.first_detection;
+  } else if (!shares.empty()) {
+    double alone = 0.0;
+    for (double a : shares) alone += a;
+    for (double& a : shares) a = alone > 0.0 ? rec.first_detection * (a / alone) : 0.0;
+  }
   return rec;
 }
 

@@ -1,19 +1,39 @@
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
 
 #include "castaway/core/planner.hpp"
 #include "castaway/core/termination.hpp"
 
 namespace castaway {
 
+std::string to_string(TeamChoice choice) {
+  switch (choice) {
+    case TeamChoice::joint:
+      return "joint";
+    case TeamChoice::sequential:
+      return "sequential";
+    case TeamChoice::uncoordinated:
+      return "uncoordinated";
+  }
+  return "unknown";
+}
+
 GreedyPlanner::GreedyPlanner(GreedyOptions options)
     : options_(options), planning_tables_(options.planning_threshold) {
   options_.validate();
 }
 
+std::string GreedyPlanner::name() const {
+  return options_.team == TeamChoice::joint ? "greedy" : "greedy(" + to_string(options_.team) + ")";
+}
+
 void GreedyPlanner::reset() {
   workspace_ = RolloutWorkspace{};
   planning_tables_.clear();
+  residual_ = Belief{};
 }
 
 PlanningWork GreedyPlanner::work(const PlanningShape& shape) const {
@@ -31,9 +51,147 @@ PlanningWork GreedyPlanner::work(const PlanningShape& shape) const {
   return w;
 }
 
+namespace {
+
+//! The best turn rate found for one searcher, and what it scores.
+struct Choice {
+  double u = 0.0;
+  double value = -1.0;  //!< mass detected; below 0 where it breaks the separation
+  bool exhausted = false;
+};
+
+//! Maximises `score(u)` over [−u_max, u_max]: the coarse samples, then golden-section refinement
+//! in the bracket around the best. Ties (e.g. no mass within reach) go to the gentlest turn.
+Choice maximise(const std::function<double(double)>& score, double u_max, const GreedyOptions& options,
+                const std::function<bool()>& out_of_budget) {
+  Choice c;
+  const int n = options.coarse_samples;
+  const double spacing = 2.0 * u_max / (n - 1);
+  int best_k = -1;
+  for (int k = 0; k < n; ++k) {
+    const double u = -u_max + k * spacing;
+    const double v = score(u);
+    if (v > c.value || (v == c.value && std::abs(u) < std::abs(c.u))) {
+      c.value = v;
+      c.u = u;
+      best_k = k;
+    }
+    if (out_of_budget() && k + 1 < n) {
+      c.exhausted = true;
+      return c;
+    }
+  }
+  if (c.value <= 0.0) return c;
+  // Golden-section refinement in the bracket around the best sample.
+  constexpr double inv_phi = 0.6180339887498949;
+  double a = std::max(-u_max, -u_max + (best_k - 1) * spacing);
+  double b = std::min(u_max, -u_max + (best_k + 1) * spacing);
+  double x1 = b - inv_phi * (b - a), x2 = a + inv_phi * (b - a);
+  double f1 = score(x1), f2 = score(x2);
+  // Bounded by a count as well: a bracket cannot shrink below one ulp of u, which exceeds a tiny
+  // tolerance (or any, for a huge u_max).
+  for (int step = 0; step < GreedyOptions::kMaxRefinementSteps && b - a > options.turn_rate_tolerance; ++step) {
+    if (out_of_budget()) {
+      c.exhausted = true;
+      break;
+    }
+    if (f1 > f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - inv_phi * (b - a);
+      f1 = score(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + inv_phi * (b - a);
+      f2 = score(x2);
+    }
+  }
+  const double u = f1 > f2 ? x1 : x2;
+  const double v = std::max(f1, f2);
+  if (v > c.value) {
+    c.value = v;
+    c.u = u;
+  }
+  return c;
+}
+
+//! The turn rate that points `pose` at (x, y) within one step, as far as the turn rate allows.
+double steer_towards(const Pose& pose, double x, double y, double u_max, double dt) {
+  const double wanted = std::atan2(y - pose.y, x - pose.x);
+  const double error = std::remainder(wanted - pose.heading, 2.0 * std::numbers::pi);
+  return std::clamp(error / dt, -u_max, u_max);
+}
+
+//! The transit rule: the turn rate towards the block of `belief` (blocks about a window wide) with
+//! the most mass per metre of flight, mass / (distance + window radius), among the blocks within
+//! `reach` [m]; straight on when there is none.
+double towards_mass(const Belief& belief, const Pose& pose, double window_radius, double reach, double u_max,
+                    double dt) {
+  const Grid& g = belief.grid();
+  const int factor = static_cast<int>(std::clamp(std::round(window_radius / g.cell_size), 1.0, 64.0));
+  const Belief blocks = belief.coarsened(factor);
+  const Grid& b = blocks.grid();
+  const auto& mass = blocks.cell_mass();
+  double best = 0.0, x = pose.x, y = pose.y;
+  for (int j = 0; j < b.ny; ++j)
+    for (int i = 0; i < b.nx; ++i) {
+      const double m = mass[b.index(i, j)];
+      if (!(m > 0.0)) continue;
+      const double d = std::hypot(b.center_x(i) - pose.x, b.center_y(j) - pose.y);
+      if (d > reach) continue;
+      const double w = m / (d + window_radius);
+      if (w > best) {
+        best = w;
+        x = b.center_x(i);
+        y = b.center_y(j);
+      }
+    }
+  if (!(best > 0.0)) return 0.0;
+  return steer_towards(pose, x, y, u_max, dt);
+}
+
+//! How far short of `separation` the nearest of `others` comes over the next `horizon` steps when
+//! `me` holds turn rate `u` and each other holds its own [m]; 0 when none does.
+struct Other {
+  Pose pose;
+  double u = 0.0;
+  double speed = 0.0;
+};
+
+double shortfall(const Pose& me, double u, double speed, std::span<const Other> others, double separation,
+                 int horizon, double dt) {
+  double worst = 0.0;
+  for (const Other& o : others) {
+    // Too far apart to meet within the horizon: nothing to check.
+    const double reach = (speed + o.speed) * dt * horizon;
+    if (std::hypot(me.x - o.pose.x, me.y - o.pose.y) > separation + reach) continue;
+    Pose a = me, b = o.pose;
+    for (int h = 0; h < horizon; ++h) {
+      a = advance(a, u, speed, dt);
+      b = advance(b, o.u, o.speed, dt);
+      worst = std::max(worst, separation - std::hypot(a.x - b.x, a.y - b.y));
+    }
+  }
+  return worst;
+}
+
+//! Steps over which a candidate must keep the separation: a quarter turn at the slowest turn rate
+//! of the team and one step more (time to turn away), at most 30.
+int separation_horizon(std::span<const SearcherState> team, double dt) {
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const auto& s : team) slowest = std::min(slowest, s.vehicle.max_turn_rate);
+  return static_cast<int>(std::clamp(std::ceil(0.5 * std::numbers::pi / (slowest * dt)) + 1.0, 2.0, 30.0));
+}
+
+}  // namespace
+
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const Termination done = Termination::of(options_.budget, problem.stop);  // its clock times the plan
-  const SearcherState& me = problem.only_searcher(name());
+  const auto& team = problem.team;
+  if (team.empty()) throw std::invalid_argument("planner " + name() + ": a team without searchers");
   const Belief* predicted = &problem.belief;  // a stationary target's prediction is itself
   if (!problem.motion.is_stationary()) {
     if (problem.predicted != nullptr) {
@@ -45,75 +203,153 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
       predicted = &workspace_.scratch;
     }
   }
-  const DetectionTable& table = planning_tables_.of(me.detection);
   const double total = predicted->total_mass();
-  const double u_max = me.vehicle.max_turn_rate;
+  const double dt = problem.dt;
   Plan plan;
+  plan.controls.assign(team.size(), std::vector<double>(1, 0.0));
   auto out_of_budget = [&] { return done.reached(plan.evaluations); };
-  // 1 − q_{k+1} for turn rate u: maximising it is minimising q, Sect. 3.2.
-  auto detected = [&](double u) {
-    ++plan.evaluations;
-    const Pose next = advance(me.pose, u, me.vehicle.speed, problem.dt);
-    return table.detected_mass(predicted->grid(), predicted->cell_mass(), next.x, next.y);
+
+  const std::size_t n = team.size();
+  std::vector<bool> flies(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    flies[s] = team[s].flies(problem.time, dt);
+    if (team[s].role != SearcherRole::planned) plan.controls[s] = {team[s].assumed_command(0)};
+  }
+  std::vector<std::size_t> planned;
+  for (std::size_t s = 0; s < n; ++s)
+    if (team[s].role == SearcherRole::planned && flies[s]) planned.push_back(s);
+  // Whose scans count: the planned and those whose plans are known.
+  std::vector<std::size_t> counted;
+  for (std::size_t s = 0; s < n; ++s)
+    if (flies[s] && team[s].role != SearcherRole::apart_only) counted.push_back(s);
+  const auto next_pose = [&](std::size_t s, double u) { return advance(team[s].pose, u, team[s].vehicle.speed, dt); };
+
+  // A team of one, or one planned searcher with nothing else to count: the paper's greedy, scored
+  // on the prediction itself (and exactly as it always was for a team of one).
+  const bool alone = counted.size() == 1 && planned.size() == 1;
+  const bool separate = problem.separation > 0.0 && n > 1;
+  const int sep_horizon = separate ? separation_horizon(team, dt) : 0;
+
+  // The others a candidate of searcher s must keep apart from, holding their chosen (or assumed)
+  // turn rates.
+  std::vector<double> chosen(n, 0.0);
+  for (std::size_t s = 0; s < n; ++s) chosen[s] = plan.controls[s].front();
+  std::vector<Other> others;
+  const auto others_of = [&](std::size_t s) {
+    others.clear();
+    for (std::size_t o = 0; o < n; ++o)
+      if (o != s && flies[o]) others.push_back({team[o].pose, chosen[o], team[o].vehicle.speed});
+    return std::span<const Other>(others);
+  };
+  // Searcher s's candidates scored on `on`: the mass it would detect, or below zero by the share of
+  // the separation a candidate breaks.
+  const auto score_for = [&](std::size_t s, const Belief& on) {
+    const DetectionTable& table = planning_tables_.of(team[s].detection);
+    return [&, s, &table = table](double u) {
+      ++plan.evaluations;
+      const Pose next = next_pose(s, u);
+      if (separate) {
+        const double miss = shortfall(team[s].pose, u, team[s].vehicle.speed, others_of(s), problem.separation,
+                                      sep_horizon, dt);
+        if (miss > 0.0) return -1.0 - miss / problem.separation;
+      }
+      return table.detected_mass(on.grid(), on.cell_mass(), next.x, next.y);
+    };
+  };
+  const auto choose = [&](std::size_t s, const Belief& on) {
+    Choice c = maximise(score_for(s, on), team[s].vehicle.max_turn_rate, options_, out_of_budget);
+    if (c.exhausted) plan.status = PlanStatus::budget_exhausted;
+    // Nothing in reach: head for the mass (when the separation allows it).
+    if (!c.exhausted && c.value >= 0.0 && c.value <= GreedyOptions::kTransitMass * total) {
+      const double reach = team[s].vehicle.speed * dt * std::max(1, problem.steps_remaining);
+      const double u = towards_mass(on, team[s].pose, planning_tables_.of(team[s].detection).window_radius(),
+                                    reach, team[s].vehicle.max_turn_rate, dt);
+      if (score_for(s, on)(u) >= 0.0) c.u = u;
+    }
+    return c;
   };
 
-  const int n = options_.coarse_samples;
-  const double spacing = 2.0 * u_max / (n - 1);
-  double best_u = 0.0, best = -1.0;
-  int best_k = -1;
-  for (int k = 0; k < n; ++k) {
-    const double u = -u_max + k * spacing;
-    const double v = detected(u);
-    // Ties (e.g. no mass within reach) go to the gentlest turn.
-    if (v > best || (v == best && std::abs(u) < std::abs(best_u))) {
-      best = v;
-      best_u = u;
-      best_k = k;
-    }
-    if (out_of_budget() && k + 1 < n) {
-      plan.status = PlanStatus::budget_exhausted;
-      break;
+  if (alone) {
+    const std::size_t s = planned.front();
+    const Choice c = choose(s, *predicted);
+    plan.controls[s] = {c.u};
+    plan.utility = total > 0.0 && c.value > 0.0 ? c.value / total : 0.0;
+    plan.compute_seconds = done.elapsed();
+    return plan;
+  }
+
+  // The residual: the prediction after the counted scans chosen so far (the known plans first).
+  Belief& residual = residual_;
+  residual = *predicted;
+  auto& r = residual.cell_mass();
+  const auto& a = predicted->cell_mass();
+  const auto apply = [&](std::size_t s) {
+    const Pose p = next_pose(s, chosen[s]);
+    planning_tables_.of(team[s].detection).apply_no_detection(residual.grid(), r, p.x, p.y);
+  };
+  for (std::size_t s : counted)
+    if (team[s].role == SearcherRole::known_plan) apply(s);
+
+  if (options_.team == TeamChoice::uncoordinated) {
+    // Each as if alone on the shared belief (with the known plans applied).
+    const Belief shared = residual;
+    for (std::size_t s : planned) chosen[s] = choose(s, shared).u;
+    for (std::size_t s : planned) apply(s);
+  } else {
+    for (std::size_t s : planned) {
+      chosen[s] = choose(s, residual).u;
+      apply(s);
     }
   }
 
-  if (plan.status == PlanStatus::converged && best > 0.0) {
-    // Golden-section refinement in the bracket around the best sample.
-    constexpr double inv_phi = 0.6180339887498949;
-    double a = std::max(-u_max, -u_max + (best_k - 1) * spacing);
-    double b = std::min(u_max, -u_max + (best_k + 1) * spacing);
-    double c = b - inv_phi * (b - a), d = a + inv_phi * (b - a);
-    double fc = detected(c), fd = detected(d);
-    // Bounded by a count as well: a bracket cannot shrink below one ulp of u, which exceeds a tiny
-    // tolerance (or any, for a huge u_max).
-    for (int step = 0; step < GreedyOptions::kMaxRefinementSteps && b - a > options_.turn_rate_tolerance;
-         ++step) {
-      if (out_of_budget()) {
-        plan.status = PlanStatus::budget_exhausted;
-        break;
+  if (options_.team == TeamChoice::joint && planned.size() > 1) {
+    // Coordinate ascent: re-choose each searcher given all the others. Its own scan is taken out
+    // of the residual over its window (the cells rebuilt from the prediction and the others'
+    // likelihoods), it chooses again, and its new scan goes back in. Searchers whose windows
+    // cannot meet another's this step are already at their joint optimum and are skipped.
+    const auto reach_of = [&](std::size_t s) {
+      return planning_tables_.of(team[s].detection).window_radius() + team[s].vehicle.speed * dt;
+    };
+    const auto interacts = [&](std::size_t s) {
+      for (std::size_t o : counted)
+        if (o != s && std::hypot(team[s].pose.x - team[o].pose.x, team[s].pose.y - team[o].pose.y) <
+                          reach_of(s) + reach_of(o))
+          return true;
+      return false;
+    };
+    const Grid& g = residual.grid();
+    const auto rebuild_without = [&](std::size_t s) {
+      const Pose p = next_pose(s, chosen[s]);
+      std::vector<std::pair<const DetectionTable*, Pose>> rest;
+      for (std::size_t o : counted)
+        if (o != s) rest.emplace_back(&planning_tables_.of(team[o].detection), next_pose(o, chosen[o]));
+      planning_tables_.of(team[s].detection).for_each_cell_in_window(g, p.x, p.y, [&](std::size_t c, double) {
+        const double x = g.center_x(static_cast<int>(c % g.nx)), y = g.center_y(static_cast<int>(c / g.nx));
+        double m = a[c];
+        for (const auto& [table, q] : rest)
+          m *= 1.0 - table->detection_probability_sq((x - q.x) * (x - q.x) + (y - q.y) * (y - q.y));
+        r[c] = m;
+      });
+    };
+    for (int round = 0; round < GreedyOptions::kMaxAscentRounds && plan.status == PlanStatus::converged;
+         ++round) {
+      bool changed = false;
+      for (std::size_t s : planned) {
+        if (!interacts(s)) continue;
+        rebuild_without(s);
+        const double before = chosen[s];
+        chosen[s] = choose(s, residual).u;
+        apply(s);
+        changed = changed || std::abs(chosen[s] - before) > options_.turn_rate_tolerance;
       }
-      if (fc > fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - inv_phi * (b - a);
-        fc = detected(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + inv_phi * (b - a);
-        fd = detected(d);
-      }
-    }
-    const double u = fc > fd ? c : d;
-    const double v = std::max(fc, fd);
-    if (v > best) {
-      best = v;
-      best_u = u;
+      if (!changed) break;
     }
   }
-  plan.controls = {{best_u}};
-  plan.utility = total > 0.0 ? best / total : 0.0;
+  for (std::size_t s : planned) plan.controls[s] = {chosen[s]};
+  double left = 0.0;
+  for (double m : r) left += m;
+  const double detected = predicted->grid_mass() - left;
+  plan.utility = total > 0.0 ? std::max(0.0, detected) / total : 0.0;
   plan.compute_seconds = done.elapsed();
   return plan;
 }

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "checks.hpp"
+#include "team_beliefs.hpp"
 
 namespace castaway {
 
@@ -48,6 +50,21 @@ double MissionResult::cumulative_pod_at(double time) const {
   return p;
 }
 
+double Track::detected_total() const {
+  double sum = 0.0;
+  for (double d : detected) sum += d;
+  return sum;
+}
+
+double least_separation(std::span<const Pose> poses, const std::vector<bool>& flying) {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < poses.size(); ++a)
+    for (std::size_t b = a + 1; b < poses.size(); ++b)
+      if (flying[a] && flying[b])
+        least = std::min(least, std::hypot(poses[a].x - poses[b].x, poses[a].y - poses[b].y));
+  return least;
+}
+
 void SearchProblem::validate() const {
   options.validate();
   if (!motion) throw ParameterError("SearchProblem.motion", "a search problem needs a motion model");
@@ -55,8 +72,64 @@ void SearchProblem::validate() const {
     throw ParameterError("SearchProblem.prior", "a search problem needs a prior belief on a grid with cells");
   if (searchers.empty())
     throw ParameterError("SearchProblem.searchers", "a search needs at least one searcher");
-  for (const auto& s : searchers) s.validate();
+  for (const auto& s : searchers) {
+    s.validate();
+    if (!(s.launch_time < options.duration))
+      throw ParameterError("Searcher.launch_time", "must be before the mission's end, " +
+                                                       detail::format_value(options.duration) + " s (got " +
+                                                       detail::format_value(s.launch_time) + " s for " +
+                                                       s.name + ")");
+  }
+  for (std::size_t a = 0; a < searchers.size(); ++a)
+    for (std::size_t b = a + 1; b < searchers.size(); ++b)
+      if (searchers[a].name == searchers[b].name)
+        throw ParameterError("Searcher.name", "must differ between the searchers of a team (got '" +
+                                                  searchers[a].name + "' twice)");
+  detail::require_in(separation, "SearchProblem.separation", 0.0, true, kMaxSeparation, true, "m");
+  // The searchers flying from the start must already keep the separation: no planner can undo a
+  // start that breaks it.
+  std::vector<Pose> starts;
+  std::vector<bool> flying;
+  for (const auto& s : searchers) {
+    starts.push_back(s.start);
+    flying.push_back(s.flies(0.0, options.dt));
+  }
+  if (separation > 0.0 && least_separation(starts, flying) < separation)
+    throw ParameterError("SearchProblem.separation",
+                         "the searchers flying from the start must be at least the separation, " +
+                             detail::format_value(separation) + " m, apart (the closest pair is " +
+                             detail::format_value(least_separation(starts, flying)) +
+                             " m apart): move a start or set separation to 0");
 }
+
+std::string to_string(PlanKnowledge knowledge) {
+  return knowledge == PlanKnowledge::none ? "none" : "last_received";
+}
+
+void Communication::validate() const {
+  if (!(range > 0.0)) throw ParameterError("Communication.range", "must be > 0 m (infinite: no limit)");
+  detail::require_in(loss, "Communication.loss", 0.0, true, 1.0, true);
+  detail::require_integer_in(latency, "Communication.latency", 0, kMaxLatency);
+}
+
+namespace {
+
+//! The commands of `plan` from `next` on.
+std::vector<double> remainder(const std::vector<double>& plan, std::size_t next) {
+  return {plan.begin() + static_cast<std::ptrdiff_t>(std::min(next, plan.size())), plan.end()};
+}
+
+//! Checks a plan for `n` searchers: one sequence each, none empty, all of one length.
+void check_plan(const Plan& p, std::size_t n, const Planner& planner) {
+  if (p.controls.size() != n)
+    throw std::logic_error("planner " + planner.name() + " returned " + std::to_string(p.controls.size()) +
+                           " control sequences for " + std::to_string(n) + " searchers");
+  for (const auto& c : p.controls)
+    if (c.size() != p.controls.front().size() || c.empty())
+      throw std::logic_error("planner " + planner.name() + " returned an empty plan");
+}
+
+}  // namespace
 
 MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   using clock = std::chrono::steady_clock;
@@ -68,7 +141,10 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   const int total_steps = options.scans();
   std::vector<std::shared_ptr<const DetectionTable>> sensors;
   for (const auto& s : team) sensors.push_back(s.detection);
-  SearchFilter filter(problem.prior, problem.motion, std::move(sensors));
+  SearchFilter filter(problem.prior, problem.motion, sensors);
+  // A decentralised search: each searcher's own belief, from its scans and those it receives.
+  std::optional<detail::TeamBeliefs> own;
+  if (problem.communication) own.emplace(problem.prior, problem.motion, sensors, *problem.communication);
   planner.reset();
 
   MissionResult result;
@@ -78,6 +154,8 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     track.searcher = s.name;
     track.poses.reserve(total_steps + 1);
     track.turn_rates.reserve(total_steps);
+    track.scanned.reserve(total_steps);
+    track.detected.reserve(total_steps);
     track.poses.push_back(s.start);
   }
   result.grid_origins.reserve(total_steps + 1);
@@ -91,57 +169,107 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
 
   std::vector<Pose> poses;
   for (const auto& s : team) poses.push_back(s.start);
-  std::vector<Scan> scans(n);
+  std::vector<Scan> scans;
+  scans.reserve(n);
+  std::vector<double> shares(n);
+  std::vector<bool> flying(n);
   std::vector<std::vector<double>> plan(n);  // the commands of the current plan, per searcher
+  std::vector<std::vector<double>> held(n);  // what each holds from the next step on, for messages
   std::size_t next_command = 0;
   int executed_since_plan = 0;
+  const auto state_of = [&](std::size_t s, SearcherRole role, std::vector<double> commands) {
+    return SearcherState{filter.detection(static_cast<int>(s)), team[s].vehicle, poses[s], std::move(commands),
+                         team[s].launch_time, team[s].endurance, role};
+  };
+  const auto account = [&](const Plan& p) {
+    ++result.plans;
+    result.evaluations += p.evaluations;
+    result.planning_seconds += p.compute_seconds;
+  };
   for (int k = 1; k <= total_steps; ++k) {
     if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
       result.interrupted = true;
       break;
     }
     if (next_command >= plan.front().size() || executed_since_plan >= planner.replan_period()) {
-      std::vector<SearcherState> states;
-      states.reserve(n);
-      for (std::size_t s = 0; s < n; ++s)
-        states.push_back({filter.detection(static_cast<int>(s)), team[s].vehicle, poses[s],
-                          std::vector<double>(plan[s].begin() + static_cast<std::ptrdiff_t>(
-                                                                    std::min(next_command, plan[s].size())),
-                                              plan[s].end())});
-      PlanningProblem planning{filter.belief(), filter.motion(),     states,
-                               options.dt,      total_steps - k + 1, options.stop};
-      planning.time = filter.time();
-      // The filter predicts this step anyway: its prediction, made now, serves the planner too.
-      planning.predicted = &filter.prediction(options.dt);
-      Plan p = planner.plan(planning);
-      if (p.controls.size() != n)
-        throw std::logic_error("planner " + planner.name() + " returned " +
-                               std::to_string(p.controls.size()) + " control sequences for " +
-                               std::to_string(n) + " searchers");
-      for (const auto& c : p.controls)
-        if (c.size() != p.controls.front().size() || c.empty())
-          throw std::logic_error("planner " + planner.name() + " returned an empty plan");
-      ++result.plans;
-      result.evaluations += p.evaluations;
-      result.planning_seconds += p.compute_seconds;
-      plan = std::move(p.controls);
+      if (!own) {
+        // One belief for the team: the planner chooses every searcher's commands together.
+        std::vector<SearcherState> states;
+        states.reserve(n);
+        for (std::size_t s = 0; s < n; ++s)
+          states.push_back(state_of(s, SearcherRole::planned, remainder(plan[s], next_command)));
+        PlanningProblem planning{filter.belief(), filter.motion(),     states,
+                                 options.dt,      total_steps - k + 1, options.stop};
+        planning.time = filter.time();
+        planning.separation = problem.separation;
+        // The filter predicts this step anyway: its prediction, made now, serves the planner too.
+        planning.predicted = &filter.prediction(options.dt);
+        Plan p = planner.plan(planning);
+        check_plan(p, n, planner);
+        account(p);
+        plan = std::move(p.controls);
+      } else {
+        // Each searcher plans its own commands on its own belief, knowing the others' positions
+        // and, as the links allow, their plans.
+        std::vector<std::vector<double>> chosen(n);
+        for (std::size_t me = 0; me < n; ++me) {
+          std::vector<SearcherState> states;
+          states.reserve(n);
+          for (std::size_t s = 0; s < n; ++s) {
+            if (s == me) {
+              states.push_back(state_of(s, SearcherRole::planned, remainder(plan[s], next_command)));
+              continue;
+            }
+            std::vector<double> known;
+            if (problem.communication->plans == PlanKnowledge::last_received)
+              known = own->known_plan(me, s, k - 1);
+            const SearcherRole role = known.empty() ? SearcherRole::apart_only : SearcherRole::known_plan;
+            states.push_back(state_of(s, role, std::move(known)));
+          }
+          PlanningProblem planning{own->belief(me), filter.motion(),     states,
+                                   options.dt,      total_steps - k + 1, options.stop};
+          planning.time = filter.time();
+          planning.separation = problem.separation;
+          Plan p = planner.plan(planning);
+          check_plan(p, n, planner);
+          account(p);
+          chosen[me] = std::move(p.controls[me]);
+        }
+        plan = std::move(chosen);
+      }
       next_command = 0;
       executed_since_plan = 0;
     }
     const auto filter_started = clock::now();
+    const double t0 = filter.time();
+    scans.clear();
     for (std::size_t s = 0; s < n; ++s) {
       const VehicleParameters& v = team[s].vehicle;
-      const double u = std::clamp(plan[s][next_command], -v.max_turn_rate, v.max_turn_rate);
-      poses[s] = advance(poses[s], u, v.speed, options.dt);
-      scans[s] = Scan{k * options.dt, static_cast<int>(s), poses[s]};
+      flying[s] = team[s].flies(t0, options.dt);
+      double u = 0.0;
+      if (flying[s]) {
+        u = std::clamp(plan[s][std::min(next_command, plan[s].size() - 1)], -v.max_turn_rate,
+                       v.max_turn_rate);
+        poses[s] = advance(poses[s], u, v.speed, options.dt);
+        scans.push_back(Scan{k * options.dt, static_cast<int>(s), poses[s]});
+      }
       result.tracks[s].turn_rates.push_back(u);
+      result.tracks[s].scanned.push_back(flying[s]);
     }
     ++next_command;
     ++executed_since_plan;
     filter.predict(options.dt);
-    result.steps.push_back(filter.observe(scans));
+    result.steps.push_back(filter.observe(scans, std::span(shares.data(), scans.size())));
+    for (std::size_t s = 0; s < n; ++s) result.tracks[s].detected.push_back(0.0);
+    for (std::size_t i = 0; i < scans.size(); ++i)
+      result.tracks[static_cast<std::size_t>(scans[i].searcher)].detected.back() = shares[i];
+    if (own) {
+      for (std::size_t s = 0; s < n; ++s) held[s] = remainder(plan[s], next_command);
+      own->step(k, options.dt, scans, poses, held, filter.belief());
+    }
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
     for (std::size_t s = 0; s < n; ++s) result.tracks[s].poses.push_back(poses[s]);
+    result.least_separation = std::min(result.least_separation, least_separation(poses, flying));
     result.grid_origins.push_back(origin());
     if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
       result.snapshots.push_back({k * options.dt, k, filter.belief()});
@@ -149,6 +277,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
       options.progress({k, total_steps, result.steps.back().cumulative_pod,
                         std::chrono::duration<double>(clock::now() - started).count()});
   }
+  if (own) result.communication = own->record();
   result.mttd = mean_time_to_detection(result.steps, options.dt);
   result.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
   return result;

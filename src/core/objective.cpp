@@ -63,7 +63,9 @@ RolloutOutcome rollout(const Belief& belief, const MotionModel& motion, std::spa
     out.expected_undetected_time += undetected * dt;
     if (!motion.is_stationary()) workspace.motion.predict(motion, b, time + static_cast<double>(n) * dt, dt);
     double p = 0.0;
+    const double t = time + static_cast<double>(n) * dt;
     for (std::size_t s = 0; s < team.size(); ++s) {
+      if (!flies_during(team[s].launch_time, team[s].endurance, t, dt)) continue;
       poses[s] = advance(poses[s], controls[s][n], team[s].speed, dt);
       p += team[s].detection->apply_no_detection(b.grid(), b.cell_mass(), poses[s].x, poses[s].y);
     }
@@ -249,7 +251,9 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
     // c = K e_{n−1}; what is left in c is e_n.
     double p = 0.0;
     const auto& am = a.cell_mass();
+    const double t = time + static_cast<double>(n) * dt;
     for (std::size_t s = 0; s < team.size(); ++s) {
+      if (!flies_during(team[s].launch_time, team[s].endurance, t, dt)) continue;
       Pose& pose = poses[s];
       pose = advance(pose, controls[s][n], team[s].speed, dt);
       team[s].detection->for_each_cell_in_window(

@@ -255,31 +255,58 @@ std::vector<Point> pattern_waypoints(const PatternOptions& o) {
   return w;
 }
 
+PatternOptions sub_area(const PatternOptions& options, std::size_t index, std::size_t count) {
+  if (count == 0 || index >= count)
+    throw std::invalid_argument("sub_area: searcher " + std::to_string(index) + " of a team of " +
+                                std::to_string(count));
+  PatternOptions o = options;
+  if (count == 1) return o;
+  const double share = static_cast<double>(index) / static_cast<double>(count);
+  switch (o.pattern) {
+    case Pattern::parallel_track:
+    case Pattern::lawnmower: {
+      // Strips across the tracks, from the right of their direction to the left.
+      const double width = 2.0 * o.half_extent[1] / static_cast<double>(count);
+      const double offset = -o.half_extent[1] + (static_cast<double>(index) + 0.5) * width;
+      const double across = o.orientation + std::numbers::pi / 2.0;
+      o.datum = {o.datum[0] + offset * std::cos(across), o.datum[1] + offset * std::sin(across)};
+      o.half_extent[1] = 0.5 * width;
+      break;
+    }
+    case Pattern::expanding_square:
+      o.orientation -= share * std::numbers::pi / 2.0;
+      break;
+    case Pattern::sector:
+      o.orientation -= share * std::numbers::pi / 3.0;
+      break;
+  }
+  return o;
+}
+
 PatternPlanner::PatternPlanner(PatternOptions options) : given_(options) {
   given_.validate();
   reset();
 }
 
 void PatternPlanner::reset() {
-  options_ = given_;
-  waypoints_.clear();
-  next_ = 0;
+  legs_.clear();
   start_origin_ = {0.0, 0.0};
   origin_known_ = false;
-  spacing_resolved_ = false;
-  if (options_.track_spacing > 0.0) {
-    waypoints_ = pattern_waypoints(options_);
-    spacing_resolved_ = true;
-  }
+  // A given spacing lays the pattern of a team of one now (waypoints() before the first plan).
+  if (given_.track_spacing > 0.0) legs_.push_back({given_, pattern_waypoints(given_), 0, true});
+}
+
+const std::vector<std::array<double, 2>>& PatternPlanner::waypoints(std::size_t searcher) const {
+  static const std::vector<std::array<double, 2>> none;
+  return searcher < legs_.size() ? legs_[searcher].waypoints : none;
 }
 
 Plan PatternPlanner::plan(const PlanningProblem& problem) {
-  const SearcherState& me = problem.only_searcher(name());
-  if (!spacing_resolved_) {
-    // The same resolution a caller can run before the mission (resolve_pattern).
-    options_ = resolve_pattern(options_, me.detection, me.vehicle.speed, problem.dt);
-    waypoints_ = pattern_waypoints(options_);
-    spacing_resolved_ = true;
+  const std::size_t n = problem.team.size();
+  if (n == 0) throw std::invalid_argument("planner " + name() + ": a team without searchers");
+  if (legs_.size() != n) {
+    legs_.clear();
+    for (std::size_t s = 0; s < n; ++s) legs_.push_back({sub_area(given_, s, n), {}, 0, false});
   }
   if (!origin_known_) {
     start_origin_ = {problem.belief.grid().x_min, problem.belief.grid().y_min};
@@ -288,33 +315,47 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
   // The pattern moves as the belief's grid has moved since the first plan (with the mean drift,
   // when the grid follows it).
   const std::array<double, 2> moved =
-      options_.follow_drift ? std::array<double, 2>{problem.belief.grid().x_min - start_origin_[0],
-                                                    problem.belief.grid().y_min - start_origin_[1]}
-                            : std::array<double, 2>{0.0, 0.0};
-  const double u_max = me.vehicle.max_turn_rate;
-  const double turn_radius = me.vehicle.speed / u_max;
-  const Pose& pose = me.pose;
-  auto target = [&](std::size_t k) {
-    const auto& p = waypoints_[k % waypoints_.size()];
-    return Point{p[0] + moved[0], p[1] + moved[1]};
-  };
-  auto heading_error = [&](const Point& t) {
-    return std::remainder(std::atan2(t[1] - pose.y, t[0] - pose.x) - pose.heading, 2.0 * std::numbers::pi);
-  };
-  // Advance past waypoints reached: within a turn radius, or abeam/behind and close (a turn-rate
-  // limited vehicle cannot always hit a point it passes).
-  for (int guard = 0; guard < static_cast<int>(waypoints_.size()); ++guard) {
-    const Point t = target(next_);
-    const double d = std::hypot(t[0] - pose.x, t[1] - pose.y);
-    if (d < turn_radius || (std::abs(heading_error(t)) > std::numbers::pi / 2.0 && d < 3.0 * turn_radius)) {
-      ++next_;
+      given_.follow_drift ? std::array<double, 2>{problem.belief.grid().x_min - start_origin_[0],
+                                                  problem.belief.grid().y_min - start_origin_[1]}
+                          : std::array<double, 2>{0.0, 0.0};
+  Plan plan;
+  plan.controls.assign(n, std::vector<double>(1, 0.0));
+  for (std::size_t s = 0; s < n; ++s) {
+    const SearcherState& me = problem.team[s];
+    if (me.role != SearcherRole::planned) {
+      plan.controls[s] = {me.assumed_command(0)};
       continue;
     }
-    break;
+    Leg& leg = legs_[s];
+    if (!leg.resolved) {
+      // The same resolution a caller can run before the mission (resolve_pattern).
+      leg.options = resolve_pattern(leg.options, me.detection, me.vehicle.speed, problem.dt);
+      leg.waypoints = pattern_waypoints(leg.options);
+      leg.resolved = true;
+    }
+    const double u_max = me.vehicle.max_turn_rate;
+    const double turn_radius = me.vehicle.speed / u_max;
+    const Pose& pose = me.pose;
+    auto target = [&](std::size_t k) {
+      const auto& p = leg.waypoints[k % leg.waypoints.size()];
+      return Point{p[0] + moved[0], p[1] + moved[1]};
+    };
+    auto heading_error = [&](const Point& t) {
+      return std::remainder(std::atan2(t[1] - pose.y, t[0] - pose.x) - pose.heading, 2.0 * std::numbers::pi);
+    };
+    // Advance past waypoints reached: within a turn radius, or abeam/behind and close (a turn-rate
+    // limited vehicle cannot always hit a point it passes).
+    for (int guard = 0; guard < static_cast<int>(leg.waypoints.size()); ++guard) {
+      const Point t = target(leg.next);
+      const double d = std::hypot(t[0] - pose.x, t[1] - pose.y);
+      if (d < turn_radius || (std::abs(heading_error(t)) > std::numbers::pi / 2.0 && d < 3.0 * turn_radius)) {
+        ++leg.next;
+        continue;
+      }
+      break;
+    }
+    plan.controls[s] = {std::clamp(heading_error(target(leg.next)) / problem.dt, -u_max, u_max)};
   }
-  const double u = std::clamp(heading_error(target(next_)) / problem.dt, -u_max, u_max);
-  Plan plan;
-  plan.controls = {{u}};
   return plan;
 }
 
@@ -323,13 +364,13 @@ RandomWalkPlanner::RandomWalkPlanner(std::uint64_t seed, int hold) : seed_(seed)
 }
 
 Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
-  const SearcherState& me = problem.only_searcher(name());
-  std::uniform_real_distribution<double> u(-me.vehicle.max_turn_rate, me.vehicle.max_turn_rate);
   Plan plan;
   // Commands past the mission's end would never be flown: a huge hold must not allocate them.
-  plan.controls.assign(
-      1,
-      std::vector<double>(static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_)), u(rng_)));
+  const auto steps = static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_));
+  for (const SearcherState& me : problem.team) {
+    std::uniform_real_distribution<double> u(-me.vehicle.max_turn_rate, me.vehicle.max_turn_rate);
+    plan.controls.emplace_back(steps, me.role == SearcherRole::planned ? u(rng_) : me.assumed_command(0));
+  }
   return plan;
 }
 

@@ -14,7 +14,11 @@ namespace {
 
 struct BudgetExhausted {};
 
-//! The optimisation problem in normalised coordinates x ∈ [−1, 1]^n, u = x · u_max.
+//! The optimisation problem in normalised coordinates x ∈ [−1, 1]^n, u = x · u_max: the planned
+//! searchers' parameters one after another (n = planned × blocks). The searchers whose plans are
+//! known fly them in the rollouts; every flying searcher is kept apart from the others, a plan
+//! that brings two closer than the separation losing its shortfall (in separations, summed over
+//! the scans) from its utility.
 class PlanObjective {
  public:
   PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon,
@@ -22,31 +26,46 @@ class PlanObjective {
       : problem_(problem),
         options_(options),
         horizon_(horizon),
+        blocks_((horizon + options.steps_per_parameter - 1) / options.steps_per_parameter),
         done_(Termination::of(options.budget, problem.stop)),
-        engine_(problem.belief, problem.motion,
-                {{&problem.team.front().detection, problem.team.front().vehicle.speed,
-                  problem.team.front().pose}},
-                problem.time, problem.dt, horizon, workspace, options.planning_kernel_threshold),
-        controls_(horizon) {}
-
-  [[nodiscard]] int dimension() const {
-    return (horizon_ + options_.steps_per_parameter - 1) / options_.steps_per_parameter;
+        planned_(planned_of(problem)),
+        engine_(problem.belief, problem.motion, rollout_team(problem), problem.time, problem.dt, horizon,
+                workspace, options.planning_kernel_threshold),
+        controls_(problem.team.size(), std::vector<double>(horizon)) {
+    for (std::size_t s = 0; s < problem.team.size(); ++s) {
+      const SearcherState& st = problem.team[s];
+      if (st.role == SearcherRole::planned) continue;
+      for (int i = 0; i < horizon_; ++i) controls_[s][i] = st.assumed_command(static_cast<std::size_t>(i));
+    }
+    for (std::size_t s = 0; s < problem.team.size(); ++s)
+      if (problem.team[s].role != SearcherRole::apart_only) rolled_.push_back(s);
+    views_.resize(rolled_.size());
+    separate_ = problem.separation > 0.0 && problem.team.size() > 1;
   }
 
-  //! Expands the parameters into one command per step.
-  void expand(const std::vector<double>& x, std::vector<double>& u) const {
+  [[nodiscard]] int dimension() const { return blocks_ * static_cast<int>(planned_.size()); }
+  [[nodiscard]] int blocks() const { return blocks_; }
+  [[nodiscard]] std::size_t planned_count() const { return planned_.size(); }
+  [[nodiscard]] const std::vector<std::size_t>& planned() const { return planned_; }
+
+  //! Expands the parameters into one command per step for the planned searcher `q` (its index
+  //! among the planned).
+  void expand(const std::vector<double>& x, std::size_t q, std::vector<double>& u) const {
     u.resize(horizon_);
+    const double u_max = problem_.team[planned_[q]].vehicle.max_turn_rate;
+    const std::size_t base = q * static_cast<std::size_t>(blocks_);
     for (int i = 0; i < horizon_; ++i)
-      u[i] = std::clamp(x[i / options_.steps_per_parameter], -1.0, 1.0) *
-             problem_.team.front().vehicle.max_turn_rate;
+      u[i] = std::clamp(x[base + static_cast<std::size_t>(i / options_.steps_per_parameter)], -1.0, 1.0) * u_max;
   }
 
   //! Utility of x; throws BudgetExhausted once the budget is spent (the best so far is kept).
   double operator()(const std::vector<double>& x) {
     if (!best_x_.empty() && exhausted()) throw BudgetExhausted{};  // the first one is always granted
-    expand(x, controls_);
+    for (std::size_t q = 0; q < planned_.size(); ++q) expand(x, q, controls_[planned_[q]]);
+    for (std::size_t v = 0; v < rolled_.size(); ++v) views_[v] = controls_[rolled_[v]];
     ++evaluations_;
-    const double j = utility(options_.objective, engine_.evaluate(controls_));
+    double j = utility(options_.objective, engine_.evaluate(views_));
+    if (separate_) j -= separation_penalty();
     if (j > best_value_) {
       best_value_ = j;
       best_x_ = x;
@@ -61,12 +80,56 @@ class PlanObjective {
   [[nodiscard]] const std::vector<double>& best_x() const { return best_x_; }
 
  private:
+  static std::vector<std::size_t> planned_of(const PlanningProblem& problem) {
+    std::vector<std::size_t> planned;
+    for (std::size_t s = 0; s < problem.team.size(); ++s)
+      if (problem.team[s].role == SearcherRole::planned) planned.push_back(s);
+    if (planned.empty()) throw std::invalid_argument("piecewise_constant: no searcher of the team to plan");
+    return planned;
+  }
+  static std::vector<RolloutSearcher> rollout_team(const PlanningProblem& problem) {
+    std::vector<RolloutSearcher> team;
+    for (const auto& s : problem.team)
+      if (s.role != SearcherRole::apart_only)
+        team.push_back({&s.detection, s.vehicle.speed, s.pose, s.launch_time, s.endurance});
+    return team;
+  }
+  //! Σ over the scans and pairs of flying searchers of (separation − distance)⁺ / separation.
+  double separation_penalty() {
+    const auto& team = problem_.team;
+    poses_.clear();
+    for (const auto& s : team) poses_.push_back(s.pose);
+    double penalty = 0.0;
+    for (int i = 0; i < horizon_; ++i) {
+      const double t = problem_.time + i * problem_.dt;
+      flying_.assign(team.size(), false);
+      for (std::size_t s = 0; s < team.size(); ++s) {
+        if (!team[s].flies(t, problem_.dt)) continue;
+        flying_[s] = true;
+        poses_[s] = advance(poses_[s], controls_[s][i], team[s].vehicle.speed, problem_.dt);
+      }
+      for (std::size_t a = 0; a < team.size(); ++a)
+        for (std::size_t b = a + 1; b < team.size(); ++b)
+          if (flying_[a] && flying_[b])
+            penalty += std::max(0.0, problem_.separation - std::hypot(poses_[a].x - poses_[b].x,
+                                                                        poses_[a].y - poses_[b].y));
+    }
+    return penalty / problem_.separation;
+  }
+
   const PlanningProblem& problem_;
   const PiecewiseConstantOptions& options_;
   int horizon_;
+  int blocks_;
   Termination done_;
+  std::vector<std::size_t> planned_;
+  std::vector<std::size_t> rolled_;  // the searchers the rollouts fly (planned and known)
   RolloutEngine engine_;
-  std::vector<double> controls_;
+  std::vector<std::vector<double>> controls_;  // per searcher of the team
+  std::vector<std::span<const double>> views_;
+  std::vector<Pose> poses_;
+  std::vector<bool> flying_;
+  bool separate_ = false;
   int evaluations_ = 0;
   double best_value_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
@@ -86,35 +149,45 @@ std::vector<double> block_means(const std::vector<double>& u, int steps_per_para
   return x;
 }
 
-//! Greedy commands over the horizon, flown on a private copy of the belief: a seed that makes the
+//! Greedy commands over the horizon for every searcher of the team (the known plans held, the
+//! others greedy as the planner is), flown on a private copy of the belief: a seed that makes the
 //! optimised plan at least as good as greedy whenever greedy is the better local optimum.
-std::vector<double> greedy_commands(const PlanningProblem& problem, int horizon, MotionWorkspace& workspace) {
-  const SearcherState& me = problem.team.front();
+std::vector<std::vector<double>> greedy_commands(const PlanningProblem& problem, int horizon,
+                                                 MotionWorkspace& workspace) {
+  const auto& team = problem.team;
+  const std::size_t n = team.size();
   GreedyPlanner greedy;
   Belief belief = problem.belief;
   Belief predicted;
-  Pose pose = me.pose;
-  std::vector<double> u;
-  u.reserve(horizon);
+  std::vector<SearcherState> now(team.begin(), team.end());
+  std::vector<std::vector<double>> u(n);
+  for (auto& c : u) c.reserve(horizon);
   for (int i = 0; i < horizon; ++i) {
     if (problem.stop_requested()) {  // keep the seed's length; hold the last command
-      u.resize(horizon, u.empty() ? 0.0 : u.back());
+      for (auto& c : u) c.resize(horizon, c.empty() ? 0.0 : c.back());
       break;
     }
-    const SearcherState now{me.detection, me.vehicle, pose, {}};
-    PlanningProblem step{belief, problem.motion, std::span(&now, 1), problem.dt, horizon - i};
+    for (std::size_t s = 0; s < n; ++s)
+      if (team[s].role != SearcherRole::planned) now[s].previous_plan = {team[s].assumed_command(i)};
+    PlanningProblem step{belief, problem.motion, now, problem.dt, horizon - i};
     step.time = problem.time + i * problem.dt;
+    step.separation = problem.separation;
     if (!problem.motion.is_stationary()) {
       // One prediction, made with the planner's workspace, for greedy's choice and the next step.
       predicted = belief;
       workspace.predict(problem.motion, predicted, step.time, problem.dt);
       step.predicted = &predicted;
     }
-    const double cmd = greedy.plan(step).controls.front().front();
-    u.push_back(cmd);
-    pose = advance(pose, cmd, me.vehicle.speed, problem.dt);
+    const Plan p = greedy.plan(step);
     if (!problem.motion.is_stationary()) std::swap(belief, predicted);
-    me.detection.apply_no_detection(belief.grid(), belief.cell_mass(), pose.x, pose.y);
+    for (std::size_t s = 0; s < n; ++s) {
+      const double cmd = p.controls[s].front();
+      u[s].push_back(cmd);
+      if (!team[s].flies(step.time, problem.dt)) continue;
+      now[s].pose = advance(now[s].pose, cmd, team[s].vehicle.speed, problem.dt);
+      if (team[s].role != SearcherRole::apart_only)
+        team[s].detection.apply_no_detection(belief.grid(), belief.cell_mass(), now[s].pose.x, now[s].pose.y);
+    }
   }
   return u;
 }
@@ -136,17 +209,22 @@ std::vector<double> best_steady_turn(PlanObjective& f) {
   return best_x;
 }
 
-//! The objective seen through fewer, longer blocks: coarse parameter c drives the fine parameters
-//! [c·n/d, (c+1)·n/d). Coarse-to-fine continuation lets the global search work in a few
-//! dimensions and hands its answer to the finer levels as a starting point.
+//! The objective seen through fewer, longer blocks: for each planned searcher, coarse parameter c
+//! drives its fine parameters [c·m/d, (c+1)·m/d) (m fine, d coarse blocks a searcher).
+//! Coarse-to-fine continuation lets the global search work in a few dimensions and hands its
+//! answer to the finer levels as a starting point.
 class CoarseView {
  public:
-  CoarseView(PlanObjective& fine, int dimension) : fine_(fine), dimension_(dimension) {}
-  [[nodiscard]] int dimension() const { return dimension_; }
+  CoarseView(PlanObjective& fine, int blocks)
+      : fine_(fine), blocks_(blocks), searchers_(static_cast<int>(fine.planned_count())) {}
+  [[nodiscard]] int dimension() const { return blocks_ * searchers_; }
   [[nodiscard]] std::vector<double> refine(const std::vector<double>& y) const {
-    const int n = fine_.dimension();
-    std::vector<double> x(n);
-    for (int p = 0; p < n; ++p) x[p] = y[static_cast<std::size_t>(p) * dimension_ / n];
+    const int m = fine_.blocks();
+    std::vector<double> x(static_cast<std::size_t>(m) * searchers_);
+    for (int q = 0; q < searchers_; ++q)
+      for (int p = 0; p < m; ++p)
+        x[static_cast<std::size_t>(q * m + p)] =
+            y[static_cast<std::size_t>(q * blocks_) + static_cast<std::size_t>(p) * blocks_ / m];
     return x;
   }
   double operator()(const std::vector<double>& y) {
@@ -159,14 +237,15 @@ class CoarseView {
   }
   //! Fine parameters averaged onto the coarse blocks.
   [[nodiscard]] std::vector<double> coarsen(const std::vector<double>& x) const {
-    const int n = fine_.dimension();
-    std::vector<double> y(dimension_, 0.0), count(dimension_, 0.0);
-    for (int p = 0; p < n; ++p) {
-      const std::size_t c = static_cast<std::size_t>(p) * dimension_ / n;
-      y[c] += x[p];
-      count[c] += 1.0;
-    }
-    for (int c = 0; c < dimension_; ++c) y[c] /= count[c];
+    const int m = fine_.blocks();
+    std::vector<double> y(static_cast<std::size_t>(dimension()), 0.0), count(y.size(), 0.0);
+    for (int q = 0; q < searchers_; ++q)
+      for (int p = 0; p < m; ++p) {
+        const std::size_t c = static_cast<std::size_t>(q * blocks_) + static_cast<std::size_t>(p) * blocks_ / m;
+        y[c] += x[static_cast<std::size_t>(q * m + p)];
+        count[c] += 1.0;
+      }
+    for (std::size_t c = 0; c < y.size(); ++c) y[c] /= count[c];
     return y;
   }
   [[nodiscard]] int evaluations() const { return fine_.evaluations(); }
@@ -174,7 +253,8 @@ class CoarseView {
 
  private:
   PlanObjective& fine_;
-  int dimension_;
+  int blocks_;
+  int searchers_;
   double best_value_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
 };
@@ -292,35 +372,53 @@ std::string PiecewiseConstantPlanner::name() const {
 }
 
 Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
-  const SearcherState& given = full_problem.only_searcher(name());
   const Belief planning_belief = options_.planning_cell_factor > 1
                                      ? full_problem.belief.coarsened(options_.planning_cell_factor)
                                      : Belief{};
-  const SearcherState planned{planning_tables_.of(given.detection), given.vehicle, given.pose,
-                              given.previous_plan};
+  // The team as the rollouts see it: each sensor's planning table.
+  std::vector<SearcherState> team;
+  team.reserve(full_problem.team.size());
+  for (const auto& given : full_problem.team)
+    team.push_back({planning_tables_.of(given.detection), given.vehicle, given.pose, given.previous_plan,
+                    given.launch_time, given.endurance, given.role});
   PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
-                          std::span(&planned, 1),
+                          team,
                           full_problem.dt,
                           full_problem.steps_remaining,
                           full_problem.stop};
   problem.time = full_problem.time;
-  const SearcherState& me = problem.team.front();
+  problem.separation = full_problem.separation;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
   PlanObjective f(problem, options_, horizon, motion_workspace_);
   const int n = f.dimension();
-  const double u_max = me.vehicle.max_turn_rate;
+  const int m = f.blocks();  // parameters of one searcher
+  const auto& planned = f.planned();
+  double u_max = 0.0;  // the largest of the planned searchers': the tolerance holds for each
+  for (std::size_t s : planned) u_max = std::max(u_max, team[s].vehicle.max_turn_rate);
   std::mt19937_64 rng(options_.seed + 0x9E3779B97F4A7C15ULL * plans_made_++);
 
+  // Per-step commands of every planned searcher → parameters, searcher after searcher.
+  const auto parameters_of = [&](const std::vector<std::vector<double>>& commands) {
+    std::vector<double> x;
+    x.reserve(n);
+    for (std::size_t s : planned) {
+      const auto block = block_means(commands[s], options_.steps_per_parameter, m, team[s].vehicle.max_turn_rate);
+      x.insert(x.end(), block.begin(), block.end());
+    }
+    return x;
+  };
   // Seeds: the previous plan's remaining commands (receding horizon), the greedy commands, straight.
   std::vector<std::vector<double>> seeds;
-  if (!me.previous_plan.empty()) {
-    std::vector<double> warm = me.previous_plan;
-    warm.resize(horizon, warm.back());
-    seeds.push_back(block_means(warm, options_.steps_per_parameter, n, u_max));
+  if (std::ranges::any_of(planned, [&](std::size_t s) { return !team[s].previous_plan.empty(); })) {
+    std::vector<std::vector<double>> warm(team.size());
+    for (std::size_t s : planned) {
+      warm[s] = team[s].previous_plan;
+      warm[s].resize(horizon, warm[s].empty() ? 0.0 : warm[s].back());
+    }
+    seeds.push_back(parameters_of(warm));
   }
-  seeds.push_back(block_means(greedy_commands(problem, horizon, motion_workspace_),
-                              options_.steps_per_parameter, n, u_max));
+  seeds.push_back(parameters_of(greedy_commands(problem, horizon, motion_workspace_)));
   seeds.push_back(std::vector<double>(n, 0.0));
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
                                                          : PiecewiseConstantOptions::kUnlimitedEvaluations;
@@ -330,7 +428,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   // full `parameters`. The starts: every seed, then `restarts + 1` rounds of a global search on the
   // coarsest level (the first around the incumbent, the others from random points). The budget is
   // split evenly over the starts; the best plan of all is kept.
-  std::vector<int> levels{n};
+  std::vector<int> levels{m};
   while (levels.back() > 4) levels.push_back((levels.back() + 1) / 2);
   std::reverse(levels.begin(), levels.end());
   // BOBYQA down the ladder of levels from `start` until evaluation `end`.
@@ -357,7 +455,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     for (int round = 0; round < rounds; ++round) {
       const int round_end = f.evaluations() + (budget - f.evaluations()) / (rounds - round);
       CoarseView coarse(f, levels.front());
-      std::vector<double> y(levels.front());
+      std::vector<double> y(static_cast<std::size_t>(coarse.dimension()));
       if (round == 0) {
         y = coarse.coarsen(f.best_x());
       } else {
@@ -376,8 +474,11 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   }
 
   Plan plan;
-  plan.controls.resize(1);
-  f.expand(f.best_x(), plan.controls.front());
+  plan.controls.resize(team.size());
+  for (std::size_t s = 0; s < team.size(); ++s)
+    if (team[s].role != SearcherRole::planned)
+      for (int i = 0; i < horizon; ++i) plan.controls[s].push_back(team[s].assumed_command(static_cast<std::size_t>(i)));
+  for (std::size_t q = 0; q < planned.size(); ++q) f.expand(f.best_x(), q, plan.controls[planned[q]]);
   plan.utility = f.best_value();
   plan.evaluations = f.evaluations();
   plan.compute_seconds = f.elapsed();

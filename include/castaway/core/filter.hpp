@@ -44,6 +44,10 @@ class SearchFilter {
   //! Eq. (6)–(9). The first scan's time is recorded [s]. Throws std::out_of_range for a scan by a
   //! searcher the filter has no sensor for, before changing anything.
   StepRecord observe(std::span<const Scan> scans);
+  //! observe(), also splitting p_k over the scans: `shares[i]` receives scan i's share, p_k in
+  //! proportion to the mass that scan alone would have detected (every share is p_k for a single
+  //! scan; a scan that sees nothing gets 0). `shares` must hold one entry per scan.
+  StepRecord observe(std::span<const Scan> scans, std::span<double> shares);
   //! observe() with one scan of searcher 0 from (x, y) at `time` [s].
   StepRecord observe_no_detection(double x, double y, double time);
   //! Update with a scan from (x, y) that detected the target: the posterior ∝ prior · P(D | x).

@@ -4,8 +4,12 @@
 #include <array>
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,7 +66,57 @@ struct BeliefSnapshot {
 struct Track {
   std::string searcher;            //!< the searcher's name
   std::vector<Pose> poses;         //!< K + 1 poses, the start first
-  std::vector<double> turn_rates;  //!< K commands [rad/s]
+  std::vector<double> turn_rates;  //!< K commands [rad/s] (0 while it does not fly)
+  //! K flags: whether it flew step k and scanned at its end (false before its launch and after
+  //! its endurance).
+  std::vector<bool> scanned;
+  //! K shares of each step's p_k [probability]: p_k split over the searchers that scanned in
+  //! proportion to the mass each would have detected alone (SearchFilter::observe). They sum to
+  //! p_k over the team, and to P_K over the mission.
+  std::vector<double> detected;
+  //! Σ detected: this searcher's share of the team's P_K.
+  [[nodiscard]] double detected_total() const;
+};
+
+//! What a searcher of a decentralised search knows of the others' plans when it plans.
+enum class PlanKnowledge {
+  none,           //!< nothing: it keeps apart from their positions, assuming them straight on
+  last_received,  //!< the plan in the last message received from each (held past its end)
+};
+
+[[nodiscard]] std::string to_string(PlanKnowledge knowledge);
+
+//! The links of a decentralised search. Each searcher runs its own filter on its own scans and
+//! those it receives, and plans on that belief; no node is central. After every scan each
+//! searcher sends each other one message: its scan (time, pose: what the receiver needs to apply
+//! its likelihood) and its plan. A message is lost when the receiver is farther than `range`
+//! when it is sent, or at random with probability `loss` (seeded); it arrives `latency` scans
+//! after it was sent, and is fused at the time the scan was made (the receiver re-filters the
+//! last `latency` steps). Positions are always known (as from ADS-B transponders, outside this
+//! link), so separation is kept in every case.
+struct Communication {
+  static constexpr int kMaxLatency = 1000;  //!< [scans]: each searcher keeps this many steps' scans
+  double range = std::numeric_limits<double>::infinity();  //!< [m]
+  double loss = 0.0;                                         //!< probability a message is lost
+  int latency = 0;                                           //!< [scans]
+  std::uint64_t seed = 1;                                    //!< of the losses
+  PlanKnowledge plans = PlanKnowledge::last_received;
+  //! Throws std::invalid_argument naming the field: range > 0, loss in [0, 1], latency in
+  //! [0, kMaxLatency].
+  void validate() const;
+};
+
+//! What the links of a decentralised search did, and what they cost the searchers' beliefs.
+struct CommunicationRecord {
+  long long sent = 0;          //!< messages sent (one per scan and receiver)
+  long long delivered = 0;     //!< arrived within the mission
+  long long out_of_range = 0;  //!< lost: the receiver was beyond range
+  long long dropped = 0;       //!< lost at random
+  //! Per searcher: the largest total-variation distance, over the mission, between its belief
+  //! and the team's belief from every scan (0: it knew all the team knew).
+  std::vector<double> max_divergence;
+  //! Per searcher: the same distance after the last scan.
+  std::vector<double> final_divergence;
 };
 
 struct MissionResult {
@@ -76,6 +130,10 @@ struct MissionResult {
   double filter_seconds = 0.0;
   double wall_seconds = 0.0;
   bool interrupted = false;  //!< stopped on request before the planned duration
+  //! Of a decentralised search only.
+  std::optional<CommunicationRecord> communication;
+  //! The least distance between two flying searchers at any scan [m] (infinite for a team of one).
+  double least_separation = std::numeric_limits<double>::infinity();
   //! K + 1 origins {x_min, y_min} of the belief's grid, the start first [m]: the grid moves when
   //! it follows the target's mean drift.
   std::vector<std::array<double, 2>> grid_origins;
@@ -102,10 +160,23 @@ struct SearchProblem {
   std::shared_ptr<const MotionModel> motion;
   std::vector<Searcher> searchers;  //!< the team, at least one
   MissionOptions options;
-  //! Throws std::invalid_argument naming the field: valid options and searchers, a motion model
-  //! and a prior with cells.
+  //! Least distance between two flying searchers at every scan [m]; 0 disables the constraint.
+  //! Planners keep to it where they can (a team of one has nothing to keep apart from).
+  double separation = kDefaultSeparation;
+  static constexpr double kDefaultSeparation = 150.0;  //!< [m]
+  static constexpr double kMaxSeparation = 1e5;        //!< [m], 100 km
+  //! Set: a decentralised search over these links (each searcher plans on its own belief);
+  //! empty: one shared belief, on which the planner plans for the whole team.
+  std::optional<Communication> communication{};
+  //! Throws std::invalid_argument naming the field: valid options and searchers with distinct
+  //! names, each launched before the mission ends, a motion model, a prior with cells, and a
+  //! separation in [0, kMaxSeparation] that the searchers flying from the start already keep.
   void validate() const;
 };
+
+//! The least distance between two of `poses` whose `flying` flag is set [m]; infinite for fewer
+//! than two.
+[[nodiscard]] double least_separation(std::span<const Pose> poses, const std::vector<bool>& flying);
 
 //! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.
 [[nodiscard]] MissionResult run_mission(const SearchProblem& problem, Planner& planner);

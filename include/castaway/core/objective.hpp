@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "castaway/core/belief.hpp"
 #include "castaway/core/motion.hpp"
+#include "castaway/core/searcher.hpp"
 #include "castaway/core/sensor.hpp"
 #include "castaway/core/vehicle.hpp"
 
@@ -31,6 +33,10 @@ struct RolloutSearcher {
   const DetectionTable* detection = nullptr;
   double speed = 0.0;  //!< [m/s]
   Pose start;
+  //! When it flies (Searcher::launch_time, Searcher::endurance) [s], on the mission's clock: a
+  //! step it does not fly leaves it where it is, without a scan.
+  double launch_time = 0.0;
+  double endurance = std::numeric_limits<double>::infinity();
 };
 
 //! What a candidate control sequence would achieve from the current belief (scaled so that the

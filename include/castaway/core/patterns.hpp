@@ -96,27 +96,39 @@ struct PatternPlacement {
 //! PatternOptions.track_spacing when the pattern would take more than PatternOptions::kMaxWaypoints.
 [[nodiscard]] std::vector<std::array<double, 2>> pattern_waypoints(const PatternOptions& options);
 
+//! The part of a pattern that searcher `index` of a team of `count` flies, as IAMSAR assigns
+//! sub-areas to search units: a parallel-track or lawnmower area split across its tracks into
+//! `count` strips of equal width, the first to the right of the tracks' direction; an expanding
+//! square or a sector about the same datum, rotated by index × 90° / count (square) or
+//! index × 60° / count (sector), so that the units' legs interleave. A team of one flies it whole.
+[[nodiscard]] PatternOptions sub_area(const PatternOptions& options, std::size_t index, std::size_t count);
+
 //! Flies a pattern's waypoints in order with the vehicle's turn-rate limit: the command turns the
 //! heading towards the next waypoint (proportional, saturated at ±u_max); a waypoint counts as
 //! reached within one turn radius, or once passed abeam. After the last waypoint the pattern starts
-//! again from its first.
+//! again from its first. Each searcher of a team flies its own sub_area(), its spacing from its
+//! own sensor.
 class PatternPlanner final : public Planner {
  public:
   explicit PatternPlanner(PatternOptions options);
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
   void reset() override;
   [[nodiscard]] int replan_period() const override { return 1; }
-  [[nodiscard]] std::string name() const override { return to_string(options_.pattern); }
-  [[nodiscard]] const std::vector<std::array<double, 2>>& waypoints() const { return waypoints_; }
+  [[nodiscard]] std::string name() const override { return to_string(given_.pattern); }
+  //! The waypoints of searcher `searcher` (empty before its first plan unless the spacing was given).
+  [[nodiscard]] const std::vector<std::array<double, 2>>& waypoints(std::size_t searcher = 0) const;
 
  private:
+  struct Leg {
+    PatternOptions options;
+    std::vector<std::array<double, 2>> waypoints;
+    std::size_t next = 0;
+    bool resolved = false;
+  };
   PatternOptions given_;  // as constructed: reset() starts from it
-  PatternOptions options_;
-  std::vector<std::array<double, 2>> waypoints_;
-  std::size_t next_ = 0;
+  std::vector<Leg> legs_;  // one per searcher, laid at the first plan
   std::array<double, 2> start_origin_{0.0, 0.0};  // the belief grid's origin at the first plan [m]
   bool origin_known_ = false;
-  bool spacing_resolved_ = false;
 };
 
 //! A sanity baseline: a turn rate drawn uniformly from [−u_max, u_max] and held for `hold` steps

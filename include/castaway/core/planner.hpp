@@ -1,6 +1,7 @@
 #pragma once
 //! Planners: choose the turn-rate commands of the next steps, Eq. (12).
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -13,6 +14,7 @@
 #include "castaway/core/belief.hpp"
 #include "castaway/core/motion.hpp"
 #include "castaway/core/objective.hpp"
+#include "castaway/core/searcher.hpp"
 #include "castaway/core/sensor.hpp"
 #include "castaway/core/vehicle.hpp"
 
@@ -46,13 +48,35 @@ struct Plan {
   PlanStatus status = PlanStatus::converged;
 };
 
+//! What a planner may do with a searcher of the team.
+enum class SearcherRole {
+  planned,     //!< the planner chooses its commands
+  known_plan,  //!< its commands are `previous_plan` (held past their end): its scans count, and it
+               //!< is kept apart from; the planner returns them unchanged
+  apart_only,  //!< only its position is known (its commands assumed `previous_plan`, else straight
+               //!< on): it is kept apart from, its scans are not counted
+};
+
 //! What a planner knows of one searcher of the team.
 struct SearcherState {
   const DetectionTable& detection;  //!< its sensor's likelihood, as the filter applies it
   const VehicleParameters& vehicle;
   Pose pose;  //!< where it is now
-  //! Its commands of the previous plan not yet executed, for warm starts (may be empty).
+  //! Its commands of the previous plan not yet executed, for warm starts (may be empty); for a
+  //! searcher not planned here, the commands it is assumed to fly.
   std::vector<double> previous_plan;
+  double launch_time = 0.0;                                     //!< Searcher::launch_time [s]
+  double endurance = std::numeric_limits<double>::infinity();  //!< Searcher::endurance [s]
+  SearcherRole role = SearcherRole::planned;
+  //! Whether it flies the step from `time` to `time` + `dt` [s] (flies_during).
+  [[nodiscard]] bool flies(double time, double dt) const {
+    return flies_during(launch_time, endurance, time, dt);
+  }
+  //! Its assumed command at step `i` of a plan (0 = the next): previous_plan held past its end,
+  //! straight on without one.
+  [[nodiscard]] double assumed_command(std::size_t i) const {
+    return previous_plan.empty() ? 0.0 : previous_plan[std::min(i, previous_plan.size() - 1)];
+  }
 };
 
 //! Everything a planner may look at. Planners never own or modify the belief.
@@ -68,6 +92,8 @@ struct PlanningProblem {
   //! has it: planners then score on it instead of predicting again. May be null.
   const Belief* predicted = nullptr;
   double time = 0.0;  //!< of `belief`, from the start of the mission [s]
+  //! Least distance to keep between two flying searchers at every scan [m]; 0: none.
+  double separation = 0.0;
   [[nodiscard]] bool stop_requested() const {
     return stop != nullptr && stop->load(std::memory_order_relaxed);
   }
@@ -139,8 +165,23 @@ class PlanningTables {
   std::vector<Entry> entries_;
 };
 
+//! How a team's one-step choice is made (GreedyOptions::team).
+enum class TeamChoice {
+  //! The joint choice: each searcher chooses in turn given the choices before it (sequential),
+  //! then coordinate ascent re-chooses each searcher whose windows can overlap another's, given
+  //! all the others, until no choice changes.
+  joint,
+  sequential,     //!< each chooses in turn given the choices before it, once
+  uncoordinated,  //!< each chooses on the shared belief as if alone (a baseline)
+};
+
+[[nodiscard]] std::string to_string(TeamChoice choice);
+
 //! One-step lookahead, Sect. 3.2: minimise q_{k+1} over the continuous turn rate by a coarse
-//! scan followed by golden-section refinement around the best sample.
+//! scan followed by golden-section refinement around the best sample. When no candidate sees any
+//! mass (less than kTransitMass of it), the searcher heads instead for the block of the belief,
+//! about a sensor window wide, with the most mass per metre of flight among those it can still
+//! reach: straight to the probability mass, not straight on.
 struct GreedyOptions {
   //! Limits of validate(). 1001 samples space turn rates 1/500 of u_max apart, finer than any
   //! tolerance needs; a tolerance below 1e-9 rad/s turns the heading by less than a nanoradian a
@@ -160,6 +201,11 @@ struct GreedyOptions {
   //! finer table). 0 = use the filter's table.
   double planning_threshold = 1e-4;
   PlanningBudget budget{};
+  TeamChoice team = TeamChoice::joint;
+  //! Share of the predicted mass below which a candidate "sees nothing" (the transit rule).
+  static constexpr double kTransitMass = 1e-9;
+  //! Most rounds of coordinate ascent in a joint choice.
+  static constexpr int kMaxAscentRounds = 4;
   void validate() const;
 };
 
@@ -170,12 +216,13 @@ class GreedyPlanner final : public Planner {
   void reset() override;
   [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
   [[nodiscard]] int replan_period() const override { return 1; }
-  [[nodiscard]] std::string name() const override { return "greedy"; }
+  [[nodiscard]] std::string name() const override;
 
  private:
   GreedyOptions options_;
   RolloutWorkspace workspace_;
   PlanningTables planning_tables_;
+  Belief residual_;  //!< the prediction after the team's chosen scans (a team's choice)
 };
 
 enum class GlobalOptimizer {

@@ -2,6 +2,7 @@
 //! A searcher (one platform: its airframe, its sensor, its start) and a scan (one sweep of its
 //! sensor at a time, from a pose).
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -16,9 +17,23 @@ struct Searcher {
   //! The sensor's detection likelihood, tabulated for the filter (DetectionTable of its model).
   std::shared_ptr<const DetectionTable> detection;
   Pose start;
-  //! Throws std::invalid_argument naming the field: a valid vehicle and a detection table.
+  //! When it enters the search, from the start of the mission [s]: it waits at its start until
+  //! then, neither moving nor scanning.
+  double launch_time = 0.0;
+  //! How long it searches once launched [s]; it leaves (stops moving and scanning) when the time
+  //! is up. Infinite: to the end of the mission.
+  double endurance = std::numeric_limits<double>::infinity();
+  //! Throws std::invalid_argument naming the field: a valid vehicle, a detection table, a finite
+  //! launch time >= 0 and an endurance > 0.
   void validate() const;
+  //! Whether it flies (moves and scans at the end) the step from `time` to `time` + `dt` [s].
+  [[nodiscard]] bool flies(double time, double dt) const;
 };
+
+//! Whether a searcher launched at `launch_time` with `endurance` [s] flies the step from `time`
+//! to `time` + `dt`: the step starts at or after the launch and ends by the end of its endurance
+//! (both to 1e-9 of a step, so that steps of 0.1 s count as a clock would).
+[[nodiscard]] bool flies_during(double launch_time, double endurance, double time, double dt);
 
 //! One sweep of a searcher's sensor. The scans of one step are independent given the target, so
 //! the filter applies them one after another (the product of their no-detection likelihoods).
