@@ -15,6 +15,7 @@ add_executable(castaway_tests
   test_evaluation.cpp
   test_patterns.cpp
   test_team.cpp
+  test_team_planning.cpp
   test_compare.cpp
   test_report.cpp
   test_output.cpp

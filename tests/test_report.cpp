@@ -46,7 +46,7 @@ TEST(Report, TrajectoryCsvHasAHeaderAndOneRowPerPose) {
   std::istringstream csv(trajectory_csv(r));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "step,time_s,x_m,y_m,heading_rad,turn_rate_rad_s,q,p,P");
+  EXPECT_EQ(line, "step,time_s,vehicle,x_m,y_m,heading_rad,turn_rate_rad_s,scanned,detected,q,p,P");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 41);

@@ -103,7 +103,15 @@ void SearchProblem::validate() const {
 }
 
 std::string to_string(PlanKnowledge knowledge) {
-  return knowledge == PlanKnowledge::none ? "none" : "last_received";
+  switch (knowledge) {
+    case PlanKnowledge::joint:
+      return "joint";
+    case PlanKnowledge::last_received:
+      return "last_received";
+    case PlanKnowledge::none:
+      return "none";
+  }
+  return "unknown";
 }
 
 void Communication::validate() const {
@@ -146,6 +154,12 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::optional<detail::TeamBeliefs> own;
   if (problem.communication) own.emplace(problem.prior, problem.motion, sensors, *problem.communication);
   planner.reset();
+  // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
+  // copied, shares this one), and keeps its own last plan for the team.
+  std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
+  for (auto& p : own_planners) p = planner.fresh();
+  const auto planner_of = [&](std::size_t s) -> Planner& { return own_planners[s] ? *own_planners[s] : planner; };
+  std::vector<std::vector<std::vector<double>>> team_plans(own ? n : 0, std::vector<std::vector<double>>(n));
 
   MissionResult result;
   result.steps.reserve(total_steps);
@@ -215,9 +229,25 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
         for (std::size_t me = 0; me < n; ++me) {
           std::vector<SearcherState> states;
           states.reserve(n);
+          if (!problem.communication->positions_known) {
+            // Knowing nothing of the others: a team of one.
+            states.push_back(state_of(me, SearcherRole::planned, remainder(plan[me], next_command)));
+            PlanningProblem alone{own->belief(me), filter.motion(),     states,
+                                  options.dt,      total_steps - k + 1, options.stop};
+            alone.time = filter.time();
+            Plan p = planner_of(me).plan(alone);
+            check_plan(p, 1, planner);
+            account(p);
+            chosen[me] = std::move(p.controls.front());
+            continue;
+          }
+          const PlanKnowledge knowledge = problem.communication->plans;
           for (std::size_t s = 0; s < n; ++s) {
-            if (s == me) {
-              states.push_back(state_of(s, SearcherRole::planned, remainder(plan[s], next_command)));
+            if (s == me || knowledge == PlanKnowledge::joint) {
+              // Its own commands, and in a joint plan every other's too, warm-started from its
+              // own last plan for the team.
+              const auto& last = knowledge == PlanKnowledge::joint ? team_plans[me][s] : plan[s];
+              states.push_back(state_of(s, SearcherRole::planned, remainder(last, next_command)));
               continue;
             }
             std::vector<double> known;
@@ -230,10 +260,11 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                                    options.dt,      total_steps - k + 1, options.stop};
           planning.time = filter.time();
           planning.separation = problem.separation;
-          Plan p = planner.plan(planning);
+          Plan p = planner_of(me).plan(planning);
           check_plan(p, n, planner);
           account(p);
-          chosen[me] = std::move(p.controls[me]);
+          chosen[me] = p.controls[me];
+          team_plans[me] = std::move(p.controls);
         }
         plan = std::move(chosen);
       }
@@ -264,7 +295,12 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     for (std::size_t i = 0; i < scans.size(); ++i)
       result.tracks[static_cast<std::size_t>(scans[i].searcher)].detected.back() = shares[i];
     if (own) {
-      for (std::size_t s = 0; s < n; ++s) held[s] = remainder(plan[s], next_command);
+      // What each sends: the commands it holds from the next step on, or (at the end of a plan) the
+      // one it just flew, assumed held.
+      for (std::size_t s = 0; s < n; ++s) {
+        held[s] = remainder(plan[s], next_command);
+        if (held[s].empty()) held[s] = {result.tracks[s].turn_rates.back()};
+      }
       own->step(k, options.dt, scans, poses, held, filter.belief());
     }
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();

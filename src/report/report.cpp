@@ -89,14 +89,33 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   steps["P"] = P;
   steps["log_Q"] = logq;
   steps["outside_mass"] = outside;
-  // A team of one today: its track is the summary's poses and turn rates.
+  // Each vehicle's track; the first one's is also the summary's own poses and turn rates (as for
+  // a team of one).
+  const auto poses_of = [&](const Track& track) {
+    json poses = json::array();
+    for (std::size_t k = 0; k < track.poses.size(); ++k)
+      poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt},
+                       {"x_m", track.poses[k].x},
+                       {"y_m", track.poses[k].y},
+                       {"heading_rad", track.poses[k].heading}});
+    return poses;
+  };
   const Track& track = first_track(r);
-  json poses = json::array();
-  for (std::size_t k = 0; k < track.poses.size(); ++k)
-    poses.push_back({{"time_s", static_cast<double>(k) * scenario.dt},
-                     {"x_m", track.poses[k].x},
-                     {"y_m", track.poses[k].y},
-                     {"heading_rad", track.poses[k].heading}});
+  const json poses = poses_of(track);
+  const double final_pod = r.steps.empty() ? 0.0 : r.steps.back().cumulative_pod;
+  json vehicles = json::array();
+  json shares = json::array();
+  for (const Track& flown : r.tracks) {
+    const std::vector<int> scanned(flown.scanned.begin(), flown.scanned.end());
+    vehicles.push_back({{"name", flown.searcher},
+                        {"poses", poses_of(flown)},
+                        {"turn_rates_rad_s", flown.turn_rates},
+                        {"scanned", scanned},
+                        {"detected", flown.detected}});
+    shares.push_back({{"name", flown.searcher},
+                      {"detected", flown.detected_total()},
+                      {"share_of_team", final_pod > 0.0 ? json(flown.detected_total() / final_pod) : json(nullptr)}});
+  }
   // P by a time the mission did not reach (it was interrupted) is not known: null.
   json at = json::object();
   for (double time : scenario.report_times)
@@ -115,7 +134,21 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
         {"estimate", finite_or_null(r.mttd.estimate)},
         {"tail_hazard_per_scan", r.mttd.tail_hazard},
         {"undetected_probability", r.mttd.undetected},
-        {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}}};
+        {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}},
+      {"vehicles", shares},
+      {"least_separation_m", finite_or_null(r.least_separation)}};
+  if (r.communication) {
+    const CommunicationRecord& c = *r.communication;
+    json divergence = json::array();
+    for (std::size_t s = 0; s < r.tracks.size() && s < c.max_divergence.size(); ++s)
+      divergence.push_back(
+          {{"name", r.tracks[s].searcher}, {"max", c.max_divergence[s]}, {"final", c.final_divergence[s]}});
+    out["result"]["communication"] = {{"messages_sent", c.sent},
+                                      {"delivered", c.delivered},
+                                      {"lost_out_of_range", c.out_of_range},
+                                      {"lost_at_random", c.dropped},
+                                      {"belief_divergence", divergence}};
+  }
   out["interrupted"] = r.interrupted;
   out["completed_steps"] = r.steps.size();
   out["timing_s"] = {{"wall", r.wall_seconds},
@@ -126,24 +159,32 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   out["steps"] = steps;
   out["poses"] = poses;
   out["turn_rates_rad_s"] = track.turn_rates;
+  out["vehicles"] = vehicles;
   return out;
 }
 
 std::string trajectory_csv(const MissionResult& r) {
   std::ostringstream s;
   s << std::setprecision(10);
-  s << "step,time_s,x_m,y_m,heading_rad,turn_rate_rad_s,q,p,P\n";
-  const Track& track = first_track(r);
-  for (std::size_t k = 0; k < track.poses.size(); ++k) {
-    const auto& pose = track.poses[k];
+  s << "step,time_s,vehicle,x_m,y_m,heading_rad,turn_rate_rad_s,scanned,detected,q,p,P\n";
+  const std::size_t poses = first_track(r).poses.size();
+  for (std::size_t k = 0; k < poses; ++k) {
     const double time = k == 0 ? 0.0 : r.steps[k - 1].time;
-    s << k << ',' << time << ',' << pose.x << ',' << pose.y << ',' << pose.heading << ',';
-    if (k == 0) {
-      s << ",1,0,0\n";
-    } else {
-      const auto& st = r.steps[k - 1];
-      s << track.turn_rates[k - 1] << ',' << st.no_detection << ',' << st.first_detection << ','
-        << st.cumulative_pod << '\n';
+    for (const Track& track : r.tracks) {
+      if (k >= track.poses.size()) continue;
+      const auto& pose = track.poses[k];
+      s << k << ',' << time << ',' << csv_field(track.searcher) << ',' << pose.x << ',' << pose.y << ','
+        << pose.heading << ',';
+      if (k == 0) {
+        s << ",,,1,0,0\n";
+      } else {
+        const auto& st = r.steps[k - 1];
+        // A result built by hand may lack the flags and shares: it scanned, its share unknown.
+        s << track.turn_rates[k - 1] << ',' << (k - 1 < track.scanned.size() && !track.scanned[k - 1] ? 0 : 1)
+          << ',';
+        if (k - 1 < track.detected.size()) s << track.detected[k - 1];
+        s << ',' << st.no_detection << ',' << st.first_detection << ',' << st.cumulative_pod << '\n';
+      }
     }
   }
   return s.str();
@@ -174,6 +215,23 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   else
     s << "unbounded (no detection hazard at the end)\n";
   s << std::setprecision(3);
+  if (r.tracks.size() > 1) {
+    // Each vehicle's share of the team's P, and how close two came.
+    s << "vehicles  ";
+    for (const Track& t : r.tracks) s << ' ' << t.searcher << ' ' << t.detected_total();
+    s << "  (each one's share of P)\n";
+    s << std::setprecision(0) << "closest    " << r.least_separation << " m between two vehicles\n"
+      << std::setprecision(3);
+  }
+  if (r.communication) {
+    const CommunicationRecord& c = *r.communication;
+    double worst = 0.0;
+    for (double d : c.max_divergence) worst = std::max(worst, d);
+    s << "links      " << c.delivered << " of " << c.sent << " messages delivered (" << c.out_of_range
+      << " out of range, " << c.dropped << " lost); beliefs at most " << std::setprecision(4) << worst
+      << " (total variation) from the team's\n"
+      << std::setprecision(3);
+  }
   s << "wall time  " << r.wall_seconds << " s (planning " << r.planning_seconds << " s in " << r.plans
     << (r.plans == 1 ? " plan, " : " plans, ") << r.evaluations << " objective evaluations)\n";
   return s.str();

@@ -140,8 +140,24 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   const bool moving = !s.motion.is_stationary();
 
   // The filter's update, and its prediction with the kernel the prediction will use.
-  const double window = window_cells(DetectionTable(*make_sensor(s), s.sensor.threshold).window_radius(), g);
-  double filter_seconds = window * kWindowSecondsPerCell;
+  // Each vehicle scans its own window; the planner's estimate uses the team's mean window, times
+  // the vehicles (a team's choice scores each vehicle's candidates).
+  const std::vector<VehicleSpec> team = team_of(s);
+  const double vehicles = static_cast<double>(team.size());
+  double windows = 0.0, max_turn_rate = 0.0;
+  for (const auto& v : team) {
+    const SensorSpec& spec = sensor_of(s, v);
+    windows += window_cells(DetectionTable(*spec.model.make(), spec.threshold).window_radius(), g);
+    max_turn_rate = std::max(max_turn_rate, v.vehicle.max_turn_rate);
+  }
+  const double window = windows / vehicles;
+  double filter_seconds = windows * kWindowSecondsPerCell;
+  // A decentralised team keeps a belief per vehicle, each filtered again over the links' latency.
+  const double own_filters =
+      s.team.planning == TeamPlanning::centralised
+          ? 0.0
+          : vehicles * (1.0 + (s.team.planning == TeamPlanning::decentralised ? s.team.comms.latency : 0));
+  e.beliefs += 2.0 * (s.team.planning == TeamPlanning::centralised ? 0.0 : vehicles);
   if (moving) {
     const auto motion = make_motion(s);
     const Transition step = motion->transition(g, 0.0, s.dt);
@@ -163,11 +179,11 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   }
 
   // Planning: the planner's own estimate of the windows it scores and the beliefs it keeps.
-  const PlanningWork work = make_planner(s)->work({window, moving, s.vehicle.max_turn_rate});
+  const PlanningWork work = make_planner(s)->work({window, moving, max_turn_rate});
   e.beliefs += work.beliefs;
   const double planning_seconds =
-      std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
-  e.mission_seconds = kStartSeconds + e.scans * (filter_seconds + planning_seconds);
+      vehicles * std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
+  e.mission_seconds = kStartSeconds + e.scans * (filter_seconds * (1.0 + own_filters) + planning_seconds);
   e.log_bytes = e.scans * kLogBytesPerScan;
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;

@@ -78,9 +78,9 @@ const std::string& paper_scenario_text() {
 Scenario paper_scenario() { return parse_scenario(paper_scenario_text(), "<embedded paper scenario>"); }
 
 const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"greedy",           "receding_horizon", "piecewise_constant",
-                                              "expanding_square", "sector",           "parallel_track",
-                                              "lawnmower",        "random_walk"};
+  static const std::vector<std::string> names{
+      "greedy", "receding_horizon", "piecewise_constant", "expanding_square", "sector",     "parallel_track",
+      "lawnmower", "random_walk",   "sequential",         "uncoordinated",    "independent"};
   return names;
 }
 
@@ -89,6 +89,15 @@ Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
   s.name = scenario.name + "/" + name;
   if (name == "greedy") {
     s.planner.options = GreedyOptions{};
+    s.team.planning = TeamPlanning::centralised;
+  } else if (name == "sequential" || name == "uncoordinated") {
+    GreedyOptions o;
+    o.team = name == "sequential" ? TeamChoice::sequential : TeamChoice::uncoordinated;
+    s.planner.options = o;
+    s.team.planning = TeamPlanning::centralised;
+  } else if (name == "independent") {
+    s.planner.options = GreedyOptions{};
+    s.team.planning = TeamPlanning::independent;
   } else if (name == "receding_horizon") {
     PiecewiseConstantOptions o;
     o.parameters = 3;
@@ -119,6 +128,31 @@ Scenario with_named_planner(const Scenario& scenario, const std::string& name) {
     resolve_pattern_defaults(s, PatternKeys{});
   }
   return s;
+}
+
+std::string to_string(TeamPlanning planning) {
+  switch (planning) {
+    case TeamPlanning::centralised:
+      return "centralised";
+    case TeamPlanning::decentralised:
+      return "decentralised";
+    case TeamPlanning::independent:
+      return "independent";
+  }
+  return "unknown";
+}
+
+std::vector<VehicleSpec> team_of(const Scenario& scenario) {
+  if (!scenario.vehicles.empty()) return scenario.vehicles;
+  VehicleSpec one;
+  one.name = "vehicle";
+  one.vehicle = scenario.vehicle;
+  one.start = scenario.start;
+  return {one};
+}
+
+const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle) {
+  return vehicle.sensor ? *vehicle.sensor : scenario.sensor;
 }
 
 std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) { return scenario.sensor.model.make(); }
@@ -183,12 +217,17 @@ PreparedScenario prepare(const Scenario& scenario) {
     check_times(scenario.snapshot_times, scenario, "mission.snapshot_times");
     return 0;
   });
-  at_key("vehicle", [&] {
-    scenario.vehicle.validate();
-    if (!scenario.grid.contains(scenario.start.x, scenario.start.y) || !std::isfinite(scenario.start.heading))
-      throw std::invalid_argument("vehicle.start: must lie inside the grid, with a finite heading");
-    return 0;
-  });
+  const std::vector<VehicleSpec> team = team_of(scenario);
+  const bool one = scenario.vehicles.empty();
+  for (std::size_t k = 0; k < team.size(); ++k) {
+    const std::string key = one ? "vehicle" : "vehicles[" + std::to_string(k) + "]";
+    at_key(key, [&] {
+      team[k].vehicle.validate();
+      if (!scenario.grid.contains(team[k].start.x, team[k].start.y) || !std::isfinite(team[k].start.heading))
+        throw std::invalid_argument(key + ".start: must lie inside the grid, with a finite heading");
+      return 0;
+    });
+  }
   PreparedScenario prepared;
   SearchProblem& problem = prepared.problem;
   problem.prior = at_key("prior", [&] { return make_prior_belief(scenario.grid, scenario.prior); });
@@ -196,17 +235,54 @@ PreparedScenario prepare(const Scenario& scenario) {
     check_convolution(scenario);
     return std::shared_ptr<const MotionModel>(make_motion(scenario));
   });
-  prepared.sensor =
-      at_key("sensor", [&] { return std::shared_ptr<const SensorModel>(make_sensor(scenario)); });
-  auto detection = at_key("sensor", [&] {
-    return std::make_shared<const DetectionTable>(*prepared.sensor, scenario.sensor.threshold);
-  });
-  problem.searchers.push_back(make_searcher(scenario.vehicle, detection, scenario.start, "vehicle"));
+  // The scenario's sensor, made once and shared by every vehicle that flies it.
+  std::shared_ptr<const SensorModel> shared_sensor;
+  std::shared_ptr<const DetectionTable> shared_table;
+  for (std::size_t k = 0; k < team.size(); ++k) {
+    const VehicleSpec& v = team[k];
+    const std::string key = v.sensor ? "vehicles[" + std::to_string(k) + "].sensor" : "sensor";
+    std::shared_ptr<const SensorModel> sensor;
+    std::shared_ptr<const DetectionTable> table;
+    if (!v.sensor && shared_sensor) {
+      sensor = shared_sensor;
+      table = shared_table;
+    } else {
+      const SensorSpec& spec = sensor_of(scenario, v);
+      sensor = at_key(key, [&] { return std::shared_ptr<const SensorModel>(spec.model.make()); });
+      table = at_key(key, [&] { return std::make_shared<const DetectionTable>(*sensor, spec.threshold); });
+      if (!v.sensor) {
+        shared_sensor = sensor;
+        shared_table = table;
+      }
+    }
+    prepared.sensors.push_back(sensor);
+    Searcher searcher = make_searcher(v.vehicle, table, v.start, v.name);
+    searcher.launch_time = v.launch_time;
+    searcher.endurance = v.endurance;
+    problem.searchers.push_back(std::move(searcher));
+  }
+  prepared.sensor = prepared.sensors.front();
   problem.options = mission_options(scenario);
+  problem.separation = scenario.team.separation;
+  if (scenario.team.planning == TeamPlanning::decentralised) {
+    problem.communication = scenario.team.comms;
+  } else if (scenario.team.planning == TeamPlanning::independent) {
+    Communication none;  // no link at all: every message lost, no plan known
+    none.loss = 1.0;
+    none.plans = PlanKnowledge::none;
+    none.positions_known = false;
+    problem.communication = none;
+  }
+  at_key(one ? "vehicle" : "vehicles", [&] {
+    problem.validate();
+    return 0;
+  });
   prepared.planner = at_key("planner", [&] {
     // A pattern's spacing comes from its sensor's sweep width: one that sweeps nothing is refused now.
     if (const auto* pattern = std::get_if<PatternOptions>(&scenario.planner.options))
-      (void)resolve_pattern(*pattern, *detection, scenario.vehicle.speed, scenario.dt);
+      for (std::size_t k = 0; k < team.size(); ++k)
+        (void)resolve_pattern(sub_area(*pattern, k, team.size()), *problem.searchers[k].detection,
+                              team[k].vehicle.speed, scenario.dt);
     return make_planner(scenario);
   });
   return prepared;

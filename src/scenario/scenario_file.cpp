@@ -58,6 +58,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
   int start_line = 0;
   if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
+  std::vector<VehicleLines> vehicle_lines;
+  if (const auto* v = root.get("vehicles")) {
+    if (const auto* one = root.get("vehicle")) {
+      const Located& later = one->key_line > v->key_line ? *one : *v;
+      reader.fail(later.key_line, later.key,
+                  "`vehicle` (one vehicle) and `vehicles` (a team) cannot both be given: list the one "
+                  "vehicle under `vehicles`");
+    }
+    s.vehicles = parse_vehicles(reader, *v, vehicle_lines);
+  }
+  int separation_line = 0;
+  if (const auto* v = root.get("team")) s.team = parse_team(reader, *v, separation_line);
+  if (const auto* v = root.get("comms")) {
+    if (s.team.planning != TeamPlanning::decentralised)
+      reader.fail(v->key_line, "comms",
+                  "models the links of decentralised planning: set team.planning to decentralised (it is " +
+                      to_string(s.team.planning) + ")");
+    parse_comms(reader, *v, s.team.comms);
+  }
   PatternKeys pattern_keys;
   if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v, pattern_keys);
   if (const auto* v = root.get("mission")) {
@@ -74,6 +93,39 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                     format_number(s.grid.x_max()) + ") m and y in [" + format_number(s.grid.y_min) + ", " +
                     format_number(s.grid.y_max()) + ") m (got x " + format_number(s.start.x) + ", y " +
                     format_number(s.start.y) + ")");
+  }
+  // The team: every start inside the grid, every launch before the end, the separation kept at the start.
+  for (std::size_t k = 0; k < s.vehicles.size(); ++k) {
+    const VehicleSpec& v = s.vehicles[k];
+    const std::string key = "vehicles[" + std::to_string(k) + "]";
+    const VehicleLines& at = vehicle_lines[k];
+    if (!s.grid.contains(v.start.x, v.start.y))
+      reader.fail(first_positive({at.start, at.item, section_line("vehicles")}), key + ".start",
+                  "must lie inside the grid, x in [" + format_number(s.grid.x_min) + ", " +
+                      format_number(s.grid.x_max()) + ") m and y in [" + format_number(s.grid.y_min) + ", " +
+                      format_number(s.grid.y_max()) + ") m (got x " + format_number(v.start.x) + ", y " +
+                      format_number(v.start.y) + ")");
+    if (!(v.launch_time < s.duration))
+      reader.fail(first_positive({at.launch_time, at.item}), key + ".launch_time",
+                  "must be before the mission's end, " + format_number(s.duration) + " s (got " +
+                      format_number(v.launch_time) + " s)");
+  }
+  if (s.vehicles.size() > 1 && s.team.separation > 0.0) {
+    for (std::size_t a = 0; a < s.vehicles.size(); ++a)
+      for (std::size_t b = a + 1; b < s.vehicles.size(); ++b) {
+        const VehicleSpec &va = s.vehicles[a], &vb = s.vehicles[b];
+        if (!flies_during(va.launch_time, va.endurance, 0.0, s.dt) ||
+            !flies_during(vb.launch_time, vb.endurance, 0.0, s.dt))
+          continue;
+        const double d = std::hypot(va.start.x - vb.start.x, va.start.y - vb.start.y);
+        if (d < s.team.separation)
+          reader.fail(first_positive({separation_line, vehicle_lines[b].start, vehicle_lines[b].item}),
+                      separation_line > 0 ? "team.separation" : "vehicles[" + std::to_string(b) + "].start",
+                      "the vehicles flying from the start must be at least the separation, " +
+                          format_number(s.team.separation) + " m, apart: " + va.name + " and " + vb.name +
+                          " start " + format_number(d) +
+                          " m apart (move a start, launch one later, or set team.separation to 0)");
+      }
   }
   reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
                   [&] { check_convolution(s); });
@@ -110,8 +162,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   resolve_pattern_defaults(s, pattern_keys);
   if (const auto* pattern = std::get_if<PatternOptions>(&s.planner.options)) {
     reader.backstop(first_positive({section_line("planner"), 1}), "planner", [&] {
-      const auto sensor = make_sensor(s);
-      (void)resolve_pattern(*pattern, DetectionTable(*sensor, s.sensor.threshold), s.vehicle.speed, s.dt);
+      const auto team = team_of(s);
+      for (std::size_t k = 0; k < team.size(); ++k) {
+        const SensorSpec& spec = sensor_of(s, team[k]);
+        (void)resolve_pattern(sub_area(*pattern, k, team.size()),
+                              DetectionTable(*spec.model.make(), spec.threshold), team[k].vehicle.speed, s.dt);
+      }
     });
   }
   return s;

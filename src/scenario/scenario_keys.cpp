@@ -3,6 +3,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <deque>
+#include <string>
 #include <numbers>
 
 #include "castaway/core/evaluation.hpp"
@@ -58,6 +60,9 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"sensor", "", K::section},
     {"target", "", K::section},
     {"vehicle", "", K::section},
+    {"vehicles", "", K::list},
+    {"team", "", K::section},
+    {"comms", "", K::section},
     {"planner", "", K::section},
     {"mission", "", K::section},
     // grid: the corner form and the centred form
@@ -133,8 +138,41 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.heading_deg", "", K::number, any(), "deg"},
+    // vehicles: the team, each item a vehicle with its own sensor and hours
+    {"vehicles[].name", "", K::text},
+    {"vehicles[].speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
+     "VehicleParameters.speed"},
+    {"vehicles[].max_turn_rate", "", K::number, open_closed(0, VehicleParameters::kMaxTurnRate), "rad/s",
+     "VehicleParameters.max_turn_rate"},
+    {"vehicles[].min_speed", "", K::number, closed(0, VehicleParameters::kMaxSpeed), "m/s",
+     "VehicleParameters.min_speed"},
+    {"vehicles[].max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
+     "VehicleParameters.max_speed"},
+    {"vehicles[].start", "", K::section},
+    {"vehicles[].start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"vehicles[].start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
+    {"vehicles[].start.heading_deg", "", K::number, any(), "deg"},
+    {"vehicles[].launch_time", "", K::number, closed(0, MissionOptions::kMaxDuration), "s",
+     "Searcher.launch_time"},
+    {"vehicles[].endurance", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s",
+     "Searcher.endurance"},
+    {"vehicles[].sensor", "", K::section},
+    {"vehicles[].sensor.type", "", K::choice},
+    // vehicles[].sensor.<key> of each sensor type: as sensor.<key>
+    {"vehicles[].sensor.threshold", "", K::number, open(0, 0.1), "", "DetectionTable.threshold"},
+    // team
+    {"team.separation", "", K::number, closed(0, SearchProblem::kMaxSeparation), "m",
+     "SearchProblem.separation"},
+    {"team.planning", "", K::choice},
+    // comms: the links of decentralised planning
+    {"comms.range", "", K::number, open_closed(0, 1e7), "m", "Communication.range"},
+    {"comms.loss", "", K::number, closed(0, 1), "", "Communication.loss"},
+    {"comms.latency", "", K::integer, closed(0, Communication::kMaxLatency), "", "Communication.latency"},
+    {"comms.seed", "", K::seed, {}, "", "Communication.seed"},
+    {"comms.plans", "", K::choice, {}, "", "Communication.plans"},
     // planner
     {"planner.type", "", K::choice},
+    {"planner.team_choice", "greedy", K::choice, {}, "", "GreedyOptions.team"},
     {"planner.coarse_samples", "greedy", K::integer,
      closed(GreedyOptions::kMinCoarseSamples, GreedyOptions::kMaxCoarseSamples), "",
      "GreedyOptions.coarse_samples"},
@@ -195,12 +233,20 @@ const std::vector<ScenarioKey> kCommonKeys{
 
 //! The common keys with each sensor type's keys after sensor.type, in the order of the docs.
 std::vector<ScenarioKey> all_keys() {
+  // The paths of the vehicles' sensor keys, kept for the program's lifetime (keys hold views).
+  static std::deque<std::string> prefixed;
   std::vector<ScenarioKey> keys;
   for (const auto& key : kCommonKeys) {
     keys.push_back(key);
     if (key.path == "sensor.type")
       for (const auto& type : detail::sensor_types())
         keys.insert(keys.end(), type.keys.begin(), type.keys.end());
+    if (key.path == "vehicles[].sensor.type")
+      for (const auto& type : detail::sensor_types())
+        for (ScenarioKey k : type.keys) {
+          k.path = prefixed.emplace_back("vehicles[]." + std::string(k.path));
+          keys.push_back(k);
+        }
   }
   return keys;
 }

@@ -24,7 +24,9 @@ namespace castaway::detail {
 
 [[nodiscard]] Grid parse_grid(const Reader& reader, const Located& at);
 [[nodiscard]] Prior parse_prior(const Reader& reader, const Located& at);
-[[nodiscard]] SensorSpec parse_sensor(const Reader& reader, const Located& at);
+//! `section`: where the sensor sits in the table of keys ("sensor", "vehicles[].sensor").
+[[nodiscard]] SensorSpec parse_sensor(const Reader& reader, const Located& at,
+                                      std::string_view section = "sensor");
 
 //! A sensor model as the file names it (sensor.type): its keys, for the table of keys
 //! (scenario_keys(), each "sensor.<key>" with this type as its variant), and the parser of its
@@ -40,6 +42,16 @@ struct SensorType {
 [[nodiscard]] MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line);
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
                    int& start_line);
+//! Where a vehicle of the team was written, for the checks across sections.
+struct VehicleLines {
+  int item = 0, name = 0, start = 0, launch_time = 0;
+};
+//! The `vehicles:` list: at least one, each named (default "vehicle-<n>") and named once.
+[[nodiscard]] std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
+                                                      std::vector<VehicleLines>& lines);
+//! `team:`; `separation_line`: where team.separation was written (0 when not).
+[[nodiscard]] TeamSpec parse_team(const Reader& reader, const Located& at, int& separation_line);
+void parse_comms(const Reader& reader, const Located& at, Communication& comms);
 
 //! `pattern_keys`: which placement keys a pattern planner was given (unused for other types).
 [[nodiscard]] PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& pattern_keys);

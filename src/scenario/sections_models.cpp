@@ -390,10 +390,10 @@ void check_convolution(const Scenario& s) {
       "automatic, direct or fft");
 }
 
-void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
-                   int& start_line) {
-  const Mapping map = reader.mapping(at);
-  reader.allow(map, "vehicle");
+namespace {
+//! The airframe and start keys of a vehicle's mapping, under `section` ("vehicle", "vehicles[]").
+void read_vehicle(const Reader& reader, const Located& at, const Mapping& map, const std::string& section,
+                  VehicleParameters& vehicle, Pose& start, int& start_line) {
   if (const auto* v = map.get("speed")) vehicle.speed = reader.number(*v);
   if (const auto* v = map.get("min_speed")) vehicle.min_speed = reader.number(*v);
   if (const auto* v = map.get("max_speed")) vehicle.max_speed = reader.number(*v);
@@ -402,7 +402,7 @@ void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& v
       at.key_line, at.key, [&] { vehicle.validate(); }, &map);
   if (const auto* s = map.get("start")) {
     const Mapping pose = reader.mapping(*s);
-    reader.allow(pose, "vehicle.start");
+    reader.allow(pose, section + ".start");
     if (const auto* v = pose.get("x")) start.x = reader.number(*v);
     if (const auto* v = pose.get("y")) start.y = reader.number(*v);
     // Wrapped to [-180°, 180°] in degrees first, where it is exact, so that any finite angle works.
@@ -410,6 +410,81 @@ void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& v
       start.heading = degrees_to_radians(std::remainder(reader.number(*v), 360.0));
     start_line = s->key_line;
   }
+}
+}  // namespace
+
+void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
+                   int& start_line) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "vehicle");
+  read_vehicle(reader, at, map, "vehicle", vehicle, start, start_line);
+}
+
+std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
+                                        std::vector<VehicleLines>& lines) {
+  const auto items = reader.list(at, "must be a list of vehicles, each a mapping of keys");
+  if (items.empty()) reader.fail(at, "must list at least one vehicle (or use the one-vehicle key `vehicle`)");
+  std::vector<VehicleSpec> team;
+  lines.clear();
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const Located& item = items[k];
+    const Mapping map = reader.mapping(item);
+    reader.allow(map, "vehicles[]");
+    VehicleSpec v;
+    VehicleLines where;
+    where.item = item.line;
+    v.name = "vehicle-" + std::to_string(k + 1);
+    if (const auto* n = map.get("name")) {
+      v.name = reader.label(*n, kMaxNameLength, false, true);
+      where.name = n->line;
+    }
+    for (std::size_t j = 0; j < team.size(); ++j)
+      if (team[j].name == v.name)
+        reader.fail(where.name > 0 ? where.name : item.line, item.key + ".name",
+                    "must differ between vehicles: '" + v.name + "' is also the name of vehicles[" +
+                        std::to_string(j) + "] (line " + std::to_string(lines[j].item) + ")");
+    read_vehicle(reader, item, map, "vehicles[]", v.vehicle, v.start, where.start);
+    if (const auto* s = map.get("sensor")) v.sensor = parse_sensor(reader, *s, "vehicles[].sensor");
+    if (const auto* t = map.get("launch_time")) {
+      v.launch_time = reader.number(*t);
+      where.launch_time = t->line;
+    }
+    if (const auto* e = map.get("endurance")) v.endurance = reader.number(*e);
+    team.push_back(std::move(v));
+    lines.push_back(where);
+  }
+  return team;
+}
+
+TeamSpec parse_team(const Reader& reader, const Located& at, int& separation_line) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "team");
+  TeamSpec team;
+  if (const auto* v = map.get("separation")) {
+    team.separation = reader.number(*v);
+    separation_line = v->line;
+  }
+  if (const auto* v = map.get("planning"))
+    team.planning = reader.choice<TeamPlanning>(*v, {{"centralised", TeamPlanning::centralised},
+                                                     {"decentralised", TeamPlanning::decentralised},
+                                                     {"independent", TeamPlanning::independent}});
+  return team;
+}
+
+void parse_comms(const Reader& reader, const Located& at, Communication& comms) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "comms");
+  if (const auto* v = map.get("range")) comms.range = reader.number(*v);
+  if (const auto* v = map.get("loss")) comms.loss = reader.number(*v);
+  if (const auto* v = map.get("latency")) comms.latency = reader.integer(*v);
+  if (const auto* v = map.get("seed")) comms.seed = reader.unsigned_integer(*v);
+  if (const auto* v = map.get("plans"))
+    comms.plans = reader.choice<PlanKnowledge>(
+        *v, {{"joint", PlanKnowledge::joint},
+             {"last_received", PlanKnowledge::last_received},
+             {"none", PlanKnowledge::none}});
+  reader.backstop(
+      at.key_line, at.key, [&] { comms.validate(); }, &map);
 }
 
 }  // namespace castaway::detail

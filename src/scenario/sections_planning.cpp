@@ -91,6 +91,10 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
     GreedyOptions o;
     if (const auto* v = map.get("coarse_samples")) o.coarse_samples = reader.integer(*v);
     if (const auto* v = map.get("turn_rate_tolerance")) o.turn_rate_tolerance = reader.number(*v);
+    if (const auto* v = map.get("team_choice"))
+      o.team = reader.choice<TeamChoice>(*v, {{"joint", TeamChoice::joint},
+                                              {"sequential", TeamChoice::sequential},
+                                              {"uncoordinated", TeamChoice::uncoordinated}});
     o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
     o.budget = parse_budget(reader, map, o.budget);
     reader.backstop(

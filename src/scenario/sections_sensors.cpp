@@ -70,7 +70,7 @@ const std::vector<SensorType>& sensor_types() {
   return types;
 }
 
-SensorSpec parse_sensor(const Reader& reader, const Located& at) {
+SensorSpec parse_sensor(const Reader& reader, const Located& at, std::string_view section) {
   const Mapping map = reader.mapping(at);
   const SensorType* type = &sensor_types().front();  // the paper's radar unless named
   if (const auto* v = map.get("type")) {
@@ -79,7 +79,7 @@ SensorSpec parse_sensor(const Reader& reader, const Located& at) {
     type = reader.choice<const SensorType*>(*v, names);
   }
   const std::string name(type->name);
-  reader.allow(map, "sensor", name, "for a " + name + " sensor");
+  reader.allow(map, section, name, "for a " + name + " sensor");
   SensorSpec spec{type->parse(reader, map)};
   reader.backstop(
       at.key_line, at.key, [&] { (void)spec.model.make(); }, &map);

@@ -80,8 +80,12 @@ struct Track {
 
 //! What a searcher of a decentralised search knows of the others' plans when it plans.
 enum class PlanKnowledge {
-  none,           //!< nothing: it keeps apart from their positions, assuming them straight on
+  //! It plans for the whole team on its own belief (the others from where they are, warm-started
+  //! from its own last team plan) and flies its own part: with perfect links every searcher holds
+  //! the team's belief and makes the centralised plan.
+  joint,
   last_received,  //!< the plan in the last message received from each (held past its end)
+  none,           //!< nothing: it keeps apart from their positions, assuming them straight on
 };
 
 [[nodiscard]] std::string to_string(PlanKnowledge knowledge);
@@ -92,15 +96,19 @@ enum class PlanKnowledge {
 //! its likelihood) and its plan. A message is lost when the receiver is farther than `range`
 //! when it is sent, or at random with probability `loss` (seeded); it arrives `latency` scans
 //! after it was sent, and is fused at the time the scan was made (the receiver re-filters the
-//! last `latency` steps). Positions are always known (as from ADS-B transponders, outside this
-//! link), so separation is kept in every case.
+//! last `latency` steps). Positions are known apart from this link (`positions_known`, as from
+//! ADS-B transponders), so that the separation is kept.
 struct Communication {
   static constexpr int kMaxLatency = 1000;  //!< [scans]: each searcher keeps this many steps' scans
   double range = std::numeric_limits<double>::infinity();  //!< [m]
   double loss = 0.0;                                         //!< probability a message is lost
   int latency = 0;                                           //!< [scans]
   std::uint64_t seed = 1;                                    //!< of the losses
-  PlanKnowledge plans = PlanKnowledge::last_received;
+  PlanKnowledge plans = PlanKnowledge::joint;
+  //! Whether each searcher knows where the others are (as from transponders, outside this link)
+  //! and keeps apart from them. False: it plans as if alone (no communication of any kind; the
+  //! separation is then not kept, and MissionResult::least_separation says how close they came).
+  bool positions_known = true;
   //! Throws std::invalid_argument naming the field: range > 0, loss in [0, 1], latency in
   //! [0, kMaxLatency].
   void validate() const;

@@ -115,6 +115,9 @@ class PatternPlanner final : public Planner {
   void reset() override;
   [[nodiscard]] int replan_period() const override { return 1; }
   [[nodiscard]] std::string name() const override { return to_string(given_.pattern); }
+  [[nodiscard]] std::unique_ptr<Planner> fresh() const override {
+    return std::make_unique<PatternPlanner>(given_);
+  }
   //! The waypoints of searcher `searcher` (empty before its first plan unless the spacing was given).
   [[nodiscard]] const std::vector<std::array<double, 2>>& waypoints(std::size_t searcher = 0) const;
 
@@ -143,6 +146,9 @@ class RandomWalkPlanner final : public Planner {
   void reset() override { rng_.seed(seed_); }
   [[nodiscard]] int replan_period() const override { return hold_; }
   [[nodiscard]] std::string name() const override { return "random_walk"; }
+  [[nodiscard]] std::unique_ptr<Planner> fresh() const override {
+    return std::make_unique<RandomWalkPlanner>(seed_, hold_);
+  }
 
  private:
   std::uint64_t seed_;

@@ -141,6 +141,9 @@ class Planner {
   virtual void reset() = 0;
   //! What it needs to plan a mission of this shape (no work at all by default).
   [[nodiscard]] virtual PlanningWork work(const PlanningShape& /*shape*/) const { return {}; }
+  //! A new planner of the same options (as after reset()), for each searcher of a decentralised
+  //! search to run its own; null when the planner cannot make one (the searchers then share it).
+  [[nodiscard]] virtual std::unique_ptr<Planner> fresh() const { return nullptr; }
   //! Number of the plan's commands executed before the planner is asked again.
   [[nodiscard]] virtual int replan_period() const = 0;
   [[nodiscard]] virtual std::string name() const = 0;
@@ -215,6 +218,9 @@ class GreedyPlanner final : public Planner {
   [[nodiscard]] Plan plan(const PlanningProblem& problem) override;
   void reset() override;
   [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
+  [[nodiscard]] std::unique_ptr<Planner> fresh() const override {
+    return std::make_unique<GreedyPlanner>(options_);
+  }
   [[nodiscard]] int replan_period() const override { return 1; }
   [[nodiscard]] std::string name() const override;
 
@@ -291,6 +297,9 @@ class PiecewiseConstantPlanner final : public Planner {
   void reset() override;
   [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
   [[nodiscard]] int replan_period() const override;
+  [[nodiscard]] std::unique_ptr<Planner> fresh() const override {
+    return std::make_unique<PiecewiseConstantPlanner>(options_);
+  }
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] const PiecewiseConstantOptions& options() const { return options_; }
 

@@ -4,7 +4,9 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -158,6 +160,32 @@ struct PlannerSpec {
       GreedyOptions{};
 };
 
+//! One aircraft of the team (the `vehicles:` list): its airframe, start, sensor and hours.
+struct VehicleSpec {
+  std::string name = "vehicle";  //!< a label in outputs, unique in the team
+  VehicleParameters vehicle;
+  Pose start{-900.0, -900.0, 0.0};
+  std::optional<SensorSpec> sensor;  //!< its own sensor; empty: the scenario's `sensor`
+  double launch_time = 0.0;          //!< [s] from the start of the mission
+  double endurance = std::numeric_limits<double>::infinity();  //!< [s] from its launch
+};
+
+//! How the team plans (team.planning).
+enum class TeamPlanning {
+  centralised,    //!< one shared belief, the planner plans for the whole team
+  decentralised,  //!< each vehicle its own belief and plan, with what the links (`comms`) bring
+  independent,    //!< each vehicle its own belief from its own scans only: no communication at all
+};
+
+[[nodiscard]] std::string to_string(TeamPlanning planning);
+
+//! The team's section (`team:`) and its links (`comms:`).
+struct TeamSpec {
+  double separation = SearchProblem::kDefaultSeparation;  //!< [m]; 0 disables
+  TeamPlanning planning = TeamPlanning::centralised;
+  Communication comms;  //!< for decentralised planning
+};
+
 struct Scenario {
   std::string name = "paper-static-greedy";
   std::string description;
@@ -167,8 +195,12 @@ struct Scenario {
   Prior prior = GaussianPrior{};
   SensorSpec sensor;
   MotionSpec motion;
+  //! The one vehicle of the `vehicle:` key, flying the scenario's sensor, when `vehicles` is empty.
   VehicleParameters vehicle;
   Pose start{-900.0, -900.0, 0.0};
+  //! The team of the `vehicles:` key; empty: the one `vehicle`.
+  std::vector<VehicleSpec> vehicles;
+  TeamSpec team;
   PlannerSpec planner;
   double duration = 300.0;                                  //!< [s]
   double dt = 1.0;                                          //!< scan period [s]
@@ -183,17 +215,23 @@ struct Scenario {
 [[nodiscard]] Scenario paper_scenario();
 [[nodiscard]] const std::string& paper_scenario_text();
 
+//! The team as it flies: `vehicles`, or the one `vehicle` (named "vehicle") when it is empty.
+[[nodiscard]] std::vector<VehicleSpec> team_of(const Scenario& scenario);
+//! The sensor a vehicle of the team flies: its own, or the scenario's.
+[[nodiscard]] const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle);
+
 [[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
 //! StationaryTarget, or KernelMotion for a drifting target; throws std::invalid_argument (naming
 //! the target.* field) for invalid motion parameters set in code.
 [[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
 [[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
 
-//! A scenario ready to fly: the search problem (prior, motion, the team of one and the mission's
-//! timing, without progress or stop), the sensor model and the planner.
+//! A scenario ready to fly: the search problem (prior, motion, the team and the mission's
+//! timing, without progress or stop), the sensor models and the planner.
 struct PreparedScenario {
   SearchProblem problem;
-  std::shared_ptr<const SensorModel> sensor;
+  std::shared_ptr<const SensorModel> sensor;  //!< of the first vehicle
+  std::vector<std::shared_ptr<const SensorModel>> sensors;  //!< of each vehicle
   std::unique_ptr<Planner> planner;
   [[nodiscard]] const Belief& prior() const { return problem.prior; }
   [[nodiscard]] const MotionModel& motion() const { return *problem.motion; }
