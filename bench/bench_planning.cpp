@@ -2,6 +2,7 @@
 // Run: build/bench/castaway_bench  (docs/performance.md records the figures)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 #include <variant>
 #include <vector>
@@ -104,17 +105,18 @@ BENCHMARK(BM_EvaluationTrialsGreedyStatic)
     ->UseRealTime();  // trials run on a worker thread
 
 // The paper's drifting target, whole 300 s missions (examples/paper-drift-*.yaml).
-static void drifting_mission(benchmark::State& state, const char* file) {
+//! Flies an example scenario once per iteration; its P at the end as a counter.
+static void example_mission(benchmark::State& state, const char* file) {
   const Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/" + file);
   double pod = 0.0;
   for (auto _ : state) pod = run_scenario(s).steps.back().cumulative_pod;
-  state.counters["P300"] = pod;
+  state.counters["P_end"] = pod;
 }
 static void BM_DriftingGreedy300s(benchmark::State& state) {
-  drifting_mission(state, "paper-drift-greedy.yaml");
+  example_mission(state, "paper-drift-greedy.yaml");
 }
 static void BM_DriftingRecedingHorizon300s(benchmark::State& state) {
-  drifting_mission(state, "paper-drift-receding.yaml");
+  example_mission(state, "paper-drift-receding.yaml");
 }
 // One 30 s rollout of a candidate plan (three turn rates held 10 s) against the paper's drifting
 // target, as the receding-horizon planner scores it: the cost of one objective evaluation.
@@ -135,5 +137,39 @@ static void BM_DriftingRollout30s(benchmark::State& state) {
 BENCHMARK(BM_DriftingRollout30s)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DriftingGreedy300s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DriftingRecedingHorizon300s)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Team greedy: one plan for N aircraft on a ring of 600 m about the datum, each heading along the
+// ring (neighbouring windows overlap, so coordinate ascent runs). Compare the time per plan with
+// N × BM_TeamGreedyStep/1.
+static void BM_TeamGreedyStep(benchmark::State& state) {
+  const auto& s = paper();
+  const int n = static_cast<int>(state.range(0));
+  std::vector<SearcherState> team;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2.0 * 3.141592653589793 * k / n;
+    team.push_back({s.prepared.detection(), s.scenario.vehicle,
+                    Pose{600.0 * std::cos(a), 600.0 * std::sin(a), a + 1.5707963267948966}, {}});
+  }
+  PlanningProblem problem{s.prepared.prior(), s.prepared.motion(), team, 1.0, 300};
+  problem.separation = 150.0;
+  GreedyPlanner greedy;
+  int evaluations = 0;
+  for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
+  state.counters["evaluations"] = evaluations;
+  state.counters["per_aircraft_us"] =
+      benchmark::Counter(1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TeamGreedyStep)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+static void BM_TeamGreedyBehind300s(benchmark::State& state) {
+  example_mission(state, "paper-static-team-behind.yaml");
+}
+static void BM_TeamPiecewise2x12(benchmark::State& state) {
+  example_mission(state, "paper-static-team-behind-piecewise.yaml");
+}
+static void BM_MixedTeamRaft2h(benchmark::State& state) { example_mission(state, "raft-2h-mixed-team.yaml"); }
+BENCHMARK(BM_TeamGreedyBehind300s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TeamPiecewise2x12)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MixedTeamRaft2h)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -60,6 +60,9 @@ struct Choice {
   bool exhausted = false;
 };
 
+Choice refine(const std::function<double(double)>& score, Choice c, double a, double b,
+              const GreedyOptions& options, const std::function<bool()>& out_of_budget);
+
 //! Maximises `score(u)` over [−u_max, u_max]: the coarse samples, then golden-section refinement
 //! in the bracket around the best. Ties (e.g. no mass within reach) go to the gentlest turn.
 Choice maximise(const std::function<double(double)>& score, double u_max, const GreedyOptions& options,
@@ -82,10 +85,14 @@ Choice maximise(const std::function<double(double)>& score, double u_max, const 
     }
   }
   if (c.value <= 0.0) return c;
-  // Golden-section refinement in the bracket around the best sample.
+  return refine(score, c, std::max(-u_max, -u_max + (best_k - 1) * spacing),
+                std::min(u_max, -u_max + (best_k + 1) * spacing), options, out_of_budget);
+}
+
+//! Golden-section refinement of `c` in the bracket [a, b]: the better of `c` and the best found.
+Choice refine(const std::function<double(double)>& score, Choice c, double a, double b,
+              const GreedyOptions& options, const std::function<bool()>& out_of_budget) {
   constexpr double inv_phi = 0.6180339887498949;
-  double a = std::max(-u_max, -u_max + (best_k - 1) * spacing);
-  double b = std::min(u_max, -u_max + (best_k + 1) * spacing);
   double x1 = b - inv_phi * (b - a), x2 = a + inv_phi * (b - a);
   double f1 = score(x1), f2 = score(x2);
   // Bounded by a count as well: a bracket cannot shrink below one ulp of u, which exceeds a tiny
@@ -337,8 +344,19 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
       for (std::size_t s : planned) {
         if (!interacts(s)) continue;
         rebuild_without(s);
+        // Given the others, the golden section about its own choice, a coarse spacing each side
+        // (its sequential choice was already the best of the whole range given those before it).
         const double before = chosen[s];
-        chosen[s] = choose(s, residual).u;
+        const double u_max = team[s].vehicle.max_turn_rate;
+        const double spacing = 2.0 * u_max / (options_.coarse_samples - 1);
+        const auto score = score_for(s, residual);
+        Choice here;
+        here.u = before;
+        here.value = score(before);
+        const Choice c = refine(score, here, std::max(-u_max, before - spacing), std::min(u_max, before + spacing),
+                                options_, out_of_budget);
+        if (c.exhausted) plan.status = PlanStatus::budget_exhausted;
+        chosen[s] = c.u;
         apply(s);
         changed = changed || std::abs(chosen[s] - before) > options_.turn_rate_tolerance;
       }
