@@ -147,8 +147,10 @@ static void BM_TeamGreedyStep(benchmark::State& state) {
   std::vector<SearcherState> team;
   for (int k = 0; k < n; ++k) {
     const double a = 2.0 * 3.141592653589793 * k / n;
-    team.push_back({s.prepared.detection(), s.scenario.vehicle,
-                    Pose{600.0 * std::cos(a), 600.0 * std::sin(a), a + 1.5707963267948966}, {}});
+    team.push_back({s.prepared.detection(),
+                    s.scenario.vehicle,
+                    Pose{600.0 * std::cos(a), 600.0 * std::sin(a), a + 1.5707963267948966},
+                    {}});
   }
   PlanningProblem problem{s.prepared.prior(), s.prepared.motion(), team, 1.0, 300};
   problem.separation = 150.0;
@@ -156,8 +158,7 @@ static void BM_TeamGreedyStep(benchmark::State& state) {
   int evaluations = 0;
   for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
   state.counters["evaluations"] = evaluations;
-  state.counters["per_aircraft_us"] =
-      benchmark::Counter(1e-6 * n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["aircraft"] = n;
 }
 BENCHMARK(BM_TeamGreedyStep)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 

@@ -97,7 +97,8 @@ Choice refine(const std::function<double(double)>& score, Choice c, double a, do
   double f1 = score(x1), f2 = score(x2);
   // Bounded by a count as well: a bracket cannot shrink below one ulp of u, which exceeds a tiny
   // tolerance (or any, for a huge u_max).
-  for (int step = 0; step < GreedyOptions::kMaxRefinementSteps && b - a > options.turn_rate_tolerance; ++step) {
+  for (int step = 0; step < GreedyOptions::kMaxRefinementSteps && b - a > options.turn_rate_tolerance;
+       ++step) {
     if (out_of_budget()) {
       c.exhausted = true;
       break;
@@ -229,7 +230,9 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   std::vector<std::size_t> counted;
   for (std::size_t s = 0; s < n; ++s)
     if (flies[s] && team[s].role != SearcherRole::apart_only) counted.push_back(s);
-  const auto next_pose = [&](std::size_t s, double u) { return advance(team[s].pose, u, team[s].vehicle.speed, dt); };
+  const auto next_pose = [&](std::size_t s, double u) {
+    return advance(team[s].pose, u, team[s].vehicle.speed, dt);
+  };
 
   // A team of one, or one planned searcher with nothing else to count: the paper's greedy, scored
   // on the prediction itself (and exactly as it always was for a team of one).
@@ -252,12 +255,19 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   // the separation a candidate breaks.
   const auto score_for = [&](std::size_t s, const Belief& on) {
     const DetectionTable& table = planning_tables_.of(team[s].detection);
-    return [&, s, &table = table](double u) {
+    // The others as they are while s chooses: those that could come within the separation.
+    std::vector<Other> near;
+    if (separate)
+      for (const Other& o : others_of(s))
+        if (std::hypot(team[s].pose.x - o.pose.x, team[s].pose.y - o.pose.y) <=
+            problem.separation + (team[s].vehicle.speed + o.speed) * dt * sep_horizon)
+          near.push_back(o);
+    return [&, s, &table = table, near = std::move(near)](double u) {
       ++plan.evaluations;
       const Pose next = next_pose(s, u);
-      if (separate) {
-        const double miss = shortfall(team[s].pose, u, team[s].vehicle.speed, others_of(s), problem.separation,
-                                      sep_horizon, dt);
+      if (!near.empty()) {
+        const double miss =
+            shortfall(team[s].pose, u, team[s].vehicle.speed, near, problem.separation, sep_horizon, dt);
         if (miss > 0.0) return -1.0 - miss / problem.separation;
       }
       return table.detected_mass(on.grid(), on.cell_mass(), next.x, next.y);
@@ -290,9 +300,10 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   residual = *predicted;
   auto& r = residual.cell_mass();
   const auto& a = predicted->cell_mass();
+  double detected = 0.0;  // the prediction's mass less the residual's, kept as scans go in and out
   const auto apply = [&](std::size_t s) {
     const Pose p = next_pose(s, chosen[s]);
-    planning_tables_.of(team[s].detection).apply_no_detection(residual.grid(), r, p.x, p.y);
+    detected += planning_tables_.of(team[s].detection).apply_no_detection(residual.grid(), r, p.x, p.y);
   };
   for (std::size_t s : counted)
     if (team[s].role == SearcherRole::known_plan) apply(s);
@@ -302,10 +313,16 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
     const Belief shared = residual;
     for (std::size_t s : planned) chosen[s] = choose(s, shared).u;
     for (std::size_t s : planned) apply(s);
-  } else {
+  }
+  // When each planned searcher last chose, and when its choice last changed: a searcher need
+  // choose again only when a searcher near it has changed its choice since.
+  std::vector<long> chose_at(n, 0), changed_at(n, 0);
+  long clock = 0;
+  if (options_.team != TeamChoice::uncoordinated) {
     for (std::size_t s : planned) {
       chosen[s] = choose(s, residual).u;
       apply(s);
+      chose_at[s] = changed_at[s] = ++clock;
     }
   }
 
@@ -317,24 +334,36 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
     const auto reach_of = [&](std::size_t s) {
       return planning_tables_.of(team[s].detection).window_radius() + team[s].vehicle.speed * dt;
     };
-    const auto interacts = [&](std::size_t s) {
-      for (std::size_t o : counted)
-        if (o != s && std::hypot(team[s].pose.x - team[o].pose.x, team[s].pose.y - team[o].pose.y) <
-                          reach_of(s) + reach_of(o))
+    // Whether s moved in its last refinement (its optimum may lie further on), or a planned searcher
+    // whose windows can meet s's has changed its choice since s chose.
+    std::vector<bool> moved(n, false);
+    const auto must_choose_again = [&](std::size_t s) {
+      if (moved[s]) return true;
+      for (std::size_t o : planned)
+        if (o != s && changed_at[o] > chose_at[s] &&
+            std::hypot(team[s].pose.x - team[o].pose.x, team[s].pose.y - team[o].pose.y) <
+                reach_of(s) + reach_of(o))
           return true;
       return false;
     };
     const Grid& g = residual.grid();
     const auto rebuild_without = [&](std::size_t s) {
       const Pose p = next_pose(s, chosen[s]);
+      // The others whose windows meet s's: only they change its cells.
+      const double radius = planning_tables_.of(team[s].detection).window_radius();
       std::vector<std::pair<const DetectionTable*, Pose>> rest;
-      for (std::size_t o : counted)
-        if (o != s) rest.emplace_back(&planning_tables_.of(team[o].detection), next_pose(o, chosen[o]));
+      for (std::size_t o : counted) {
+        if (o == s) continue;
+        const DetectionTable& table = planning_tables_.of(team[o].detection);
+        const Pose q = next_pose(o, chosen[o]);
+        if (std::hypot(q.x - p.x, q.y - p.y) < radius + table.window_radius()) rest.emplace_back(&table, q);
+      }
       planning_tables_.of(team[s].detection).for_each_cell_in_window(g, p.x, p.y, [&](std::size_t c, double) {
         const double x = g.center_x(static_cast<int>(c % g.nx)), y = g.center_y(static_cast<int>(c / g.nx));
         double m = a[c];
         for (const auto& [table, q] : rest)
           m *= 1.0 - table->detection_probability_sq((x - q.x) * (x - q.x) + (y - q.y) * (y - q.y));
+        detected -= m - r[c];
         r[c] = m;
       });
     };
@@ -342,31 +371,39 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
          ++round) {
       bool changed = false;
       for (std::size_t s : planned) {
-        if (!interacts(s)) continue;
+        if (!must_choose_again(s)) continue;
         rebuild_without(s);
-        // Given the others, the golden section about its own choice, a coarse spacing each side
-        // (its sequential choice was already the best of the whole range given those before it).
+        // Given the others, the golden section about its own choice, half a coarse spacing each
+        // side (its sequential choice was already the best of the whole range given those before
+        // it); a searcher still moving refines again in the next round.
         const double before = chosen[s];
         const double u_max = team[s].vehicle.max_turn_rate;
-        const double spacing = 2.0 * u_max / (options_.coarse_samples - 1);
+        const double spacing = u_max / (options_.coarse_samples - 1);
         const auto score = score_for(s, residual);
         Choice here;
         here.u = before;
         here.value = score(before);
-        const Choice c = refine(score, here, std::max(-u_max, before - spacing), std::min(u_max, before + spacing),
-                                options_, out_of_budget);
+        Choice c = refine(score, here, std::max(-u_max, before - spacing), std::min(u_max, before + spacing),
+                          options_, out_of_budget);
+        // At the edge of the bracket its optimum lies further away: the whole range again.
+        if (!c.exhausted && std::abs(c.u - before) > 0.9 * spacing && std::abs(c.u) < u_max) {
+          const Choice wide = choose(s, residual);
+          if (wide.value > c.value) c = wide;
+        }
         if (c.exhausted) plan.status = PlanStatus::budget_exhausted;
         chosen[s] = c.u;
         apply(s);
-        changed = changed || std::abs(chosen[s] - before) > options_.turn_rate_tolerance;
+        chose_at[s] = ++clock;
+        moved[s] = std::abs(chosen[s] - before) > options_.turn_rate_tolerance;
+        if (moved[s]) {
+          changed_at[s] = clock;
+          changed = true;
+        }
       }
       if (!changed) break;
     }
   }
   for (std::size_t s : planned) plan.controls[s] = {chosen[s]};
-  double left = 0.0;
-  for (double m : r) left += m;
-  const double detected = predicted->grid_mass() - left;
   plan.utility = total > 0.0 ? std::max(0.0, detected) / total : 0.0;
   plan.compute_seconds = done.elapsed();
   return plan;

@@ -65,7 +65,7 @@ struct SearcherState {
   //! Its commands of the previous plan not yet executed, for warm starts (may be empty); for a
   //! searcher not planned here, the commands it is assumed to fly.
   std::vector<double> previous_plan;
-  double launch_time = 0.0;                                     //!< Searcher::launch_time [s]
+  double launch_time = 0.0;                                    //!< Searcher::launch_time [s]
   double endurance = std::numeric_limits<double>::infinity();  //!< Searcher::endurance [s]
   SearcherRole role = SearcherRole::planned;
   //! Whether it flies the step from `time` to `time` + `dt` [s] (flies_during).
@@ -207,8 +207,9 @@ struct GreedyOptions {
   TeamChoice team = TeamChoice::joint;
   //! Share of the predicted mass below which a candidate "sees nothing" (the transit rule).
   static constexpr double kTransitMass = 1e-9;
-  //! Most rounds of coordinate ascent in a joint choice.
-  static constexpr int kMaxAscentRounds = 4;
+  //! Most rounds of coordinate ascent in a joint choice (each refines a searcher's turn rate by at
+  //! most half a coarse spacing).
+  static constexpr int kMaxAscentRounds = 8;
   void validate() const;
 };
 
