@@ -1,9 +1,11 @@
 // PNG figures: PNG images of the promised size, and the heat map shows the belief the
-// right way up with the colour scale's ends where they belong.
+// right way up with the colour scale's ends where they belong; a team's vehicles each in their
+// own colour, on the maps and as their shares of the detection curve.
 
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -11,10 +13,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "castaway/core/mission.hpp"
+#include "castaway/core/motion.hpp"
+#include "castaway/core/prior.hpp"
 #include "castaway/report/report.hpp"
 
 namespace castaway {
@@ -223,6 +229,119 @@ TEST(BeliefFigure, DriftingGridDrawsThePathWhereItsScansNowLie) {
   EXPECT_TRUE(near(drifting.pixel(vx, vy), white, 40));
 }
 
+// ---------------------------------------------------------------- teams
+
+constexpr Rgb kSecondVehicle{0xff, 0x7f, 0x0e};  // tab10 orange: the second vehicle's colour
+constexpr Rgb kWhite{255, 255, 255};             // the first's, as a lone vehicle has always been drawn
+
+//! Pixels within `radius` of (x, y) [px] that are near `colour`.
+int count_near(const Image& img, int x, int y, int radius, const Rgb& colour, int tolerance) {
+  int n = 0;
+  for (int v = std::max(0, y - radius); v <= std::min(img.height() - 1, y + radius); ++v) {
+    for (int u = std::max(0, x - radius); u <= std::min(img.width() - 1, x + radius); ++u) {
+      n += near(img.pixel(u, v), colour, tolerance) ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+//! Pixels of the image, or of rows [y0, y1), near `colour`.
+int count_colour(const Image& img, const Rgb& colour, int tolerance, int y0 = 0, int y1 = -1) {
+  int n = 0;
+  for (int y = y0; y < (y1 < 0 ? img.height() : y1); ++y) {
+    for (int x = 0; x < img.width(); ++x) n += near(img.pixel(x, y), colour, tolerance) ? 1 : 0;
+  }
+  return n;
+}
+
+//! The straight leg of straight_leg_mission flown by "aircraft", and "helicopter" flying east
+//! along y = 500 m from (−700, 500) at 20 m per scan after waiting `wait` scans at its start, far
+//! from the first. Each flew its scans and detected a share of p_k: 70 % the aircraft, 30 % the
+//! helicopter once launched.
+MissionResult two_vehicle_mission(int scans, int wait = 0) {
+  MissionResult result = straight_leg_mission(scans, 0.01);
+  result.tracks.resize(2);
+  Track &aircraft = result.tracks[0], &helicopter = result.tracks[1];
+  aircraft.searcher = "aircraft";
+  helicopter.searcher = "helicopter";
+  helicopter.poses.push_back({-700.0, 500.0, 0.0});
+  for (int k = 1; k <= scans; ++k) {
+    const double p = result.steps[static_cast<std::size_t>(k) - 1].first_detection;
+    const bool launched = k > wait;
+    helicopter.poses.push_back({-700.0 + 20.0 * std::max(0, k - wait), 500.0, 0.0});
+    helicopter.scanned.push_back(launched);
+    helicopter.detected.push_back(launched ? 0.3 * p : 0.0);
+    aircraft.scanned.push_back(true);
+    aircraft.detected.push_back(p - helicopter.detected.back());
+  }
+  return result;
+}
+
+TEST(BeliefFigure, EachVehicleOfATeamInItsOwnColourTheFirstAsALoneVehicle) {
+  const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
+  const MissionResult team = two_vehicle_mission(60);
+  MissionResult alone = team;  // the helicopter's path flown by a team of one
+  alone.tracks.erase(alone.tracks.begin());
+  const fs::path dir = fresh_dir("team");
+  save(dir / "team.png", belief_figure(BeliefSnapshot{60.0, 60, zero}, team, "team"));
+  save(dir / "alone.png", belief_figure(BeliefSnapshot{60.0, 60, zero}, alone, "alone"));
+  const Image team_img(dir / "team.png"), alone_img(dir / "alone.png");
+  ASSERT_TRUE(team_img.ok() && alone_img.ok());
+  const PixelBox box = find_heat_map(team_img);
+
+  // Half way along the helicopter's leg: its colour in the team, white alone.
+  const auto [hx, hy] = world_pixel(box, -100.0, 500.0);
+  EXPECT_GT(count_near(team_img, hx, hy, 2, kSecondVehicle, 40), 0) << "the second vehicle's path";
+  EXPECT_EQ(count_near(team_img, hx, hy, 2, kWhite, 40), 0);
+  EXPECT_GT(count_near(alone_img, hx, hy, 2, kWhite, 40), 0) << "a lone vehicle's path is white";
+  EXPECT_EQ(count_colour(alone_img, kSecondVehicle, 40), 0) << "no second colour for a team of one";
+  // The aircraft, first of the team, is drawn as before: white.
+  const Pose& at30 = team.track(0).poses[30];
+  const auto [ax, ay] = world_pixel(box, at30.x, at30.y);
+  EXPECT_GT(count_near(team_img, ax, ay, 1, kWhite, 40), 0) << "the first vehicle's path";
+
+  // Its markers in its colour: the start circle behind the path's start, the triangle ahead of its
+  // end, where the path does not reach.
+  const auto [sx, sy] = world_pixel(box, -700.0, 500.0);
+  EXPECT_TRUE(near(team_img.pixel(sx - 3, sy), kSecondVehicle, 10)) << "start circle";
+  const auto [ex, ey] = world_pixel(box, team.track(1).poses.back().x, 500.0);
+  EXPECT_TRUE(near(team_img.pixel(ex + 5, ey), kSecondVehicle, 10)) << "heading triangle";
+  EXPECT_TRUE(near(alone_img.pixel(sx - 3, sy), kWhite, 10));
+
+  // The legend, a translucent white box over the bottom colour, names the vehicles of a team only.
+  const Rgb legend_box{236, 229, 238};
+  EXPECT_GT(count_colour(team_img, legend_box, 3), 2000);
+  EXPECT_EQ(count_colour(alone_img, legend_box, 3), 0);
+}
+
+TEST(BeliefFigure, AVehicleNotLaunchedYetIsItsStartOnly) {
+  const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
+  const MissionResult team = two_vehicle_mission(60, 30);  // the helicopter waits 30 scans
+  const fs::path dir = fresh_dir("team_waiting");
+  save(dir / "before.png", belief_figure(BeliefSnapshot{20.0, 20, zero}, team, "before launch"));
+  save(dir / "after.png", belief_figure(BeliefSnapshot{60.0, 60, zero}, team, "after launch"));
+  const Image before(dir / "before.png"), after(dir / "after.png");
+  ASSERT_TRUE(before.ok() && after.ok());
+  const PixelBox box = find_heat_map(before);
+  const auto [sx, sy] = world_pixel(box, -700.0, 500.0);
+  EXPECT_TRUE(near(before.pixel(sx - 3, sy), kSecondVehicle, 10)) << "waiting at its start";
+  // No heading triangle at the start: its tip would reach 12 px east along the heading.
+  EXPECT_EQ(count_near(before, sx + 10, sy, 2, kSecondVehicle, 60), 0);
+  const auto [hx, hy] = world_pixel(box, -200.0, 500.0);
+  EXPECT_EQ(count_near(before, hx, hy, 2, kSecondVehicle, 40), 0);
+  EXPECT_GT(count_near(after, hx, hy, 2, kSecondVehicle, 40), 0);
+}
+
+TEST(BeliefFigure, NamesThatAreNotUtf8StillDraw) {
+  const Belief zero(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0);
+  MissionResult team = two_vehicle_mission(20);
+  team.tracks[0].searcher = "h\xc3licopt\xe8re \xff";  // Latin-1, not UTF-8
+  team.tracks[1].searcher = std::string("tab\tand\0nul", 11);
+  const fs::path png = fresh_dir("team_names") / "belief.png";
+  ASSERT_NO_THROW(save(png, belief_figure(BeliefSnapshot{20.0, 20, zero}, team, "odd names \xff")));
+  EXPECT_TRUE(Image(png).ok());
+}
+
 TEST(BeliefFigure, BeliefWithoutMatchingMassesIsRejected) {
   const fs::path png = fresh_dir("invalid") / "belief.png";
   EXPECT_THROW(save(png, belief_figure(BeliefSnapshot{}, MissionResult{}, "no cells")),
@@ -249,6 +368,96 @@ TEST(DetectionCurves, EmptyMissionDraws) {
   const fs::path png = fresh_dir("curves_empty") / "detection.png";
   ASSERT_NO_THROW(save(png, detection_curves_figure(MissionResult{}, "no scans")));
   EXPECT_TRUE(has_png_signature(png));
+}
+
+TEST(DetectionCurves, ATeamAddsEachVehiclesCumulativeShareInItsColour) {
+  const MissionResult team = two_vehicle_mission(120);
+  MissionResult alone = team;
+  alone.tracks.resize(1);
+  const fs::path dir = fresh_dir("curves_team");
+  save(dir / "team.png", detection_curves_figure(team, "curves"));
+  save(dir / "alone.png", detection_curves_figure(alone, "curves"));
+  const Image team_img(dir / "team.png"), alone_img(dir / "alone.png");
+  ASSERT_TRUE(team_img.ok() && alone_img.ok());
+  const int h = team_img.height(), w = team_img.width();
+  EXPECT_GT(count_colour(team_img, kSecondVehicle, 2, h / 2, h), 300) << "the helicopter's share";
+  EXPECT_EQ(count_colour(alone_img, kSecondVehicle, 2), 0) << "a team of one has no shares";
+  // The shares are drawn on the cumulative panel only: the per-scan panel is unchanged.
+  int upper_differs = 0;
+  for (int y = 0; y < h / 2; ++y) {
+    for (int x = 0; x < w; ++x) upper_differs += team_img.pixel(x, y) != alone_img.pixel(x, y) ? 1 : 0;
+  }
+  EXPECT_EQ(upper_differs, 0);
+
+  // In the right half, away from the legend: the share rises as it accumulates, and stays under
+  // the team's Pₖ (tab10 green), of which it is 30 %.
+  const Rgb green{0x2c, 0xa0, 0x2c};
+  const auto topmost = [&](int x, const Rgb& colour) {
+    for (int y = h / 2; y < h; ++y) {
+      if (near(team_img.pixel(x, y), colour, 2)) return y;
+    }
+    return -1;
+  };
+  const int early = topmost(w / 2 + 20, kSecondVehicle), late = topmost(w - 60, kSecondVehicle);
+  ASSERT_GT(early, 0);
+  ASSERT_GT(late, 0);
+  EXPECT_LT(late, early - 20) << "a cumulative share, not a per-scan one";
+  const int team_late = topmost(w - 60, green);
+  ASSERT_GT(team_late, 0);
+  EXPECT_LT(team_late, late - 20) << "the team's Pₖ above the share";
+}
+
+TEST(DetectionCurves, TracksWithoutOneShareEachScanAreLeftOut) {
+  MissionResult team = two_vehicle_mission(60);
+  team.tracks[1].detected.pop_back();  // one short
+  team.tracks[0].detected.clear();
+  const fs::path png = fresh_dir("curves_team_no_shares") / "detection.png";
+  ASSERT_NO_THROW(save(png, detection_curves_figure(team, "no shares")));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(count_colour(img, kSecondVehicle, 2), 0);
+  MissionResult no_scans;
+  no_scans.tracks.resize(3);
+  no_scans.tracks[2].detected.assign(5, 0.1);
+  EXPECT_NO_THROW(save(png, detection_curves_figure(no_scans, "no scans")));
+}
+
+//! Flies every searcher in a gentle left turn.
+class GentleTurns final : public Planner {
+ public:
+  [[nodiscard]] Plan plan(const PlanningProblem& problem) override {
+    Plan plan;
+    plan.controls.assign(problem.team.size(), std::vector<double>(1, 0.02));
+    return plan;
+  }
+  void reset() override {}
+  [[nodiscard]] int replan_period() const override { return 1; }
+  [[nodiscard]] std::string name() const override { return "gentle_turns"; }
+};
+
+TEST(DetectionCurves, AFlownTeamShowsBothVehiclesOnBothFigures) {
+  // Two aircraft from opposite sides of the prior's mean, as run_mission flies and records them.
+  SearchProblem problem;
+  const Grid grid = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  problem.prior = make_prior_belief(grid, GaussianPrior{});
+  problem.motion = std::make_shared<StationaryTarget>();
+  const auto radar = std::make_shared<const DetectionTable>(RadarSensor{});
+  problem.searchers.push_back(make_searcher(VehicleParameters{}, radar, Pose{-900.0, -300.0, 0.3}, "west"));
+  problem.searchers.push_back(
+      make_searcher(VehicleParameters{}, radar, Pose{900.0, 300.0, std::numbers::pi}, "east"));
+  problem.options.duration = 60.0;
+  problem.options.snapshot_times = {60.0};
+  GentleTurns planner;
+  const MissionResult result = run_mission(problem, planner);
+  ASSERT_EQ(result.snapshots.size(), 1u);
+  ASSERT_GT(result.track(1).detected_total(), 0.0);
+  const fs::path dir = fresh_dir("flown_team");
+  save(dir / "belief.png", belief_figure(result.snapshots.front(), result, "flown team"));
+  save(dir / "detection.png", detection_curves_figure(result, "flown team"));
+  const Image belief(dir / "belief.png"), curves(dir / "detection.png");
+  ASSERT_TRUE(belief.ok() && curves.ok());
+  EXPECT_GT(count_colour(belief, kSecondVehicle, 10), 200);
+  EXPECT_GT(count_colour(curves, kSecondVehicle, 2, curves.height() / 2, curves.height()), 300);
 }
 
 TEST(PodComparison, WritesPngOfPromisedSizeAndRejectsNullRuns) {

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -111,28 +113,23 @@ void draw_colour_bar(cairo_t* cr, Rect bar, double scale) {
        kLabelSize, false, -std::numbers::pi / 2.0);
 }
 
-//! The path flown as a light line with a dark halo (legible over dark and bright cells), the
-//! start as a circle and the vehicle as a triangle pointing along its heading.
-void draw_path(cairo_t* cr, const Axes& ax, const std::vector<Pose>& poses, std::size_t last) {
+//! The path flown in the vehicle's line (light or coloured, over a dark halo: legible over dark and
+//! bright cells), the start as a circle and the vehicle as a triangle pointing along its heading,
+//! both filled in its colour. A vehicle that has not launched yet waits at its start: the circle only.
+void draw_path(cairo_t* cr, const Axes& ax, const std::vector<Pose>& poses, std::size_t last,
+               const LineStyle& style, bool launched) {
   if (poses.empty()) return;
   last = std::min(last, poses.size() - 1);
   cairo_save(cr);
   ax.clip(cr);
-  for (std::size_t k = 0; k <= last; ++k) cairo_line_to(cr, ax.px(poses[k].x), ax.py(poses[k].y));
-  cairo_path_t* path = cairo_copy_path(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  set_colour(cr, hex(0x000000), 0.55);
-  cairo_set_line_width(cr, 4.5);
-  cairo_stroke(cr);
-  cairo_append_path(cr, path);
-  cairo_path_destroy(path);
-  set_colour(cr, kWhite);
-  cairo_set_line_width(cr, 2.0);
-  cairo_stroke(cr);
+  if (launched) {
+    for (std::size_t k = 0; k <= last; ++k) cairo_line_to(cr, ax.px(poses[k].x), ax.py(poses[k].y));
+    stroke(cr, style);
+  }
 
-  const auto marker = [cr] {
-    set_colour(cr, kWhite);
+  cairo_set_dash(cr, nullptr, 0, 0.0);  // the markers' outlines are whole for a dashed path too
+  const auto marker = [cr, &style] {
+    set_colour(cr, style.colour);
     cairo_fill_preserve(cr);
     set_colour(cr, hex(0x000000));
     cairo_set_line_width(cr, 1.5);
@@ -142,18 +139,105 @@ void draw_path(cairo_t* cr, const Axes& ax, const std::vector<Pose>& poses, std:
   cairo_new_sub_path(cr);
   cairo_arc(cr, ax.px(start.x), ax.py(start.y), 5.5, 0.0, 2.0 * std::numbers::pi);
   marker();
-
-  // Pixel y grows downwards, so the heading turns the other way on screen.
-  const Pose& now = poses[last];
-  const double cx = ax.px(now.x), cy = ax.py(now.y), a = -now.heading;
-  constexpr double tip = 12.0, back = 8.0, spread = 2.4;  // [px], [px], [rad]
-  cairo_move_to(cr, cx + tip * std::cos(a), cy + tip * std::sin(a));
-  cairo_line_to(cr, cx + back * std::cos(a + spread), cy + back * std::sin(a + spread));
-  cairo_line_to(cr, cx + back * std::cos(a - spread), cy + back * std::sin(a - spread));
-  cairo_close_path(cr);
-  marker();
+  if (launched) {
+    // Pixel y grows downwards, so the heading turns the other way on screen.
+    const Pose& now = poses[last];
+    const double cx = ax.px(now.x), cy = ax.py(now.y), a = -now.heading;
+    constexpr double tip = 12.0, back = 8.0, spread = 2.4;  // [px], [px], [rad]
+    cairo_move_to(cr, cx + tip * std::cos(a), cy + tip * std::sin(a));
+    cairo_line_to(cr, cx + back * std::cos(a + spread), cy + back * std::sin(a + spread));
+    cairo_line_to(cr, cx + back * std::cos(a - spread), cy + back * std::sin(a - spread));
+    cairo_close_path(cr);
+    marker();
+  }
   cairo_restore(cr);
 }
+
+//! Whether the searcher of `track` is flying or has flown by step `last`: it scanned at one of the
+//! steps 1 … max(last, 1) (at the start, whether it flies from the start). A track without its
+//! flags, as built by hand, flies from the start.
+bool launched_by(const Track& track, std::size_t last) {
+  if (track.scanned.empty()) return true;
+  const auto end = track.scanned.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                               std::max<std::size_t>(last, 1), track.scanned.size()));
+  return std::find(track.scanned.begin(), end, true) != end;
+}
+
+//! The name a legend gives the `index`-th searcher of a team: its own, or its place if it has none.
+std::string searcher_label(const Track& track, std::size_t index) {
+  return track.searcher.empty() ? "searcher " + std::to_string(index + 1) : track.searcher;
+}
+
+//! How much of a figure a legend would hide in each corner of the axes: weighted points [px] under
+//! each corner's box add up, and the corner that hides least takes the legend.
+class LegendPlacer {
+ public:
+  LegendPlacer(cairo_t* cr, const Axes& ax, const std::vector<LegendEntry>& entries) : ax_(ax) {
+    for (std::size_t c = 0; c < kCorners.size(); ++c) boxes_[c] = legend_box(cr, ax, entries, kCorners[c]);
+  }
+
+  void add(double px, double py, double weight) {
+    for (std::size_t c = 0; c < kCorners.size(); ++c) hidden_[c] += under(c, px, py) ? weight : 0.0;
+  }
+
+  //! The polyline through the finite points (xs, ys) [data], sampled about every 3 px, so that a leg
+  //! crossing a corner counts however few scans it has; `weight` in all.
+  void add_line(const std::vector<double>& xs, const std::vector<double>& ys, double weight) {
+    std::array<double, 4> hidden{};
+    double samples = 0.0;
+    const auto sample = [&](double px, double py) {
+      samples += 1.0;
+      for (std::size_t c = 0; c < kCorners.size(); ++c) hidden[c] += under(c, px, py) ? 1.0 : 0.0;
+    };
+    bool pen_down = false;
+    double x0 = 0.0, y0 = 0.0;
+    for (std::size_t k = 0; k < std::min(xs.size(), ys.size()); ++k) {
+      if (!std::isfinite(xs[k]) || !std::isfinite(ys[k])) {
+        pen_down = false;
+        continue;
+      }
+      const double x1 = ax_.px(xs[k]), y1 = ax_.py(ys[k]);
+      if (pen_down) {
+        const double n = std::clamp(std::ceil(std::hypot(x1 - x0, y1 - y0) / 3.0), 1.0, 1e4);
+        for (double i = 1.0; i <= n; i += 1.0) sample(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * i / n);
+      } else {
+        sample(x1, y1);
+      }
+      pen_down = true;
+      x0 = x1;
+      y0 = y1;
+    }
+    if (samples == 0.0) return;
+    for (std::size_t c = 0; c < kCorners.size(); ++c) hidden_[c] += weight * hidden[c] / samples;
+  }
+
+  //! The first of `preferred` that hides least.
+  [[nodiscard]] Corner best(std::initializer_list<Corner> preferred) const {
+    Corner chosen = *preferred.begin();
+    double least = std::numeric_limits<double>::infinity();
+    for (const Corner corner : preferred) {
+      const auto c =
+          static_cast<std::size_t>(std::find(kCorners.begin(), kCorners.end(), corner) - kCorners.begin());
+      if (hidden_[c] < least) {
+        least = hidden_[c];
+        chosen = corner;
+      }
+    }
+    return chosen;
+  }
+
+ private:
+  [[nodiscard]] bool under(std::size_t c, double px, double py) const {
+    const Rect& b = boxes_[c];
+    return px >= b.x && px <= b.right() && py >= b.y && py <= b.bottom();
+  }
+
+  static constexpr std::array<Corner, 4> kCorners{Corner::top_left, Corner::top_right, Corner::bottom_right,
+                                                  Corner::bottom_left};
+  Axes ax_;
+  std::array<Rect, 4> boxes_{};
+  std::array<double, 4> hidden_{};
+};
 
 // ---------------------------------------------------------------- curve figure parts
 
@@ -248,24 +332,58 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   const Axes ax(box, g.x_min, g.x_max(), g.y_min, g.y_max());
 
   draw_heat_map(cr, ax, belief, colour_scale);
+  // Each vehicle of the team in its own line, named in a legend when there are several.
   if (snapshot.step >= 0) {
     const auto last = static_cast<std::size_t>(snapshot.step);
+    std::vector<std::vector<Pose>> paths;  // as drawn: up to the snapshot, in the grid's frame
+    std::vector<bool> launched;
     for (const Track& track : result.tracks) {
+      std::vector<Pose>& path = paths.emplace_back(
+          track.poses.begin(),
+          track.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, track.poses.size())));
       if (drifting && track.poses.size() == pose_count) {
         // The grid has moved with the mean drift since each scan: so has the band that scan swept.
         // Drawn in the grid's frame, the path lies on its bands.
-        std::vector<Pose> relative(
-            track.poses.begin(),
-            track.poses.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, track.poses.size())));
         const auto& now = result.grid_origins[last];
-        for (std::size_t k = 0; k < relative.size(); ++k) {
-          relative[k].x += now[0] - result.grid_origins[k][0];
-          relative[k].y += now[1] - result.grid_origins[k][1];
+        for (std::size_t k = 0; k < path.size(); ++k) {
+          path[k].x += now[0] - result.grid_origins[k][0];
+          path[k].y += now[1] - result.grid_origins[k][1];
         }
-        draw_path(cr, ax, relative, last);
-      } else {
-        draw_path(cr, ax, track.poses, last);
       }
+      launched.push_back(launched_by(track, last));
+    }
+    for (std::size_t v = 0; v < paths.size(); ++v) {
+      draw_path(cr, ax, paths[v], last, vehicle_style(v), launched[v]);
+    }
+    if (result.tracks.size() >= 2) {
+      std::vector<LegendEntry> legend;
+      for (std::size_t v = 0; v < result.tracks.size(); ++v) {
+        legend.push_back({searcher_label(result.tracks[v], v) + (launched[v] ? "" : "  (not launched yet)"),
+                          vehicle_style(v)});
+      }
+      // The legend goes where it hides the least of the belief's mass and of the paths.
+      LegendPlacer placer(cr, ax, legend);
+      double total = 0.0;
+      for (const double m : belief.cell_mass()) total += std::isfinite(m) && m > 0.0 ? m : 0.0;
+      for (int j = 0; total > 0.0 && j < g.ny; ++j) {
+        for (int i = 0; i < g.nx; ++i) {
+          const double m = belief.mass(i, j);
+          if (!(m > 0.0) || !std::isfinite(m)) continue;
+          placer.add(ax.px(g.x_min + (i + 0.5) * g.cell_size), ax.py(g.y_min + (j + 0.5) * g.cell_size),
+                     m / total);
+        }
+      }
+      for (const auto& path : paths) {
+        std::vector<double> xs, ys;
+        for (const Pose& p : path) {
+          xs.push_back(p.x);
+          ys.push_back(p.y);
+        }
+        placer.add_line(xs, ys, 1.0);
+      }
+      draw_legend(
+          cr, ax, legend,
+          placer.best({Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left}));
     }
   }
   draw_frame(cr, ax);
@@ -309,11 +427,34 @@ std::string detection_curves_figure(const MissionResult& result, const std::stri
   const Ticks lt = nice_ticks(0.0, 1.0, 5);
   draw_gridlines(cr, lower, tt, lt);
   const LineStyle cumulative{kPalette[2], false, 2.4};
+  std::vector<LegendEntry> legend{{"Pₖ  detected by scan k", cumulative}};
+  // A team: each vehicle's share of Pₖ, Σ of its shares of p_1 … p_k, in its colour of the belief
+  // maps; under the team's curve, which is their sum. A track without one share per scan (built by
+  // hand) has none to draw.
+  std::vector<std::vector<double>> shares;
+  if (result.tracks.size() >= 2) {
+    for (std::size_t v = 0; v < result.tracks.size(); ++v) {
+      const Track& track = result.tracks[v];
+      if (result.steps.empty() || track.detected.size() != result.steps.size()) continue;
+      std::vector<double>& share = shares.emplace_back(1, 0.0);
+      for (const double d : track.detected) share.push_back(share.back() + d);
+      plot_line(cr, lower, s.time, share, vehicle_style(v));
+      legend.push_back({searcher_label(track, v) + " share", vehicle_style(v)});
+    }
+  }
   plot_line(cr, lower, s.time, s.cumulative, cumulative);
   draw_frame(cr, lower);
   draw_x_axis(cr, lower, tt, "time [s]");
   draw_y_axis(cr, lower, lt, "cumulative probability", 62.0);
-  draw_legend(cr, lower, {{"Pₖ  detected by scan k", cumulative}}, Corner::bottom_right);
+  Corner corner = Corner::bottom_right;
+  if (!shares.empty()) {
+    // The shares end low, where a lone Pₖ leaves the bottom right free: the corner that hides least.
+    LegendPlacer placer(cr, lower, legend);
+    placer.add_line(s.time, s.cumulative, 1.0);
+    for (const auto& share : shares) placer.add_line(s.time, share, 1.0);
+    corner = placer.best({Corner::bottom_right, Corner::top_left, Corner::top_right, Corner::bottom_left});
+  }
+  draw_legend(cr, lower, legend, corner);
   return canvas.png("detection curves");
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to castaway::report: a small plotting layer on cairo, for the figures of figures.cpp:
-// colours (viridis, a line palette), text, nice ticks, axes, lines, legends and a canvas that
-// encodes itself as PNG bytes.
+// colours (viridis, a line palette, the vehicles' colours), text, nice ticks, axes, lines, legends and
+// a canvas that encodes itself as PNG bytes.
 
 #include <cairo.h>
 
@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace castaway::plot {
@@ -59,6 +61,42 @@ constexpr double kTitleSize = 17.0;
 constexpr double kLabelSize = 14.0;
 constexpr double kTickSize = 12.5;
 
+//! `s` with every byte that does not begin or continue a UTF-8 character (RFC 3629: no overlong
+//! form, no surrogate, at most U+10FFFF) and every control character replaced by U+FFFD: cairo
+//! refuses such text and would fail the whole figure for one odd byte in a searcher's name.
+inline std::string drawable(std::string_view s) {
+  static constexpr std::string_view replacement = "\uFFFD";
+  std::string out;
+  out.reserve(s.size());
+  std::size_t k = 0;
+  while (k < s.size()) {
+    const auto lead = static_cast<unsigned char>(s[k]);
+    const std::size_t length = lead < 0x80                    ? 1
+                               : lead >= 0xc2 && lead <= 0xdf ? 2
+                               : lead >= 0xe0 && lead <= 0xef ? 3
+                               : lead >= 0xf0 && lead <= 0xf4 ? 4
+                                                              : 0;
+    bool valid = length > 0 && k + length <= s.size();
+    std::uint32_t code = length == 1 ? lead : lead & (0x7fu >> length);
+    for (std::size_t c = 1; valid && c < length; ++c) {
+      const auto next = static_cast<unsigned char>(s[k + c]);
+      valid = (next & 0xc0u) == 0x80u;
+      code = code << 6 | (next & 0x3fu);
+    }
+    valid = valid && !(length == 3 && (code < 0x800 || (code >= 0xd800 && code <= 0xdfff))) &&
+            !(length == 4 && (code < 0x10000 || code > 0x10ffff));
+    const bool control = valid && (code < 0x20 || (code >= 0x7f && code <= 0x9f));
+    if (valid && !control) {
+      out.append(s.substr(k, length));
+      k += length;
+    } else {
+      out.append(replacement);
+      k += valid ? length : 1;
+    }
+  }
+  return out;
+}
+
 inline void select_font(cairo_t* cr, double size, bool bold) {
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
@@ -68,12 +106,13 @@ inline void select_font(cairo_t* cr, double size, bool bold) {
 inline double text_width(cairo_t* cr, const std::string& s, double size, bool bold = false) {
   select_font(cr, size, bold);
   cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_text_extents(cr, drawable(s).c_str(), &e);
   return e.x_advance;
 }
 
 //! Draws UTF-8 text in the current colour with its anchor at (x, y) [px]. ax: 0 left, 0.5 centre,
 //! 1 right; ay: 0 top of the capitals, 0.5 their middle, 1 baseline. `angle` turns it about the anchor.
+//! What is not drawable (see drawable()) shows as U+FFFD.
 inline void text(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay, double size,
                  bool bold = false, double angle = 0.0) {
   const double width = text_width(cr, s, size, bold);
@@ -82,7 +121,7 @@ inline void text(cairo_t* cr, const std::string& s, double x, double y, double a
   cairo_translate(cr, x, y);
   cairo_rotate(cr, angle);
   cairo_move_to(cr, -ax * width, (1.0 - ay) * cap_height);
-  cairo_show_text(cr, s.c_str());
+  cairo_show_text(cr, drawable(s).c_str());
   cairo_restore(cr);
 }
 
@@ -173,7 +212,7 @@ struct Axes {
 };
 
 //! Pixel-aligned so that 1 px lines and the heat map stay crisp.
-Rect snapped(Rect r) { return {std::round(r.x), std::round(r.y), std::round(r.w), std::round(r.h)}; }
+inline Rect snapped(Rect r) { return {std::round(r.x), std::round(r.y), std::round(r.w), std::round(r.h)}; }
 
 inline void draw_frame(cairo_t* cr, const Axes& ax) {
   set_colour(cr, kFrame);
@@ -242,7 +281,14 @@ struct LineStyle {
   Rgb colour;
   bool dashed = false;
   double width = 2.0;
+  //! Drawn over a dark halo 2.5 px wider, as the paths on the belief maps are: legible over dark
+  //! and bright cells alike, and white lines stay visible on white.
+  bool halo = false;
 };
+
+//! The halo under a haloed line: translucent black.
+constexpr Rgb kHalo = hex(0x000000);
+constexpr double kHaloAlpha = 0.55, kHaloExtraWidth = 2.5;  // [1], [px]
 
 inline void apply(cairo_t* cr, const LineStyle& s) {
   set_colour(cr, s.colour);
@@ -251,6 +297,32 @@ inline void apply(cairo_t* cr, const LineStyle& s) {
   cairo_set_line_cap(cr, s.dashed ? CAIRO_LINE_CAP_BUTT : CAIRO_LINE_CAP_ROUND);
   static constexpr std::array<double, 2> dash{7.0, 4.0};
   cairo_set_dash(cr, dash.data(), s.dashed ? 2 : 0, 0.0);
+}
+
+//! Strokes the current path in `s`, its halo first if it has one; the path is consumed.
+inline void stroke(cairo_t* cr, const LineStyle& s) {
+  if (s.halo) {
+    cairo_path_t* path = cairo_copy_path(cr);
+    apply(cr, s);
+    set_colour(cr, kHalo, kHaloAlpha);
+    cairo_set_line_width(cr, s.width + kHaloExtraWidth);
+    cairo_stroke(cr);
+    cairo_append_path(cr, path);
+    cairo_path_destroy(path);
+  }
+  apply(cr, s);
+  cairo_stroke(cr);
+}
+
+//! The line of the k-th vehicle of a team (0-based), the same on the belief maps and the detection
+//! curves: the first white as a lone vehicle has always been drawn, then the palette's colours
+//! that stand out from viridis and from the team's green Pₖ curve; dashed once they are used up.
+inline LineStyle vehicle_style(std::size_t k) {
+  static constexpr std::array<Rgb, 5> after_the_first{kPalette[3], kPalette[1], kPalette[4], kPalette[0],
+                                                      kPalette[5]};
+  static constexpr std::size_t colours = after_the_first.size() + 1;
+  const Rgb colour = k % colours == 0 ? kWhite : after_the_first[k % colours - 1];
+  return {colour, (k / colours) % 2 == 1, 2.0, true};
 }
 
 //! A polyline through the finite points, broken where a value is not; clipped to the box.
@@ -271,8 +343,7 @@ inline void plot_line(cairo_t* cr, const Axes& ax, const std::vector<double>& xs
       pen_down = true;
     }
   }
-  apply(cr, style);
-  cairo_stroke(cr);
+  stroke(cr, style);
   cairo_restore(cr);
 }
 
@@ -281,17 +352,30 @@ struct LegendEntry {
   LineStyle style;
 };
 
-enum class Corner { top_left, top_right, bottom_right };
+enum class Corner { top_left, top_right, bottom_right, bottom_left };
 
-inline void draw_legend(cairo_t* cr, const Axes& ax, const std::vector<LegendEntry>& entries, Corner corner) {
-  if (entries.empty()) return;
-  constexpr double pad = 8.0, swatch = 28.0, gap = 8.0, row = 20.0, inset = 10.0;
+namespace legend_layout {
+constexpr double pad = 8.0, swatch = 28.0, gap = 8.0, row = 20.0, inset = 10.0;  // [px]
+}
+
+//! Where draw_legend puts the box of `entries` in `corner` of the axes' box [px].
+inline Rect legend_box(cairo_t* cr, const Axes& ax, const std::vector<LegendEntry>& entries, Corner corner) {
+  using namespace legend_layout;
   double label_width = 0.0;
   for (const auto& e : entries) label_width = std::max(label_width, text_width(cr, e.label, kTickSize));
   const double w = pad + swatch + gap + label_width + pad;
   const double h = 2.0 * pad + row * static_cast<double>(entries.size()) - 6.0;
-  const double x = corner == Corner::top_left ? ax.box.x + inset : ax.box.right() - inset - w;
-  const double y = corner == Corner::bottom_right ? ax.box.bottom() - inset - h : ax.box.y + inset;
+  const bool left = corner == Corner::top_left || corner == Corner::bottom_left;
+  const bool bottom = corner == Corner::bottom_right || corner == Corner::bottom_left;
+  return {left ? ax.box.x + inset : ax.box.right() - inset - w,
+          bottom ? ax.box.bottom() - inset - h : ax.box.y + inset, w, h};
+}
+
+inline void draw_legend(cairo_t* cr, const Axes& ax, const std::vector<LegendEntry>& entries, Corner corner) {
+  if (entries.empty()) return;
+  using namespace legend_layout;
+  const Rect box = legend_box(cr, ax, entries, corner);
+  const double x = box.x, y = box.y, w = box.w, h = box.h;
   cairo_save(cr);
   cairo_rectangle(cr, std::round(x) + 0.5, std::round(y) + 0.5, std::round(w), std::round(h));
   set_colour(cr, kWhite, 0.9);
@@ -303,8 +387,7 @@ inline void draw_legend(cairo_t* cr, const Axes& ax, const std::vector<LegendEnt
     const double yc = y + pad + 7.0 + row * static_cast<double>(k);
     cairo_move_to(cr, x + pad, yc);
     cairo_line_to(cr, x + pad + swatch, yc);
-    apply(cr, entries[k].style);
-    cairo_stroke(cr);
+    stroke(cr, entries[k].style);
     set_colour(cr, kInk);
     text(cr, entries[k].label, x + pad + swatch + gap, yc, 0.0, 0.5, kTickSize);
   }

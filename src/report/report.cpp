@@ -112,9 +112,10 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
                         {"turn_rates_rad_s", flown.turn_rates},
                         {"scanned", scanned},
                         {"detected", flown.detected}});
-    shares.push_back({{"name", flown.searcher},
-                      {"detected", flown.detected_total()},
-                      {"share_of_team", final_pod > 0.0 ? json(flown.detected_total() / final_pod) : json(nullptr)}});
+    shares.push_back(
+        {{"name", flown.searcher},
+         {"detected", flown.detected_total()},
+         {"share_of_team", final_pod > 0.0 ? json(flown.detected_total() / final_pod) : json(nullptr)}});
   }
   // P by a time the mission did not reach (it was interrupted) is not known: null.
   json at = json::object();
