@@ -304,7 +304,8 @@ void expect_refused(const std::string& yaml, const std::string& key, int line, c
 }  // namespace team_planning_test
 
 TEST(TeamScenario, AMixedTeamIsReadWithItsOwnSensorsAndFlies) {
-  const Scenario s = parse_scenario(team_yaml("team: {separation: 200}\nmission: {duration: 60}\n"), "team.yaml");
+  const Scenario s =
+      parse_scenario(team_yaml("team: {separation: 200}\nmission: {duration: 60}\n"), "team.yaml");
   ASSERT_EQ(s.vehicles.size(), 2u);
   EXPECT_EQ(s.vehicles[1].name, "heli");
   EXPECT_EQ(s.vehicles[1].vehicle.speed, 30.0);
@@ -323,14 +324,16 @@ TEST(TeamScenario, AMixedTeamIsReadWithItsOwnSensorsAndFlies) {
 
 TEST(TeamScenario, BadTeamsAreRefusedAtTheirLineAndKey) {
   expect_refused("vehicles: []\n", "vehicles", 1, "at least one vehicle");
-  expect_refused(team_yaml("  - name: heli\n    start: {x: 0, y: 0}\n"), "vehicles[2].name", 10, "must differ");
+  expect_refused(team_yaml("  - name: heli\n    start: {x: 0, y: 0}\n"), "vehicles[2].name", 10,
+                 "must differ");
   expect_refused(team_yaml("vehicle: {speed: 40}\n"), "vehicle", 10, "cannot both be given");
   expect_refused(replaced(team_yaml("mission: {duration: 100}\n"), "    speed: 30\n",
                           "    speed: 30\n    launch_time: 100\n"),
                  "vehicles[1].launch_time", 7, "before the mission's end");
   expect_refused(team_yaml("team: {separation: 3000}\n"), "team.separation", 10, "at least the separation");
   expect_refused(team_yaml("comms: {loss: 0.5}\n"), "comms", 10, "team.planning to decentralised");
-  expect_refused(team_yaml("team: {planning: decentralised}\ncomms: {loss: 2}\n"), "comms.loss", 11, "in [0, 1]");
+  expect_refused(team_yaml("team: {planning: decentralised}\ncomms: {loss: 2}\n"), "comms.loss", 11,
+                 "in [0, 1]");
   // Accepted: the same links with decentralised planning.
   EXPECT_NO_THROW((void)parse_scenario(
       team_yaml("team: {planning: decentralised}\ncomms: {loss: 0.5, latency: 2}\n"), "team.yaml"));

@@ -75,10 +75,9 @@ void SearchProblem::validate() const {
   for (const auto& s : searchers) {
     s.validate();
     if (!(s.launch_time < options.duration))
-      throw ParameterError("Searcher.launch_time", "must be before the mission's end, " +
-                                                       detail::format_value(options.duration) + " s (got " +
-                                                       detail::format_value(s.launch_time) + " s for " +
-                                                       s.name + ")");
+      throw ParameterError("Searcher.launch_time",
+                           "must be before the mission's end, " + detail::format_value(options.duration) +
+                               " s (got " + detail::format_value(s.launch_time) + " s for " + s.name + ")");
   }
   for (std::size_t a = 0; a < searchers.size(); ++a)
     for (std::size_t b = a + 1; b < searchers.size(); ++b)
@@ -158,7 +157,9 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   // copied, shares this one), and keeps its own last plan for the team.
   std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
   for (auto& p : own_planners) p = planner.fresh();
-  const auto planner_of = [&](std::size_t s) -> Planner& { return own_planners[s] ? *own_planners[s] : planner; };
+  const auto planner_of = [&](std::size_t s) -> Planner& {
+    return own_planners[s] ? *own_planners[s] : planner;
+  };
   std::vector<std::vector<std::vector<double>>> team_plans(own ? n : 0, std::vector<std::vector<double>>(n));
 
   MissionResult result;
@@ -192,8 +193,13 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::size_t next_command = 0;
   int executed_since_plan = 0;
   const auto state_of = [&](std::size_t s, SearcherRole role, std::vector<double> commands) {
-    return SearcherState{filter.detection(static_cast<int>(s)), team[s].vehicle, poses[s], std::move(commands),
-                         team[s].launch_time, team[s].endurance, role};
+    return SearcherState{filter.detection(static_cast<int>(s)),
+                         team[s].vehicle,
+                         poses[s],
+                         std::move(commands),
+                         team[s].launch_time,
+                         team[s].endurance,
+                         role};
   };
   const auto account = [&](const Plan& p) {
     ++result.plans;

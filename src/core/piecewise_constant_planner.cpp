@@ -55,7 +55,8 @@ class PlanObjective {
     const double u_max = problem_.team[planned_[q]].vehicle.max_turn_rate;
     const std::size_t base = q * static_cast<std::size_t>(blocks_);
     for (int i = 0; i < horizon_; ++i)
-      u[i] = std::clamp(x[base + static_cast<std::size_t>(i / options_.steps_per_parameter)], -1.0, 1.0) * u_max;
+      u[i] =
+          std::clamp(x[base + static_cast<std::size_t>(i / options_.steps_per_parameter)], -1.0, 1.0) * u_max;
   }
 
   //! Utility of x; throws BudgetExhausted once the budget is spent (the best so far is kept).
@@ -111,8 +112,8 @@ class PlanObjective {
       for (std::size_t a = 0; a < team.size(); ++a)
         for (std::size_t b = a + 1; b < team.size(); ++b)
           if (flying_[a] && flying_[b])
-            penalty += std::max(0.0, problem_.separation - std::hypot(poses_[a].x - poses_[b].x,
-                                                                        poses_[a].y - poses_[b].y));
+            penalty += std::max(
+                0.0, problem_.separation - std::hypot(poses_[a].x - poses_[b].x, poses_[a].y - poses_[b].y));
     }
     return penalty / problem_.separation;
   }
@@ -241,7 +242,8 @@ class CoarseView {
     std::vector<double> y(static_cast<std::size_t>(dimension()), 0.0), count(y.size(), 0.0);
     for (int q = 0; q < searchers_; ++q)
       for (int p = 0; p < m; ++p) {
-        const std::size_t c = static_cast<std::size_t>(q * blocks_) + static_cast<std::size_t>(p) * blocks_ / m;
+        const std::size_t c =
+            static_cast<std::size_t>(q * blocks_) + static_cast<std::size_t>(p) * blocks_ / m;
         y[c] += x[static_cast<std::size_t>(q * m + p)];
         count[c] += 1.0;
       }
@@ -403,7 +405,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     std::vector<double> x;
     x.reserve(n);
     for (std::size_t s : planned) {
-      const auto block = block_means(commands[s], options_.steps_per_parameter, m, team[s].vehicle.max_turn_rate);
+      const auto block =
+          block_means(commands[s], options_.steps_per_parameter, m, team[s].vehicle.max_turn_rate);
       x.insert(x.end(), block.begin(), block.end());
     }
     return x;
@@ -477,7 +480,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   plan.controls.resize(team.size());
   for (std::size_t s = 0; s < team.size(); ++s)
     if (team[s].role != SearcherRole::planned)
-      for (int i = 0; i < horizon; ++i) plan.controls[s].push_back(team[s].assumed_command(static_cast<std::size_t>(i)));
+      for (int i = 0; i < horizon; ++i)
+        plan.controls[s].push_back(team[s].assumed_command(static_cast<std::size_t>(i)));
   for (std::size_t q = 0; q < planned.size(); ++q) f.expand(f.best_x(), q, plan.controls[planned[q]]);
   plan.utility = f.best_value();
   plan.evaluations = f.evaluations();

@@ -90,7 +90,8 @@ void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<
       in_flight_[k + links_.latency].emplace_back(to, Message{scan, k, plans[from]});
     }
   }
-  for (const Scan& scan : scans) insert_in_order(own_[static_cast<std::size_t>(scan.searcher)].known[k], scan);
+  for (const Scan& scan : scans)
+    insert_in_order(own_[static_cast<std::size_t>(scan.searcher)].known[k], scan);
   // Deliver what is due: each scan joins the step it was made at.
   if (auto due = in_flight_.find(k); due != in_flight_.end()) {
     for (auto& [to, message] : due->second) {

@@ -18,8 +18,8 @@ namespace castaway::detail {
 //! A message on a link: one searcher's scan and the plan it then held.
 struct Message {
   Scan scan;
-  int sent_step = 0;          //!< k of the scan
-  std::vector<double> plan;   //!< its commands from step sent_step + 1 on
+  int sent_step = 0;         //!< k of the scan
+  std::vector<double> plan;  //!< its commands from step sent_step + 1 on
 };
 
 class TeamBeliefs {
@@ -43,7 +43,7 @@ class TeamBeliefs {
 
  private:
   struct Own {
-    SearchFilter settled;                   //!< every scan made up to step settled_step fused
+    SearchFilter settled;  //!< every scan made up to step settled_step fused
     int settled_step = 0;
     std::map<int, std::vector<Scan>> known;  //!< scans known of the steps after settled_step
     Belief current;                          //!< settled brought to the last step (latency > 0)

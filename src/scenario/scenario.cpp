@@ -78,9 +78,10 @@ const std::string& paper_scenario_text() {
 Scenario paper_scenario() { return parse_scenario(paper_scenario_text(), "<embedded paper scenario>"); }
 
 const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{
-      "greedy", "receding_horizon", "piecewise_constant", "expanding_square", "sector",     "parallel_track",
-      "lawnmower", "random_walk",   "sequential",         "uncoordinated",    "independent"};
+  static const std::vector<std::string> names{"greedy",           "receding_horizon", "piecewise_constant",
+                                              "expanding_square", "sector",           "parallel_track",
+                                              "lawnmower",        "random_walk",      "sequential",
+                                              "uncoordinated",    "independent"};
   return names;
 }
 

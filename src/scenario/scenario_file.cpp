@@ -166,7 +166,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       for (std::size_t k = 0; k < team.size(); ++k) {
         const SensorSpec& spec = sensor_of(s, team[k]);
         (void)resolve_pattern(sub_area(*pattern, k, team.size()),
-                              DetectionTable(*spec.model.make(), spec.threshold), team[k].vehicle.speed, s.dt);
+                              DetectionTable(*spec.model.make(), spec.threshold), team[k].vehicle.speed,
+                              s.dt);
       }
     });
   }

@@ -4,8 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <deque>
-#include <string>
 #include <numbers>
+#include <string>
 
 #include "castaway/core/evaluation.hpp"
 #include "castaway/core/grid.hpp"

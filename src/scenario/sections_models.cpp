@@ -479,10 +479,9 @@ void parse_comms(const Reader& reader, const Located& at, Communication& comms) 
   if (const auto* v = map.get("latency")) comms.latency = reader.integer(*v);
   if (const auto* v = map.get("seed")) comms.seed = reader.unsigned_integer(*v);
   if (const auto* v = map.get("plans"))
-    comms.plans = reader.choice<PlanKnowledge>(
-        *v, {{"joint", PlanKnowledge::joint},
-             {"last_received", PlanKnowledge::last_received},
-             {"none", PlanKnowledge::none}});
+    comms.plans = reader.choice<PlanKnowledge>(*v, {{"joint", PlanKnowledge::joint},
+                                                    {"last_received", PlanKnowledge::last_received},
+                                                    {"none", PlanKnowledge::none}});
   reader.backstop(
       at.key_line, at.key, [&] { comms.validate(); }, &map);
 }

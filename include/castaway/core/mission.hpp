@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -101,9 +101,9 @@ enum class PlanKnowledge {
 struct Communication {
   static constexpr int kMaxLatency = 1000;  //!< [scans]: each searcher keeps this many steps' scans
   double range = std::numeric_limits<double>::infinity();  //!< [m]
-  double loss = 0.0;                                         //!< probability a message is lost
-  int latency = 0;                                           //!< [scans]
-  std::uint64_t seed = 1;                                    //!< of the losses
+  double loss = 0.0;                                       //!< probability a message is lost
+  int latency = 0;                                         //!< [scans]
+  std::uint64_t seed = 1;                                  //!< of the losses
   PlanKnowledge plans = PlanKnowledge::joint;
   //! Whether each searcher knows where the others are (as from transponders, outside this link)
   //! and keeps apart from them. False: it plans as if alone (no communication of any kind; the

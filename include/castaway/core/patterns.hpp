@@ -128,8 +128,8 @@ class PatternPlanner final : public Planner {
     std::size_t next = 0;
     bool resolved = false;
   };
-  PatternOptions given_;  // as constructed: reset() starts from it
-  std::vector<Leg> legs_;  // one per searcher, laid at the first plan
+  PatternOptions given_;                          // as constructed: reset() starts from it
+  std::vector<Leg> legs_;                         // one per searcher, laid at the first plan
   std::array<double, 2> start_origin_{0.0, 0.0};  // the belief grid's origin at the first plan [m]
   bool origin_known_ = false;
 };

@@ -230,7 +230,7 @@ struct Scenario {
 //! timing, without progress or stop), the sensor models and the planner.
 struct PreparedScenario {
   SearchProblem problem;
-  std::shared_ptr<const SensorModel> sensor;  //!< of the first vehicle
+  std::shared_ptr<const SensorModel> sensor;                //!< of the first vehicle
   std::vector<std::shared_ptr<const SensorModel>> sensors;  //!< of each vehicle
   std::unique_ptr<Planner> planner;
   [[nodiscard]] const Belief& prior() const { return problem.prior; }
