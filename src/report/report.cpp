@@ -269,10 +269,31 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
           {"seconds", e.seconds}};
 }
 
+namespace {
+//! "radar-1 0.512; heli 0.450": each vehicle's share of the team's P at the end of the mission.
+std::string team_shares(const MissionResult& m) {
+  std::string text;
+  char share[32];
+  for (const Track& t : m.tracks) {
+    std::snprintf(share, sizeof share, " %.3f", t.detected_total());
+    text += (text.empty() ? "" : "; ") + t.searcher + share;
+  }
+  return text;
+}
+//! The closest approach of two vehicles [m], or "-" for a team of one.
+std::string closest(const MissionResult& m) {
+  if (!std::isfinite(m.least_separation)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f", m.least_separation);
+  return text;
+}
+}  // namespace
+
 std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
   std::ostringstream md;
   md << "| scenario | planner | P at report times: predicted / empirical [95 % band] | MTTD within the "
-        "search [s] | compute per simulated second [s] |\n| --- | --- | --- | --- | --- |\n";
+        "search [s] | compute per simulated second [s] | vehicles: share of P | closest [m] |\n"
+        "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : rows) {
     md << "| " << markdown_cell(r.scenario) << " | " << markdown_cell(r.planner) << " | ";
     for (std::size_t k = 0; k < r.times.size(); ++k) {
@@ -282,9 +303,9 @@ std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
       md << cell;
     }
     char tail[120];
-    std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e |\n", r.restricted_mttd_empirical,
+    std::snprintf(tail, sizeof tail, " | %.1f ± %.1f | %.2e | ", r.restricted_mttd_empirical,
                   r.restricted_mttd_standard_error, r.compute_per_simulated_second);
-    md << tail;
+    md << tail << markdown_cell(team_shares(r.mission)) << " | " << closest(r.mission) << " |\n";
   }
   return md.str();
 }
@@ -292,13 +313,15 @@ std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
 std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
   std::ostringstream csv;
   csv << "scenario,planner,time_s,predicted,empirical,lower,upper,restricted_mttd_s,restricted_mttd_se_s,"
-         "compute_per_simulated_second\n";
+         "compute_per_simulated_second,vehicles,vehicle_shares,least_separation_m\n";
   for (const auto& r : rows)
     for (std::size_t k = 0; k < r.times.size(); ++k)
       csv << csv_field(r.scenario) << ',' << csv_field(r.planner) << ',' << r.times[k] << ','
           << r.predicted[k] << ',' << r.empirical[k] << ',' << r.lower[k] << ',' << r.upper[k] << ','
           << r.restricted_mttd_empirical << ',' << r.restricted_mttd_standard_error << ','
-          << r.compute_per_simulated_second << '\n';
+          << r.compute_per_simulated_second << ',' << r.mission.tracks.size() << ','
+          << csv_field(team_shares(r.mission)) << ','
+          << (std::isfinite(r.mission.least_separation) ? closest(r.mission) : "") << '\n';
   return csv.str();
 }
 
