@@ -27,3 +27,36 @@ execute_process(COMMAND ${CLI} run ${WORK}/missing.yaml --out ${WORK}/out RESULT
 if(NOT rc EQUAL 2 OR EXISTS ${WORK}/out)
   message(FATAL_ERROR "missing file: rc ${rc}, ${err}")
 endif()
+# Bad teams: each refused with exit status 2 at its file, line and key, with no output directory.
+set(team "vehicles:\n  - name: a\n    start: {x: -900, y: -900}\n  - name: b\n    start: {x: 900, y: 900}\n")
+set(cases
+    "vehicles: []\n|team.yaml:1|vehicles"
+    "${team}  - name: a\n|team.yaml:6|vehicles[2].name"
+    "${team}vehicle: {speed: 40}\n|team.yaml:6|vehicle"
+    "${team}mission: {duration: 100}\nteam: {separation: 0}\n|team.yaml:8|team"
+    "${team}team: {separation: 3000}\n|team.yaml:6|team.separation"
+    "${team}comms: {loss: 0.5}\n|team.yaml:6|comms")
+# The launch after the end: the case that needs its own key.
+string(REPLACE "    start: {x: 900, y: 900}\n" "    start: {x: 900, y: 900}\n    launch_time: 500\n" late "${team}")
+list(APPEND cases "${late}|team.yaml:6|vehicles[1].launch_time")
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 text)
+  list(GET parts 1 where)
+  list(GET parts 2 key)
+  if(where STREQUAL "team.yaml:8")  # a valid team, to check that the cases above fail for their own reason
+    file(WRITE ${WORK}/team.yaml "${text}")
+    execute_process(COMMAND ${CLI} run ${WORK}/team.yaml --out ${WORK}/team-out --quiet RESULT_VARIABLE rc
+                    ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "a valid team failed: rc ${rc}, ${err}")
+    endif()
+    continue()
+  endif()
+  file(WRITE ${WORK}/team.yaml "${text}")
+  execute_process(COMMAND ${CLI} run ${WORK}/team.yaml --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "${where}: ${key}:" at)
+  if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
+    message(FATAL_ERROR "bad team (${key}): rc ${rc}, ${err}")
+  endif()
+endforeach()
