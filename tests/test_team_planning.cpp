@@ -266,6 +266,15 @@ TEST(Decentralised, LostMessagesCostTheTeamAndTheLinksSaySo) {
   EXPECT_LE(c.delivered + c.dropped + c.out_of_range, c.sent);
   EXPECT_GE(c.delivered + c.dropped + c.out_of_range + 4, c.sent);
   EXPECT_GT(c.max_divergence[0], 0.01);
+  // The two plans of the team disagree, yet each keeps apart from the other as it sees it fly.
+  EXPECT_GE(r.least_separation, problem.separation);
+  for (const PlanKnowledge plans : {PlanKnowledge::last_received, PlanKnowledge::none}) {
+    SearchProblem behind = paper_team({kFirst, kBehind}, 120.0);
+    Communication lossy = links;
+    lossy.plans = plans;
+    behind.communication = lossy;
+    EXPECT_GE(run_mission(behind, greedy).least_separation, behind.separation) << to_string(plans);
+  }
   // Out of range: nothing arrives.
   links.loss = 0.0;
   links.range = 10.0;

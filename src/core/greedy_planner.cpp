@@ -6,6 +6,7 @@
 
 #include "castaway/core/planner.hpp"
 #include "castaway/core/termination.hpp"
+#include "separation.hpp"
 
 namespace castaway {
 
@@ -161,40 +162,11 @@ double towards_mass(const Belief& belief, const Pose& pose, double window_radius
   return steer_towards(pose, x, y, u_max, dt);
 }
 
-//! How far short of `separation` the nearest of `others` comes over the next `horizon` steps when
-//! `me` holds turn rate `u` and each other holds its own [m]; 0 when none does.
-struct Other {
-  Pose pose;
-  double u = 0.0;
-  double speed = 0.0;
-};
-
-double shortfall(const Pose& me, double u, double speed, std::span<const Other> others, double separation,
-                 int horizon, double dt) {
-  double worst = 0.0;
-  for (const Other& o : others) {
-    // Too far apart to meet within the horizon: nothing to check.
-    const double reach = (speed + o.speed) * dt * horizon;
-    if (std::hypot(me.x - o.pose.x, me.y - o.pose.y) > separation + reach) continue;
-    Pose a = me, b = o.pose;
-    for (int h = 0; h < horizon; ++h) {
-      a = advance(a, u, speed, dt);
-      b = advance(b, o.u, o.speed, dt);
-      worst = std::max(worst, separation - std::hypot(a.x - b.x, a.y - b.y));
-    }
-  }
-  return worst;
-}
-
-//! Steps over which a candidate must keep the separation: a quarter turn at the slowest turn rate
-//! of the team and one step more (time to turn away), at most 30.
-int separation_horizon(std::span<const SearcherState> team, double dt) {
-  double slowest = std::numeric_limits<double>::infinity();
-  for (const auto& s : team) slowest = std::min(slowest, s.vehicle.max_turn_rate);
-  return static_cast<int>(std::clamp(std::ceil(0.5 * std::numbers::pi / (slowest * dt)) + 1.0, 2.0, 30.0));
-}
-
 }  // namespace
+
+using detail::Other;
+using detail::separation_horizon;
+using detail::shortfall;
 
 Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const Termination done = Termination::of(options_.budget, problem.stop);  // its clock times the plan

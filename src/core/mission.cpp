@@ -8,6 +8,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "separation.hpp"
 #include "team_beliefs.hpp"
 
 namespace castaway {
@@ -126,6 +127,12 @@ std::vector<double> remainder(const std::vector<double>& plan, std::size_t next)
   return {plan.begin() + static_cast<std::ptrdiff_t>(std::min(next, plan.size())), plan.end()};
 }
 
+//! Whether links lose nothing and delay nothing.
+bool perfect_links(const Communication& c) {
+  return c.loss == 0.0 && c.latency == 0 && !std::isfinite(c.range) && c.positions_known &&
+         c.plans == PlanKnowledge::joint;
+}
+
 //! Checks a plan for `n` searchers: one sequence each, none empty, all of one length.
 void check_plan(const Plan& p, std::size_t n, const Planner& planner) {
   if (p.controls.size() != n)
@@ -155,6 +162,8 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   planner.reset();
   // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
   // copied, shares this one), and keeps its own last plan for the team.
+  double slowest_turn_rate = std::numeric_limits<double>::infinity();
+  for (const auto& s : team) slowest_turn_rate = std::min(slowest_turn_rate, s.vehicle.max_turn_rate);
   std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
   for (auto& p : own_planners) p = planner.fresh();
   const auto planner_of = [&](std::size_t s) -> Planner& {
@@ -280,6 +289,12 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     const auto filter_started = clock::now();
     const double t0 = filter.time();
     scans.clear();
+    // With imperfect links the searchers' plans of the team may disagree: each also keeps apart
+    // from the others as it sees them fly (each holding its last turn rate), turning as little as
+    // it must from its own plan. Perfect links need no such check: every plan is the same.
+    const bool check_apart = own && problem.separation > 0.0 && problem.communication->positions_known &&
+                             !perfect_links(*problem.communication);
+    std::vector<detail::Other> seen;
     for (std::size_t s = 0; s < n; ++s) {
       const VehicleParameters& v = team[s].vehicle;
       flying[s] = team[s].flies(t0, options.dt);
@@ -287,6 +302,16 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
       if (flying[s]) {
         u = std::clamp(plan[s][std::min(next_command, plan[s].size() - 1)], -v.max_turn_rate,
                        v.max_turn_rate);
+        if (check_apart) {
+          seen.clear();
+          for (std::size_t o = 0; o < n; ++o)
+            if (o != s && team[o].flies(t0, options.dt))
+              seen.push_back({result.tracks[o].poses.back(),
+                              result.tracks[o].turn_rates.empty() ? 0.0 : result.tracks[o].turn_rates.back(),
+                              team[o].vehicle.speed});
+          u = detail::keep_apart(poses[s], u, v.speed, v.max_turn_rate, seen, problem.separation,
+                                 detail::separation_horizon(slowest_turn_rate, options.dt), options.dt);
+        }
         poses[s] = advance(poses[s], u, v.speed, options.dt);
         scans.push_back(Scan{k * options.dt, static_cast<int>(s), poses[s]});
       }
