@@ -124,6 +124,14 @@ TEST(TeamGreedy, NoFlownPathBreaksTheSeparation) {
     EXPECT_GE(r.least_separation, problem.separation) << starts.size() << " from " << starts[0].x;
     EXPECT_GT(r.steps.back().cumulative_pod, 0.5);
   }
+  // The patterns split into sub-areas keep it on their way between them.
+  for (const Pattern pattern : {Pattern::expanding_square, Pattern::sector, Pattern::parallel_track}) {
+    PatternOptions o;
+    o.pattern = pattern;
+    PatternPlanner planner(o);
+    const SearchProblem problem = paper_team({kFirst, kBehind}, 300.0);
+    EXPECT_GE(run_mission(problem, planner).least_separation, problem.separation) << to_string(pattern);
+  }
   // A team piecewise-constant plan keeps it too.
   SearchProblem problem = paper_team({kFirst, kBehind}, 60.0);
   PiecewiseConstantOptions o;
@@ -346,4 +354,22 @@ TEST(TeamScenario, BadTeamsAreRefusedAtTheirLineAndKey) {
   // Accepted: the same links with decentralised planning.
   EXPECT_NO_THROW((void)parse_scenario(
       team_yaml("team: {planning: decentralised}\ncomms: {loss: 0.5, latency: 2}\n"), "team.yaml"));
+}
+
+TEST(Patterns, ATeamSplitsAParallelTrackAreaIntoStripsAndRotatesASquare) {
+  PatternOptions o;
+  o.pattern = Pattern::parallel_track;
+  o.datum = {100.0, 200.0};
+  o.half_extent = {1000.0, 900.0};  // tracks east, 1800 m across
+  for (int k = 0; k < 3; ++k) {
+    const PatternOptions strip = sub_area(o, k, 3);
+    EXPECT_NEAR(strip.half_extent[0], 1000.0, 1e-12);
+    EXPECT_NEAR(strip.half_extent[1], 300.0, 1e-12);
+    EXPECT_NEAR(strip.datum[0], 100.0, 1e-9);
+    EXPECT_NEAR(strip.datum[1], 200.0 - 600.0 + 600.0 * k, 1e-9);  // the first to the right (south)
+  }
+  EXPECT_EQ(sub_area(o, 0, 1).datum, o.datum);
+  o.pattern = Pattern::expanding_square;
+  EXPECT_NEAR(sub_area(o, 1, 2).orientation, o.orientation - std::numbers::pi / 4.0, 1e-15);
+  EXPECT_THROW((void)sub_area(o, 2, 2), std::invalid_argument);
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "checks.hpp"
+#include "separation.hpp"
 
 namespace castaway {
 namespace {
@@ -355,6 +356,23 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
       break;
     }
     plan.controls[s] = {std::clamp(heading_error(target(leg.next)) / problem.dt, -u_max, u_max)};
+  }
+  // A team keeps apart on its way between the sub-areas: each searcher in turn turns as little as
+  // it must from its pattern's command, given the others' commands of this step.
+  if (n > 1 && problem.separation > 0.0) {
+    const int horizon = detail::separation_horizon(problem.team, problem.dt);
+    std::vector<detail::Other> others;
+    for (std::size_t s = 0; s < n; ++s) {
+      const SearcherState& me = problem.team[s];
+      if (me.role != SearcherRole::planned || !me.flies(problem.time, problem.dt)) continue;
+      others.clear();
+      for (std::size_t o = 0; o < n; ++o)
+        if (o != s && problem.team[o].flies(problem.time, problem.dt))
+          others.push_back({problem.team[o].pose, plan.controls[o].front(), problem.team[o].vehicle.speed});
+      plan.controls[s] = {detail::keep_apart(me.pose, plan.controls[s].front(), me.vehicle.speed,
+                                             me.vehicle.max_turn_rate, others, problem.separation, horizon,
+                                             problem.dt)};
+    }
   }
   return plan;
 }
