@@ -45,7 +45,7 @@ vehicles:              # two of the paper's aircraft; each flies the scenario's 
 
 team:
   separation: 150      # least distance between two aircraft at every scan [m]; 0 disables
-  planning: centralised  # one shared belief; greedy makes the joint choice of both turn rates
+  planning: centralised  # one shared belief; both aircraft's parameters optimised together
 
 planner:
   type: piecewise_constant   # Sect. 3.1, both aircraft's parameters optimised together
