@@ -140,18 +140,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"vehicle.start.heading_deg", "", K::number, any(), "deg"},
     // vehicles: the team, each item a vehicle with its own sensor and hours
     {"vehicles[].name", "", K::text},
-    {"vehicles[].speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
-     "VehicleParameters.speed"},
-    {"vehicles[].max_turn_rate", "", K::number, open_closed(0, VehicleParameters::kMaxTurnRate), "rad/s",
-     "VehicleParameters.max_turn_rate"},
-    {"vehicles[].min_speed", "", K::number, closed(0, VehicleParameters::kMaxSpeed), "m/s",
-     "VehicleParameters.min_speed"},
-    {"vehicles[].max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
-     "VehicleParameters.max_speed"},
-    {"vehicles[].start", "", K::section},
-    {"vehicles[].start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
-    {"vehicles[].start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
-    {"vehicles[].start.heading_deg", "", K::number, any(), "deg"},
+    // vehicles[].<key> of the airframe and start: as vehicle.<key>
     {"vehicles[].launch_time", "", K::number, closed(0, MissionOptions::kMaxDuration), "s",
      "Searcher.launch_time"},
     {"vehicles[].endurance", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s",
@@ -233,7 +222,8 @@ const std::vector<ScenarioKey> kCommonKeys{
 
 //! The common keys with each sensor type's keys after sensor.type, in the order of the docs.
 std::vector<ScenarioKey> all_keys() {
-  // The paths of the vehicles' sensor keys, kept for the program's lifetime (keys hold views).
+  // The paths of the team's airframe and sensor keys, kept for the program's lifetime (keys hold
+  // views).
   static std::deque<std::string> prefixed;
   std::vector<ScenarioKey> keys;
   for (const auto& key : kCommonKeys) {
@@ -241,6 +231,12 @@ std::vector<ScenarioKey> all_keys() {
     if (key.path == "sensor.type")
       for (const auto& type : detail::sensor_types())
         keys.insert(keys.end(), type.keys.begin(), type.keys.end());
+    if (key.path == "vehicles[].name")
+      for (ScenarioKey k : kCommonKeys)
+        if (k.path.starts_with("vehicle.")) {
+          k.path = prefixed.emplace_back("vehicles[]." + std::string(k.path.substr(8)));
+          keys.push_back(k);
+        }
     if (key.path == "vehicles[].sensor.type")
       for (const auto& type : detail::sensor_types())
         for (ScenarioKey k : type.keys) {
