@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "castaway/core/evaluation.hpp"
 #include "castaway/core/mission.hpp"
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/predict.hpp"
@@ -210,6 +211,18 @@ TEST(Team, ASearcherFliesOnlyBetweenItsLaunchAndTheEndOfItsEndurance) {
   for (std::size_t k = 0; k < r.steps.size(); ++k)
     EXPECT_NEAR(r.track(0).detected[k] + late.detected[k], r.steps[k].first_detection, 1e-15);
   EXPECT_GT(late.detected_total(), 0.05);
+}
+
+TEST(Team, TheTrialsSeeNoScanOfASearcherNotYetLaunched) {
+  // The second waits at the datum for 30 s: scans there would find most of the mass.
+  SearchProblem problem = paper_team({kFirst, Pose{0.0, 0.0, 0.0}}, 60.0);
+  problem.searchers[1].launch_time = 30.0;
+  GreedyPlanner greedy;
+  const MissionResult r = run_mission(problem, greedy);
+  EXPECT_LT(r.cumulative_pod_at(30.0), 0.3);
+  TrialOptions t;
+  t.trials = 10000;
+  EXPECT_LT(evaluate_mission(problem, r, t).largest_z(), 4.5);
 }
 
 TEST(Decentralised, WithPerfectLinksEverySearcherHoldsTheCentralisedBeliefAndPlan) {

@@ -193,6 +193,11 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
       }
       // Each searcher's scan, independently: the first to detect ends the trial.
       for (std::size_t s = 0; s < problem.searchers.size(); ++s) {
+        // Not flying (before its launch, after its endurance): no scan. A track without flags
+        // (built by hand) scanned at every step.
+        const auto& scanned = mission.tracks[s].scanned;
+        if (static_cast<std::size_t>(k) <= scanned.size() && !scanned[static_cast<std::size_t>(k) - 1])
+          continue;
         const Pose& p = mission.tracks[s].poses[k];
         const double dx = p.x - x, dy = p.y - y;
         if (uniform(rng) < problem.searchers[s].detection->detection_probability_sq(dx * dx + dy * dy)) {
