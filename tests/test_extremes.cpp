@@ -132,6 +132,17 @@ std::string scenario_with(const ScenarioKey& key, const std::string& value) {
       section == "grid" ? (corner ? section_form("grid", "") : "") : section_form(section, variant);
   if (!form.empty()) root[section] = YAML::Load(form);
   if (path.starts_with("prior.components[].")) root["prior"] = YAML::Load(section_form("prior", "mixture"));
+  // A team of two instead of the one vehicle, the swept key on the first; the links of a
+  // decentralised team.
+  if (path.starts_with("vehicles[].") || path == "team.separation" || path == "team.planning") {
+    root.remove("vehicle");
+    root["vehicles"] = YAML::Load(
+        "[{name: a, start: {x: -600, y: -600, heading_deg: 0}}, {name: b, speed: 30, start: {x: 600, y: 600, "
+        "heading_deg: 180}}]");
+    if (path.starts_with("vehicles[].sensor.") && !variant.empty())
+      root["vehicles"][0]["sensor"] = YAML::Load("{type: " + variant + "}");
+  }
+  if (path.starts_with("comms.")) root["team"] = YAML::Load("{planning: decentralised}");
   // Walk to the parent mapping and set the leaf.
   std::vector<std::string> parts;
   for (std::size_t begin = 0; begin <= path.size();) {
