@@ -170,6 +170,18 @@ static void BM_TeamPiecewise2x12(benchmark::State& state) {
 }
 static void BM_MixedTeamRaft2h(benchmark::State& state) { example_mission(state, "raft-2h-mixed-team.yaml"); }
 BENCHMARK(BM_TeamGreedyBehind300s)->Unit(benchmark::kMillisecond);
+
+// A decentralised team over lossy links, its searchers' filters and plans on 1 or 2 threads.
+static void BM_DecentralisedLossy300s(benchmark::State& state) {
+  const Scenario scenario =
+      load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-static-team-behind-lossy.yaml");
+  PreparedScenario prepared = prepare(scenario);
+  prepared.problem.options.threads = static_cast<int>(state.range(0));
+  double pod = 0.0;
+  for (auto _ : state) pod = run_mission(prepared.problem, *prepared.planner).steps.back().cumulative_pod;
+  state.counters["P_end"] = pod;
+}
+BENCHMARK(BM_DecentralisedLossy300s)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TeamPiecewise2x12)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MixedTeamRaft2h)->Unit(benchmark::kSecond)->Iterations(1);
 

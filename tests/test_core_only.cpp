@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 #include "castaway/core/evaluation.hpp"
 #include "castaway/core/mission.hpp"
@@ -63,6 +64,37 @@ TEST(CoreOnly, ADriftingSearchBuiltInCodeFlies) {
   }
   EXPECT_GT(previous, 0.05);
   EXPECT_LT(previous, 1.0);
+}
+
+TEST(CoreOnly, ADecentralisedTeamGivesTheSameSearchOnAnyNumberOfThreads) {
+  WindDrift drift;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  SearchProblem s = paper_search(std::make_shared<KernelMotion>(drift));
+  const auto radar = s.searchers.front().detection;
+  s.searchers.push_back(make_searcher(VehicleParameters{}, radar, Pose{900.0, 900.0, std::numbers::pi}, "b"));
+  s.searchers.push_back(
+      make_searcher(VehicleParameters{}, radar, Pose{900.0, -900.0, 0.5 * std::numbers::pi}, "c"));
+  s.options.duration = 30.0;
+  Communication links;
+  links.loss = 0.3;
+  links.latency = 2;
+  s.communication = links;
+  std::vector<MissionResult> runs;
+  for (const int threads : {1, 2, 3}) {
+    s.options.threads = threads;
+    GreedyPlanner greedy;
+    runs.push_back(run_mission(s, greedy));
+  }
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    ASSERT_EQ(runs[r].steps.size(), runs[0].steps.size());
+    for (std::size_t k = 0; k < runs[0].steps.size(); ++k)
+      EXPECT_EQ(runs[r].steps[k].cumulative_pod, runs[0].steps[k].cumulative_pod);
+    for (std::size_t v = 0; v < 3; ++v) {
+      EXPECT_EQ(runs[r].track(v).poses.back().x, runs[0].track(v).poses.back().x);
+      EXPECT_EQ(runs[r].communication->max_divergence[v], runs[0].communication->max_divergence[v]);
+    }
+  }
+  EXPECT_GT(runs[0].communication->dropped, 0);
 }
 
 }  // namespace

@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "checks.hpp"
 #include "separation.hpp"
@@ -30,6 +35,7 @@ void MissionOptions::validate() const {
   for (double t : snapshot_times)
     if (!(t > 0.0) || !(t <= duration))
       throw ParameterError("MissionOptions.snapshot_times", "each must lie in (0, duration]");
+  detail::require_integer_in(threads, "MissionOptions.threads", 0, kMaxThreads);
 }
 
 int MissionOptions::scans() const {
@@ -127,6 +133,88 @@ std::vector<double> remainder(const std::vector<double>& plan, std::size_t next)
   return {plan.begin() + static_cast<std::ptrdiff_t>(std::min(next, plan.size())), plan.end()};
 }
 
+//! A few threads kept for a mission, each step's work for the searchers shared out among them and
+//! the caller's thread: for_each(count, f) calls f(i) for i in [0, count), index i on thread
+//! i mod threads, and returns when all are done, rethrowing the first exception any call threw.
+class Workers {
+ public:
+  explicit Workers(int threads) : threads_(static_cast<std::size_t>(std::max(1, threads))) {
+    for (std::size_t w = 1; w < threads_; ++w) pool_.emplace_back([this, w] { serve(w); });
+  }
+  ~Workers() {
+    {
+      std::lock_guard lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : pool_) t.join();
+  }
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+
+  void for_each(std::size_t count, const std::function<void(std::size_t)>& f) {
+    if (threads_ == 1 || count <= 1) {
+      for (std::size_t i = 0; i < count; ++i) f(i);
+      return;
+    }
+    errors_.assign(count, nullptr);
+    {
+      std::lock_guard lock(mutex_);
+      job_ = &f;
+      count_ = count;
+      busy_ = pool_.size();
+      ++generation_;
+    }
+    wake_.notify_all();
+    share(0);
+    {
+      std::unique_lock lock(mutex_);
+      done_.wait(lock, [this] { return busy_ == 0; });
+      job_ = nullptr;
+    }
+    for (const auto& e : errors_)
+      if (e) std::rethrow_exception(e);
+  }
+
+ private:
+  void share(std::size_t first) {
+    for (std::size_t i = first; i < count_; i += threads_) {
+      try {
+        (*job_)(i);
+      } catch (...) {
+        errors_[i] = std::current_exception();
+      }
+    }
+  }
+  void serve(std::size_t w) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return quit_ || generation_ != seen; });
+        if (quit_) return;
+        seen = generation_;
+      }
+      share(w);
+      {
+        std::lock_guard lock(mutex_);
+        --busy_;
+      }
+      done_.notify_one();
+    }
+  }
+
+  std::size_t threads_;
+  std::vector<std::thread> pool_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t count_ = 0, busy_ = 0;
+  std::uint64_t generation_ = 0;
+  bool quit_ = false;
+  std::vector<std::exception_ptr> errors_;
+};
+
 //! Whether links lose nothing and delay nothing.
 bool perfect_links(const Communication& c) {
   return c.loss == 0.0 && c.latency == 0 && !std::isfinite(c.range) && c.positions_known &&
@@ -166,6 +254,16 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   for (const auto& s : team) slowest_turn_rate = std::min(slowest_turn_rate, s.vehicle.max_turn_rate);
   std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
   for (auto& p : own_planners) p = planner.fresh();
+  // NLopt's CRS2 draws from a process-wide generator: its plans must not run concurrently.
+  const auto* piecewise = dynamic_cast<const PiecewiseConstantPlanner*>(&planner);
+  const bool concurrent = !(piecewise && piecewise->options().global == GlobalOptimizer::crs2);
+  const int team_threads =
+      !own || !concurrent ? 1
+                          : static_cast<int>(std::min<std::size_t>(
+                                n, options.threads > 0 ? static_cast<std::size_t>(options.threads)
+                                                       : std::max(1u, std::thread::hardware_concurrency())));
+  std::optional<Workers> workers;
+  if (own) workers.emplace(team_threads);
   const auto planner_of = [&](std::size_t s) -> Planner& {
     return own_planners[s] ? *own_planners[s] : planner;
   };
@@ -241,7 +339,8 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
         // Each searcher plans its own commands on its own belief, knowing the others' positions
         // and, as the links allow, their plans.
         std::vector<std::vector<double>> chosen(n);
-        for (std::size_t me = 0; me < n; ++me) {
+        std::vector<Plan> plans(n);
+        const auto plan_one = [&](std::size_t me) {
           std::vector<SearcherState> states;
           states.reserve(n);
           if (!problem.communication->positions_known) {
@@ -250,11 +349,10 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
             PlanningProblem alone{own->belief(me), filter.motion(),     states,
                                   options.dt,      total_steps - k + 1, options.stop};
             alone.time = filter.time();
-            Plan p = planner_of(me).plan(alone);
-            check_plan(p, 1, planner);
-            account(p);
-            chosen[me] = std::move(p.controls.front());
-            continue;
+            plans[me] = planner_of(me).plan(alone);
+            check_plan(plans[me], 1, planner);
+            chosen[me] = plans[me].controls.front();
+            return;
           }
           const PlanKnowledge knowledge = problem.communication->plans;
           for (std::size_t s = 0; s < n; ++s) {
@@ -275,12 +373,18 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                                    options.dt,      total_steps - k + 1, options.stop};
           planning.time = filter.time();
           planning.separation = problem.separation;
-          Plan p = planner_of(me).plan(planning);
-          check_plan(p, n, planner);
-          account(p);
-          chosen[me] = p.controls[me];
-          team_plans[me] = std::move(p.controls);
+          plans[me] = planner_of(me).plan(planning);
+          check_plan(plans[me], n, planner);
+          chosen[me] = plans[me].controls[me];
+          team_plans[me] = plans[me].controls;
+        };
+        // Each searcher's plan is its own affair: in parallel where each has a planner of its own.
+        if (own_planners.front()) {
+          workers->for_each(n, plan_one);
+        } else {
+          for (std::size_t me = 0; me < n; ++me) plan_one(me);
         }
+        for (const Plan& p : plans) account(p);
         plan = std::move(chosen);
       }
       next_command = 0;
@@ -332,7 +436,9 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
         held[s] = remainder(plan[s], next_command);
         if (held[s].empty()) held[s] = {result.tracks[s].turn_rates.back()};
       }
-      own->step(k, options.dt, scans, poses, held, filter.belief());
+      own->step(
+          k, options.dt, scans, poses, held, filter.belief(),
+          [&](std::size_t count, const std::function<void(std::size_t)>& f) { workers->for_each(count, f); });
     }
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
     for (std::size_t s = 0; s < n; ++s) result.tracks[s].poses.push_back(poses[s]);

@@ -47,7 +47,7 @@ TeamBeliefs::TeamBeliefs(const Belief& prior, std::shared_ptr<const MotionModel>
   const std::size_t n = sensors_.size();
   own_.reserve(n);
   for (std::size_t s = 0; s < n; ++s) {
-    own_.push_back(Own{SearchFilter(prior, motion_, sensors_), 0, {}, Belief{}, std::vector<Message>(n)});
+    own_.push_back(Own{SearchFilter(prior, motion_, sensors_), 0, {}, Belief{}, std::vector<Message>(n), {}});
   }
   record_.max_divergence.assign(n, 0.0);
   record_.final_divergence.assign(n, 0.0);
@@ -68,7 +68,7 @@ std::vector<double> TeamBeliefs::known_plan(std::size_t s, std::size_t t, int st
 }
 
 void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<const Pose> poses,
-                       std::span<const std::vector<double>> plans, const Belief& team) {
+                       std::span<const std::vector<double>> plans, const Belief& team, const ForEach& each) {
   const std::size_t n = own_.size();
   ++steps_;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -105,7 +105,7 @@ void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<
   }
   // Every scan made up to step k − latency has arrived (or never will): those steps are settled.
   const int settle_to = k - links_.latency;
-  for (std::size_t s = 0; s < n; ++s) {
+  each(n, [&](std::size_t s) {
     Own& o = own_[s];
     while (o.settled_step < settle_to) {
       const int next = o.settled_step + 1;
@@ -123,14 +123,14 @@ void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<
       for (int step = o.settled_step + 1; step <= k; ++step) {
         auto it = o.known.find(step);
         const std::vector<Scan> none;
-        fuse(o.current, *motion_, workspace_, (step - 1) * dt, dt, it != o.known.end() ? it->second : none,
+        fuse(o.current, *motion_, o.workspace, (step - 1) * dt, dt, it != o.known.end() ? it->second : none,
              sensors_);
       }
     }
     const double d = total_variation(belief(s), team);
     record_.max_divergence[s] = std::max(record_.max_divergence[s], d);
     record_.final_divergence[s] = d;
-  }
+  });
 }
 
 }  // namespace castaway::detail

@@ -4,6 +4,7 @@
 // Communication).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -31,8 +32,11 @@ class TeamBeliefs {
   //! is now, `plans` what each holds from step k + 1 on): sends the messages, delivers those due,
   //! and brings every searcher's belief to step k. `team` is the full belief after step k, against
   //! which the divergences are measured.
+  //! `each` runs f(s) for every searcher s, in any order or at once (each searcher's belief is its
+  //! own).
+  using ForEach = std::function<void(std::size_t, const std::function<void(std::size_t)>&)>;
   void step(int k, double dt, std::span<const Scan> scans, std::span<const Pose> poses,
-            std::span<const std::vector<double>> plans, const Belief& team);
+            std::span<const std::vector<double>> plans, const Belief& team, const ForEach& each);
 
   //! Searcher s's belief after the last step.
   [[nodiscard]] const Belief& belief(std::size_t s) const;
@@ -48,6 +52,7 @@ class TeamBeliefs {
     std::map<int, std::vector<Scan>> known;  //!< scans known of the steps after settled_step
     Belief current;                          //!< settled brought to the last step (latency > 0)
     std::vector<Message> last_received;      //!< per other searcher (sent_step 0: none)
+    MotionWorkspace workspace;               //!< for the re-filtering
   };
   std::shared_ptr<const MotionModel> motion_;
   std::vector<std::shared_ptr<const DetectionTable>> sensors_;
@@ -55,7 +60,6 @@ class TeamBeliefs {
   std::vector<Own> own_;
   std::map<int, std::vector<std::pair<std::size_t, Message>>> in_flight_;  //!< by arrival step
   std::mt19937_64 rng_;
-  MotionWorkspace workspace_;
   CommunicationRecord record_;
   int steps_ = 0;
 };

@@ -43,6 +43,11 @@ struct MissionOptions {
   //! When set and raised (e.g. by a signal handler), the mission stops before its next scan and
   //! planners return their best plan so far; the result is marked `interrupted`.
   const std::atomic<bool>* stop = nullptr;
+  //! Threads a decentralised search may use for its searchers' filters and plans, which are
+  //! independent of one another (0: one per core, at most one per searcher). The results are the
+  //! same for any count. A centralised search plans on one thread.
+  int threads = 0;
+  static constexpr int kMaxThreads = 256;
   //! Throws std::invalid_argument naming the field unless duration and dt are within their limits
   //! and give between 1 and kMaxScans scans.
   void validate() const;
