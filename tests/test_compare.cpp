@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "castaway/scenario/compare.hpp"
 
 using namespace castaway;
@@ -40,4 +43,25 @@ TEST(Compare, EveryPlannerOnEveryScenario) {
   EXPECT_EQ(rows[0].planner, "greedy");
   EXPECT_EQ(rows[3].scenario, extra[0].name);
   EXPECT_THROW((void)with_named_planner(base, "zigzag"), std::invalid_argument);
+}
+
+TEST(Compare, ATeamsRandomisedVariantsKeepItsFormationAboutTheDatum) {
+  const Scenario base =
+      load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/paper-static-team-opposite.yaml");
+  const auto variants = randomized_scenarios(base, 6, 3);
+  int moved = 0;
+  for (const Scenario& s : variants) {
+    ASSERT_EQ(s.vehicles.size(), 2u);
+    const auto& a = s.vehicles[0].start;
+    const auto& b = s.vehicles[1].start;
+    const auto& a0 = base.vehicles[0].start;
+    const auto& b0 = base.vehicles[1].start;
+    EXPECT_NEAR(std::hypot(a.x - b.x, a.y - b.y), std::hypot(a0.x - b0.x, a0.y - b0.y), 1e-9);
+    // About the datum as before: the distances to the new mean are the old ones.
+    const auto& mean = std::get<GaussianPrior>(s.prior).mean;
+    EXPECT_NEAR(std::hypot(a.x - mean[0], a.y - mean[1]), std::hypot(a0.x, a0.y), 1e-9);
+    moved += a.x != a0.x;
+    EXPECT_NO_THROW((void)prepare(s));
+  }
+  EXPECT_GT(moved, 3);
 }

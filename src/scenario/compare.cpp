@@ -36,6 +36,25 @@ std::vector<Scenario> randomized_scenarios(const Scenario& base, int count, std:
     s.start.x = std::clamp(mx + r * std::cos(a), g.x_min + margin, g.x_max() - margin);
     s.start.y = std::clamp(my + r * std::sin(a), g.y_min + margin, g.y_max() - margin);
     s.start.heading = std::numbers::pi * (2.0 * unit(rng) - 1.0);
+    if (!s.vehicles.empty()) {
+      // A team keeps its formation about the datum (and so its separation): moved with the prior's
+      // mean and turned about it by the angle a; left where it was if that leaves the grid.
+      const double bx =
+          std::get_if<GaussianPrior>(&base.prior) ? std::get<GaussianPrior>(base.prior).mean[0] : mx;
+      const double by =
+          std::get_if<GaussianPrior>(&base.prior) ? std::get<GaussianPrior>(base.prior).mean[1] : my;
+      std::vector<VehicleSpec> moved = s.vehicles;
+      bool inside = true;
+      for (VehicleSpec& v : moved) {
+        const double dx = v.start.x - bx, dy = v.start.y - by;
+        v.start.x = mx + dx * std::cos(a) - dy * std::sin(a);
+        v.start.y = my + dx * std::sin(a) + dy * std::cos(a);
+        v.start.heading = std::remainder(v.start.heading + a, 2.0 * std::numbers::pi);
+        inside = inside && v.start.x >= g.x_min + margin && v.start.x <= g.x_max() - margin &&
+                 v.start.y >= g.y_min + margin && v.start.y <= g.y_max() - margin;
+      }
+      if (inside) s.vehicles = std::move(moved);
+    }
     if (auto* w = std::get_if<WindDrift>(&s.motion.model))
       w->direction_mean = std::numbers::pi * (2.0 * unit(rng) - 1.0);
     out.push_back(std::move(s));

@@ -14,7 +14,9 @@ namespace castaway {
 //! `count` variants of `base`, drawn from `seed`: the prior's mean moved uniformly within a quarter
 //! of the grid's half-size, its σ scaled by a factor uniform in [0.6, 1.6] (Gaussian priors), the
 //! start placed 1 to 2 σ from the new mean in a uniform direction (kept inside the grid) with a
-//! uniform heading, and a wind drift's direction uniform. Names end in "-random-<k>".
+//! uniform heading, and a wind drift's direction uniform; a team (`vehicles`) keeps its formation
+//! about the datum, moved with the mean and turned about it by a uniform angle (left as it was
+//! where that would leave the grid). Names end in "-random-<k>".
 //! `count` in [0, kMaxRandomVariants], else std::invalid_argument.
 [[nodiscard]] std::vector<Scenario> randomized_scenarios(const Scenario& base, int count, std::uint64_t seed);
 inline constexpr int kMaxRandomVariants = 10000;
