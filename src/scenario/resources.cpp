@@ -27,6 +27,9 @@ constexpr double kFftSecondsPerCell = 40e-9;        //!< FFT convolution, per pa
 constexpr double kWindowSecondsPerCell = 2.5e-9;    //!< scoring or updating one cell of a sensor window
 constexpr double kTrialSecondsPerScan = 15e-9;      //!< one Monte Carlo trial, per scan
 constexpr double kLogBytesPerScan = 1500.0;         //!< the per-scan log, and its JSON summary
+//! Each vehicle's track in the log and its JSON (`vehicles`: pose, command, flag, share): measured
+//! 1.2 KB a scan on the 6-hour raft search.
+constexpr double kLogBytesPerVehicleScan = 1500.0;
 constexpr double kFixedBeliefs = 10.0;  //!< prior, filter, prediction, rollout copies, convolution buffers
 constexpr double kProcessBytes = 40e6;  //!< the process itself: code, libraries, figures being drawn
 constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernels, a pattern's sweep width
@@ -181,10 +184,15 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   // Planning: the planner's own estimate of the windows it scores and the beliefs it keeps.
   const PlanningWork work = make_planner(s)->work({window, moving, max_turn_rate});
   e.beliefs += work.beliefs;
+  // A decentralised team whose every vehicle plans the whole team plans it once per vehicle.
+  const double plans_per_scan =
+      s.team.planning == TeamPlanning::decentralised && s.team.comms.plans == PlanKnowledge::joint ? vehicles
+                                                                                                   : 1.0;
   const double planning_seconds =
-      vehicles * std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
+      plans_per_scan * vehicles *
+      std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
   e.mission_seconds = kStartSeconds + e.scans * (filter_seconds * (1.0 + own_filters) + planning_seconds);
-  e.log_bytes = e.scans * kLogBytesPerScan;
+  e.log_bytes = e.scans * (kLogBytesPerScan + vehicles * kLogBytesPerVehicleScan);
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;
     e.trial_seconds = trials * e.scans * kTrialSecondsPerScan / std::max(1, threads);
