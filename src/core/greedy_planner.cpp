@@ -319,6 +319,8 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
       return false;
     };
     const Grid& g = residual.grid();
+    // Below this no-detection likelihood a division would lose the cell's precision.
+    constexpr double kDivisible = 1e-3;
     const auto rebuild_without = [&](std::size_t s) {
       const Pose p = next_pose(s, chosen[s]);
       // The others whose windows meet s's: only they change its cells.
@@ -330,14 +332,23 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
         const Pose q = next_pose(o, chosen[o]);
         if (std::hypot(q.x - p.x, q.y - p.y) < radius + table.window_radius()) rest.emplace_back(&table, q);
       }
-      planning_tables_.of(team[s].detection).for_each_cell_in_window(g, p.x, p.y, [&](std::size_t c, double) {
-        const double x = g.center_x(static_cast<int>(c % g.nx)), y = g.center_y(static_cast<int>(c / g.nx));
-        double m = a[c];
-        for (const auto& [table, q] : rest)
-          m *= 1.0 - table->detection_probability_sq((x - q.x) * (x - q.x) + (y - q.y) * (y - q.y));
-        detected -= m - r[c];
-        r[c] = m;
-      });
+      // Its factor divided out where it leaves enough to divide by (the same likelihood the scan
+      // applied, cell by cell); elsewhere the cell rebuilt from the prediction and the others'.
+      planning_tables_.of(team[s].detection)
+          .for_each_cell_in_window(g, p.x, p.y, [&](std::size_t c, double pd) {
+            double m = 0.0;
+            if (1.0 - pd > kDivisible) {
+              m = r[c] / (1.0 - pd);
+            } else {
+              const double x = g.center_x(static_cast<int>(c % g.nx)),
+                           y = g.center_y(static_cast<int>(c / g.nx));
+              m = a[c];
+              for (const auto& [table, q] : rest)
+                m *= 1.0 - table->detection_probability_sq((x - q.x) * (x - q.x) + (y - q.y) * (y - q.y));
+            }
+            detected -= m - r[c];
+            r[c] = m;
+          });
     };
     for (int round = 0; round < GreedyOptions::kMaxAscentRounds && plan.status == PlanStatus::converged;
          ++round) {
