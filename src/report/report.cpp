@@ -249,7 +249,10 @@ nlohmann::json evaluation_json(const Scenario& scenario, const Evaluation& e, co
                             {"lower", e.lower[k]},
                             {"upper", e.upper[k]}};
   }
+  std::vector<std::string> vehicles;
+  for (const auto& v : team_of(scenario)) vehicles.push_back(v.name);
   return {{"scenario", scenario.name},
+          {"vehicles", vehicles},
           {"trials", e.trials},
           {"seed", options.seed},
           {"confidence", options.confidence},
@@ -349,6 +352,12 @@ std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int
   out += printable(scenario.name);
   add(std::snprintf(line, sizeof line, ": %d trials in %.2f s on %d process%s, %d detected\n", e.trials,
                     e.seconds, processes, processes == 1 ? "" : "es", e.detected));
+  if (const auto team = team_of(scenario); team.size() > 1) {
+    std::string names;
+    for (const auto& v : team) names += (names.empty() ? "" : ", ") + printable(v.name);
+    out += "  a team of " + std::to_string(team.size()) + " (" + names +
+           "): a trial detects at the first scan any vehicle's sensor detects in, each drawn from its own\n";
+  }
   add(std::snprintf(line, sizeof line, "  %8s  %9s  %9s  %s\n", "time [s]", "predicted", "empirical",
                     "95 % band"));
   for (double t : scenario.report_times) {
