@@ -52,6 +52,14 @@ const Belief& SearchFilter::prediction(double dt) {
   return predicted_;
 }
 
+void SearchFilter::resume_from(const SearchFilter& other) {
+  belief_ = other.belief_;
+  has_prediction_ = false;
+  time_ = other.time_;
+  step_ = other.step_;
+  log_q_ = other.log_q_;
+}
+
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
 
 StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {

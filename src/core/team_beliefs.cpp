@@ -18,19 +18,6 @@ double total_variation(const Belief& a, const Belief& b) {
   return 0.5 * sum;
 }
 
-//! What SearchFilter::predict and observe do to the belief, without the bookkeeping: the same
-//! operations in the same order, so that equal inputs give equal beliefs to the last bit.
-void fuse(Belief& belief, const MotionModel& motion, MotionWorkspace& workspace, double time, double dt,
-          std::span<const Scan> scans, const std::vector<std::shared_ptr<const DetectionTable>>& sensors) {
-  if (!motion.is_stationary()) workspace.predict(motion, belief, time, dt);
-  const double total_before = belief.total_mass();
-  double removed = 0.0;
-  for (const Scan& s : scans)
-    removed += sensors[static_cast<std::size_t>(s.searcher)]->apply_no_detection(
-        belief.grid(), belief.cell_mass(), s.pose.x, s.pose.y);
-  if (1.0 - removed / total_before > 0.0) belief.normalize();
-}
-
 void insert_in_order(std::vector<Scan>& scans, const Scan& scan) {
   const auto at = std::upper_bound(scans.begin(), scans.end(), scan,
                                    [](const Scan& a, const Scan& b) { return a.searcher < b.searcher; });
@@ -47,7 +34,11 @@ TeamBeliefs::TeamBeliefs(const Belief& prior, std::shared_ptr<const MotionModel>
   const std::size_t n = sensors_.size();
   own_.reserve(n);
   for (std::size_t s = 0; s < n; ++s) {
-    own_.push_back(Own{SearchFilter(prior, motion_, sensors_), 0, {}, Belief{}, std::vector<Message>(n), {}});
+    own_.push_back(Own{SearchFilter(prior, motion_, sensors_),
+                       0,
+                       {},
+                       SearchFilter(prior, motion_, sensors_),
+                       std::vector<Message>(n)});
   }
   record_.max_divergence.assign(n, 0.0);
   record_.final_divergence.assign(n, 0.0);
@@ -55,7 +46,7 @@ TeamBeliefs::TeamBeliefs(const Belief& prior, std::shared_ptr<const MotionModel>
 
 const Belief& TeamBeliefs::belief(std::size_t s) const {
   const Own& o = own_.at(s);
-  return links_.latency > 0 && steps_ > 0 ? o.current : o.settled.belief();
+  return links_.latency > 0 && steps_ > 0 ? o.current.belief() : o.settled.belief();
 }
 
 std::vector<double> TeamBeliefs::known_plan(std::size_t s, std::size_t t, int step) const {
@@ -65,6 +56,11 @@ std::vector<double> TeamBeliefs::known_plan(std::size_t s, std::size_t t, int st
   const std::size_t past = static_cast<std::size_t>(std::max(0, step - m.sent_step));
   if (past >= m.plan.size()) return {m.plan.back()};
   return {m.plan.begin() + static_cast<std::ptrdiff_t>(past), m.plan.end()};
+}
+
+std::span<const Scan> TeamBeliefs::Own::known_of(int step) const {
+  const auto it = known.find(step);
+  return it != known.end() ? std::span<const Scan>(it->second) : std::span<const Scan>{};
 }
 
 void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<const Pose> poses,
@@ -108,23 +104,18 @@ void TeamBeliefs::step(int k, double dt, std::span<const Scan> scans, std::span<
   each(n, [&](std::size_t s) {
     Own& o = own_[s];
     while (o.settled_step < settle_to) {
-      const int next = o.settled_step + 1;
-      auto it = o.known.find(next);
-      const std::vector<Scan> none;
-      const std::vector<Scan>& fused = it != o.known.end() ? it->second : none;
+      ++o.settled_step;
       o.settled.predict(dt);
-      (void)o.settled.observe(fused);
-      if (it != o.known.end()) o.known.erase(it);
-      o.settled_step = next;
+      (void)o.settled.observe(o.known_of(o.settled_step));
+      o.known.erase(o.settled_step);
     }
     if (links_.latency > 0) {
-      // The recent steps, from the settled belief, with what is known of them so far.
-      o.current = o.settled.belief();
+      // The recent steps, from the settled belief, with what is known of them so far: the filter's
+      // own operations in its own order, so that equal knowledge gives equal beliefs to the bit.
+      o.current.resume_from(o.settled);
       for (int step = o.settled_step + 1; step <= k; ++step) {
-        auto it = o.known.find(step);
-        const std::vector<Scan> none;
-        fuse(o.current, *motion_, o.workspace, (step - 1) * dt, dt, it != o.known.end() ? it->second : none,
-             sensors_);
+        o.current.predict(dt);
+        (void)o.current.observe(o.known_of(step));
       }
     }
     const double d = total_variation(belief(s), team);

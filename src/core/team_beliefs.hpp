@@ -50,9 +50,10 @@ class TeamBeliefs {
     SearchFilter settled;  //!< every scan made up to step settled_step fused
     int settled_step = 0;
     std::map<int, std::vector<Scan>> known;  //!< scans known of the steps after settled_step
-    Belief current;                          //!< settled brought to the last step (latency > 0)
+    SearchFilter current;                    //!< settled brought to the last step (latency > 0)
     std::vector<Message> last_received;      //!< per other searcher (sent_step 0: none)
-    MotionWorkspace workspace;               //!< for the re-filtering
+    //! The scans known of `step` (none when none is).
+    [[nodiscard]] std::span<const Scan> known_of(int step) const;
   };
   std::shared_ptr<const MotionModel> motion_;
   std::vector<std::shared_ptr<const DetectionTable>> sensors_;

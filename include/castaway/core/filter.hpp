@@ -57,6 +57,11 @@ class SearchFilter {
   //! observe_detection() of searcher 0 from (x, y).
   double observe_detection(double x, double y);
 
+  //! Takes over the belief, time and detection bookkeeping of `other`, a filter of the same motion
+  //! and sensors (its workspace and prediction stay its own): filtering on from here is what
+  //! `other` would do, to the last bit.
+  void resume_from(const SearchFilter& other);
+
   [[nodiscard]] const Belief& belief() const { return belief_; }
   [[nodiscard]] const MotionModel& motion() const { return *motion_; }
   //! The detection table of a searcher (throws std::out_of_range for an unknown one).
