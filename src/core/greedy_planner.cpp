@@ -212,34 +212,24 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   const bool separate = problem.separation > 0.0 && n > 1;
   const int sep_horizon = separate ? separation_horizon(team, dt) : 0;
 
-  // The others a candidate of searcher s must keep apart from, holding their chosen (or assumed)
-  // turn rates.
+  // Each searcher's turn rate: chosen by the planner, or the one it is assumed to fly.
   std::vector<double> chosen(n, 0.0);
   for (std::size_t s = 0; s < n; ++s) chosen[s] = plan.controls[s].front();
-  std::vector<Other> others;
-  const auto others_of = [&](std::size_t s) {
-    others.clear();
-    for (std::size_t o = 0; o < n; ++o)
-      if (o != s && flies[o]) others.push_back({team[o].pose, chosen[o], team[o].vehicle.speed});
-    return std::span<const Other>(others);
-  };
   // Searcher s's candidates scored on `on`: the mass it would detect, or below zero by the share of
-  // the separation a candidate breaks.
+  // the separation a candidate breaks, the others holding their turn rates as they are while s
+  // chooses (shortfall passes over those too far to meet).
   const auto score_for = [&](std::size_t s, const Belief& on) {
     const DetectionTable& table = planning_tables_.of(team[s].detection);
-    // The others as they are while s chooses: those that could come within the separation.
-    std::vector<Other> near;
+    std::vector<Other> others;
     if (separate)
-      for (const Other& o : others_of(s))
-        if (std::hypot(team[s].pose.x - o.pose.x, team[s].pose.y - o.pose.y) <=
-            problem.separation + (team[s].vehicle.speed + o.speed) * dt * sep_horizon)
-          near.push_back(o);
-    return [&, s, &table = table, near = std::move(near)](double u) {
+      for (std::size_t o = 0; o < n; ++o)
+        if (o != s && flies[o]) others.push_back({team[o].pose, chosen[o], team[o].vehicle.speed});
+    return [&, s, &table = table, others = std::move(others)](double u) {
       ++plan.evaluations;
       const Pose next = next_pose(s, u);
-      if (!near.empty()) {
+      if (!others.empty()) {
         const double miss =
-            shortfall(team[s].pose, u, team[s].vehicle.speed, near, problem.separation, sep_horizon, dt);
+            shortfall(team[s].pose, u, team[s].vehicle.speed, others, problem.separation, sep_horizon, dt);
         if (miss > 0.0) return -1.0 - miss / problem.separation;
       }
       return table.detected_mass(on.grid(), on.cell_mass(), next.x, next.y);
@@ -280,17 +270,16 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   for (std::size_t s : counted)
     if (team[s].role == SearcherRole::known_plan) apply(s);
 
+  // When each planned searcher last chose, and when its choice last changed: a searcher need
+  // choose again only when a searcher near it has changed its choice since.
+  std::vector<long> chose_at(n, 0), changed_at(n, 0);
+  long clock = 0;
   if (options_.team == TeamChoice::uncoordinated) {
     // Each as if alone on the shared belief (with the known plans applied).
     const Belief shared = residual;
     for (std::size_t s : planned) chosen[s] = choose(s, shared).u;
     for (std::size_t s : planned) apply(s);
-  }
-  // When each planned searcher last chose, and when its choice last changed: a searcher need
-  // choose again only when a searcher near it has changed its choice since.
-  std::vector<long> chose_at(n, 0), changed_at(n, 0);
-  long clock = 0;
-  if (options_.team != TeamChoice::uncoordinated) {
+  } else {
     for (std::size_t s : planned) {
       chosen[s] = choose(s, residual).u;
       apply(s);
@@ -300,9 +289,9 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
 
   if (options_.team == TeamChoice::joint && planned.size() > 1) {
     // Coordinate ascent: re-choose each searcher given all the others. Its own scan is taken out
-    // of the residual over its window (the cells rebuilt from the prediction and the others'
-    // likelihoods), it chooses again, and its new scan goes back in. Searchers whose windows
-    // cannot meet another's this step are already at their joint optimum and are skipped.
+    // of the residual over its window (rebuild_without), it chooses again, and its new scan goes
+    // back in. Searchers whose windows cannot meet another's this step are already at their joint
+    // optimum and are skipped.
     const auto reach_of = [&](std::size_t s) {
       return planning_tables_.of(team[s].detection).window_radius() + team[s].vehicle.speed * dt;
     };

@@ -100,11 +100,11 @@ void SearchProblem::validate() const {
     starts.push_back(s.start);
     flying.push_back(s.flies(0.0, options.dt));
   }
-  if (separation > 0.0 && least_separation(starts, flying) < separation)
+  if (const double closest = least_separation(starts, flying); separation > 0.0 && closest < separation)
     throw ParameterError("SearchProblem.separation",
                          "the searchers flying from the start must be at least the separation, " +
                              detail::format_value(separation) + " m, apart (the closest pair is " +
-                             detail::format_value(least_separation(starts, flying)) +
+                             detail::format_value(closest) +
                              " m apart): move a start or set separation to 0");
 }
 
@@ -250,8 +250,15 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   planner.reset();
   // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
   // copied, shares this one), and keeps its own last plan for the team.
+  // With imperfect links the searchers' plans of the team may disagree: each also keeps apart
+  // from the others as it sees them fly (each holding its last turn rate), turning as little as it
+  // must from its own plan. Perfect links need no such check: every plan is the same.
+  const bool check_apart = own && problem.separation > 0.0 && problem.communication->positions_known &&
+                           !perfect_links(*problem.communication);
   double slowest_turn_rate = std::numeric_limits<double>::infinity();
   for (const auto& s : team) slowest_turn_rate = std::min(slowest_turn_rate, s.vehicle.max_turn_rate);
+  const int apart_horizon = detail::separation_horizon(slowest_turn_rate, options.dt);
+  std::vector<detail::Other> seen;  // the others as a searcher sees them fly
   std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
   for (auto& p : own_planners) p = planner.fresh();
   // NLopt's CRS2 draws from a process-wide generator: its plans must not run concurrently.
@@ -364,8 +371,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
               continue;
             }
             std::vector<double> known;
-            if (problem.communication->plans == PlanKnowledge::last_received)
-              known = own->known_plan(me, s, k - 1);
+            if (knowledge == PlanKnowledge::last_received) known = own->known_plan(me, s, k - 1);
             const SearcherRole role = known.empty() ? SearcherRole::apart_only : SearcherRole::known_plan;
             states.push_back(state_of(s, role, std::move(known)));
           }
@@ -393,12 +399,6 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     const auto filter_started = clock::now();
     const double t0 = filter.time();
     scans.clear();
-    // With imperfect links the searchers' plans of the team may disagree: each also keeps apart
-    // from the others as it sees them fly (each holding its last turn rate), turning as little as
-    // it must from its own plan. Perfect links need no such check: every plan is the same.
-    const bool check_apart = own && problem.separation > 0.0 && problem.communication->positions_known &&
-                             !perfect_links(*problem.communication);
-    std::vector<detail::Other> seen;
     for (std::size_t s = 0; s < n; ++s) {
       const VehicleParameters& v = team[s].vehicle;
       flying[s] = team[s].flies(t0, options.dt);
@@ -414,7 +414,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                               result.tracks[o].turn_rates.empty() ? 0.0 : result.tracks[o].turn_rates.back(),
                               team[o].vehicle.speed});
           u = detail::keep_apart(poses[s], u, v.speed, v.max_turn_rate, seen, problem.separation,
-                                 detail::separation_horizon(slowest_turn_rate, options.dt), options.dt);
+                                 apart_horizon, options.dt);
         }
         poses[s] = advance(poses[s], u, v.speed, options.dt);
         scans.push_back(Scan{k * options.dt, static_cast<int>(s), poses[s]});
