@@ -369,8 +369,7 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
         for (int i = 0; i < g.nx; ++i) {
           const double m = belief.mass(i, j);
           if (!(m > 0.0) || !std::isfinite(m)) continue;
-          placer.add(ax.px(g.x_min + (i + 0.5) * g.cell_size), ax.py(g.y_min + (j + 0.5) * g.cell_size),
-                     m / total);
+          placer.add(ax.px(g.center_x(i)), ax.py(g.center_y(j)), m / total);
         }
       }
       for (const auto& path : paths) {
