@@ -26,20 +26,19 @@ void insert_in_order(std::vector<Scan>& scans, const Scan& scan) {
 
 }  // namespace
 
-TeamBeliefs::TeamBeliefs(const Belief& prior, std::shared_ptr<const MotionModel> motion,
-                         std::vector<std::shared_ptr<const DetectionTable>> sensors,
+TeamBeliefs::TeamBeliefs(const Belief& prior, const std::shared_ptr<const MotionModel>& motion,
+                         const std::vector<std::shared_ptr<const DetectionTable>>& sensors,
                          const Communication& links)
-    : motion_(std::move(motion)), sensors_(std::move(sensors)), links_(links), rng_(links.seed) {
+    : links_(links), rng_(links.seed) {
   links_.validate();
-  const std::size_t n = sensors_.size();
+  const std::size_t n = sensors.size();
   own_.reserve(n);
-  for (std::size_t s = 0; s < n; ++s) {
-    own_.push_back(Own{SearchFilter(prior, motion_, sensors_),
+  for (std::size_t s = 0; s < n; ++s)
+    own_.push_back(Own{SearchFilter(prior, motion, sensors),
                        0,
                        {},
-                       SearchFilter(prior, motion_, sensors_),
+                       SearchFilter(prior, motion, sensors),
                        std::vector<Message>(n)});
-  }
   record_.max_divergence.assign(n, 0.0);
   record_.final_divergence.assign(n, 0.0);
 }

@@ -25,8 +25,8 @@ struct Message {
 
 class TeamBeliefs {
  public:
-  TeamBeliefs(const Belief& prior, std::shared_ptr<const MotionModel> motion,
-              std::vector<std::shared_ptr<const DetectionTable>> sensors, const Communication& links);
+  TeamBeliefs(const Belief& prior, const std::shared_ptr<const MotionModel>& motion,
+              const std::vector<std::shared_ptr<const DetectionTable>>& sensors, const Communication& links);
 
   //! After the scans of step k (all of the team's, in searcher order; `poses` where each searcher
   //! is now, `plans` what each holds from step k + 1 on): sends the messages, delivers those due,
@@ -55,8 +55,6 @@ class TeamBeliefs {
     //! The scans known of `step` (none when none is).
     [[nodiscard]] std::span<const Scan> known_of(int step) const;
   };
-  std::shared_ptr<const MotionModel> motion_;
-  std::vector<std::shared_ptr<const DetectionTable>> sensors_;
   Communication links_;
   std::vector<Own> own_;
   std::map<int, std::vector<std::pair<std::size_t, Message>>> in_flight_;  //!< by arrival step
