@@ -22,12 +22,24 @@ add_library(castaway_core
   core/mission.cpp
   core/team_beliefs.cpp
   core/evaluation.cpp
+  core/leeway.cpp
 )
 add_library(castaway::core ALIAS castaway_core)
 target_include_directories(castaway_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(castaway_core PRIVATE castaway_warnings NLopt::nlopt PkgConfig::FFTW Threads::Threads)
+# The leeway table (data/leeway-classes.csv), embedded in the library and parsed on first use
+# (leeway_classes()). The raw string's delimiter must not occur in the file.
+file(READ ${PROJECT_SOURCE_DIR}/data/leeway-classes.csv CASTAWAY_LEEWAY_CLASSES)
+string(FIND "${CASTAWAY_LEEWAY_CLASSES}" ")castaway_csv" castaway_leeway_delimiter)
+if(NOT castaway_leeway_delimiter EQUAL -1)
+  message(FATAL_ERROR "data/leeway-classes.csv contains the raw string delimiter )castaway_csv")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/leeway_classes.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/castaway/leeway_classes.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/leeway-classes.csv)
+target_include_directories(castaway_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # castaway::scenario: the scenario format (docs/scenario.md), its table of keys, the estimates of
 # a search's memory and time, and the comparison of planners over scenarios.
