@@ -24,6 +24,8 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 
 add_library(castaway_warnings INTERFACE)
 target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -32,10 +34,11 @@ target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 # Position-independent code throughout: the libraries go into shared objects and Python modules too.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-# The library in three layers, each a folder of src/ and include/castaway/ (src/CMakeLists.txt):
-# castaway::core (the models, the search, evaluation; FFTW and NLopt), castaway::scenario (the
-# YAML scenario format; yaml-cpp) and castaway::report (JSON, CSV, figures, output folders;
-# nlohmann-json, cairo), with castaway::castaway over all three.
+# The library in four layers, each a folder of src/ and include/castaway/ (src/CMakeLists.txt):
+# castaway::core (the models, the search, evaluation; FFTW and NLopt), castaway::geo (positions on
+# the Earth, UTC times, wind and current fields from CF NetCDF files; GeographicLib, NetCDF),
+# castaway::scenario (the YAML scenario format; yaml-cpp) and castaway::report (JSON, CSV, figures,
+# output folders; nlohmann-json, cairo), with castaway::castaway over all of them.
 add_subdirectory(src)
 
 # The command line as a library (main() and the command-line fuzzer call it), and the tool.

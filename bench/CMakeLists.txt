@@ -4,3 +4,6 @@ target_link_libraries(castaway_bench PRIVATE castaway::castaway castaway_warning
 target_compile_definitions(castaway_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(castaway_prediction_bench bench_prediction.cpp)
 target_link_libraries(castaway_prediction_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
+add_executable(castaway_fields_bench bench_fields.cpp)
+target_link_libraries(castaway_fields_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
+target_compile_definitions(castaway_fields_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -23,6 +23,7 @@ add_library(castaway_core
   core/team_beliefs.cpp
   core/evaluation.cpp
   core/leeway.cpp
+  core/field.cpp
 )
 add_library(castaway::core ALIAS castaway_core)
 target_include_directories(castaway_core PUBLIC
@@ -40,6 +41,17 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/leeway_classes.hpp.in
                ${PROJECT_BINARY_DIR}/generated/castaway/leeway_classes.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/leeway-classes.csv)
 target_include_directories(castaway_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
+# castaway::geo: positions on the Earth in a local metric frame (GeographicLib), UTC times, and wind
+# and current fields read from CF NetCDF files (the netCDF C library).
+add_library(castaway_geo
+  geo/local_frame.cpp
+  geo/utc_time.cpp
+  geo/netcdf_field.cpp
+)
+add_library(castaway::geo ALIAS castaway_geo)
+target_link_libraries(castaway_geo PUBLIC castaway_core
+                      PRIVATE castaway_warnings PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF)
 
 # castaway::scenario: the scenario format (docs/scenario.md), its table of keys, the estimates of
 # a search's memory and time, and the comparison of planners over scenarios.
@@ -77,4 +89,4 @@ target_link_libraries(castaway_report PUBLIC castaway_scenario nlohmann_json::nl
 
 add_library(castaway INTERFACE)
 add_library(castaway::castaway ALIAS castaway)
-target_link_libraries(castaway INTERFACE castaway_core castaway_scenario castaway_report)
+target_link_libraries(castaway INTERFACE castaway_core castaway_geo castaway_scenario castaway_report)

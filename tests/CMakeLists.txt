@@ -40,6 +40,15 @@ add_test(NAME core.links_no_file_format
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:castaway_core_tests> -DSRC=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_line.cmake)
 
+# The geography layer: local frame, UTC times, NetCDF wind and current fields (the AROME forecast of
+# ../shared/data/met and small CF files the tests write with the netCDF C library).
+add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp)
+target_link_libraries(castaway_geo_tests PRIVATE castaway::geo castaway_warnings GTest::gtest_main
+                      PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF)
+target_compile_definitions(castaway_geo_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           CASTAWAY_GEO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/geo_test_files")
+gtest_discover_tests(castaway_geo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # The command line, end to end: exit status and the files it writes (or must not write).
 add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}

@@ -1,10 +1,10 @@
-# castaway::core reaches no file format: the core-only test program links none of yaml-cpp, cairo
-# and nlohmann-json, and no core header includes them.
+# castaway::core reaches no file format: the core-only test program links none of yaml-cpp, cairo,
+# nlohmann-json, GeographicLib and NetCDF, and no core header includes them.
 execute_process(COMMAND ldd ${PROGRAM} OUTPUT_VARIABLE libraries RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "ldd ${PROGRAM} failed: ${rc}")
 endif()
-foreach(library yaml-cpp cairo)
+foreach(library yaml-cpp cairo GeographicLib netcdf)
   string(FIND "${libraries}" "lib${library}" at)
   if(NOT at EQUAL -1)
     message(FATAL_ERROR "the core-only program links lib${library}:\n${libraries}")
@@ -18,7 +18,7 @@ endif()
 foreach(header IN LISTS headers)
   file(STRINGS ${header} includes REGEX "#include")
   foreach(line IN LISTS includes)
-    if(line MATCHES "yaml|cairo|nlohmann|castaway/(scenario|report)/")
+    if(line MATCHES "yaml|cairo|nlohmann|GeographicLib|netcdf|castaway/(geo|scenario|report)/")
       message(FATAL_ERROR "${header} reaches beyond the core: ${line}")
     endif()
   endforeach()
