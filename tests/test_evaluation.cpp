@@ -6,6 +6,8 @@
 #include <string>
 
 #include "castaway/core/evaluation.hpp"
+#include "castaway/core/predict.hpp"
+#include "castaway/core/prior.hpp"
 #include "castaway/scenario/scenario.hpp"
 
 using namespace castaway;
@@ -129,4 +131,34 @@ TEST(Evaluation, ThreadAndTrialCountsAreBounded) {
   ASSERT_EQ(c.detection_time.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k)
     EXPECT_EQ(c.detection_time[k], k == 3 ? a.detection_time[k] : Evaluation::kTrialNotRun) << k;
+}
+
+// Issue 12: the truth is not the filter's grid. A target drifting off the grid is mass the filter
+// has written off, but a searcher waiting beyond the edge still finds the sampled targets there.
+TEST(Evaluation, TheTruthOutlivesTheFiltersGrid) {
+  SearchProblem problem;
+  const Grid g = Grid::centered(0.0, 0.0, 400.0, 400.0, 25.0);
+  GaussianPrior prior;
+  prior.mean = {0.0, 0.0};
+  prior.covariance = {50.0 * 50.0, 0.0, 50.0 * 50.0};
+  problem.prior = make_prior_belief(g, prior);
+  // 10 m/s east on a fixed grid: the mass leaves the 400 m grid within 30 s, 700 m short of the searcher.
+  problem.motion =
+      std::make_shared<KernelMotion>(std::array<double, 2>{10.0, 0.0}, std::array<double, 3>{1.0, 0.0, 1.0},
+                                     ConvolutionMethod::automatic, false);
+  problem.options.duration = 100.0;
+  problem.options.dt = 1.0;
+  const Flown paper = fly("paper-static-greedy.yaml");
+  Searcher s = paper.prepared.problem.searchers.front();
+  s.start = {900.0, 0.0, 0.0};
+  s.vehicle.speed = 1.0;  // nearly hovering 900 m east, where the targets are at 90 s
+  s.vehicle.max_turn_rate = 1e-6;
+  problem.searchers = {s};
+  const MissionResult mission = run_mission(problem, *paper.prepared.planner);
+  EXPECT_LT(mission.steps.back().cumulative_pod, 0.01);  // the filter lost the mass
+  TrialOptions t;
+  t.trials = 2000;
+  const Evaluation e = evaluate_mission(problem, mission, t);
+  EXPECT_GT(e.empirical.back(), 0.5) << "filter "
+                                     << mission.steps.back().cumulative_pod;  // the truth did not
 }

@@ -64,19 +64,29 @@ TEST(WindDriftKernel, MassAndMomentsMatchEquation18) {
     EXPECT_NEAR(total(k), 1.0, 1e-12);
     EXPECT_LT(k.truncated_mass(), 1e-9);
     for (double w : k.weights()) ASSERT_GE(w, 0.0);
-    // The tent integral keeps the mean exactly; the variance gains at most a quarter cell² per
-    // axis from spreading each displacement over its neighbouring cells.
+    // The tent integral keeps the mean exactly, and the tilt of its weights gives back the
+    // displacement's covariance, without the up to a quarter cell² per axis that spreading each
+    // displacement over its neighbouring cells adds.
     const auto m = d.mean_velocity();
     const auto c = d.velocity_covariance();
     const auto km = k.mean();
     const auto kc = k.covariance();
     EXPECT_NEAR(km[0] * h, m[0] * dt, 1e-6 * h) << "dt " << dt;
     EXPECT_NEAR(km[1] * h, m[1] * dt, 1e-6 * h);
-    EXPECT_GE(kc[0] * h * h, c[0] * dt * dt - 1e-6 * h * h);
-    EXPECT_LE(kc[0] * h * h, c[0] * dt * dt + 0.25 * h * h);
-    EXPECT_GE(kc[2] * h * h, c[2] * dt * dt - 1e-6 * h * h);
-    EXPECT_LE(kc[2] * h * h, c[2] * dt * dt + 0.25 * h * h);
-    EXPECT_NEAR(kc[1] * h * h, c[1] * dt * dt, 0.25 * h * h);
+    // On a fixed grid a spread narrower than the sub-cell part of the mean move cannot be held by
+    // non-negative weights (at least frac(m)(1 − frac(m)) cells² per axis): the kernel comes within
+    // 1 % of that bound.
+    for (int e : {0, 2}) {
+      const double f = km[e / 2] - std::floor(km[e / 2]);
+      const double least = f * (1.0 - f) * h * h;
+      EXPECT_GE(kc[e] * h * h, c[e] * dt * dt * (1.0 - 1e-7)) << "dt " << dt << ", " << e;
+      EXPECT_LE(kc[e] * h * h, std::max(c[e] * dt * dt * (1.0 + 1e-7), 1.011 * least))
+          << "dt " << dt << ", " << e;
+    }
+    // Following the mean drift (as the filter's grid does), the covariance is the displacement's.
+    const DisplacementKernel following = wind_drift_kernel(d, dt, h, kKernelTruncation, m);
+    for (int e : {0, 1, 2})
+      EXPECT_NEAR(following.covariance()[e] * h * h, c[e] * dt * dt, 1e-7 * (c[0] + c[2]) * dt * dt) << e;
   }
 }
 
@@ -92,6 +102,40 @@ TEST(WindDriftKernel, SubCellMotionMovesTheMatchingFraction) {
   EXPECT_NEAR(k.mean()[0] * 100.0, 0.037 * 30.0, 1e-6);
 }
 
+// Issue 12: a spread narrower than a cell (a raft's leeway, the paper's drift on 25 m cells) keeps
+// its variance exactly, along and across the drift, in any direction; where no non-negative kernel
+// can hold it (a spread below the sub-cell part of the mean move) the kernel comes as close as the
+// cells allow, never below the displacement's variance and never with a negative weight.
+TEST(WindDriftKernel, SubCellSpreadKeepsItsVarianceInEveryDirection) {
+  WindDrift d;  // the paper's wind, the examples' 10° spread
+  d.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  d.speed_shape_a = 4.0;
+  d.speed_shape_b = 5.0;
+  d.max_wind_speed = 60.0;
+  for (int bearing = 0; bearing < 360; bearing += 15) {
+    d.direction_mean = bearing * std::numbers::pi / 180.0;
+    const double h = 25.0;
+    const DisplacementKernel k = wind_drift_kernel(d, 1.0, h, kKernelTruncation, d.mean_velocity());
+    const auto c = d.velocity_covariance();
+    const auto kc = k.covariance();
+    for (int e : {0, 1, 2}) EXPECT_NEAR(kc[e] * h * h, c[e], 1e-7 * (c[0] + c[2])) << bearing << "° " << e;
+    EXPECT_NEAR(k.mean()[0], 0.0, 1e-9);
+    EXPECT_NEAR(k.mean()[1], 0.0, 1e-9);
+    for (double w : k.weights()) ASSERT_GE(w, 0.0);
+  }
+  // 0.4 cell a second with almost no spread: the least variance of non-negative weights with that
+  // mean is 0.4 × 0.6 cell².
+  WindDrift steady;
+  steady.direction_sd = 0.0;
+  steady.speed_shape_a = steady.speed_shape_b = 1e3;
+  steady.max_wind_speed = 20.0;  // 10 m/s, on 25 m cells: 0.4 cell
+  const DisplacementKernel k = wind_drift_kernel(steady, 1.0, 25.0);
+  EXPECT_NEAR(k.mean()[0], 0.4, 1e-9);
+  EXPECT_GE(k.covariance()[0], steady.velocity_covariance()[0] / 625.0);
+  EXPECT_NEAR(k.covariance()[0], 0.24, 0.011 * 0.24);
+  for (double w : k.weights()) ASSERT_GE(w, 0.0);
+}
+
 TEST(GaussianKernel, ClosedFormMomentsAndSeparability) {
   const double h = 50.0;
   const DisplacementKernel k = gaussian_displacement_kernel({3.0, -1.5}, {400.0, 0.0, 900.0}, 10.0, h);
@@ -99,12 +143,16 @@ TEST(GaussianKernel, ClosedFormMomentsAndSeparability) {
   EXPECT_NEAR(total(k), 1.0, 1e-12);
   EXPECT_NEAR(k.mean()[0] * h, 30.0, 1e-9);
   EXPECT_NEAR(k.mean()[1] * h, -15.0, 1e-9);
-  // Tent spreading of a Gaussian adds exactly h²/6 per axis (the variance of a tent).
-  EXPECT_NEAR(k.covariance()[0] * h * h, 4000.0 + h * h / 6.0, 1e-3);
-  EXPECT_NEAR(k.covariance()[2] * h * h, 9000.0 + h * h / 6.0, 1e-3);
+  // Tent spreading of a Gaussian adds h²/6 per axis (the variance of a tent); the kernel takes it
+  // back and keeps the displacement's covariance, and stays separable.
+  EXPECT_NEAR(k.covariance()[0] * h * h, 4000.0, 1e-3);
+  EXPECT_NEAR(k.covariance()[2] * h * h, 9000.0, 1e-3);
   const DisplacementKernel tilted = gaussian_displacement_kernel({0.0, 0.0}, {400.0, 300.0, 900.0}, 10.0, h);
   EXPECT_FALSE(tilted.separable());
-  EXPECT_NEAR(tilted.covariance()[1] * h * h, 3000.0, 30.0);
+  EXPECT_NEAR(tilted.covariance()[0] * h * h, 4000.0, 1e-3);
+  EXPECT_NEAR(tilted.covariance()[1] * h * h, 3000.0, 1e-3);
+  EXPECT_NEAR(tilted.covariance()[2] * h * h, 9000.0, 1e-3);
+  for (double w : tilted.weights()) ASSERT_GE(w, 0.0);
 }
 
 TEST(Kernels, ComposingStepsAddsMeansAndCovariances) {

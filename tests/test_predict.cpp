@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -215,4 +216,75 @@ TEST(Convolver, AKernelWiderThanTheGridPadsNoFurtherThanTheGrid) {
   EXPECT_NEAR(direct.outside_mass(), fft.outside_mass(), 1e-12);
   EXPECT_NEAR(fft.total_mass(), 1.0, 1e-12);
   EXPECT_GT(fft.outside_mass(), 0.1);  // the far offsets and the wide ones carried mass away
+}
+
+// Issue 12: on the paper's drift (25 m cells, each one-second step moving the mass less than a
+// cell about the mean drift), the belief spreads as Eq. (18) says: its covariance grows by the
+// drift's per-step covariance along and across the wind, within 5 % (the tent kernel spread it
+// 2.2 and 3.9 times as fast).
+TEST(KernelMotion, PaperDriftSpreadsTheBeliefAsEquation18Says) {
+  WindDrift d;
+  d.direction_mean = 0.0;  // towards the east, as the examples
+  d.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  d.speed_shape_a = 4.0;
+  d.speed_shape_b = 5.0;
+  d.max_wind_speed = 60.0;
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  for (double bearing : {0.0, 0.6}) {  // along the grid's axes, and across them
+    d.direction_mean = bearing;
+    Belief b = gaussian_belief(g, 0.0, 0.0, 500.0);
+    const auto before = b.grid_covariance();
+    KernelMotion motion(d);
+    MotionWorkspace workspace;
+    constexpr int kSteps = 200;
+    for (int k = 0; k < kSteps; ++k) workspace.predict(motion, b, k * 1.0, 1.0);
+    const auto after = b.grid_covariance();
+    const auto c = d.velocity_covariance();
+    const double cs = std::cos(bearing), sn = std::sin(bearing);
+    // Per-step growth along (u) and across (w) the mean drift.
+    auto along = [&](const std::array<double, 3>& m) {
+      return cs * cs * m[0] + 2 * cs * sn * m[1] + sn * sn * m[2];
+    };
+    auto across = [&](const std::array<double, 3>& m) {
+      return sn * sn * m[0] - 2 * cs * sn * m[1] + cs * cs * m[2];
+    };
+    const double grown_along = (along(after) - along(before)) / kSteps;
+    const double grown_across = (across(after) - across(before)) / kSteps;
+    EXPECT_NEAR(grown_along / along(c), 1.0, 0.05) << "bearing " << bearing;
+    EXPECT_NEAR(grown_across / across(c), 1.0, 0.05) << "bearing " << bearing;
+    EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+  }
+}
+
+// Issue 12: the Monte Carlo truth moves targets in continuous space with the model's own
+// displacement: its sample moments are Eq. (18)'s and the Gaussian's (5 standard errors, seeded).
+TEST(KernelMotion, ContinuousStepsHaveTheModelsMoments) {
+  std::mt19937_64 rng(2003);
+  auto check = [&](const MotionModel& motion, std::array<double, 2> mean, std::array<double, 3> cov,
+                   double dt) {
+    constexpr int kDraws = 200000;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int n = 0; n < kDraws; ++n) {
+      const auto p = motion.sample_step({100.0, -50.0}, 0.0, dt, rng);
+      const double x = p[0] - 100.0 - mean[0] * dt, y = p[1] + 50.0 - mean[1] * dt;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+      syy += y * y;
+    }
+    const double vx = cov[0] * dt * dt, vy = cov[2] * dt * dt;
+    EXPECT_NEAR(sx / kDraws, 0.0, 5.0 * std::sqrt(vx / kDraws)) << motion.name();
+    EXPECT_NEAR(sy / kDraws, 0.0, 5.0 * std::sqrt(vy / kDraws)) << motion.name();
+    EXPECT_NEAR(sxx / kDraws / vx, 1.0, 0.02) << motion.name();
+    EXPECT_NEAR(syy / kDraws / vy, 1.0, 0.02) << motion.name();
+    EXPECT_NEAR(sxy / kDraws, cov[1] * dt * dt, 0.02 * std::sqrt(vx * vy)) << motion.name();
+  };
+  const WindDrift d = test_drift();
+  check(KernelMotion(d), d.mean_velocity(), d.velocity_covariance(), 3.0);
+  // Drift with diffusion: a covariance D dt per step, so the velocity "covariance" is D / dt.
+  const double dt = 4.0;
+  check(KernelMotion({2.0, -1.0}, {9.0, 3.0, 4.0}), {2.0, -1.0}, {9.0 / dt, 3.0 / dt, 4.0 / dt}, dt);
+  StationaryTarget still;
+  EXPECT_EQ(still.sample_step({1.0, 2.0}, 0.0, 1.0, rng), (std::array<double, 2>{1.0, 2.0}));
 }

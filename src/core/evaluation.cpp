@@ -142,15 +142,6 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
                                 " tracks for a team of " + std::to_string(problem.searchers.size()));
   const auto started = std::chrono::steady_clock::now();
   const Grid g0 = prior.grid();
-  // The truth moves with the transition the filter applied: here one uniform kernel per step,
-  // sampled cell offset by cell offset, on the grid whose origin the mission recorded.
-  MotionWorkspace workspace;
-  const Transition& step = workspace.transition(motion, g0, 0.0, dt);
-  const DisplacementKernel* kernel = step.uniform_kernel();
-  if (!motion.is_uniform() || (!step.is_identity() && !kernel))
-    throw std::invalid_argument("evaluate: the motion model '" + motion.name() +
-                                "' has no uniform step kernel to sample");
-  const auto frame = step.frame_shift;
   const int steps = static_cast<int>(mission.steps.size());
   for (const Track& track : mission.tracks)
     if (track.poses.size() < mission.steps.size() + 1)
@@ -161,8 +152,6 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
   std::vector<double> weights(prior.cell_mass());
   weights.push_back(prior.outside_mass());  // the last index: off the grid, never detected
   const std::vector<double> cell_cum = cumulative(weights);
-  std::vector<double> kernel_cum;
-  if (kernel) kernel_cum = cumulative(kernel->weights());
 
   Evaluation e;
   e.trials = options.trials;
@@ -173,24 +162,14 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     const std::size_t c = draw(cell_cum, rng);
     if (c == g0.cell_count()) return;
-    int i = static_cast<int>(c % g0.nx), j = static_cast<int>(c / g0.nx);
+    // The true target: anywhere in its cell (the belief spreads a cell's mass over the cell), then
+    // moved in continuous space by the motion model's own displacement, never by the grid's kernel;
+    // the filter's grid may lose it, the truth does not.
+    const int i = static_cast<int>(c % g0.nx), j = static_cast<int>(c / g0.nx);
+    std::array<double, 2> target{g0.x_min + (i + uniform(rng)) * g0.cell_size,
+                                 g0.y_min + (j + uniform(rng)) * g0.cell_size};
     for (int k = 1; k <= steps; ++k) {
-      if (kernel) {
-        const std::size_t o = draw(kernel_cum, rng);
-        i += static_cast<int>(o % kernel->width()) - kernel->radius_x();
-        j += static_cast<int>(o / kernel->width()) - kernel->radius_y();
-        if (i < 0 || j < 0 || i >= g0.nx || j >= g0.ny)
-          return;  // carried off the grid: lost, as in the filter
-      }
-      // The grid at scan k, where the mission recorded it (else moved k frame shifts).
-      double x = 0.0, y = 0.0;
-      if (static_cast<std::size_t>(k) < mission.grid_origins.size()) {
-        x = mission.grid_origins[k][0] + (i + 0.5) * g0.cell_size;
-        y = mission.grid_origins[k][1] + (j + 0.5) * g0.cell_size;
-      } else {
-        x = g0.center_x(i) + frame[0] * k;
-        y = g0.center_y(j) + frame[1] * k;
-      }
+      target = motion.sample_step(target, (k - 1) * dt, dt, rng);
       // Each searcher's scan, independently: the first to detect ends the trial.
       for (std::size_t s = 0; s < problem.searchers.size(); ++s) {
         // Not flying (before its launch, after its endurance): no scan. A track without flags
@@ -199,7 +178,7 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
         if (static_cast<std::size_t>(k) <= scanned.size() && !scanned[static_cast<std::size_t>(k) - 1])
           continue;
         const Pose& p = mission.tracks[s].poses[k];
-        const double dx = p.x - x, dy = p.y - y;
+        const double dx = p.x - target[0], dy = p.y - target[1];
         if (uniform(rng) < problem.searchers[s].detection->detection_probability_sq(dx * dx + dy * dy)) {
           e.detection_time[t] = mission.steps[k - 1].time;
           return;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -103,6 +104,209 @@ std::map<int, double> tent_weights_1d(double mu, double s) {
   const int hi = static_cast<int>(std::ceil(mu + 9.0 * s)) + 1;
   for (int i = lo; i <= hi; ++i) w[i] = std::max(0.0, G(i + 1.0) - 2.0 * G(i) + G(i - 1.0));
   return w;
+}
+
+//! The reference weights tilted to the nearest (least relative entropy) weights whose features
+//! have the given means: w_n ∝ r_n exp(λ·(f_n − target)), λ by Newton's method on the convex dual
+//! log Σ r_n exp(λ·(f_n − target)). The tilt keeps the support and never makes a weight negative.
+//! False when it does not converge: the target lies outside (or on the edge of) what non-negative
+//! weights on that support can have.
+template <std::size_t F>
+bool tilt_to_moments(const std::vector<double>& reference, const std::vector<std::array<double, F>>& features,
+                     const std::array<double, F>& target, std::array<double, F>& lambda,
+                     std::vector<double>& out) {
+  const std::size_t n = reference.size();
+  std::vector<double> exponent(n);
+  // Converged when every feature's mean is within rounding of its target: relative to the
+  // features' spread over the support.
+  std::array<double, F> tolerance{};
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t a = 0; a < F; ++a)
+      tolerance[a] = std::max(tolerance[a], std::abs(features[k][a] - target[a]));
+  for (double& t : tolerance) t = 1e-10 * (1.0 + t);
+  // log Σ r exp(λ·g) with g = f − target, and the tilted weights normalised into `out`.
+  auto evaluate = [&](const std::array<double, F>& l) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (reference[k] <= 0.0) continue;
+      double s = 0.0;
+      for (std::size_t a = 0; a < F; ++a) s += l[a] * (features[k][a] - target[a]);
+      exponent[k] = s;
+      top = std::max(top, s);
+    }
+    double z = 0.0;
+    out.assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (reference[k] <= 0.0) continue;
+      out[k] = reference[k] * std::exp(exponent[k] - top);
+      z += out[k];
+    }
+    for (double& w : out) w /= z;
+    return top + std::log(z);
+  };
+  double dual = evaluate(lambda);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    // The gradient (the tilted means of g), then the Hessian (their covariance) in a second,
+    // centred pass: one pass loses the small differences of large second moments.
+    std::array<double, F> gradient{};
+    for (std::size_t k = 0; k < n; ++k)
+      if (out[k] != 0.0)
+        for (std::size_t a = 0; a < F; ++a) gradient[a] += out[k] * (features[k][a] - target[a]);
+    std::array<std::array<double, F>, F> hessian{};
+    for (std::size_t k = 0; k < n; ++k) {
+      if (out[k] == 0.0) continue;
+      std::array<double, F> g;
+      for (std::size_t a = 0; a < F; ++a) g[a] = features[k][a] - target[a] - gradient[a];
+      for (std::size_t a = 0; a < F; ++a)
+        for (std::size_t b = 0; b < F; ++b) hessian[a][b] += out[k] * g[a] * g[b];
+    }
+    bool converged = true;
+    for (std::size_t a = 0; a < F; ++a)
+      if (!(std::abs(gradient[a]) <= tolerance[a])) converged = false;
+    if (converged) return true;
+    // Newton's step: H Δ = −∇ with H the covariance of g under the tilted weights (plus a ridge for
+    // directions the support does not span), by Gaussian elimination with partial pivoting.
+    double largest = 0.0;
+    for (std::size_t a = 0; a < F; ++a) largest = std::max(largest, hessian[a][a]);
+    if (!(largest > 0.0) || !std::isfinite(largest)) return false;
+    std::array<double, F> step;
+    for (std::size_t a = 0; a < F; ++a) {
+      hessian[a][a] += 1e-14 * largest;
+      step[a] = -gradient[a];
+    }
+    for (std::size_t c = 0; c < F; ++c) {
+      std::size_t pivot = c;
+      for (std::size_t r = c + 1; r < F; ++r)
+        if (std::abs(hessian[r][c]) > std::abs(hessian[pivot][c])) pivot = r;
+      std::swap(hessian[c], hessian[pivot]);
+      std::swap(step[c], step[pivot]);
+      for (std::size_t r = c + 1; r < F; ++r) {
+        const double factor = hessian[r][c] / hessian[c][c];
+        for (std::size_t b = c; b < F; ++b) hessian[r][b] -= factor * hessian[c][b];
+        step[r] -= factor * step[c];
+      }
+    }
+    for (std::size_t c = F; c-- > 0;) {
+      for (std::size_t b = c + 1; b < F; ++b) step[c] -= hessian[c][b] * step[b];
+      step[c] /= hessian[c][c];
+    }
+    // Backtracking until the dual decreases enough (Armijo).
+    double slope = 0.0;
+    for (std::size_t a = 0; a < F; ++a) slope += gradient[a] * step[a];
+    if (!(slope < 0.0)) return false;
+    double t = 1.0;
+    std::array<double, F> trial;
+    for (;;) {
+      for (std::size_t a = 0; a < F; ++a) trial[a] = lambda[a] + t * step[a];
+      const double value = evaluate(trial);
+      if (value <= dual + 1e-4 * t * slope) {
+        // No progress left in double precision: converged if nearly there.
+        const bool stalled = dual - value <= 1e-15 * (1.0 + std::abs(dual));
+        dual = value;
+        lambda = trial;
+        if (stalled) {
+          for (std::size_t a = 0; a < F; ++a)
+            if (!(std::abs(gradient[a]) <= 1e2 * tolerance[a])) return false;
+          return true;
+        }
+        break;
+      }
+      t *= 0.5;
+      if (t < 1e-12) {  // no further progress in double precision: converged if nearly there
+        evaluate(lambda);
+        for (std::size_t a = 0; a < F; ++a)
+          if (!(std::abs(gradient[a]) <= 1e2 * tolerance[a])) return false;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+//! tilt_to_moments towards `wanted`, or where that is out of reach, to the moments nearest it on
+//! the way from the reference's own (`reference_moments`, where the tilt is zero): bisection on the
+//! blend of the two, warm-started from the last success.
+template <std::size_t F>
+std::vector<double> tilt_to_nearest_moments(const std::vector<double>& reference,
+                                            const std::vector<std::array<double, F>>& features,
+                                            const std::array<double, F>& wanted,
+                                            const std::array<double, F>& reference_moments) {
+  auto blend = [&](double t) {
+    std::array<double, F> target;
+    for (std::size_t a = 0; a < F; ++a) target[a] = (1.0 - t) * wanted[a] + t * reference_moments[a];
+    return target;
+  };
+  std::array<double, F> lambda{};
+  std::vector<double> weights;
+  if (tilt_to_moments(reference, features, blend(0.0), lambda, weights)) return weights;
+  double reachable = 1.0, unreachable = 0.0;
+  std::array<double, F> best{};
+  std::vector<double> best_weights = reference;
+  for (int halving = 0; halving < 20; ++halving) {
+    const double t = 0.5 * (reachable + unreachable);
+    std::array<double, F> trial = best;
+    if (tilt_to_moments(reference, features, blend(t), trial, weights)) {
+      reachable = t;
+      best = trial;
+      best_weights = weights;
+    } else {
+      unreachable = t;
+    }
+  }
+  return best_weights;
+}
+
+//! A variance below frac(m)(1 − frac(m)) [cells²] needs all the mass on the two cells about the
+//! mean m, where the tilt diverges: aim just inside that bound.
+double reachable_variance(double mean, double variance) {
+  const double f = mean - std::floor(mean);
+  return std::max(variance, 1.01 * f * (1.0 - f));
+}
+
+//! `kernel` with its mean and covariance replaced by the displacement's, `mean` {di, dj} [cells]
+//! and `covariance` {xx, xy, yy} [cells²], by the least tilt of its weights (tilt_to_moments). The
+//! tent weights keep the mean but add up to a quarter cell² of variance per axis (the spread of
+//! each displacement over its neighbouring cells), which every step would add to the belief's
+//! spread; the tilt takes it back. Where no non-negative weights on the kernel's cells have the
+//! displacement's covariance (a spread narrower than the sub-cell part of the mean move allows:
+//! at least frac(m)(1 − frac(m)) cells² per axis), it comes as close as it can.
+DisplacementKernel match_moments(const DisplacementKernel& kernel, std::array<double, 2> mean,
+                                 std::array<double, 3> covariance) {
+  std::vector<std::array<double, 5>> features;
+  features.reserve(kernel.weights().size());
+  std::array<double, 5> own{};  // the kernel's own feature means
+  for (int dj = -kernel.radius_y(); dj <= kernel.radius_y(); ++dj)
+    for (int di = -kernel.radius_x(); di <= kernel.radius_x(); ++di) {
+      const double x = di - mean[0], y = dj - mean[1];
+      features.push_back({x, y, x * x, x * y, y * y});
+      for (std::size_t a = 0; a < 5; ++a) own[a] += kernel.weight(di, dj) * features.back()[a];
+    }
+  // A larger variance on the diagonal keeps the covariance positive semi-definite.
+  const std::array<double, 5> wanted{0.0, 0.0, reachable_variance(mean[0], covariance[0]), covariance[1],
+                                     reachable_variance(mean[1], covariance[2])};
+  return DisplacementKernel(kernel.radius_x(), kernel.radius_y(),
+                            tilt_to_nearest_moments(kernel.weights(), features, wanted, own),
+                            kernel.truncated_mass());
+}
+
+//! One axis of a separable kernel: offsets → weights with the mean `mean` and variance `variance`
+//! [cells, cells²], as match_moments does in two dimensions.
+std::map<int, double> match_moments_1d(const std::map<int, double>& weights, double mean, double variance) {
+  std::vector<double> reference;
+  std::vector<std::array<double, 2>> features;
+  std::array<double, 2> own{};
+  for (const auto& [i, w] : weights) {
+    reference.push_back(w);
+    features.push_back({i - mean, (i - mean) * (i - mean)});
+    own[0] += w * features.back()[0];
+    own[1] += w * features.back()[1];
+  }
+  const std::vector<double> tilted =
+      tilt_to_nearest_moments(reference, features, {0.0, reachable_variance(mean, variance)}, own);
+  std::map<int, double> matched;
+  std::size_t k = 0;
+  for (const auto& [i, w] : weights) matched[i] = tilted[k++];
+  return matched;
 }
 
 }  // namespace
@@ -290,7 +494,12 @@ DisplacementKernel wind_drift_kernel(const WindDrift& d, double dt, double cell_
     for (const auto& dir : directions)
       deposit.add(r * dir.cos - fu, r * dir.sin - fv, ws * density * dir.weight);
   }
-  return deposit.finish(truncation, "WindDrift.speed_shape_a");
+  const auto m = d.mean_velocity();
+  const auto c = d.velocity_covariance();
+  const double cells2 = dt * dt / (cell_size * cell_size);
+  return match_moments(deposit.finish(truncation, "WindDrift.speed_shape_a"),
+                       {m[0] * dt / cell_size - fu, m[1] * dt / cell_size - fv},
+                       {c[0] * cells2, c[1] * cells2, c[2] * cells2});
 }
 
 DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
@@ -328,7 +537,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
         throw ParameterError("KernelMotion.diffusion", "the displacement kernel has no mass (total weight " +
                                                            detail::format_value(kept) + ")");
       for (auto& [i, v] : w) v /= kept;
-      return std::make_pair(w, dropped / (kept + dropped));
+      return std::make_pair(match_moments_1d(w, mu, var), dropped / (kept + dropped));
     };
     const auto [wx, lost_x] = axis(mx, sxx);
     const auto [wy, lost_y] = axis(my, syy);
@@ -360,7 +569,7 @@ DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
       const double v = my + s * s1 * z1 + c * s2 * z2;
       deposit.add(u, v, w1 * normal_pdf(z1) * w2 * normal_pdf(z2));
     }
-  return deposit.finish(truncation, "KernelMotion.diffusion");
+  return match_moments(deposit.finish(truncation, "KernelMotion.diffusion"), {mx, my}, {sxx, sxy, syy});
 }
 
 DisplacementKernel compose(const DisplacementKernel& p, const DisplacementKernel& q) {

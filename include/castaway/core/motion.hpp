@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "castaway/core/belief.hpp"
@@ -51,6 +52,11 @@ class MotionModel {
   [[nodiscard]] virtual bool is_uniform() const { return true; }
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual std::unique_ptr<MotionModel> clone() const = 0;
+  //! One target's position [m] after the step from t to t + dt, drawn from the model's continuous
+  //! displacement, not from its grid kernel: the Monte Carlo truth of evaluate_mission, which then
+  //! checks the discretisation instead of sharing it.
+  [[nodiscard]] virtual std::array<double, 2> sample_step(std::array<double, 2> position, double t, double dt,
+                                                          std::mt19937_64& rng) const = 0;
   //! The belief predicted over one step from t: transition(...).apply() with scratch of its own.
   //! For one-off use; a loop holds a MotionWorkspace.
   void predict(Belief& belief, double t, double dt) const;
@@ -93,6 +99,10 @@ class StationaryTarget final : public MotionModel {
   }
   [[nodiscard]] bool is_stationary() const override { return true; }
   [[nodiscard]] std::string name() const override { return "static"; }
+  [[nodiscard]] std::array<double, 2> sample_step(std::array<double, 2> position, double /*t*/, double /*dt*/,
+                                                  std::mt19937_64& /*rng*/) const override {
+    return position;
+  }
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override {
     return std::make_unique<StationaryTarget>();
   }
