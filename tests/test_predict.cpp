@@ -220,8 +220,8 @@ TEST(Convolver, AKernelWiderThanTheGridPadsNoFurtherThanTheGrid) {
 
 // Issue 12: on the paper's drift (25 m cells, each one-second step moving the mass less than a
 // cell about the mean drift), the belief spreads as Eq. (18) says: its covariance grows by the
-// drift's per-step covariance along and across the wind, within 5 % (the tent kernel spread it
-// 2.2 and 3.9 times as fast).
+// drift's per-step covariance along and across the wind, within 1 % (the issue asks for 5 %; the
+// tent kernel spread it 2.2 and 3.9 times as fast, 2.1 and 4.9 at 34°).
 TEST(KernelMotion, PaperDriftSpreadsTheBeliefAsEquation18Says) {
   WindDrift d;
   d.direction_mean = 0.0;  // towards the east, as the examples
@@ -232,7 +232,7 @@ TEST(KernelMotion, PaperDriftSpreadsTheBeliefAsEquation18Says) {
   const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
   for (double bearing : {0.0, 0.6}) {  // along the grid's axes, and across them
     d.direction_mean = bearing;
-    Belief b = gaussian_belief(g, 0.0, 0.0, 500.0);
+    Belief b = gaussian_belief(g, 0.0, 0.0, 200.0);  // 10 σ from the edges: no tail is cut
     const auto before = b.grid_covariance();
     KernelMotion motion(d);
     MotionWorkspace workspace;
@@ -250,8 +250,8 @@ TEST(KernelMotion, PaperDriftSpreadsTheBeliefAsEquation18Says) {
     };
     const double grown_along = (along(after) - along(before)) / kSteps;
     const double grown_across = (across(after) - across(before)) / kSteps;
-    EXPECT_NEAR(grown_along / along(c), 1.0, 0.05) << "bearing " << bearing;
-    EXPECT_NEAR(grown_across / across(c), 1.0, 0.05) << "bearing " << bearing;
+    EXPECT_NEAR(grown_along / along(c), 1.0, 0.01) << "bearing " << bearing;
+    EXPECT_NEAR(grown_across / across(c), 1.0, 0.01) << "bearing " << bearing;
     EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
   }
 }
