@@ -6,6 +6,7 @@
 #include <string>
 
 #include "castaway/core/evaluation.hpp"
+#include "castaway/core/parameter_error.hpp"
 #include "castaway/core/predict.hpp"
 #include "castaway/core/prior.hpp"
 #include "castaway/scenario/scenario.hpp"
@@ -161,4 +162,34 @@ TEST(Evaluation, TheTruthOutlivesTheFiltersGrid) {
   const Evaluation e = evaluate_mission(problem, mission, t);
   EXPECT_GT(e.empirical.back(), 0.5) << "filter "
                                      << mission.steps.back().cumulative_pod;  // the truth did not
+}
+
+// Issue 12: a prior that is older than the search (the datum's time before the start) is predicted
+// over its age before the first scan, and the continuous truth drifts over the same time: the
+// filter still tells the truth, and its belief has moved by the mean drift.
+TEST(Evaluation, APriorOlderThanTheSearchIsPredictedOverItsAge) {
+  EXPECT_EQ(prior_age_steps(0.0, 1.0).size(), 0u);
+  const auto steps = prior_age_steps(2.5, 1.0);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0], (std::array<double, 2>{-2.5, 1.0}));
+  EXPECT_EQ(steps[1], (std::array<double, 2>{-1.5, 1.0}));
+  EXPECT_EQ(steps[2], (std::array<double, 2>{-0.5, 0.5}));
+
+  Flown f = fly("paper-drift-greedy.yaml");
+  f.prepared.problem.prior_age = 20.5;
+  const Belief aged = aged_prior(f.prepared.problem);
+  // The grid follows the mean drift: it has moved 20.5 s of it, the mass with it.
+  const auto* motion = dynamic_cast<const KernelMotion*>(f.prepared.problem.motion.get());
+  ASSERT_NE(motion, nullptr);
+  const auto v = motion->frame_velocity();
+  EXPECT_NEAR(aged.grid().x_min - f.prepared.problem.prior.grid().x_min, v[0] * 20.5, 1e-9);
+  EXPECT_NEAR(aged.total_mass(), 1.0, 1e-12);
+  f.mission = run_mission(f.prepared.problem, *f.prepared.planner);
+  expect_filter_tells_the_truth(f);
+
+  SearchProblem bad = f.prepared.problem;
+  bad.prior_age = -1.0;
+  EXPECT_THROW(bad.validate(), ParameterError);
+  bad.prior_age = SearchProblem::kMaxPriorAge * 2.0;
+  EXPECT_THROW(bad.validate(), ParameterError);
 }

@@ -153,6 +153,8 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
   weights.push_back(prior.outside_mass());  // the last index: off the grid, never detected
   const std::vector<double> cell_cum = cumulative(weights);
 
+  const auto age_steps = prior_age_steps(problem.prior_age, dt);
+
   Evaluation e;
   e.trials = options.trials;
   e.detection_time.assign(options.trials, Evaluation::kTrialNotRun);
@@ -168,6 +170,8 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
     const int i = static_cast<int>(c % g0.nx), j = static_cast<int>(c / g0.nx);
     std::array<double, 2> target{g0.x_min + (i + uniform(rng)) * g0.cell_size,
                                  g0.y_min + (j + uniform(rng)) * g0.cell_size};
+    // From the datum's time to the search's start, in the steps aged_prior takes.
+    for (const auto& [time, step] : age_steps) target = motion.sample_step(target, time, step, rng);
     for (int k = 1; k <= steps; ++k) {
       target = motion.sample_step(target, (k - 1) * dt, dt, rng);
       // Each searcher's scan, independently: the first to detect ends the trial.

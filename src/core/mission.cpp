@@ -92,6 +92,7 @@ void SearchProblem::validate() const {
         throw ParameterError("Searcher.name", "must differ between the searchers of a team (got '" +
                                                   searchers[a].name + "' twice)");
   detail::require_in(separation, "SearchProblem.separation", 0.0, true, kMaxSeparation, true, "m");
+  detail::require_in(prior_age, "SearchProblem.prior_age", 0.0, true, kMaxPriorAge, true, "s");
   // The searchers flying from the start must already keep the separation: no planner can undo a
   // start that breaks it.
   std::vector<Pose> starts;
@@ -233,6 +234,25 @@ void check_plan(const Plan& p, std::size_t n, const Planner& planner) {
 
 }  // namespace
 
+std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt) {
+  std::vector<std::array<double, 2>> steps;
+  const double whole = std::floor(prior_age / dt);
+  // A remainder within rounding of a whole step is no step.
+  const double rest = prior_age - whole * dt;
+  for (double k = whole; k > 0.0; --k) steps.push_back({-prior_age + (whole - k) * dt, dt});
+  if (rest > 1e-9 * dt) steps.push_back({-rest, rest});
+  return steps;
+}
+
+Belief aged_prior(const SearchProblem& problem) {
+  Belief belief = problem.prior;
+  if (problem.motion->is_stationary()) return belief;
+  MotionWorkspace workspace;
+  for (const auto& [t, step] : prior_age_steps(problem.prior_age, problem.options.dt))
+    workspace.predict(*problem.motion, belief, t, step);
+  return belief;
+}
+
 MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   using clock = std::chrono::steady_clock;
   problem.validate();
@@ -243,10 +263,11 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   const int total_steps = options.scans();
   std::vector<std::shared_ptr<const DetectionTable>> sensors;
   for (const auto& s : team) sensors.push_back(s.detection);
-  SearchFilter filter(problem.prior, problem.motion, sensors);
+  const Belief start = aged_prior(problem);
+  SearchFilter filter(start, problem.motion, sensors);
   // A decentralised search: each searcher's own belief, from its scans and those it receives.
   std::optional<detail::TeamBeliefs> own;
-  if (problem.communication) own.emplace(problem.prior, problem.motion, sensors, *problem.communication);
+  if (problem.communication) own.emplace(start, problem.motion, sensors, *problem.communication);
   planner.reset();
   // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
   // copied, shares this one), and keeps its own last plan for the team.

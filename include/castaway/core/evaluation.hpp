@@ -33,15 +33,15 @@ struct TrialOptions {
 //! Empirical against predicted detection, trial by trial.
 //!
 //! Every trial samples a true target from the prior (a cell by its mass, then a point uniformly in
-//! it; the mass off the grid never detectable), moves it in continuous space with the motion
-//! model's own displacement (MotionModel::sample_step: for wind drift a wind drawn each step, as
-//! Eq. (18) says, never the grid's kernel), and draws each scan's detection of every searcher from
-//! its sensor's likelihood at the target's true distance; the first detection ends the trial. The
-//! trials thus check the filter's discretisation (cells, kernels, the sensor at cell centres)
-//! instead of sharing it. A planner sees only its own no-detection history, which is the same in
-//! every trial until it ends, so the path is the mission's: planners are flown once, and the trials
-//! sample the truth along that path. Trial i draws from its own generator seeded by (seed, i), so
-//! the results do not depend on the number of threads.
+//! it; the mass off the grid never detectable), drifts it over the prior's age, moves it each scan in
+//! continuous space with the motion model's own displacement (MotionModel::sample_step: for wind drift a wind
+//! drawn each step, as Eq. (18) says, never the grid's kernel), and draws each scan's detection of every
+//! searcher from its sensor's likelihood at the target's true distance; the first detection ends the trial.
+//! The trials thus check the filter's discretisation (cells, kernels, the sensor at cell centres) instead of
+//! sharing it. A planner sees only its own no-detection history, which is the same in every trial until it
+//! ends, so the path is the mission's: planners are flown once, and the trials sample the truth along that
+//! path. Trial i draws from its own generator seeded by (seed, i), so the results do not depend on the number
+//! of threads.
 struct Evaluation {
   static constexpr double kTrialNotRun = -2.0;  //!< detection_time of a trial another share ran
   int trials = 0;

@@ -169,6 +169,9 @@ struct MissionResult {
 //! that looks for it, and the mission's timing. Flown by run_mission, evaluated by
 //! evaluate_mission.
 struct SearchProblem {
+  //! Limit of validate(): a week, the longest a datum is worth searching from [s].
+  static constexpr double kMaxPriorAge = 7.0 * 86400.0;
+
   Belief prior;
   std::shared_ptr<const MotionModel> motion;
   std::vector<Searcher> searchers;  //!< the team, at least one
@@ -181,15 +184,28 @@ struct SearchProblem {
   //! Set: a decentralised search over these links (each searcher plans on its own belief);
   //! empty: one shared belief, on which the planner plans for the whole team.
   std::optional<Communication> communication{};
+  //! How long before the first scan's period the prior holds [s] (the datum's time before the
+  //! search starts): the belief is predicted over it, in steps of options.dt on the mission clock
+  //! from −prior_age to 0, before the first scan; the Monte Carlo truth drifts over it too.
+  double prior_age = 0.0;
   //! Throws std::invalid_argument naming the field: valid options and searchers with distinct
-  //! names, each launched before the mission ends, a motion model, a prior with cells, and a
-  //! separation in [0, kMaxSeparation] that the searchers flying from the start already keep.
+  //! names, each launched before the mission ends, a motion model, a prior with cells and an age
+  //! in [0, kMaxPriorAge], and a separation in [0, kMaxSeparation] that the searchers flying from
+  //! the start already keep.
   void validate() const;
 };
 
 //! The least distance between two of `poses` whose `flying` flag is set [m]; infinite for fewer
 //! than two.
 [[nodiscard]] double least_separation(std::span<const Pose> poses, const std::vector<bool>& flying);
+
+//! The steps {start time, length} [s] the prior is predicted in over its age, on the mission
+//! clock: from −prior_age in steps of dt, the last one shorter when the age is not a multiple of dt.
+[[nodiscard]] std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt);
+
+//! The prior predicted over problem.prior_age (prior_age_steps): the belief the first scan's
+//! period starts from.
+[[nodiscard]] Belief aged_prior(const SearchProblem& problem);
 
 //! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.
 [[nodiscard]] MissionResult run_mission(const SearchProblem& problem, Planner& planner);
