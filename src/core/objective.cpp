@@ -12,7 +12,9 @@ std::string to_string(Objective objective) {
   return objective == Objective::detection_probability ? "detection_probability" : "mean_time_to_detection";
 }
 
-namespace {
+// Named, not anonymous: RolloutEngine::State holds RowSpans, and a unity build would otherwise
+// give a class with linkage a member of a type without (-Wsubobject-linkage).
+namespace rollout_rows {
 
 //! The columns i0 … i1 of one row; empty when i1 < i0.
 struct RowSpan {
@@ -28,6 +30,11 @@ struct RowSpan {
     }
   }
 };
+
+}  // namespace rollout_rows
+using rollout_rows::RowSpan;
+
+namespace {
 
 //! The number of steps every sequence of `controls` has; throws unless there is one per searcher
 //! and they are of one length.

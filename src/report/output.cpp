@@ -74,6 +74,12 @@ std::string error_text(int code) { return std::strerror(code); }
   throw std::runtime_error(printable(where.string()) + ": " + what + ": " + error_text(code));
 }
 
+}  // namespace
+
+// Named, not anonymous: OutputFolder::State holds Descriptors, and a unity build would otherwise
+// give a class with linkage a member of a type without (-Wsubobject-linkage).
+namespace output_files {
+
 //! A file descriptor closed on destruction.
 class Descriptor {
  public:
@@ -100,6 +106,11 @@ class Descriptor {
  private:
   int fd_ = -1;
 };
+
+}  // namespace output_files
+using output_files::Descriptor;
+
+namespace {
 
 //! A plain name: one path component that is not ".", "..", hidden, or a control character.
 bool is_plain_name(std::string_view name) {
