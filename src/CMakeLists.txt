@@ -67,7 +67,7 @@ add_library(castaway_scenario
   scenario/compare.cpp
 )
 add_library(castaway::scenario ALIAS castaway_scenario)
-target_link_libraries(castaway_scenario PUBLIC castaway_core PRIVATE castaway_warnings yaml-cpp)
+target_link_libraries(castaway_scenario PUBLIC castaway_core castaway_geo PRIVATE castaway_warnings yaml-cpp)
 # The paper's scenario, embedded in the library (paper_scenario_text()).
 file(READ ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in

@@ -60,3 +60,40 @@ foreach(c IN LISTS cases)
     message(FATAL_ERROR "bad team (${key}): rc ${rc}, ${err}")
   endif()
 endforeach()
+# Positions on the Earth and the clock: each refused with exit status 2 at its file, line and key,
+# with no output directory; the valid geographic scenario first, to check that the cases fail for
+# their own reason.
+set(origin "geography:\n  origin: {latitude: 61, longitude: 4}\n")
+set(geo_ok "${origin}prior:\n  type: datum_point\n  position: {latitude: 61, longitude: 4}\n  error_nm: 1\n  time: 2016-01-14T00:00:00Z\nvehicle:\n  start: {latitude: 60.99, longitude: 3.99}\nmission:\n  start_time: 2016-01-14T00:10:00Z\n  duration: 20\n")
+file(WRITE ${WORK}/geo.yaml "${geo_ok}")
+execute_process(COMMAND ${CLI} run ${WORK}/geo.yaml --out ${WORK}/geo-out --quiet RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a valid geographic scenario failed: rc ${rc}, ${err}")
+endif()
+file(READ ${WORK}/geo-out/summary.json summary)
+foreach(part "\"geography\"" "\"start_time\": \"2016-01-14T00:10:00Z\"" "\"prior_age_s\": 600.0")
+  string(FIND "${summary}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "summary.json lacks ${part}")
+  endif()
+endforeach()
+set(cases
+    "${origin}prior:\n  mean: {latitude: 91, longitude: 4}\n|geo.yaml:4|prior.mean.latitude"
+    "${origin}vehicle:\n  start: {latitude: 91, longitude: 4}\n|geo.yaml:4|vehicle.start.latitude"
+    "mission:\n  start_time: 2016-01-14T00:30:00\n|geo.yaml:2|mission.start_time"
+    "prior:\n  time: 2016-01-14T01:00:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n|geo.yaml:2|prior.time"
+    "vehicles:\n  - name: a\n    launch_time: 2016-01-14T00:40:00Z\n|geo.yaml:3|vehicles[0].launch_time"
+    "vehicle:\n  start: {latitude: 61, longitude: 4}\n|geo.yaml:2|vehicle.start.latitude")
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 text)
+  list(GET parts 1 where)
+  list(GET parts 2 key)
+  file(WRITE ${WORK}/geo.yaml "${text}")
+  execute_process(COMMAND ${CLI} run ${WORK}/geo.yaml --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "${where}: ${key}:" at)
+  if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
+    message(FATAL_ERROR "bad geography (${key}): rc ${rc}, ${err}")
+  endif()
+endforeach()

@@ -291,6 +291,65 @@ const BadInput kBadInputs[] = {
      "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0], [100, 0], [0, 100]]\n", 3, "prior.vertices"},
     {"PolygonFoldingBack", "prior:\n  type: polygon\n  vertices: [[0, 0], [100, 0], [50, 0], [0, 100]]\n", 3,
      "prior.vertices"},
+    // Positions on the Earth and the clock.
+    {"OriginLatitude91", "geography:\n  origin: {latitude: 91, longitude: 4}\n", 2,
+     "geography.origin.latitude"},
+    {"OriginWithoutLongitude", "geography:\n  origin:\n    latitude: 61\n", 2, "geography.origin"},
+    {"PriorMeanLatitude91",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\nprior:\n  mean: {latitude: 91, longitude: 4}\n", 4,
+     "prior.mean.latitude"},
+    {"PriorMeanLatitudeNotANumber", "prior:\n  mean: {latitude: north, longitude: 4}\n", 2,
+     "prior.mean.latitude"},
+    {"StartLatitude91",
+     "prior:\n  mean: {latitude: 61, longitude: 4}\nvehicle:\n  start: {latitude: 91, longitude: 4}\n", 4,
+     "vehicle.start.latitude"},
+    {"UnknownKeyInAGeographicPosition", "prior:\n  mean: {latitude: 61, lon: 4}\n", 2, "prior.mean.lon"},
+    {"GeographicVertexWithoutAnyOrigin",
+     "prior:\n  type: polygon\n  vertices:\n    - {latitude: 61, longitude: 4}\n    - [100, 0]\n    - [0, "
+     "100]\n",
+     4, "prior.vertices[0]"},
+    {"GeographicStartWithoutAnyOrigin", "vehicle:\n  start: {latitude: 61, longitude: 4, heading_deg: 0}\n",
+     2, "vehicle.start.latitude"},
+    {"GeographicGridCentreWithoutAnyOrigin", "grid:\n  center: {latitude: 61, longitude: 4}\n", 2,
+     "grid.center"},
+    {"StartInMetresAndDegrees",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\nvehicle:\n  start:\n    latitude: 61\n    "
+     "longitude: 4\n"
+     "    x: 0\n",
+     7, "vehicle.start.x"},
+    {"StartWithoutLongitude",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\nvehicle:\n  start: {latitude: 61}\n", 4,
+     "vehicle.start"},
+    {"GeographicPositionOutsideTheFrame",
+     "geography:\n  origin: {latitude: 0, longitude: 0}\nprior:\n  mean: {latitude: 0, longitude: 179}\n", 4,
+     "prior.mean"},
+    {"StartTimeWithoutZone", "mission:\n  start_time: 2016-01-14T00:30:00\n", 2, "mission.start_time"},
+    {"StartTimeNotADate", "mission:\n  start_time: 1800\n", 2, "mission.start_time"},
+    {"PriorTimeWithoutZone",
+     "prior:\n  time: 2016-01-14T00:00:00\nmission:\n  start_time: 2016-01-14T00:30:00Z\n", 2, "prior.time"},
+    {"PriorTimeAfterTheStart",
+     "prior:\n  time: 2016-01-14T00:30:01Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n", 2, "prior.time"},
+    {"PriorTimeMoreThanAWeekBeforeTheStart",
+     "prior:\n  time: 2016-01-01T00:00:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n", 2, "prior.time"},
+    {"PriorTimeWithoutAStartTime", "prior:\n  time: 2016-01-14T00:00:00Z\n", 2, "prior.time"},
+    {"IsoLaunchTimeWithoutAStartTime",
+     "vehicles:\n  - name: a\n    start: {x: -900, y: -900}\n    launch_time: 2016-01-14T00:40:00Z\n", 4,
+     "vehicles[0].launch_time"},
+    {"IsoLaunchTimeBeforeTheStart",
+     "vehicles:\n  - name: a\n    launch_time: 2016-01-14T00:20:00Z\nmission:\n  start_time: "
+     "2016-01-14T00:30:00Z\n",
+     3, "vehicles[0].launch_time"},
+    {"IsoLaunchTimeWithoutZone",
+     "vehicles:\n  - name: a\n    launch_time: 2016-01-14T00:40\nmission:\n  start_time: "
+     "2016-01-14T00:30:00Z\n",
+     3, "vehicles[0].launch_time"},
+    {"DatumPointWithoutError", "prior:\n  type: datum_point\n  position: [0, 0]\n", 1, "prior"},
+    {"DatumPointWithoutPosition", "prior:\n  type: datum_point\n  error: 100\n", 1, "prior"},
+    {"DatumPointWithBothErrors",
+     "prior:\n  type: datum_point\n  position: [0, 0]\n  error: 100\n  error_nm: 1\n", 5, "prior.error_nm"},
+    {"DatumPointNegativeError", "prior:\n  type: datum_point\n  position: [0, 0]\n  error_nm: -1\n", 4,
+     "prior.error_nm"},
+    {"DatumPointSigma", "prior:\n  type: datum_point\n  position: [0, 0]\n  sigma: 100\n", 4, "prior.sigma"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),
@@ -1179,6 +1238,211 @@ TEST(ScenarioExamples, PaperDriftingTarget) {
   EXPECT_EQ(o.planning_cell_factor, 2);  // rollouts on 50 m cells
   EXPECT_EQ(o.seed, 1u);
 }
+// ---------------------------------------------------------------------------------------------
+// Positions on the Earth and the clock
+
+//! `value` as YAML that reads back as the same double.
+std::string exact(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+TEST(ScenarioGeography, GeographicAndMetricFormsGiveTheSameProblem) {
+  const geo::LocalFrame frame(geo::GeoPoint{61.0, 4.0});
+  const auto m = frame.to_local({61.012, 4.031});
+  const auto a = frame.to_local({60.985, 3.97});
+  const auto b = frame.to_local({61.02, 3.99});
+  const std::string tail = "sensor: {type: radar}\nplanner: {type: greedy}\nmission: {duration: 10}\n";
+  const std::string geographic =
+      "geography:\n  origin: {latitude: 61.0, longitude: 4.0}\n"
+      "grid: {center: {latitude: 61.0, longitude: 4.0}, width: 8000, height: 8000, cell_size: 50}\n"
+      "prior: {type: gaussian, mean: {latitude: 61.012, longitude: 4.031}, sigma: 700}\n"
+      "vehicles:\n"
+      "  - {name: a, start: {latitude: 60.985, longitude: 3.97, heading_deg: 30}}\n"
+      "  - {name: b, start: {latitude: 61.02, longitude: 3.99, heading_deg: 0}}\n" +
+      tail;
+  const std::string metric =
+      "grid: {center: [0, 0], width: 8000, height: 8000, cell_size: 50}\n"
+      "prior: {type: gaussian, mean: [" +
+      exact(m[0]) + ", " + exact(m[1]) +
+      "], sigma: 700}\n"
+      "vehicles:\n"
+      "  - {name: a, start: {x: " +
+      exact(a[0]) + ", y: " + exact(a[1]) +
+      ", heading_deg: 30}}\n"
+      "  - {name: b, start: {x: " +
+      exact(b[0]) + ", y: " + exact(b[1]) + ", heading_deg: 0}}\n" + tail;
+  // Metres east and north of the origin: 0.031° of longitude at 61° N is 1.67 km.
+  EXPECT_NEAR(m[0], 1676.0, 5.0);
+  const Scenario g = parse_scenario(geographic, "geo.yaml");
+  const Scenario x = parse_scenario(metric, "metric.yaml");
+  ASSERT_TRUE(g.origin.has_value());
+  EXPECT_EQ(g.origin->latitude, 61.0);
+  EXPECT_EQ(g.origin->longitude, 4.0);
+  EXPECT_FALSE(x.origin.has_value());
+  const PreparedScenario pg = prepare(g);
+  const PreparedScenario px = prepare(x);
+  ASSERT_TRUE(pg.origin.has_value());
+  EXPECT_EQ(pg.origin->latitude, 61.0);
+  ASSERT_EQ(pg.prior().cell_mass().size(), px.prior().cell_mass().size());
+  double largest = 0.0;
+  for (std::size_t k = 0; k < px.prior().cell_mass().size(); ++k)
+    largest = std::max(largest, std::abs(pg.prior().cell_mass()[k] - px.prior().cell_mass()[k]));
+  EXPECT_LT(largest, 1e-9);
+  EXPECT_NEAR(pg.prior().outside_mass(), px.prior().outside_mass(), 1e-9);
+  ASSERT_EQ(g.vehicles.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_NEAR(g.vehicles[k].start.x, x.vehicles[k].start.x, 1e-6);
+    EXPECT_NEAR(g.vehicles[k].start.y, x.vehicles[k].start.y, 1e-6);
+    EXPECT_EQ(g.vehicles[k].start.heading, x.vehicles[k].start.heading);
+    EXPECT_NEAR(pg.problem.searchers[k].start.x, px.problem.searchers[k].start.x, 1e-6);
+    EXPECT_NEAR(pg.problem.searchers[k].start.y, px.problem.searchers[k].start.y, 1e-6);
+  }
+  EXPECT_EQ(pg.problem.prior_age, 0.0);
+}
+
+TEST(ScenarioGeography, OtherPositionsTakeTheGeographicFormToo) {
+  const geo::LocalFrame frame(geo::GeoPoint{61.0, 4.0});
+  const std::string head = "geography: {origin: {latitude: 61.0, longitude: 4.0}}\n";
+  // Polygon vertices (mixed with metric ones), mixture means, a pattern's datum.
+  const Scenario polygon = parse_scenario(head +
+                                              "prior:\n  type: polygon\n  vertices:\n"
+                                              "    - {latitude: 60.99, longitude: 3.99}\n"
+                                              "    - {latitude: 60.99, longitude: 4.01}\n"
+                                              "    - [0, 1000]\n",
+                                          "p.yaml");
+  const auto& vertices = std::get<PolygonPrior>(polygon.prior).vertices;
+  ASSERT_EQ(vertices.size(), 3u);
+  const auto v0 = frame.to_local({60.99, 3.99});
+  EXPECT_NEAR(vertices[0][0], v0[0], 1e-9);
+  EXPECT_NEAR(vertices[0][1], v0[1], 1e-9);
+  EXPECT_EQ(vertices[2][1], 1000.0);
+  const Scenario mixture = parse_scenario(head +
+                                              "prior:\n  type: mixture\n  components:\n    - {mean: "
+                                              "{latitude: 61.01, longitude: 4.0}, sigma: 300}\n",
+                                          "m.yaml");
+  EXPECT_NEAR(std::get<GaussianMixturePrior>(mixture.prior).components[0].gaussian.mean[1],
+              frame.to_local({61.01, 4.0})[1], 1e-9);
+  const Scenario pattern = parse_scenario(
+      head +
+          "planner: {type: pattern, pattern: expanding_square, datum: {latitude: 61.0, longitude: 4.01}}\n",
+      "d.yaml");
+  EXPECT_NEAR(std::get<PatternOptions>(pattern.planner.options).datum[0], frame.to_local({61.0, 4.01})[0],
+              1e-9);
+}
+
+TEST(ScenarioGeography, WithoutGeographyTheOriginIsThePriorsGeographicPosition) {
+  const Scenario s = parse_scenario(
+      "prior: {type: gaussian, mean: {latitude: 61.0, longitude: 4.0}, sigma: 500}\n"
+      "vehicle: {start: {latitude: 60.99, longitude: 4.0, heading_deg: 0}}\n",
+      "o.yaml");
+  ASSERT_TRUE(s.origin.has_value());
+  EXPECT_EQ(s.origin->latitude, 61.0);
+  EXPECT_EQ(s.origin->longitude, 4.0);
+  const auto& gaussian = std::get<GaussianPrior>(s.prior);
+  EXPECT_EQ(gaussian.mean[0], 0.0);
+  EXPECT_EQ(gaussian.mean[1], 0.0);
+  // 0.01° of latitude at 61° N: 1114 m.
+  EXPECT_NEAR(s.start.x, 0.0, 1e-6);
+  EXPECT_NEAR(s.start.y, -1114.3, 0.5);
+  // A datum point's position serves the same way.
+  const Scenario d = parse_scenario(
+      "prior: {type: datum_point, position: {latitude: 61.5, longitude: 4.5}, error: 500}\n"
+      "vehicle: {start: {latitude: 61.5, longitude: 4.49, heading_deg: 0}}\n",
+      "d.yaml");
+  ASSERT_TRUE(d.origin.has_value());
+  EXPECT_EQ(d.origin->latitude, 61.5);
+  EXPECT_NEAR(d.start.x, -532.6, 0.5);
+  // Metric files have no origin.
+  EXPECT_FALSE(parse_scenario("prior: {mean: [10, 20]}\n", "m.yaml").origin.has_value());
+}
+
+TEST(ScenarioGeography, PriorAgeIsTheStartTimeLessThePriorTime) {
+  const Scenario s = parse_scenario(
+      "prior: {type: gaussian, mean: [0, 0], sigma: 500, time: 2016-01-14T00:00:00Z}\n"
+      "mission: {start_time: 2016-01-14T00:30:00Z, duration: 20}\n",
+      "t.yaml");
+  ASSERT_TRUE(s.start_time.has_value());
+  ASSERT_TRUE(s.prior_time.has_value());
+  EXPECT_EQ(geo::format_utc_time(*s.start_time), "2016-01-14T00:30:00Z");
+  EXPECT_EQ(s.prior_age, 1800.0);
+  const PreparedScenario p = prepare(s);
+  EXPECT_EQ(p.problem.prior_age, 1800.0);
+  ASSERT_TRUE(p.start_time.has_value());
+  EXPECT_EQ(geo::format_utc_time(*p.start_time), "2016-01-14T00:30:00Z");
+  // A zone other than Z is converted; without prior.time the prior describes the start (age 0).
+  const Scenario zone = parse_scenario(
+      "prior: {time: '2016-01-14T01:15:00+01:00'}\nmission: {start_time: 2016-01-14T00:30:00Z}\n", "z.yaml");
+  EXPECT_EQ(zone.prior_age, 900.0);
+  const Scenario none = parse_scenario("mission: {start_time: 2016-01-14T00:30:00Z}\n", "n.yaml");
+  EXPECT_EQ(none.prior_age, 0.0);
+  EXPECT_FALSE(none.prior_time.has_value());
+  EXPECT_EQ(prepare(none).problem.prior_age, 0.0);
+  // Without times, as before.
+  const Scenario plain = parse_scenario("mission: {duration: 20}\n", "p.yaml");
+  EXPECT_FALSE(plain.start_time.has_value());
+  EXPECT_EQ(prepare(plain).problem.prior_age, 0.0);
+}
+
+TEST(ScenarioGeography, AnIsoLaunchTimeIsSecondsAfterTheStart) {
+  const Scenario s = parse_scenario(
+      "vehicles:\n"
+      "  - {name: a, start: {x: -900, y: -900}, launch_time: 2016-01-14T00:32:30Z}\n"
+      "  - {name: b, start: {x: 900, y: 900}, launch_time: 60}\n"
+      "mission: {start_time: 2016-01-14T00:30:00Z, duration: 300}\n",
+      "l.yaml");
+  ASSERT_EQ(s.vehicles.size(), 2u);
+  EXPECT_EQ(s.vehicles[0].launch_time, 150.0);
+  EXPECT_EQ(s.vehicles[1].launch_time, 60.0);
+  EXPECT_EQ(prepare(s).problem.searchers[0].launch_time, 150.0);
+}
+
+TEST(ScenarioGeography, ADatumPointsErrorIsItsFiftyPercentRadius) {
+  // IAMSAR's probable error E: the circle of radius E about the datum holds half the mass, so
+  // σ = E / √(2 ln 2) = E / 1.1774.
+  const Scenario metres =
+      parse_scenario("prior: {type: datum_point, position: [100, -50], error: 1000}\n", "e.yaml");
+  const auto& g = std::get<GaussianPrior>(metres.prior);
+  const double sigma = 1000.0 / std::sqrt(2.0 * std::log(2.0));
+  EXPECT_NEAR(g.covariance[0], sigma * sigma, 1e-6);
+  EXPECT_EQ(g.covariance[1], 0.0);
+  EXPECT_NEAR(g.covariance[2], sigma * sigma, 1e-6);
+  EXPECT_EQ(g.mean[0], 100.0);
+  EXPECT_EQ(g.mean[1], -50.0);
+  EXPECT_NEAR(1.0 - std::exp(-1000.0 * 1000.0 / (2.0 * g.covariance[0])), 0.5, 1e-12);
+  const Scenario nm = parse_scenario("prior: {type: datum_point, position: [0, 0], error_nm: 1}\n", "n.yaml");
+  EXPECT_NEAR(std::sqrt(std::get<GaussianPrior>(nm.prior).covariance[0]), 1852.0 / 1.1774100225154747, 1e-9);
+  // On a fine grid, the mass within E of the datum is one half.
+  const Scenario fine = parse_scenario(
+      "grid: {center: [0, 0], width: 8000, height: 8000, cell_size: 10}\n"
+      "prior: {type: datum_point, position: [0, 0], error: 1000}\n",
+      "f.yaml");
+  const Belief prior = make_prior_belief(fine.grid, fine.prior);
+  double inside = 0.0;
+  for (int j = 0; j < fine.grid.ny; ++j)
+    for (int i = 0; i < fine.grid.nx; ++i) {
+      const double x = fine.grid.x_min + (i + 0.5) * fine.grid.cell_size;
+      const double y = fine.grid.y_min + (j + 0.5) * fine.grid.cell_size;
+      if (std::hypot(x, y) <= 1000.0) inside += prior.mass(i, j);
+    }
+  EXPECT_NEAR(inside, 0.5, 5e-3);
+}
+
+TEST(ScenarioGeography, TheGeographicExampleStartsHalfAnHourAfterItsDatum) {
+  const Scenario s = load_scenario_file((kExamples / "raft-geo-point.yaml").string());
+  ASSERT_TRUE(s.origin.has_value());
+  EXPECT_EQ(s.origin->latitude, 61.0);
+  EXPECT_EQ(s.origin->longitude, 4.0);
+  ASSERT_TRUE(s.start_time.has_value());
+  EXPECT_EQ(geo::format_utc_time(*s.start_time), "2016-01-14T00:30:00Z");
+  EXPECT_EQ(s.prior_age, 1800.0);
+  EXPECT_NEAR(std::sqrt(std::get<GaussianPrior>(s.prior).covariance[0]), 1852.0 / 1.1774100225154747, 1e-9);
+  EXPECT_EQ(s.duration, 1800.0);
+  EXPECT_TRUE(s.grid.contains(s.start.x, s.start.y));
+}
+
 #endif
 
 }  // namespace

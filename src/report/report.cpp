@@ -126,6 +126,17 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
   out["scenario"] = {{"name", scenario.name},           {"description", scenario.description},
                      {"source", scenario.source},       {"yaml", scenario.text},
                      {"duration_s", scenario.duration}, {"dt_s", scenario.dt}};
+  // Only for a scenario placed on the Earth or the clock, so that other summaries stay as they were.
+  if (scenario.origin || scenario.start_time) {
+    json geography = json::object();
+    if (scenario.origin)
+      geography["origin"] = {{"latitude", scenario.origin->latitude},
+                             {"longitude", scenario.origin->longitude}};
+    if (scenario.start_time) geography["start_time"] = geo::format_utc_time(*scenario.start_time);
+    if (scenario.prior_time) geography["prior_time"] = geo::format_utc_time(*scenario.prior_time);
+    if (scenario.start_time) geography["prior_age_s"] = scenario.prior_age;
+    out["geography"] = geography;
+  }
   out["result"] = {
       {"cumulative_pod_at", at},
       {"final_cumulative_pod", r.steps.empty() ? 0.0 : r.steps.back().cumulative_pod},

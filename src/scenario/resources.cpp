@@ -161,7 +161,9 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
           ? 0.0
           : vehicles * (1.0 + (s.team.planning == TeamPlanning::decentralised ? s.team.comms.latency : 0));
   e.beliefs += 2.0 * (s.team.planning == TeamPlanning::centralised ? 0.0 : vehicles);
+  double predict_seconds = 0.0;  // the prediction's share of a scan
   if (moving) {
+    const double before = filter_seconds;
     const auto motion = make_motion(s);
     const Transition step = motion->transition(g, 0.0, s.dt);
     if (const DisplacementKernel* kernel = step.uniform_kernel()) {
@@ -179,6 +181,7 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
         filter_seconds += padded * kFftSecondsPerCell;
       e.kernel_bytes = 8.0 * weights * 4.0 + (method == ConvolutionMethod::fft ? 3.0 * 16.0 * padded : 0.0);
     }
+    predict_seconds = filter_seconds - before;
   }
 
   // Planning: the planner's own estimate of the windows it scores and the beliefs it keeps.
@@ -192,6 +195,8 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
       plans_per_scan * vehicles *
       std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
   e.mission_seconds = kStartSeconds + e.scans * (filter_seconds * (1.0 + own_filters) + planning_seconds);
+  // The prior predicted over its age (prior.time before mission.start_time), a step of dt at a time.
+  if (s.prior_age > 0.0) e.mission_seconds += std::ceil(s.prior_age / s.dt) * predict_seconds;
   e.log_bytes = e.scans * (kLogBytesPerScan + vehicles * kLogBytesPerVehicleScan);
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;

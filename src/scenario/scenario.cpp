@@ -265,6 +265,9 @@ PreparedScenario prepare(const Scenario& scenario) {
   prepared.sensor = prepared.sensors.front();
   problem.options = mission_options(scenario);
   problem.separation = scenario.team.separation;
+  problem.prior_age = scenario.prior_age;
+  prepared.origin = scenario.origin;
+  prepared.start_time = scenario.start_time;
   if (scenario.team.planning == TeamPlanning::decentralised) {
     problem.communication = scenario.team.comms;
   } else if (scenario.team.planning == TeamPlanning::independent) {

@@ -28,7 +28,7 @@ namespace castaway {
 using namespace detail;
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
-  const Reader reader(source);
+  Reader reader(source);
   const YAML::Node document = load_document(reader, text);
   const YAML::Node& root_node = document;
 
@@ -51,8 +51,19 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     return v ? v->key_line : 0;
   };
 
+  // The local frame, before any position is read: geography.origin, else the prior's geographic
+  // mean or datum position. And the mission's start, before the launch times that may refer to it.
+  if (const auto* v = root.get("geography")) s.origin = parse_geography(reader, *v);
+  if (const auto* v = root.get("prior"); v && !s.origin) s.origin = geographic_prior_position(reader, *v);
+  if (s.origin) {
+    reader.backstop(section_line(root.get("geography") ? "geography" : "prior"), "geography.origin",
+                    [&] { reader.set_frame(geo::LocalFrame(*s.origin)); });
+  }
+  if (const auto* v = root.get("mission")) s.start_time = mission_start_time(reader, *v);
+
   if (const auto* v = root.get("grid")) s.grid = parse_grid(reader, *v);
-  if (const auto* v = root.get("prior")) s.prior = parse_prior(reader, *v);
+  PriorTime prior_time;
+  if (const auto* v = root.get("prior")) s.prior = parse_prior(reader, *v, prior_time);
   if (const auto* v = root.get("sensor")) s.sensor = parse_sensor(reader, *v);
   int convolution_line = 0;
   if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
@@ -66,7 +77,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                   "`vehicle` (one vehicle) and `vehicles` (a team) cannot both be given: list the one "
                   "vehicle under `vehicles`");
     }
-    s.vehicles = parse_vehicles(reader, *v, vehicle_lines);
+    s.vehicles = parse_vehicles(reader, *v, vehicle_lines, s.start_time);
   }
   int separation_line = 0;
   if (const auto* v = root.get("team")) s.team = parse_team(reader, *v, separation_line);
@@ -87,6 +98,24 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 
   // Checks across sections. A default value that clashes with a given one is reported where the
   // given one was written.
+  if (prior_time.time) {
+    if (!s.start_time)
+      reader.fail(prior_time.line, "prior.time",
+                  "needs mission.start_time, the instant of the mission clock's zero: the prior is predicted "
+                  "from its time to the start");
+    const double age = geo::seconds_between(*prior_time.time, *s.start_time);
+    if (age < 0.0)
+      reader.fail(prior_time.line, "prior.time",
+                  "must not be after mission.start_time, " + geo::format_utc_time(*s.start_time) + " (got " +
+                      geo::format_utc_time(*prior_time.time) + ", " + format_number(-age) + " s after it)");
+    if (age > SearchProblem::kMaxPriorAge)
+      reader.fail(prior_time.line, "prior.time",
+                  "must be at most " + format_number(SearchProblem::kMaxPriorAge) +
+                      " s (a week) before mission.start_time, " + geo::format_utc_time(*s.start_time) +
+                      " (got " + format_number(age) + " s before it)");
+    s.prior_time = prior_time.time;
+    s.prior_age = age;
+  }
   if (!s.grid.contains(s.start.x, s.start.y)) {
     reader.fail(first_positive({start_line, section_line("vehicle"), section_line("grid")}), "vehicle.start",
                 "must lie inside the grid, x in [" + format_number(s.grid.x_min) + ", " +

@@ -65,6 +65,11 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"comms", "", K::section},
     {"planner", "", K::section},
     {"mission", "", K::section},
+    {"geography", "", K::section},
+    // geography: the origin of the local metric frame
+    {"geography.origin", "", K::section},
+    {"geography.origin.latitude", "", K::number, closed(-90, 90), "deg", "GeoPoint.latitude"},
+    {"geography.origin.longitude", "", K::number, closed(-180, 180), "deg", "GeoPoint.longitude"},
     // grid: the corner form and the centred form
     {"grid.x_min", "", K::number, closed(-kCoordinate, kCoordinate), "m", "Grid.x_min"},
     {"grid.y_min", "", K::number, closed(-kCoordinate, kCoordinate), "m", "Grid.y_min"},
@@ -76,6 +81,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"grid.height", "", K::number, open_closed(0, 2 * kCoordinate), "m", "Grid.height"},
     // prior
     {"prior.type", "", K::choice},
+    {"prior.time", "", K::date_time, {}, "", "SearchProblem.prior_age"},
     {"prior.mean", "gaussian", K::point, closed(-kCoordinate, kCoordinate), "m", "GaussianPrior.mean"},
     {"prior.sigma", "gaussian", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m",
      "GaussianPrior.covariance"},
@@ -97,6 +103,9 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"prior.min", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m", "RectanglePrior.min"},
     {"prior.max", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m", "RectanglePrior.max"},
     {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m", "PolygonPrior.vertices"},
+    {"prior.position", "datum_point", K::point, closed(-kCoordinate, kCoordinate), "m"},
+    {"prior.error", "datum_point", K::number, open_closed(0, kCoordinate), "m"},
+    {"prior.error_nm", "datum_point", K::number, open_closed(0, 5000), "NM"},
     // sensor
     {"sensor.type", "", K::choice},
     // sensor.<key> of each sensor type: sections_sensors.cpp (sensor_types())
@@ -138,6 +147,8 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.heading_deg", "", K::number, any(), "deg"},
+    {"vehicle.start.latitude", "", K::number, closed(-90, 90), "deg"},
+    {"vehicle.start.longitude", "", K::number, closed(-180, 180), "deg"},
     // vehicles: the team, each item a vehicle with its own sensor and hours
     {"vehicles[].name", "", K::text},
     // vehicles[].<key> of the airframe and start: as vehicle.<key>
@@ -214,6 +225,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     // mission
     {"mission.duration", "", K::number, open_closed(0, MissionOptions::kMaxDuration), "s",
      "MissionOptions.duration"},
+    {"mission.start_time", "", K::date_time},
     {"mission.dt", "", K::number, open_closed(0, MissionOptions::kMaxDt), "s", "MissionOptions.dt"},
     {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
     {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s",

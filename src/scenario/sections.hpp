@@ -23,7 +23,19 @@ namespace castaway::detail {
 [[nodiscard]] int first_positive(std::initializer_list<int> lines);
 
 [[nodiscard]] Grid parse_grid(const Reader& reader, const Located& at);
-[[nodiscard]] Prior parse_prior(const Reader& reader, const Located& at);
+//! `geography:`: its origin, when given.
+[[nodiscard]] std::optional<geo::GeoPoint> parse_geography(const Reader& reader, const Located& at);
+//! The prior's geographic mean (gaussian) or position (datum_point), when it is written as
+//! {latitude, longitude}: the local frame's origin when geography.origin is not given.
+[[nodiscard]] std::optional<geo::GeoPoint> geographic_prior_position(const Reader& reader, const Located& at);
+//! When the prior was written (prior.time), and where.
+struct PriorTime {
+  std::optional<geo::UtcTime> time;
+  int line = 0;
+};
+[[nodiscard]] Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time);
+//! mission.start_time, when given (read before the sections that need it).
+[[nodiscard]] std::optional<geo::UtcTime> mission_start_time(const Reader& reader, const Located& mission);
 //! `section`: where the sensor sits in the table of keys ("sensor", "vehicles[].sensor").
 [[nodiscard]] SensorSpec parse_sensor(const Reader& reader, const Located& at,
                                       std::string_view section = "sensor");
@@ -47,8 +59,11 @@ struct VehicleLines {
   int item = 0, name = 0, start = 0, launch_time = 0;
 };
 //! The `vehicles:` list: at least one, each named (default "vehicle-<n>") and named once.
+//! `start_time` (mission.start_time) turns a launch_time written as an ISO 8601 date-time into
+//! seconds after it.
 [[nodiscard]] std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
-                                                      std::vector<VehicleLines>& lines);
+                                                      std::vector<VehicleLines>& lines,
+                                                      const std::optional<geo::UtcTime>& start_time = {});
 //! `team:`; `separation_line`: where team.separation was written (0 when not).
 [[nodiscard]] TeamSpec parse_team(const Reader& reader, const Located& at, int& separation_line);
 void parse_comms(const Reader& reader, const Located& at, Communication& comms);

@@ -52,7 +52,7 @@ Grid parse_grid(const Reader& reader, const Located& at) {
     const Grid paper;  // the default extent, 4 km x 4 km, whatever the cell size
     double width = paper.x_max() - paper.x_min;
     double height = paper.y_max() - paper.y_min;
-    if (const auto* v = map.get("center")) center = reader.point(*v);
+    if (const auto* v = map.get("center")) center = reader.position(*v);
     if (const auto* v = map.get("width")) width = reader.number(*v);
     if (const auto* v = map.get("height")) height = reader.number(*v);
     const double cells = std::ceil(width / grid.cell_size) * std::ceil(height / grid.cell_size);
@@ -114,7 +114,7 @@ SymmetricMatrix read_symmetric_matrix(const Reader& reader, const Located& at, c
 //! mean, and sigma or covariance, of a Gaussian (the prior itself or a mixture component).
 GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
   GaussianPrior gaussian;
-  if (const auto* v = map.get("mean")) gaussian.mean = reader.point(*v);
+  if (const auto* v = map.get("mean")) gaussian.mean = reader.position(*v);
 
   const Located* sigma = map.get("sigma");
   const Located* covariance = map.get("covariance");
@@ -142,19 +142,92 @@ GaussianPrior parse_gaussian(const Reader& reader, const Mapping& map) {
   return gaussian;
 }
 
-Prior parse_prior(const Reader& reader, const Located& at) {
-  enum class Kind { gaussian, mixture, rectangle, polygon };
+std::optional<geo::GeoPoint> parse_geography(const Reader& reader, const Located& at) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "geography");
+  const Located* origin = map.get("origin");
+  if (!origin) return std::nullopt;
+  const Mapping point = reader.mapping(*origin);
+  reader.allow(point, "geography.origin");
+  const Located* latitude = point.get("latitude");
+  const Located* longitude = point.get("longitude");
+  if (!latitude || !longitude)
+    reader.fail(origin->key_line, origin->key, "needs both latitude and longitude [deg]");
+  return geo::GeoPoint{reader.number(*latitude), reader.number(*longitude)};
+}
+
+std::optional<geo::GeoPoint> geographic_prior_position(const Reader& reader, const Located& at) {
+  if (!at.node.IsMap()) return std::nullopt;
+  const Mapping map = reader.mapping(at);
+  std::string_view key = "mean";
+  if (const auto* type = map.get("type")) {
+    if (!type->node.IsScalar()) return std::nullopt;
+    if (type->node.Scalar() == "datum_point") {
+      key = "position";
+    } else if (type->node.Scalar() != "gaussian") {
+      return std::nullopt;
+    }
+  }
+  const Located* position = map.get(key);
+  if (!position || !position->node.IsMap()) return std::nullopt;
+  // Another mapping is refused where the prior is read, as not a position.
+  if (!position->node["latitude"] && !position->node["longitude"]) return std::nullopt;
+  return reader.geo_point(*position);
+}
+
+std::optional<geo::UtcTime> mission_start_time(const Reader& reader, const Located& mission) {
+  if (!mission.node.IsMap()) return std::nullopt;
+  const Mapping map = reader.mapping(mission);
+  if (const auto* v = map.get("start_time")) return reader.utc_time(*v);
+  return std::nullopt;
+}
+
+//! IAMSAR's probable error E of a position is the radius of the circle holding it with 50 %
+//! probability: for a circular Gaussian, E = σ √(2 ln 2) = 1.1774 σ.
+constexpr double kProbableErrorPerSigma = 1.1774100225154747;  // sqrt(2 ln 2)
+constexpr double kMetresPerNauticalMile = 1852.0;
+
+Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time) {
+  enum class Kind { gaussian, mixture, rectangle, polygon, datum_point };
   const Mapping map = reader.mapping(at);
   Kind kind = Kind::gaussian;
   if (const auto* v = map.get("type")) {
     kind = reader.choice<Kind>(*v, {{"gaussian", Kind::gaussian},
                                     {"mixture", Kind::mixture},
                                     {"rectangle", Kind::rectangle},
-                                    {"polygon", Kind::polygon}});
+                                    {"polygon", Kind::polygon},
+                                    {"datum_point", Kind::datum_point}});
+  }
+  if (const auto* v = map.get("time")) {
+    time.time = reader.utc_time(*v);
+    time.line = v->line;
   }
 
   Prior prior;
   switch (kind) {
+    case Kind::datum_point: {
+      reader.allow(map, "prior", "datum_point", "for a datum_point prior");
+      const Located* position = map.get("position");
+      if (!position)
+        reader.fail(at.key_line, at.key,
+                    "a datum_point prior needs its position: [x, y] or {latitude, longitude}");
+      const Located* error = map.get("error");
+      const Located* error_nm = map.get("error_nm");
+      if (error && error_nm) {
+        const Located* second = map.position("error") > map.position("error_nm") ? error : error_nm;
+        reader.fail(second->key_line, second->key, "give either error [m] or error_nm [NM], not both");
+      }
+      if (!error && !error_nm)
+        reader.fail(at.key_line, at.key,
+                    "a datum_point prior needs its probable position error: error [m] or error_nm [NM]");
+      const double e = error ? reader.number(*error) : reader.number(*error_nm) * kMetresPerNauticalMile;
+      const double sigma = e / kProbableErrorPerSigma;
+      GaussianPrior gaussian;
+      gaussian.mean = reader.position(*position);
+      gaussian.covariance = {sigma * sigma, 0.0, sigma * sigma};
+      prior = gaussian;
+      break;
+    }
     case Kind::gaussian: {
       reader.allow(map, "prior", "gaussian", "for a gaussian prior");
       prior = parse_gaussian(reader, map);
@@ -211,7 +284,7 @@ Prior parse_prior(const Reader& reader, const Located& at) {
                                    " vertices (got " + std::to_string(items.size()) + ")");
       }
       PolygonPrior polygon;
-      for (const auto& item : items) polygon.vertices.push_back(reader.point(item));
+      for (const auto& item : items) polygon.vertices.push_back(reader.position(item));
       if (const auto crossing = first_self_crossing(polygon.vertices))
         reader.fail(*vertices, "must be a simple polygon: " + crossing->describe(polygon.vertices.size()));
       const double area = polygon_area(polygon.vertices);
@@ -403,6 +476,23 @@ void read_vehicle(const Reader& reader, const Located& at, const Mapping& map, c
   if (const auto* s = map.get("start")) {
     const Mapping pose = reader.mapping(*s);
     reader.allow(pose, section + ".start");
+    const Located* latitude = pose.get("latitude");
+    const Located* longitude = pose.get("longitude");
+    if (latitude || longitude) {
+      // The geographic form: latitude and longitude instead of x and y.
+      for (const std::string_view metric : {"x", "y"})
+        if (const Located* v = pose.get(metric))
+          reader.fail(
+              v->key_line, v->key,
+              "give x and y [m] or latitude and longitude [deg], not both (latitude/longitude on line " +
+                  std::to_string((latitude ? latitude : longitude)->key_line) + ")");
+      if (!latitude || !longitude)
+        reader.fail(s->key_line, s->key, "a geographic start needs both latitude and longitude [deg]");
+      const geo::GeoPoint point{reader.number(*latitude), reader.number(*longitude)};
+      const auto local = reader.to_local(*latitude, point, range_of(section + ".start.x"));
+      start.x = local[0];
+      start.y = local[1];
+    }
     if (const auto* v = pose.get("x")) start.x = reader.number(*v);
     if (const auto* v = pose.get("y")) start.y = reader.number(*v);
     // Wrapped to [-180°, 180°] in degrees first, where it is exact, so that any finite angle works.
@@ -421,7 +511,8 @@ void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& v
 }
 
 std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
-                                        std::vector<VehicleLines>& lines) {
+                                        std::vector<VehicleLines>& lines,
+                                        const std::optional<geo::UtcTime>& start_time) {
   const auto items = reader.list(at, "must be a list of vehicles, each a mapping of keys");
   if (items.empty()) reader.fail(at, "must list at least one vehicle (or use the one-vehicle key `vehicle`)");
   std::vector<VehicleSpec> team;
@@ -446,7 +537,24 @@ std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
     read_vehicle(reader, item, map, "vehicles[]", v.vehicle, v.start, where.start);
     if (const auto* s = map.get("sensor")) v.sensor = parse_sensor(reader, *s, "vehicles[].sensor");
     if (const auto* t = map.get("launch_time")) {
-      v.launch_time = reader.number(*t);
+      // A number of seconds, or an ISO 8601 date-time (a string that is not a number).
+      const bool is_time = t->node.IsScalar() && (tagged_as_string(t->node) ||
+                                                  parse_number(t->node.Scalar()).kind == ScalarKind::other);
+      if (is_time) {
+        if (!start_time)
+          reader.fail(*t,
+                      "an ISO 8601 launch time needs mission.start_time, the instant of the mission "
+                      "clock's zero (or give the launch time in seconds after the start)" +
+                          got(t->node));
+        const geo::UtcTime launch = reader.utc_time(*t);
+        v.launch_time = geo::seconds_between(*start_time, launch);
+        if (!range_of(t->key).contains(v.launch_time))
+          reader.fail(*t, "must lie" + range_of(t->key).describe() + " s after mission.start_time, " +
+                              geo::format_utc_time(*start_time) + " (got " + format_number(v.launch_time) +
+                              " s)");
+      } else {
+        v.launch_time = reader.number(*t);
+      }
       where.launch_time = t->line;
     }
     if (const auto* e = map.get("endurance")) v.endurance = reader.number(*e);

@@ -35,7 +35,7 @@ PatternOptions parse_pattern(const Reader& reader, const Located& at, const Mapp
                                             {"lawnmower", Pattern::lawnmower}});
   }
   if (const auto* v = map.get("datum")) {
-    o.datum = reader.point(*v);
+    o.datum = reader.position(*v);
     keys.datum = true;
   }
   if (const auto* v = map.get("orientation_deg")) {
@@ -216,6 +216,7 @@ void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
   const Mapping map = reader.mapping(at);
   reader.allow(map, "mission");
   if (const auto* v = map.get("duration")) s.duration = reader.number(*v);
+  if (const auto* v = map.get("start_time")) s.start_time = reader.utc_time(*v);
   const Located* dt = map.get("dt");
   if (dt) s.dt = reader.number(*dt);
   if (s.dt > s.duration) {

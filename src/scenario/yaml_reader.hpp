@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "castaway/geo/local_frame.hpp"
+#include "castaway/geo/utc_time.hpp"
 #include "castaway/scenario/scenario.hpp"
 #include "castaway/scenario/scenario_keys.hpp"
 #include "scenario_detail.hpp"
@@ -317,8 +319,70 @@ class Reader {
     return {number(items[0]), number(items[1])};
   }
 
+  //! The local metric frame geographic positions are converted into (geography.origin, or the
+  //! prior's geographic mean or datum position); none until set.
+  void set_frame(const geo::LocalFrame& frame) { frame_ = frame; }
+  [[nodiscard]] const std::optional<geo::LocalFrame>& frame() const { return frame_; }
+
+  //! {latitude, longitude} [deg]: both required, no other key; latitude in [-90, 90], longitude
+  //! in [-180, 180] (the ranges of geography.origin.*).
+  [[nodiscard]] geo::GeoPoint geo_point(const Located& at) const {
+    const Mapping map = mapping(at);
+    for (const auto& entry : map.entries)
+      if (entry.name != "latitude" && entry.name != "longitude")
+        fail(entry.value.key_line, entry.value.key,
+             "unknown key in a geographic position (allowed: latitude, longitude)");
+    const Located* latitude = map.get("latitude");
+    const Located* longitude = map.get("longitude");
+    if (!latitude || !longitude)
+      fail(at.key_line, at.key, "a geographic position needs both latitude and longitude [deg]");
+    return {number(*latitude, range_of("geography.origin.latitude")),
+            number(*longitude, range_of("geography.origin.longitude"))};
+  }
+
+  //! `point` in the local frame [m], each coordinate in `range`; refused at `at` when there is no
+  //! frame or the point lies outside the range.
+  [[nodiscard]] std::array<double, 2> to_local(const Located& at, const geo::GeoPoint& point,
+                                               const NumberRange& range) const {
+    if (!frame_)
+      fail(at,
+           "a geographic position needs the origin of the local frame: give geography.origin: "
+           "{latitude, longitude}, or a geographic prior mean (gaussian) or position (datum_point)");
+    std::array<double, 2> local{};
+    try {
+      local = frame_->to_local(point);
+    } catch (const std::exception& e) {
+      fail(at, e.what());
+    }
+    if (!range.contains(local[0]) || !range.contains(local[1]))
+      fail(at, "lies at x " + format_number(local[0]) + " m, y " + format_number(local[1]) +
+                   " m of the origin: each must be" + range.describe());
+    return local;
+  }
+
+  //! A position: [x, y] [m] in the local frame, or {latitude, longitude} [deg] converted into it.
+  [[nodiscard]] std::array<double, 2> position(const Located& at) const {
+    if (!at.node.IsMap()) return point(at);
+    if (!at.node["latitude"] && !at.node["longitude"])
+      fail(at, "must be a list of 2 numbers [x, y] [m] or a geographic position {latitude, longitude} [deg]" +
+                   got(at.node));
+    return to_local(at, geo_point(at), range_of(at.key));
+  }
+
+  //! An ISO 8601 date-time with its zone (geo::parse_utc_time), refused with its message.
+  [[nodiscard]] geo::UtcTime utc_time(const Located& at) const {
+    if (!at.node.IsScalar())
+      fail(at, "must be an ISO 8601 date-time such as 2016-01-14T00:30:00Z" + got(at.node));
+    try {
+      return geo::parse_utc_time(at.node.Scalar());
+    } catch (const std::invalid_argument& e) {
+      fail(at, e.what());
+    }
+  }
+
  private:
   std::string source_;
+  std::optional<geo::LocalFrame> frame_;
 };
 
 //! Refuses a tag castaway does not honour anywhere in the document, at its key (known_tag).

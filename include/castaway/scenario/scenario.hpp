@@ -21,6 +21,8 @@
 #include "castaway/core/prior.hpp"
 #include "castaway/core/sensor.hpp"
 #include "castaway/core/vehicle.hpp"
+#include "castaway/geo/local_frame.hpp"
+#include "castaway/geo/utc_time.hpp"
 
 namespace castaway {
 
@@ -206,6 +208,18 @@ struct Scenario {
   double dt = 1.0;                                          //!< scan period [s]
   std::vector<double> report_times{25, 60, 120, 180, 300};  //!< P_t printed and plotted [s]
   std::vector<double> snapshot_times{25, 60, 180, 300};     //!< belief maps drawn [s]
+  //! The origin of the local metric frame (x east, y north [m]) that geographic positions were
+  //! converted into: geography.origin, else the prior's geographic mean or datum position; empty
+  //! when the file gives no geographic position and no origin.
+  std::optional<geo::GeoPoint> origin;
+  //! mission.start_time: the instant of the mission clock's zero (the start of the first scan's
+  //! period); empty when not given.
+  std::optional<geo::UtcTime> start_time;
+  //! prior.time: the instant the prior describes (the datum's time); empty when not given.
+  std::optional<geo::UtcTime> prior_time;
+  //! start_time − prior_time [s] (SearchProblem::prior_age): the prior is predicted over it before
+  //! the first scan; 0 without times.
+  double prior_age = 0.0;
 };
 
 //! Parses and validates a scenario. `source` names the input in messages.
@@ -233,6 +247,8 @@ struct PreparedScenario {
   std::shared_ptr<const SensorModel> sensor;                //!< of the first vehicle
   std::vector<std::shared_ptr<const SensorModel>> sensors;  //!< of each vehicle
   std::unique_ptr<Planner> planner;
+  std::optional<geo::GeoPoint> origin;     //!< Scenario::origin: the local frame's origin
+  std::optional<geo::UtcTime> start_time;  //!< Scenario::start_time: the mission clock's zero
   [[nodiscard]] const Belief& prior() const { return problem.prior; }
   [[nodiscard]] const MotionModel& motion() const { return *problem.motion; }
   [[nodiscard]] const DetectionTable& detection() const { return *problem.searchers.front().detection; }

@@ -25,6 +25,8 @@ enum class KeyKind {
   times,    //!< a list of times [s], each a number in `range` (and within the mission)
   points,   //!< a list of points [[x, y], ...], each coordinate in `range`
   list,     //!< a list of mappings (the keys of `path` + "[]")
+  //! an ISO 8601 date-time with its zone, e.g. 2016-01-14T00:30:00Z (geo::parse_utc_time)
+  date_time,
 };
 
 //! An interval of the real line, each end open or closed; infinite ends are left out.

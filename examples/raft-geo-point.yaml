@@ -1,0 +1,52 @@
+# A life raft last seen at 61.00 N, 4.00 E at 00:00 UTC on 14 January 2016 with a 1 NM position
+# error, drifting as in raft-2h-greedy.yaml; the paper's UAV and radar search for 30 min from 00:30
+# UTC. Positions on the Earth and the clock: docs/scenario.md.
+name: raft-geo-point
+description: >-
+  Datum point 61.00 N 4.00 E, 2016-01-14T00:00:00Z, probable error 1 NM (sigma = E / 1.1774 = 1573 m).
+  3.7 % leeway in a 15 m/s wind from the west: 0.55 m/s drift, about 1 km east before the search
+  starts at 00:30Z. The UAV starts 5.5 km south-west of the datum; greedy planning, 30 min.
+
+geography:
+  origin: {latitude: 61.0, longitude: 4.0}   # [deg] the local frame: x east, y north of here [m]
+
+grid:
+  center: {latitude: 61.0, longitude: 4.0}   # the datum at the start; the grid follows the mean drift
+  width: 14000         # [m]
+  height: 14000        # [m]
+  cell_size: 100       # [m]
+
+prior:
+  type: datum_point
+  position: {latitude: 61.0, longitude: 4.0}
+  error_nm: 1          # IAMSAR's probable error E: the 50 % radius
+  time: 2016-01-14T00:00:00Z
+
+sensor:
+  type: radar          # the paper's radar, Eq. (19)-(21)
+  altitude: 250        # [m]
+
+target:
+  motion: wind_drift
+  wind_from_deg: 270   # the wind blows from the west, the raft drifts east
+  direction_sd_deg: 15 # [deg]
+  speed_shape_a: 10    # Beta(10, 10) on [0, 30] m/s: mean 15 m/s
+  speed_shape_b: 10
+  max_wind_speed: 30   # [m/s]
+  leeway: 0.037        # raft speed / wind speed
+  follow_drift: true
+
+vehicle:
+  speed: 50            # [m/s]
+  max_turn_rate: 1.1607  # [rad/s]
+  start: {latitude: 60.97, longitude: 3.92, heading_deg: 45}   # [deg], [deg], [deg]
+
+planner:
+  type: greedy
+
+mission:
+  start_time: 2016-01-14T00:30:00Z   # the mission clock's zero
+  duration: 1800       # [s]
+  dt: 1                # [s]
+  report_times: [600, 1200, 1800]    # [s]
+  snapshot_times: [600, 1800]        # [s]
