@@ -72,4 +72,17 @@ BENCHMARK(BM_PredictFixedFft)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kM
 BENCHMARK(BM_PredictTenStepsDirect)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PredictTenStepsFft)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 
+// Building one step's kernel (once per mission and cell size): the paper's drift on 25 m cells
+// following its mean (the tent deposit, then the tilt to the exact moments since issue 12), on
+// 10 m cells, and a drift with diffusion (separable, tilted axis by axis).
+static void BM_KernelPaperDrift(benchmark::State& s) {
+  for (auto _ : s) benchmark::DoNotOptimize(paper_step_kernel(static_cast<double>(s.range(0)), true));
+}
+static void BM_KernelDriftDiffusion(benchmark::State& s) {
+  for (auto _ : s)
+    benchmark::DoNotOptimize(gaussian_displacement_kernel({0.5, 0.2}, {0.05, 0.0, 0.02}, 1.0, 10.0));
+}
+BENCHMARK(BM_KernelPaperDrift)->Arg(25)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KernelDriftDiffusion)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_MAIN();
