@@ -40,11 +40,12 @@ struct WindDrift {
   [[nodiscard]] std::array<double, 3> velocity_covariance() const;
 };
 
-//! Mass moved from a cell to the cells around it in one step: weight(di, dj) is the probability
-//! that a target spread uniformly over a cell ends in the cell offset by (di, dj). That is the
+//! Mass moved from a cell to the cells around it in one step: weight(di, dj) is the share of a
+//! cell's mass that moves to the cell offset by (di, dj). The models build it from the
 //! displacement density integrated against the overlap of the two cells (a tent function of the
 //! displacement in cell units on each axis), so a displacement smaller than a cell moves the
-//! matching fraction of mass instead of vanishing, and the kernel's mean is the true mean.
+//! matching fraction of mass instead of vanishing, then tilt it to the displacement's exact mean
+//! and covariance (docs/model.md, "The spread stays honest").
 class DisplacementKernel {
  public:
   //! Most cells a kernel may have (a 2048 × 2048 box, 32 MB of weights, and about ten times that
@@ -96,8 +97,12 @@ inline constexpr double kKernelTruncation = 1e-12;
 //! quadrature over wind speed (on [0, v_max], or on the part of it within 40 standard deviations of
 //! the mean speed, where all but 1e-17 of a Beta with shapes >= 1 lies, with panels no wider than
 //! 1.25 standard deviations) and Gauss–Hermite over direction, each node spread over its four
-//! neighbouring cell offsets by the tent weights. Throws std::invalid_argument naming the target
-//! when the kernel would exceed DisplacementKernel::kMaxCells.
+//! neighbouring cell offsets by the tent weights; the weights are then tilted (least relative
+//! entropy) to the analytic mean and covariance, which the tent alone exceeds by up to a quarter
+//! cell² per axis (except where non-negative weights cannot hold so narrow a spread: at least
+//! frac(m)(1 − frac(m)) cells² per axis about a mean m, which it then comes within 1 % of).
+//! Throws std::invalid_argument naming the target when the kernel would exceed
+//! DisplacementKernel::kMaxCells.
 //! `frame_velocity` [m/s] is subtracted from every displacement: the kernel relative to a frame
 //! moving at that velocity (the mean drift, to have the grid follow the target).
 [[nodiscard]] DisplacementKernel wind_drift_kernel(const WindDrift& drift, double dt, double cell_size,
@@ -105,8 +110,9 @@ inline constexpr double kKernelTruncation = 1e-12;
                                                    std::array<double, 2> frame_velocity = {0.0, 0.0});
 
 //! A Gaussian displacement N(velocity dt, covariance dt) — diffusion about a constant drift. With a
-//! diagonal covariance the tent integrals are exact in closed form (and the kernel separable);
-//! with a correlated one they are taken by quadrature. `velocity` [m/s], `diffusion` the covariance
+//! diagonal covariance the tent integrals are exact in closed form (and the kernel separable, each
+//! axis tilted to its exact variance); with a correlated one they are taken by quadrature and the
+//! whole kernel tilted to the exact covariance. `velocity` [m/s], `diffusion` the covariance
 //! added per second {xx, xy, yy} [m²/s]. Throws std::invalid_argument naming the target when the
 //! kernel would exceed DisplacementKernel::kMaxCells.
 [[nodiscard]] DisplacementKernel gaussian_displacement_kernel(std::array<double, 2> velocity,
