@@ -111,8 +111,9 @@ std::map<int, double> tent_weights_1d(double mu, double s) {
 //! log Σ r_n exp(λ·(f_n − target)). The tilt keeps the support and never makes a weight negative.
 //! False when it does not converge: the target lies outside (or on the edge of) what non-negative
 //! weights on that support can have.
-template <std::size_t F>
-bool tilt_to_moments(const std::vector<double>& reference, const std::vector<std::array<double, F>>& features,
+//! `feature(k)` gives weight k's features (computed, not stored: a kernel may have millions of cells).
+template <std::size_t F, class Features>
+bool tilt_to_moments(const std::vector<double>& reference, const Features& feature,
                      const std::array<double, F>& target, std::array<double, F>& lambda,
                      std::vector<double>& out) {
   const std::size_t n = reference.size();
@@ -122,15 +123,16 @@ bool tilt_to_moments(const std::vector<double>& reference, const std::vector<std
   std::array<double, F> tolerance{};
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t a = 0; a < F; ++a)
-      tolerance[a] = std::max(tolerance[a], std::abs(features[k][a] - target[a]));
+      tolerance[a] = std::max(tolerance[a], std::abs(feature(k)[a] - target[a]));
   for (double& t : tolerance) t = 1e-10 * (1.0 + t);
   // log Σ r exp(λ·g) with g = f − target, and the tilted weights normalised into `out`.
   auto evaluate = [&](const std::array<double, F>& l) {
     double top = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < n; ++k) {
       if (reference[k] <= 0.0) continue;
+      const std::array<double, F> f = feature(k);
       double s = 0.0;
-      for (std::size_t a = 0; a < F; ++a) s += l[a] * (features[k][a] - target[a]);
+      for (std::size_t a = 0; a < F; ++a) s += l[a] * (f[a] - target[a]);
       exponent[k] = s;
       top = std::max(top, s);
     }
@@ -150,13 +152,15 @@ bool tilt_to_moments(const std::vector<double>& reference, const std::vector<std
     // centred pass: one pass loses the small differences of large second moments.
     std::array<double, F> gradient{};
     for (std::size_t k = 0; k < n; ++k)
-      if (out[k] != 0.0)
-        for (std::size_t a = 0; a < F; ++a) gradient[a] += out[k] * (features[k][a] - target[a]);
+      if (out[k] != 0.0) {
+        const std::array<double, F> f = feature(k);
+        for (std::size_t a = 0; a < F; ++a) gradient[a] += out[k] * (f[a] - target[a]);
+      }
     std::array<std::array<double, F>, F> hessian{};
     for (std::size_t k = 0; k < n; ++k) {
       if (out[k] == 0.0) continue;
-      std::array<double, F> g;
-      for (std::size_t a = 0; a < F; ++a) g[a] = features[k][a] - target[a] - gradient[a];
+      std::array<double, F> g = feature(k);
+      for (std::size_t a = 0; a < F; ++a) g[a] -= target[a] + gradient[a];
       for (std::size_t a = 0; a < F; ++a)
         for (std::size_t b = 0; b < F; ++b) hessian[a][b] += out[k] * g[a] * g[b];
     }
@@ -226,9 +230,8 @@ bool tilt_to_moments(const std::vector<double>& reference, const std::vector<std
 //! tilt_to_moments towards `wanted`, or where that is out of reach, to the moments nearest it on
 //! the way from the reference's own (`reference_moments`, where the tilt is zero): bisection on the
 //! blend of the two, warm-started from the last success.
-template <std::size_t F>
-std::vector<double> tilt_to_nearest_moments(const std::vector<double>& reference,
-                                            const std::vector<std::array<double, F>>& features,
+template <std::size_t F, class Features>
+std::vector<double> tilt_to_nearest_moments(const std::vector<double>& reference, const Features& feature,
                                             const std::array<double, F>& wanted,
                                             const std::array<double, F>& reference_moments) {
   auto blend = [&](double t) {
@@ -238,14 +241,14 @@ std::vector<double> tilt_to_nearest_moments(const std::vector<double>& reference
   };
   std::array<double, F> lambda{};
   std::vector<double> weights;
-  if (tilt_to_moments(reference, features, blend(0.0), lambda, weights)) return weights;
+  if (tilt_to_moments<F>(reference, feature, blend(0.0), lambda, weights)) return weights;
   double reachable = 1.0, unreachable = 0.0;
   std::array<double, F> best{};
   std::vector<double> best_weights = reference;
   for (int halving = 0; halving < 20; ++halving) {
     const double t = 0.5 * (reachable + unreachable);
     std::array<double, F> trial = best;
-    if (tilt_to_moments(reference, features, blend(t), trial, weights)) {
+    if (tilt_to_moments<F>(reference, feature, blend(t), trial, weights)) {
       reachable = t;
       best = trial;
       best_weights = weights;
@@ -272,20 +275,22 @@ double reachable_variance(double mean, double variance) {
 //! at least frac(m)(1 − frac(m)) cells² per axis), it comes as close as it can.
 DisplacementKernel match_moments(const DisplacementKernel& kernel, std::array<double, 2> mean,
                                  std::array<double, 3> covariance) {
-  std::vector<std::array<double, 5>> features;
-  features.reserve(kernel.weights().size());
+  const int width = kernel.width();
+  auto feature = [&](std::size_t k) {
+    const double x = static_cast<int>(k % width) - kernel.radius_x() - mean[0];
+    const double y = static_cast<int>(k / width) - kernel.radius_y() - mean[1];
+    return std::array<double, 5>{x, y, x * x, x * y, y * y};
+  };
   std::array<double, 5> own{};  // the kernel's own feature means
-  for (int dj = -kernel.radius_y(); dj <= kernel.radius_y(); ++dj)
-    for (int di = -kernel.radius_x(); di <= kernel.radius_x(); ++di) {
-      const double x = di - mean[0], y = dj - mean[1];
-      features.push_back({x, y, x * x, x * y, y * y});
-      for (std::size_t a = 0; a < 5; ++a) own[a] += kernel.weight(di, dj) * features.back()[a];
-    }
+  for (std::size_t k = 0; k < kernel.weights().size(); ++k) {
+    const auto f = feature(k);
+    for (std::size_t a = 0; a < 5; ++a) own[a] += kernel.weights()[k] * f[a];
+  }
   // A larger variance on the diagonal keeps the covariance positive semi-definite.
   const std::array<double, 5> wanted{0.0, 0.0, reachable_variance(mean[0], covariance[0]), covariance[1],
                                      reachable_variance(mean[1], covariance[2])};
   return DisplacementKernel(kernel.radius_x(), kernel.radius_y(),
-                            tilt_to_nearest_moments(kernel.weights(), features, wanted, own),
+                            tilt_to_nearest_moments<5>(kernel.weights(), feature, wanted, own),
                             kernel.truncated_mass());
 }
 
@@ -293,16 +298,17 @@ DisplacementKernel match_moments(const DisplacementKernel& kernel, std::array<do
 //! [cells, cells²], as match_moments does in two dimensions.
 std::map<int, double> match_moments_1d(const std::map<int, double>& weights, double mean, double variance) {
   std::vector<double> reference;
-  std::vector<std::array<double, 2>> features;
+  std::vector<double> offsets;  // i − mean
   std::array<double, 2> own{};
   for (const auto& [i, w] : weights) {
     reference.push_back(w);
-    features.push_back({i - mean, (i - mean) * (i - mean)});
-    own[0] += w * features.back()[0];
-    own[1] += w * features.back()[1];
+    offsets.push_back(i - mean);
+    own[0] += w * offsets.back();
+    own[1] += w * offsets.back() * offsets.back();
   }
+  auto feature = [&](std::size_t k) { return std::array<double, 2>{offsets[k], offsets[k] * offsets[k]}; };
   const std::vector<double> tilted =
-      tilt_to_nearest_moments(reference, features, {0.0, reachable_variance(mean, variance)}, own);
+      tilt_to_nearest_moments<2>(reference, feature, {0.0, reachable_variance(mean, variance)}, own);
   std::map<int, double> matched;
   std::size_t k = 0;
   for (const auto& [i, w] : weights) matched[i] = tilted[k++];
