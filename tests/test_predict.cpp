@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
 
+#include "castaway/core/mission.hpp"
 #include "castaway/core/predict.hpp"
 #include "castaway/core/prior.hpp"
 
@@ -287,4 +289,28 @@ TEST(KernelMotion, ContinuousStepsHaveTheModelsMoments) {
   check(KernelMotion({2.0, -1.0}, {9.0, 3.0, 4.0}), {2.0, -1.0}, {9.0 / dt, 3.0 / dt, 4.0 / dt}, dt);
   StationaryTarget still;
   EXPECT_EQ(still.sample_step({1.0, 2.0}, 0.0, 1.0, rng), (std::array<double, 2>{1.0, 2.0}));
+}
+
+// A prior hours old is aged in one convolution with the composed kernel of its whole steps: the
+// same belief as step by step (far from the grid's edges, where step by step would lose mass that
+// the composed kernel brings back), on the grid moved by the whole mean drift.
+TEST(KernelMotion, AnOldPriorIsAgedInOneConvolution) {
+  WindDrift d = test_drift();
+  SearchProblem problem;
+  const Grid g = Grid::centered(0.0, 0.0, 6000.0, 6000.0, 25.0);
+  problem.prior = gaussian_belief(g, 0.0, 0.0, 150.0);
+  problem.motion = std::make_shared<KernelMotion>(d);
+  problem.options.duration = 10.0;
+  problem.prior_age = 600.5;
+  Belief stepwise = problem.prior;
+  MotionWorkspace workspace;
+  for (const auto& [t, step] : prior_age_steps(problem.prior_age, problem.options.dt))
+    workspace.predict(*problem.motion, stepwise, t, step);
+  const Belief aged = aged_prior(problem);
+  EXPECT_NEAR(aged.grid().x_min, stepwise.grid().x_min, 1e-6);
+  EXPECT_NEAR(aged.grid().y_min, stepwise.grid().y_min, 1e-6);
+  EXPECT_LT(max_difference(aged, stepwise),
+            1e-10);  // of cell masses up to 2e-3: the crops at 1e-12, FFT rounding
+  EXPECT_NEAR(aged.total_mass(), 1.0, 1e-12);
+  EXPECT_LT(aged.outside_mass(), 1e-9);
 }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -244,12 +245,49 @@ std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt) 
   return steps;
 }
 
+namespace {
+
+//! `steps` steps of `kernel` (repeated squaring, each product cropped at kKernelTruncation, so the
+//! kernel grows with the spread, not with the steps); empty when it would exceed kMaxCells.
+std::optional<DisplacementKernel> many_steps(const DisplacementKernel& kernel, long long steps) {
+  std::optional<DisplacementKernel> result;
+  DisplacementKernel power = kernel;
+  try {
+    for (long long n = steps; n > 0; n >>= 1) {
+      if (n & 1) result = result ? compose(*result, power).truncated(kKernelTruncation) : power;
+      if (n > 1) power = compose(power, power).truncated(kKernelTruncation);
+    }
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  return result;
+}
+
+}  // namespace
+
 Belief aged_prior(const SearchProblem& problem) {
   Belief belief = problem.prior;
   if (problem.motion->is_stationary()) return belief;
   MotionWorkspace workspace;
-  for (const auto& [t, step] : prior_age_steps(problem.prior_age, problem.options.dt))
-    workspace.predict(*problem.motion, belief, t, step);
+  auto steps = prior_age_steps(problem.prior_age, problem.options.dt);
+  // A uniform model's whole steps in one convolution with their composed kernel: an age of hours
+  // costs one FFT instead of one convolution a second. The same prediction but for mass that
+  // crosses the grid's edge and comes back, which this keeps and step by step would lose.
+  const std::size_t whole = static_cast<std::size_t>(
+      std::count_if(steps.begin(), steps.end(), [&](const auto& s) { return s[1] == problem.options.dt; }));
+  if (problem.motion->is_uniform() && whole >= 2) {
+    const Transition& one =
+        workspace.transition(*problem.motion, belief.grid(), steps.front()[0], problem.options.dt);
+    if (const DisplacementKernel* kernel = one.uniform_kernel()) {
+      if (const auto all = many_steps(*kernel, static_cast<long long>(whole))) {
+        const double n = static_cast<double>(whole);
+        belief.shift_frame(n * one.frame_shift[0], n * one.frame_shift[1]);
+        workspace.convolver().apply(belief, *all);
+        steps.erase(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(whole));
+      }
+    }
+  }
+  for (const auto& [t, step] : steps) workspace.predict(*problem.motion, belief, t, step);
   return belief;
 }
 
