@@ -185,3 +185,14 @@ TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
   SearchFilter still(make_prior_belief(g, GaussianPrior{}), stationary(), radar_table());
   EXPECT_EQ(&still.prediction(1.0), &still.belief());
 }
+
+// A scan that sees no mass detects nothing: P stays exactly +0, not −0 (which the outputs would
+// print as "-0" and "-0.000").
+TEST(SearchFilter, AScanThatSeesNoMassLeavesPAtPositiveZero) {
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 25.0);
+  SearchFilter f(make_prior_belief(g, GaussianPrior{}), stationary(), radar_table());
+  const StepRecord r = f.observe_no_detection(1e6, 1e6, 1.0);  // far from every cell
+  EXPECT_EQ(r.first_detection, 0.0);
+  EXPECT_EQ(r.cumulative_pod, 0.0);
+  EXPECT_FALSE(std::signbit(r.cumulative_pod));
+}

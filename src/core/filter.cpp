@@ -108,7 +108,7 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans, std::span<double> 
     log_q_ = -std::numeric_limits<double>::infinity();
   }
   rec.log_no_detection = log_q_;
-  rec.cumulative_pod = -std::expm1(log_q_);  // Eq. (7)
+  rec.cumulative_pod = 0.0 - std::expm1(log_q_);  // Eq. (7); 0 − 0 is +0, where −expm1(0) is −0
   rec.outside_mass = belief_.outside_mass();
   if (shares.size() == 1) {
     shares[0] = rec.first_detection;
