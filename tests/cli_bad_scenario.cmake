@@ -1,6 +1,18 @@
 # A bad scenario: exit status 2, a message naming file, line and key, and no output directory.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
+
+# Writes `text` to ${WORK}/<name> and runs it: exit status 2, "<where>: <key>:" in the message, and
+# no output directory, else the test fails naming `what`.
+function(expect_refused name text where key what)
+  file(WRITE ${WORK}/${name} "${text}")
+  execute_process(COMMAND ${CLI} run ${WORK}/${name} --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "${where}: ${key}:" at)
+  if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
+    message(FATAL_ERROR "${what} (${key}): rc ${rc}, ${err}")
+  endif()
+endfunction()
+
 file(WRITE ${WORK}/bad.yaml "name: bad\ngrid:\n  cell_size: -25\n")
 execute_process(COMMAND ${CLI} run ${WORK}/bad.yaml --out ${WORK}/out
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -53,12 +65,7 @@ foreach(c IN LISTS cases)
     endif()
     continue()
   endif()
-  file(WRITE ${WORK}/team.yaml "${text}")
-  execute_process(COMMAND ${CLI} run ${WORK}/team.yaml --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
-  string(FIND "${err}" "${where}: ${key}:" at)
-  if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
-    message(FATAL_ERROR "bad team (${key}): rc ${rc}, ${err}")
-  endif()
+  expect_refused(team.yaml "${text}" ${where} ${key} "bad team")
 endforeach()
 # Positions on the Earth and the clock: each refused with exit status 2 at its file, line and key,
 # with no output directory; the valid geographic scenario first, to check that the cases fail for
@@ -90,10 +97,5 @@ foreach(c IN LISTS cases)
   list(GET parts 0 text)
   list(GET parts 1 where)
   list(GET parts 2 key)
-  file(WRITE ${WORK}/geo.yaml "${text}")
-  execute_process(COMMAND ${CLI} run ${WORK}/geo.yaml --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
-  string(FIND "${err}" "${where}: ${key}:" at)
-  if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
-    message(FATAL_ERROR "bad geography (${key}): rc ${rc}, ${err}")
-  endif()
+  expect_refused(geo.yaml "${text}" ${where} ${key} "bad geography")
 endforeach()
