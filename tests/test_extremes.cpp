@@ -77,8 +77,23 @@ std::string section_form(const std::string& section, const std::string& variant)
   return "";
 }
 
+//! Date-times at the edges of what ISO 8601 and the calendar allow, and just beyond them.
+const std::vector<std::string> kDateTimes{"2016-01-14T00:30:00Z",
+                                          "0000-01-01T00:00:00Z",
+                                          "9999-12-31T23:59:59.999Z",
+                                          "1970-01-01T00:00:00+14:00",
+                                          "2016-02-29T00:00:00-12:00",
+                                          "2015-02-29T00:00:00Z",
+                                          "2016-01-14T24:00:00Z",
+                                          "2016-01-14T00:00:60Z",
+                                          "2016-01-14T00:30:00",
+                                          "10000-01-01T00:00:00Z",
+                                          "1e300",
+                                          "\"\""};
+
 //! The values a key of this kind is swept with, as YAML.
 std::vector<std::string> values_for(KeyKind kind) {
+  if (kind == KeyKind::date_time) return kDateTimes;
   std::vector<std::string> scalars = kNumbers;
   if (kind == KeyKind::integer || kind == KeyKind::seed)
     scalars.insert(scalars.end(), kIntegers.begin(), kIntegers.end());
@@ -277,6 +292,7 @@ TEST(ScenarioKeys, EveryKeyIsAllowedWhereTheTableSaysAndRead) {
       case KeyKind::matrix:
       case KeyKind::times:
       case KeyKind::points:
+      case KeyKind::date_time:
         value = values_for(key.kind).front();
         break;
       default:
