@@ -147,13 +147,7 @@ std::optional<geo::GeoPoint> parse_geography(const Reader& reader, const Located
   reader.allow(map, "geography");
   const Located* origin = map.get("origin");
   if (!origin) return std::nullopt;
-  const Mapping point = reader.mapping(*origin);
-  reader.allow(point, "geography.origin");
-  const Located* latitude = point.get("latitude");
-  const Located* longitude = point.get("longitude");
-  if (!latitude || !longitude)
-    reader.fail(origin->key_line, origin->key, "needs both latitude and longitude [deg]");
-  return geo::GeoPoint{reader.number(*latitude), reader.number(*longitude)};
+  return reader.geo_point(*origin);
 }
 
 std::optional<geo::GeoPoint> geographic_prior_position(const Reader& reader, const Located& at) {
