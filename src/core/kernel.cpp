@@ -599,16 +599,21 @@ DisplacementKernel compose(const DisplacementKernel& p, const DisplacementKernel
   return DisplacementKernel(rx, ry, std::move(out), p.truncated_mass() + q.truncated_mass());
 }
 
-DisplacementKernel repeated(const DisplacementKernel& kernel, int steps) {
+DisplacementKernel repeated(const DisplacementKernel& kernel, int steps, double truncation) {
   if (steps < 1) throw std::invalid_argument("repeated: steps must be >= 1");
+  if (!(truncation >= 0.0 && truncation < 1.0))
+    throw std::invalid_argument("repeated: truncation must be in [0, 1)");
+  const auto product = [&](const DisplacementKernel& p, const DisplacementKernel& q) {
+    return truncation > 0.0 ? compose(p, q).truncated(truncation) : compose(p, q);
+  };
   DisplacementKernel result, base = kernel;
   bool first = true;
   for (int n = steps; n > 0; n >>= 1) {
     if (n & 1) {
-      result = first ? base : compose(result, base);
+      result = first ? base : product(result, base);
       first = false;
     }
-    if (n > 1) base = compose(base, base);
+    if (n > 1) base = product(base, base);
   }
   return result;
 }

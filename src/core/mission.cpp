@@ -245,26 +245,6 @@ std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt) 
   return steps;
 }
 
-namespace {
-
-//! `steps` steps of `kernel` (repeated squaring, each product cropped at kKernelTruncation, so the
-//! kernel grows with the spread, not with the steps); empty when it would exceed kMaxCells.
-std::optional<DisplacementKernel> many_steps(const DisplacementKernel& kernel, long long steps) {
-  std::optional<DisplacementKernel> result;
-  DisplacementKernel power = kernel;
-  try {
-    for (long long n = steps; n > 0; n >>= 1) {
-      if (n & 1) result = result ? compose(*result, power).truncated(kKernelTruncation) : power;
-      if (n > 1) power = compose(power, power).truncated(kKernelTruncation);
-    }
-  } catch (const std::invalid_argument&) {
-    return std::nullopt;
-  }
-  return result;
-}
-
-}  // namespace
-
 Belief aged_prior(const SearchProblem& problem) {
   Belief belief = problem.prior;
   if (problem.motion->is_stationary()) return belief;
@@ -279,7 +259,13 @@ Belief aged_prior(const SearchProblem& problem) {
     const Transition& one =
         workspace.transition(*problem.motion, belief.grid(), steps.front()[0], problem.options.dt);
     if (const DisplacementKernel* kernel = one.uniform_kernel()) {
-      if (const auto all = many_steps(*kernel, static_cast<long long>(whole))) {
+      // Each product cropped at kKernelTruncation; a kernel beyond kMaxCells goes step by step.
+      std::optional<DisplacementKernel> all;
+      try {
+        all = repeated(*kernel, static_cast<int>(whole), kKernelTruncation);
+      } catch (const std::invalid_argument&) {
+      }
+      if (all) {
         const double n = static_cast<double>(whole);
         belief.shift_frame(n * one.frame_shift[0], n * one.frame_shift[1]);
         workspace.convolver().apply(belief, *all);

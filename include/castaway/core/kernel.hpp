@@ -127,6 +127,10 @@ void validate_diffusion(const std::array<double, 3>& diffusion);
 //! The kernel of two steps in sequence: their convolution.
 [[nodiscard]] DisplacementKernel compose(const DisplacementKernel& first, const DisplacementKernel& second);
 //! `steps` steps of the same kernel (repeated squaring), for predicting over a longer interval.
-[[nodiscard]] DisplacementKernel repeated(const DisplacementKernel& kernel, int steps);
+//! With `truncation` > 0 each product drops its weights below it (DisplacementKernel::truncated),
+//! so the kernel grows with the spread, not with the steps. Throws std::invalid_argument when a
+//! product would exceed DisplacementKernel::kMaxCells.
+[[nodiscard]] DisplacementKernel repeated(const DisplacementKernel& kernel, int steps,
+                                          double truncation = 0.0);
 
 }  // namespace castaway
