@@ -181,14 +181,12 @@ struct Axis {
   bool negated = false;
   std::string name;
 
-  //! The cell (i, i + 1) holding c and the fraction of it; nullopt outside.
+  //! The cell (i, i + 1) holding c and the fraction of it (bracket_time's search, on this axis);
+  //! nullopt outside.
   [[nodiscard]] std::optional<std::pair<std::size_t, double>> locate(double c) const {
-    if (negated) c = -c;
-    if (!(c >= values.front() && c <= values.back())) return std::nullopt;
-    const auto upper = std::upper_bound(values.begin(), values.end(), c);
-    std::size_t i = static_cast<std::size_t>(upper - values.begin());
-    i = std::clamp<std::size_t>(i, 1, values.size() - 1) - 1;
-    return std::pair{i, (c - values[i]) / (values[i + 1] - values[i])};
+    const auto cell = bracket_time(values, negated ? -c : c);
+    if (!cell) return std::nullopt;
+    return std::pair{cell->index, cell->fraction};
   }
 };
 
