@@ -23,6 +23,7 @@ add_library(castaway_core
   core/team_beliefs.cpp
   core/evaluation.cpp
   core/leeway.cpp
+  core/leeway_drift.cpp
   core/field.cpp
 )
 add_library(castaway::core ALIAS castaway_core)

@@ -267,7 +267,9 @@ TEST(KernelMotion, ContinuousStepsHaveTheModelsMoments) {
     constexpr int kDraws = 200000;
     double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
     for (int n = 0; n < kDraws; ++n) {
-      const auto p = motion.sample_step({100.0, -50.0}, 0.0, dt, rng);
+      SimulatedTarget target{{100.0, -50.0}};
+      motion.move_target(target, 0.0, dt, rng);
+      const auto p = target.position;
       const double x = p[0] - 100.0 - mean[0] * dt, y = p[1] + 50.0 - mean[1] * dt;
       sx += x;
       sy += y;
@@ -288,7 +290,9 @@ TEST(KernelMotion, ContinuousStepsHaveTheModelsMoments) {
   const double dt = 4.0;
   check(KernelMotion({2.0, -1.0}, {9.0, 3.0, 4.0}), {2.0, -1.0}, {9.0 / dt, 3.0 / dt, 4.0 / dt}, dt);
   StationaryTarget still;
-  EXPECT_EQ(still.sample_step({1.0, 2.0}, 0.0, 1.0, rng), (std::array<double, 2>{1.0, 2.0}));
+  SimulatedTarget target{{1.0, 2.0}};
+  still.move_target(target, 0.0, 1.0, rng);
+  EXPECT_EQ(target.position, (std::array<double, 2>{1.0, 2.0}));
 }
 
 // A prior hours old is aged in one convolution with the composed kernel of its whole steps: the

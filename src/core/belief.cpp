@@ -1,7 +1,9 @@
 #include "castaway/core/belief.hpp"
 
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace castaway {
@@ -30,6 +32,49 @@ Belief Belief::coarsened(int factor) const {
   }
   coarse.outside_mass_ = outside_mass_;
   return coarse;
+}
+
+std::span<const double> Belief::layer_shares(int layer) const {
+  if (layers_ < 2 || layer < 0 || layer >= layers_)
+    throw std::out_of_range("Belief::layer_shares: layer " + std::to_string(layer) + " of " +
+                            std::to_string(layers_));
+  const std::size_t n = grid_.cell_count();
+  return std::span<const double>(shares_).subspan(static_cast<std::size_t>(layer) * n, n);
+}
+
+void Belief::set_layers(int count, std::vector<double> shares) {
+  if (count < 1) throw std::invalid_argument("Belief::set_layers: count must be >= 1");
+  if (count == 1 && shares.empty()) {
+    layers_ = 1;
+    shares_.clear();
+    return;
+  }
+  const std::size_t n = grid_.cell_count();
+  if (shares.size() != static_cast<std::size_t>(count) * n)
+    throw std::invalid_argument("Belief::set_layers: " + std::to_string(shares.size()) + " shares for " +
+                                std::to_string(count) + " layers of " + std::to_string(n) + " cells");
+  for (double s : shares)
+    if (!std::isfinite(s) || s < 0.0)
+      throw std::invalid_argument("Belief::set_layers: shares must be finite and >= 0");
+  for (std::size_t c = 0; c < n; ++c) {
+    double sum = 0.0;
+    for (int l = 0; l < count; ++l) sum += shares[l * n + c];
+    if (sum > 0.0) {
+      for (int l = 0; l < count; ++l) shares[l * n + c] /= sum;
+    } else {
+      for (int l = 0; l < count; ++l) shares[l * n + c] = 1.0 / count;
+    }
+  }
+  layers_ = count;
+  shares_ = std::move(shares);
+}
+
+std::vector<double> Belief::layer_mass(int layer) const {
+  if (layers_ == 1 && layer == 0) return mass_;
+  const auto share = layer_shares(layer);
+  std::vector<double> m(mass_.size());
+  for (std::size_t c = 0; c < m.size(); ++c) m[c] = share[c] * mass_[c];
+  return m;
 }
 
 double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }

@@ -168,12 +168,14 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
     // moved in continuous space by the motion model's own displacement, never by the grid's kernel;
     // the filter's grid may lose it, the truth does not.
     const int i = static_cast<int>(c % g0.nx), j = static_cast<int>(c / g0.nx);
-    std::array<double, 2> target{g0.x_min + (i + uniform(rng)) * g0.cell_size,
-                                 g0.y_min + (j + uniform(rng)) * g0.cell_size};
+    SimulatedTarget target;
+    target.position = {g0.x_min + (i + uniform(rng)) * g0.cell_size,
+                       g0.y_min + (j + uniform(rng)) * g0.cell_size};
+    motion.start_target(target, rng);
     // From the datum's time to the search's start, in the steps aged_prior takes.
-    for (const auto& [time, step] : age_steps) target = motion.sample_step(target, time, step, rng);
+    for (const auto& [time, step] : age_steps) motion.move_target(target, time, step, rng);
     for (int k = 1; k <= steps; ++k) {
-      target = motion.sample_step(target, (k - 1) * dt, dt, rng);
+      motion.move_target(target, (k - 1) * dt, dt, rng);
       // Each searcher's scan, independently: the first to detect ends the trial.
       for (std::size_t s = 0; s < problem.searchers.size(); ++s) {
         // Not flying (before its launch, after its endurance): no scan. A track without flags
@@ -182,7 +184,7 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
         if (static_cast<std::size_t>(k) <= scanned.size() && !scanned[static_cast<std::size_t>(k) - 1])
           continue;
         const Pose& p = mission.tracks[s].poses[k];
-        const double dx = p.x - target[0], dy = p.y - target[1];
+        const double dx = p.x - target.position[0], dy = p.y - target.position[1];
         if (uniform(rng) < problem.searchers[s].detection->detection_probability_sq(dx * dx + dy * dy)) {
           e.detection_time[t] = mission.steps[k - 1].time;
           return;

@@ -227,7 +227,7 @@ const LeewayClass& leeway_class(std::string_view key) {
 
 LeewayResponse leeway_response(const LeewayClass& c, LeewayBranch branch, std::array<double, 2> wind) {
   LeewayResponse response;
-  const double speed = std::hypot(wind[0], wind[1]);
+  const double speed = std::sqrt(wind[0] * wind[0] + wind[1] * wind[1]);
   if (speed == 0.0) return response;  // calm: no downwind direction, no leeway
   const std::array<double, 2> down = {wind[0] / speed, wind[1] / speed};
   const std::array<double, 2> right = {down[1], -down[0]};  // 90° clockwise from downwind

@@ -1,5 +1,6 @@
 #include "castaway/core/motion.hpp"
 
+#include <algorithm>
 #include <atomic>
 
 namespace castaway {
@@ -14,8 +15,13 @@ std::uint64_t next_identity() {
 
 void Transition::apply(Belief& belief, Convolver& convolver) const {
   belief.shift_frame(frame_shift[0], frame_shift[1]);
-  if (kernel) convolver.apply(belief, *kernel, method);
+  if (varying)
+    varying->apply(belief);
+  else if (kernel)
+    convolver.apply(belief, *kernel, method);
 }
+
+void MotionModel::start_target(SimulatedTarget& /*target*/, std::mt19937_64& /*rng*/) const {}
 
 MotionModel::MotionModel() : identity_(next_identity()) {}
 
@@ -35,9 +41,23 @@ MotionWorkspace& MotionWorkspace::operator=(MotionWorkspace&&) noexcept = defaul
 
 const Transition& MotionWorkspace::transition(const MotionModel& model, const Grid& grid, double t,
                                               double dt) {
-  if (kept_model_ == model.identity() && model.is_uniform() && kept_dt_ == dt &&
-      kept_cell_size_ == grid.cell_size)
-    return kept_;
+  if (!model.is_uniform()) {
+    const auto same = [&](const KeptVarying& k) {
+      return k.model == model.identity() && k.t == t && k.dt == dt && k.grid.x_min == grid.x_min &&
+             k.grid.y_min == grid.y_min && k.grid.cell_size == grid.cell_size && k.grid.nx == grid.nx &&
+             k.grid.ny == grid.ny;
+    };
+    auto found = std::find_if(varying_.begin(), varying_.end(), same);
+    if (found == varying_.end()) {
+      if (varying_.size() == kKeptVarying) varying_.erase(varying_.begin());
+      varying_.push_back(KeptVarying{model.identity(), t, dt, grid, model.transition(grid, t, dt)});
+      return varying_.back().step;
+    }
+    // The most recently used last, so that the oldest goes first.
+    std::rotate(found, found + 1, varying_.end());
+    return varying_.back().step;
+  }
+  if (kept_model_ == model.identity() && kept_dt_ == dt && kept_cell_size_ == grid.cell_size) return kept_;
   kept_ = model.transition(grid, t, dt);
   kept_model_ = model.identity();
   kept_dt_ = dt;

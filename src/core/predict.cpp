@@ -43,8 +43,8 @@ Transition KernelMotion::transition(const Grid& grid, double /*t*/, double dt) c
   return step;
 }
 
-std::array<double, 2> KernelMotion::sample_step(std::array<double, 2> position, double /*t*/, double dt,
-                                                std::mt19937_64& rng) const {
+void KernelMotion::move_target(SimulatedTarget& target, double /*t*/, double dt, std::mt19937_64& rng) const {
+  auto& position = target.position;
   if (kind_ == Kind::wind_drift) {
     // Beta(a, b) as X / (X + Y) with X ~ Gamma(a), Y ~ Gamma(b).
     const double x = std::gamma_distribution<double>(drift_.speed_shape_a, 1.0)(rng);
@@ -52,7 +52,8 @@ std::array<double, 2> KernelMotion::sample_step(std::array<double, 2> position, 
     const double theta =
         drift_.direction_mean + drift_.direction_sd * std::normal_distribution<double>()(rng);
     const double r = drift_.leeway * drift_.max_wind_speed * x / (x + y) * dt;
-    return {position[0] + r * std::cos(theta), position[1] + r * std::sin(theta)};
+    position = {position[0] + r * std::cos(theta), position[1] + r * std::sin(theta)};
+    return;
   }
   // N(v dt, D dt) through the Cholesky factor of D dt.
   const auto [dxx, dxy, dyy] = diffusion_;
@@ -61,7 +62,8 @@ std::array<double, 2> KernelMotion::sample_step(std::array<double, 2> position, 
   const double l22 = std::sqrt(std::max(0.0, dyy * dt - l21 * l21));
   std::normal_distribution<double> normal;
   const double z1 = normal(rng), z2 = normal(rng);
-  return {position[0] + velocity_[0] * dt + l11 * z1, position[1] + velocity_[1] * dt + l21 * z1 + l22 * z2};
+  position = {position[0] + velocity_[0] * dt + l11 * z1,
+              position[1] + velocity_[1] * dt + l21 * z1 + l22 * z2};
 }
 
 std::string KernelMotion::name() const {

@@ -2,6 +2,7 @@
 //! Target probability mass per grid cell, plus the mass that lies outside the grid.
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "castaway/core/grid.hpp"
@@ -40,14 +41,35 @@ class Belief {
   //! Covariance over the grid mass only [m²]: {xx, xy, yy}.
   [[nodiscard]] std::array<double, 3> grid_covariance() const;
   //! The same mass on cells `factor` times larger, each the sum of a factor × factor block (the
-  //! coarse grid keeps the south-west corner and covers the last, partial blocks whole). Throws
-  //! std::invalid_argument unless factor >= 1.
+  //! coarse grid keeps the south-west corner and covers the last, partial blocks whole), in one
+  //! layer. Throws std::invalid_argument unless factor >= 1.
   [[nodiscard]] Belief coarsened(int factor) const;
+
+  //! Layers: how a cell's mass divides between the states of a layered motion model (LeewayDrift:
+  //! the two crosswind branches and the stranded), as each layer's share of the cell's mass. A scan
+  //! scales a cell's mass and leaves its shares as they are (the likelihood does not depend on the
+  //! layer), so only the prediction reads or writes them; everything else sees cell_mass(), the sum
+  //! over the layers. No shares: one layer.
+  [[nodiscard]] int layer_count() const { return layers_; }
+  //! Layer `layer`'s share of each cell's mass (cell_count() values in [0, 1]; the layers' shares of
+  //! a cell sum to one). Throws std::out_of_range unless 0 <= layer < layer_count() and there are
+  //! layers.
+  [[nodiscard]] std::span<const double> layer_shares(int layer) const;
+  //! Sets `count` layers with their shares, layer after layer (count × cell_count() values): each
+  //! cell's shares are scaled to sum to one (a cell whose shares are all zero gets equal ones).
+  //! count 1 with no shares removes the layers. Throws std::invalid_argument for a count below 1,
+  //! the wrong number of shares, or a share that is negative or not finite.
+  void set_layers(int count, std::vector<double> shares);
+  //! The mass of layer `layer` in each cell: its share times the cell's mass (with one layer, the
+  //! cell masses).
+  [[nodiscard]] std::vector<double> layer_mass(int layer) const;
 
  private:
   Grid grid_;
   std::vector<double> mass_;
   double outside_mass_ = 0.0;
+  int layers_ = 1;
+  std::vector<double> shares_;  // layers_ × cell_count(), layer-major; empty with one layer
 };
 
 }  // namespace castaway

@@ -34,7 +34,7 @@ struct TrialOptions {
 //!
 //! Every trial samples a true target from the prior (a cell by its mass, then a point uniformly in
 //! it; the mass off the grid never detectable), drifts it over the prior's age, moves it each scan in
-//! continuous space with the motion model's own displacement (MotionModel::sample_step: for wind drift a wind
+//! continuous space with the motion model's own displacement (MotionModel::move_target: for wind drift a wind
 //! drawn each step, as Eq. (18) says, never the grid's kernel), and draws each scan's detection of every
 //! searcher from its sensor's likelihood at the target's true distance; the first detection ends the trial.
 //! The trials thus check the filter's discretisation (cells, kernels, the sensor at cell centres) instead of

@@ -6,12 +6,23 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "castaway/core/belief.hpp"
 #include "castaway/core/convolution.hpp"
 #include "castaway/core/kernel.hpp"
 
 namespace castaway {
+
+//! A motion whose operator varies over the grid, or that moves the layers of a layered belief
+//! differently (LeewayDrift): a linear map of the cell masses (and the layers' shares) that
+//! conserves mass, what leaves the grid joining the outside mass. Immutable once built.
+class CellTransition {
+ public:
+  virtual ~CellTransition() = default;
+  //! Replaces `belief` by its image (the grid's origin already moved by Transition::frame_shift).
+  virtual void apply(Belief& belief) const = 0;
+};
 
 //! The target's motion over one step, from t to t + dt, on a grid: a linear operator on the cell
 //! masses that conserves mass (what leaves the grid joins the outside mass). The filter, the
@@ -26,13 +37,25 @@ struct Transition {
   //! the mass stays in its cells.
   std::shared_ptr<const DisplacementKernel> kernel;
   ConvolutionMethod method = ConvolutionMethod::automatic;  //!< how `kernel` is applied
+  //! A motion that is not one kernel everywhere; applied instead of `kernel` (which is then null).
+  std::shared_ptr<const CellTransition> varying;
 
   //! True when the step changes nothing (a stationary target).
-  [[nodiscard]] bool is_identity() const { return !kernel && frame_shift[0] == 0.0 && frame_shift[1] == 0.0; }
+  [[nodiscard]] bool is_identity() const {
+    return !kernel && !varying && frame_shift[0] == 0.0 && frame_shift[1] == 0.0;
+  }
   //! The one kernel of every cell, when there is one: rollouts and trials then use its fast path.
-  [[nodiscard]] const DisplacementKernel* uniform_kernel() const { return kernel.get(); }
+  [[nodiscard]] const DisplacementKernel* uniform_kernel() const { return varying ? nullptr : kernel.get(); }
   //! Replaces `belief` by its prediction over the step, with the caller's convolution scratch.
   void apply(Belief& belief, Convolver& convolver) const;
+};
+
+//! One target of the Monte Carlo truth: where it is and what its model drew for it once, for its
+//! life (a leeway object's branch and errors), moved in continuous space by MotionModel::move_target.
+struct SimulatedTarget {
+  std::array<double, 2> position{0.0, 0.0};  //!< [m], frame axes
+  int layer = 0;                             //!< the state of a layered model (Belief::layer_count)
+  std::array<double, 2> traits{0.0, 0.0};    //!< the model's persistent draws
 };
 
 class MotionModel {
@@ -52,11 +75,13 @@ class MotionModel {
   [[nodiscard]] virtual bool is_uniform() const { return true; }
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual std::unique_ptr<MotionModel> clone() const = 0;
-  //! One target's position [m] after the step from t to t + dt, drawn from the model's continuous
-  //! displacement, not from its grid kernel: the Monte Carlo truth of evaluate_mission, which then
-  //! checks the discretisation instead of sharing it.
-  [[nodiscard]] virtual std::array<double, 2> sample_step(std::array<double, 2> position, double t, double dt,
-                                                          std::mt19937_64& rng) const = 0;
+  //! Draws what a target keeps for its life (its layer and traits) where it starts, at `position`.
+  //! Models without such draws leave it as it is.
+  virtual void start_target(SimulatedTarget& target, std::mt19937_64& rng) const;
+  //! Moves one target over the step from t to t + dt [s], drawn from the model's continuous
+  //! displacement, not from its grid operator: the Monte Carlo truth of evaluate_mission, which
+  //! then checks the discretisation instead of sharing it.
+  virtual void move_target(SimulatedTarget& target, double t, double dt, std::mt19937_64& rng) const = 0;
   //! The belief predicted over one step from t: transition(...).apply() with scratch of its own.
   //! For one-off use; a loop holds a MotionWorkspace.
   void predict(Belief& belief, double t, double dt) const;
@@ -77,7 +102,11 @@ class MotionWorkspace {
   MotionWorkspace(MotionWorkspace&&) noexcept;
   MotionWorkspace& operator=(MotionWorkspace&&) noexcept;
 
-  //! model.transition(grid, t, dt), or the one kept from the last call when it is the same.
+  //! Most transitions of a model that is not uniform kept at once (rollouts of many candidates go
+  //! through the same steps over and over).
+  static constexpr std::size_t kKeptVarying = 16;
+  //! model.transition(grid, t, dt), or one kept from an earlier call when it is the same (a uniform
+  //! model: the same dt and cell size; any other: the same t, dt and grid).
   [[nodiscard]] const Transition& transition(const MotionModel& model, const Grid& grid, double t, double dt);
   //! Replaces `belief` by its prediction over the step from t to t + dt.
   void predict(const MotionModel& model, Belief& belief, double t, double dt);
@@ -89,6 +118,13 @@ class MotionWorkspace {
   std::uint64_t kept_model_ = 0;  // 0: nothing kept (identities start at 1)
   double kept_dt_ = 0.0;
   double kept_cell_size_ = 0.0;
+  struct KeptVarying {
+    std::uint64_t model = 0;
+    double t = 0.0, dt = 0.0;
+    Grid grid;
+    Transition step;
+  };
+  std::vector<KeptVarying> varying_;  // the most recently used last
 };
 
 //! A target that does not move (the paper's stationary case).
@@ -99,10 +135,8 @@ class StationaryTarget final : public MotionModel {
   }
   [[nodiscard]] bool is_stationary() const override { return true; }
   [[nodiscard]] std::string name() const override { return "static"; }
-  [[nodiscard]] std::array<double, 2> sample_step(std::array<double, 2> position, double /*t*/, double /*dt*/,
-                                                  std::mt19937_64& /*rng*/) const override {
-    return position;
-  }
+  void move_target(SimulatedTarget& /*target*/, double /*t*/, double /*dt*/,
+                   std::mt19937_64& /*rng*/) const override {}
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override {
     return std::make_unique<StationaryTarget>();
   }

@@ -30,8 +30,7 @@ class KernelMotion final : public MotionModel {
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override;
   //! Wind drift: a wind direction and a speed drawn for the step (Eq. (18)); drift with diffusion:
   //! a Gaussian displacement.
-  [[nodiscard]] std::array<double, 2> sample_step(std::array<double, 2> position, double t, double dt,
-                                                  std::mt19937_64& rng) const override;
+  void move_target(SimulatedTarget& target, double t, double dt, std::mt19937_64& rng) const override;
   //! The kernel of one step of dt on cells of cell_size, relative to the (moving) grid.
   [[nodiscard]] DisplacementKernel kernel(double dt, double cell_size) const;
   //! Velocity the grid moves with [m/s]: the mean drift when it follows it, else zero.

@@ -1,0 +1,458 @@
+#include "castaway/core/leeway_drift.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "castaway/core/parameter_error.hpp"
+#include "checks.hpp"
+
+namespace castaway {
+
+namespace {
+
+//! The narrowest spread Selling's decomposition is asked for, as a fraction of the trace: the
+//! stencil's directions then reach at most about ten cells (an anisotropy of 1:100 in variance).
+constexpr double kLeastSpreadShare = 0.01;
+//! Most of a cell's mass one sub-step of the spread moves (the rest stays): the spread runs in
+//! ceil(Σ weights / kMostSpreadPerSubstep) equal sub-steps, each stencil non-negative.
+constexpr double kMostSpreadPerSubstep = 0.5;
+//! A cell holding less than this share of its layer's mass does not move: the far tails of the
+//! density (a total of at most 1e-30 per cell of the grid) stay where they are instead of being
+//! spread to every cell of the grid, at no cost in mass.
+constexpr double kStillShare = 1e-30;
+
+//! The nearest positive semi-definite covariance {xx, xy, yy}: a negative eigenvalue raised to zero.
+std::array<double, 3> positive_part(std::array<double, 3> s) {
+  const auto [a, b, d] = s;
+  const double mean = 0.5 * (a + d), radius = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  const double large = mean + radius, small = mean - radius;
+  if (small >= 0.0) return s;
+  if (large <= 0.0) return {0.0, 0.0, 0.0};
+  // The eigenvector of the large eigenvalue.
+  std::array<double, 2> v =
+      a >= d ? std::array<double, 2>{large - d, b} : std::array<double, 2>{b, large - a};
+  const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1]);
+  if (!(norm > 0.0)) return {std::max(a, 0.0), 0.0, std::max(d, 0.0)};
+  v = {v[0] / norm, v[1] / norm};
+  return {large * v[0] * v[0], large * v[0] * v[1], large * v[1] * v[1]};
+}
+
+//! The lattice where the fields are sampled: every `step`-th cell centre of each axis and the last.
+std::vector<int> lattice_axis(int n, int step) {
+  std::vector<int> at;
+  for (int i = 0; i < n; i += step) at.push_back(i);
+  if (at.back() != n - 1) at.push_back(n - 1);
+  return at;
+}
+
+//! Where cell i lies between two lattice nodes: the lower node's index and the fraction.
+struct AxisWeight {
+  int node = 0;
+  double fraction = 0.0;
+};
+std::vector<AxisWeight> axis_weights(const std::vector<int>& nodes, int n) {
+  std::vector<AxisWeight> w(static_cast<std::size_t>(n));
+  std::size_t a = 0;
+  for (int i = 0; i < n; ++i) {
+    while (a + 2 < nodes.size() && nodes[a + 1] <= i) ++a;
+    if (nodes.size() == 1) {
+      w[static_cast<std::size_t>(i)] = {0, 0.0};
+      continue;
+    }
+    const double f = static_cast<double>(i - nodes[a]) / (nodes[a + 1] - nodes[a]);
+    w[static_cast<std::size_t>(i)] = {static_cast<int>(a), std::clamp(f, 0.0, 1.0)};
+  }
+  return w;
+}
+
+//! What one interval of drift does at a lattice node, per branch, in cells: the mean move and the
+//! covariance the spread must reach.
+struct NodeMove {
+  std::array<double, 2> move{0.0, 0.0};
+  std::array<double, 3> spread{0.0, 0.0, 0.0};
+};
+
+//! One interval of drift: its nodes' moves per branch.
+struct Interval {
+  std::array<std::vector<NodeMove>, 2> nodes;  // per branch, node-major (row of nodes after row)
+  double jibe = 0.0;                           // share of a branch's mass that jibes
+};
+
+class LeewayStep final : public CellTransition {
+ public:
+  LeewayStep(const Grid& grid, std::vector<int> nodes_x, std::vector<int> nodes_y,
+             std::shared_ptr<const std::vector<std::uint8_t>> land, std::vector<Interval> intervals)
+      : grid_(grid),
+        nodes_x_(std::move(nodes_x)),
+        nodes_y_(std::move(nodes_y)),
+        wx_(axis_weights(nodes_x_, grid.nx)),
+        wy_(axis_weights(nodes_y_, grid.ny)),
+        land_(std::move(land)),
+        intervals_(std::move(intervals)) {}
+
+  void apply(Belief& belief) const override {
+    const Grid& g = belief.grid();
+    if (g.nx != grid_.nx || g.ny != grid_.ny || g.cell_size != grid_.cell_size || g.x_min != grid_.x_min ||
+        g.y_min != grid_.y_min)
+      throw std::logic_error("LeewayDrift: a transition applied to a belief on another grid");
+    const std::size_t n = g.cell_count();
+    const auto& total = belief.cell_mass();
+    std::array<std::vector<double>, LeewayDrift::kLayers> layer;
+    if (belief.layer_count() == LeewayDrift::kLayers) {
+      for (int l = 0; l < LeewayDrift::kLayers; ++l) layer[l] = belief.layer_mass(l);
+    } else {
+      // A belief not yet predicted: half on each branch, none stranded.
+      layer[LeewayDrift::kRight].resize(n);
+      for (std::size_t c = 0; c < n; ++c) layer[LeewayDrift::kRight][c] = 0.5 * total[c];
+      layer[LeewayDrift::kLeft] = layer[LeewayDrift::kRight];
+      layer[LeewayDrift::kStranded].assign(n, 0.0);
+    }
+    double outside = belief.outside_mass();
+    std::vector<double> scratch(n);
+    std::vector<LatticeSpread> spread(n);
+    std::vector<std::uint8_t> ready(n);
+    for (const Interval& interval : intervals_) {
+      for (int b = 0; b < 2; ++b)
+        move(interval.nodes[static_cast<std::size_t>(b)], layer[static_cast<std::size_t>(b)],
+             layer[LeewayDrift::kStranded], outside, scratch, spread, ready);
+      if (interval.jibe > 0.0) {
+        auto& r = layer[LeewayDrift::kRight];
+        auto& l = layer[LeewayDrift::kLeft];
+        const double p = interval.jibe;
+        for (std::size_t c = 0; c < n; ++c) {
+          const double to_left = p * r[c], to_right = p * l[c];
+          r[c] += to_right - to_left;
+          l[c] += to_left - to_right;
+        }
+      }
+    }
+    auto& mass = belief.cell_mass();
+    std::vector<double> shares(LeewayDrift::kLayers * n);
+    for (std::size_t c = 0; c < n; ++c) {
+      const double sum = layer[0][c] + layer[1][c] + layer[2][c];
+      mass[c] = sum;
+      for (int l = 0; l < LeewayDrift::kLayers; ++l)
+        shares[l * n + c] =
+            sum > 0.0 ? layer[static_cast<std::size_t>(l)][c] / sum : 1.0 / LeewayDrift::kLayers;
+    }
+    belief.set_outside_mass(outside);
+    belief.set_layers(LeewayDrift::kLayers, std::move(shares));
+  }
+
+ private:
+  //! The node values at cell (i, j), bilinear between its four lattice nodes.
+  NodeMove at(const std::vector<NodeMove>& nodes, int i, int j) const {
+    const AxisWeight ax = wx_[static_cast<std::size_t>(i)], ay = wy_[static_cast<std::size_t>(j)];
+    const std::size_t mx = nodes_x_.size();
+    const std::size_t i1 = std::min<std::size_t>(static_cast<std::size_t>(ax.node) + 1, mx - 1);
+    const std::size_t j1 = std::min<std::size_t>(static_cast<std::size_t>(ay.node) + 1, nodes_y_.size() - 1);
+    const NodeMove& a = nodes[static_cast<std::size_t>(ay.node) * mx + static_cast<std::size_t>(ax.node)];
+    const NodeMove& b = nodes[static_cast<std::size_t>(ay.node) * mx + i1];
+    const NodeMove& c = nodes[j1 * mx + static_cast<std::size_t>(ax.node)];
+    const NodeMove& d = nodes[j1 * mx + i1];
+    const double fx = ax.fraction, fy = ay.fraction;
+    const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = (1 - fx) * fy, wd = fx * fy;
+    NodeMove m;
+    for (int k = 0; k < 2; ++k) m.move[k] = wa * a.move[k] + wb * b.move[k] + wc * c.move[k] + wd * d.move[k];
+    for (int k = 0; k < 3; ++k)
+      m.spread[k] = wa * a.spread[k] + wb * b.spread[k] + wc * c.spread[k] + wd * d.spread[k];
+    return m;
+  }
+
+  //! Adds `m` from cell `from` to cell (i, j): outside the grid to `outside`, on land to the
+  //! stranded layer at `from`.
+  void deposit(std::vector<double>& to, std::vector<double>& stranded, double& outside, std::size_t from,
+               int i, int j, double m) const {
+    if (i < 0 || j < 0 || i >= grid_.nx || j >= grid_.ny) {
+      outside += m;
+      return;
+    }
+    const std::size_t c = grid_.index(i, j);
+    if (land_ && (*land_)[c]) {
+      stranded[from] += m;
+      return;
+    }
+    to[c] += m;
+  }
+
+  void move(const std::vector<NodeMove>& nodes, std::vector<double>& mass, std::vector<double>& stranded,
+            double& outside, std::vector<double>& scratch, std::vector<LatticeSpread>& spread,
+            std::vector<std::uint8_t>& ready) const {
+    const int nx = grid_.nx, ny = grid_.ny;
+    double layer_mass = 0.0;
+    for (double m : mass) layer_mass += m;
+    const double still = kStillShare * layer_mass;
+    // 1. The mean move, split over the four cells around each destination.
+    std::fill(scratch.begin(), scratch.end(), 0.0);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = grid_.index(i, j);
+        const double m = mass[c];
+        if (m == 0.0) continue;
+        if (m < still) {
+          scratch[c] += m;
+          continue;
+        }
+        const auto [x, y] = at(nodes, i, j).move;
+        const double fx = x - std::floor(x), fy = y - std::floor(y);
+        const int i0 = clamped_index(std::floor(i + x), -2, nx + 1);
+        const int j0 = clamped_index(std::floor(j + y), -2, ny + 1);
+        deposit(scratch, stranded, outside, c, i0, j0, m * (1 - fx) * (1 - fy));
+        deposit(scratch, stranded, outside, c, i0 + 1, j0, m * fx * (1 - fy));
+        deposit(scratch, stranded, outside, c, i0, j0 + 1, m * (1 - fx) * fy);
+        deposit(scratch, stranded, outside, c, i0 + 1, j0 + 1, m * fx * fy);
+      }
+    mass.swap(scratch);
+    // 2. The spread still to add once the move's own f (1 − f) per axis is paid, at every cell the
+    // mass reaches (what came there moved as the cell's own centre would), in sub-steps along the
+    // cell's three lattice directions. A cell's stencil is worked out when mass first reaches it.
+    std::fill(ready.begin(), ready.end(), std::uint8_t{0});
+    const auto stencil = [&](std::size_t c, int i, int j) -> const LatticeSpread& {
+      if (!ready[c]) {
+        const NodeMove here = at(nodes, i, j);
+        const double fx = here.move[0] - std::floor(here.move[0]);
+        const double fy = here.move[1] - std::floor(here.move[1]);
+        spread[c] = selling_decomposition(
+            positive_part({here.spread[0] - fx * (1 - fx), here.spread[1], here.spread[2] - fy * (1 - fy)}));
+        ready[c] = 1;
+      }
+      return spread[c];
+    };
+    double most = 0.0;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = grid_.index(i, j);
+        if (mass[c] < still) continue;
+        const auto& w = stencil(c, i, j).weight;
+        most = std::max(most, w[0] + w[1] + w[2]);
+      }
+    if (!(most > 0.0)) return;
+    const int substeps = static_cast<int>(std::ceil(most / kMostSpreadPerSubstep));
+    const double per = 1.0 / substeps;
+    for (int s = 0; s < substeps; ++s) {
+      std::copy(mass.begin(), mass.end(), scratch.begin());
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const std::size_t c = grid_.index(i, j);
+          const double m = mass[c];
+          if (m < still || m == 0.0) continue;
+          const LatticeSpread& sp = stencil(c, i, j);
+          // A cell first reached in a sub-step may ask for more than its mass (a field that changes
+          // that fast over a cell): it then moves all of it.
+          const double total = per * (sp.weight[0] + sp.weight[1] + sp.weight[2]);
+          const double scale = total > 1.0 ? 1.0 / total : 1.0;
+          for (int k = 0; k < 3; ++k) {
+            const double half = 0.5 * scale * per * sp.weight[k] * m;
+            if (half == 0.0) continue;
+            const auto [ex, ey] = sp.direction[k];
+            scratch[c] -= 2.0 * half;
+            deposit(scratch, stranded, outside, c, i + ex, j + ey, half);
+            deposit(scratch, stranded, outside, c, i - ex, j - ey, half);
+          }
+        }
+      mass.swap(scratch);
+    }
+  }
+
+  Grid grid_;
+  std::vector<int> nodes_x_, nodes_y_;
+  std::vector<AxisWeight> wx_, wy_;
+  std::shared_ptr<const std::vector<std::uint8_t>> land_;
+  std::vector<Interval> intervals_;
+};
+
+}  // namespace
+
+struct LeewayDrift::Samplers {
+  Grid grid;
+  std::vector<int> nodes_x, nodes_y;
+  std::unique_ptr<FieldSampler> wind, current;
+  std::shared_ptr<const std::vector<std::uint8_t>> land;
+};
+
+void LeewayDriftParameters::validate() const {
+  leeway.validate();
+  if (!std::isfinite(drift_start))
+    throw ParameterError("LeewayDriftParameters.drift_start", "must be finite [s]");
+  detail::require_in(prediction_interval, "LeewayDriftParameters.prediction_interval", kMinPredictionInterval,
+                     true, kMaxPredictionInterval, true, "s");
+}
+
+LeewayDrift::LeewayDrift(LeewayDriftParameters parameters, std::shared_ptr<const VectorField> wind,
+                         std::shared_ptr<const VectorField> current, std::shared_ptr<const Shore> shore)
+    : parameters_(std::move(parameters)),
+      class_(nullptr),
+      wind_(std::move(wind)),
+      current_(std::move(current)),
+      shore_(std::move(shore)) {
+  parameters_.validate();
+  if (!wind_) throw std::invalid_argument("LeewayDrift: a wind field is needed");
+  class_ = &parameters_.leeway.leeway_class();
+}
+
+std::string LeewayDrift::name() const { return "leeway"; }
+
+std::unique_ptr<MotionModel> LeewayDrift::clone() const {
+  return std::make_unique<LeewayDrift>(parameters_, wind_, current_, shore_);
+}
+
+LeewayDrift::LocalDrift LeewayDrift::local_drift(LeewayBranch branch, double x, double y, double t) const {
+  const std::array<double, 2> wind = wind_->value(x, y, t);
+  std::array<double, 2> current{0.0, 0.0};
+  if (current_) current = current_->value(x, y, t);
+  LocalDrift d;
+  const auto leeway = mean_leeway_velocity(*class_, branch, wind);
+  d.velocity = {current[0] + leeway[0], current[1] + leeway[1]};
+  d.covariance = leeway_velocity_covariance(*class_, branch, wind);
+  return d;
+}
+
+std::shared_ptr<const LeewayDrift::Samplers> LeewayDrift::samplers(const Grid& grid) const {
+  {
+    std::lock_guard lock(kept_mutex_);
+    if (kept_ && kept_->grid.nx == grid.nx && kept_->grid.ny == grid.ny &&
+        kept_->grid.cell_size == grid.cell_size && kept_->grid.x_min == grid.x_min &&
+        kept_->grid.y_min == grid.y_min)
+      return kept_;
+  }
+  auto s = std::make_shared<Samplers>();
+  s->grid = grid;
+  const int step =
+      std::max(1, static_cast<int>(std::floor(LeewayDriftParameters::kFieldSampleSpacing / grid.cell_size)));
+  s->nodes_x = lattice_axis(grid.nx, step);
+  s->nodes_y = lattice_axis(grid.ny, step);
+  std::vector<std::array<double, 2>> points;
+  points.reserve(s->nodes_x.size() * s->nodes_y.size());
+  for (int j : s->nodes_y)
+    for (int i : s->nodes_x) points.push_back({grid.center_x(i), grid.center_y(j)});
+  s->wind = wind_->sampler(points);
+  if (current_) s->current = current_->sampler(points);
+  if (shore_) s->land = std::make_shared<const std::vector<std::uint8_t>>(shore_->land_cells(grid));
+  std::lock_guard lock(kept_mutex_);
+  kept_ = s;
+  return s;
+}
+
+Transition LeewayDrift::transition(const Grid& grid, double t, double dt) const {
+  const double span = parameters_.prediction_interval;
+  const double t0 = parameters_.drift_start;
+  const double eps = 1e-9 * std::max(dt, 1.0);
+  // Intervals k >= 0 whose midpoint t0 + (k + 1/2) Δ lies in (t, t + dt].
+  const double first = std::max(0.0, std::floor((t + eps - t0) / span - 0.5) + 1.0);
+  if (!(t0 + (first + 0.5) * span <= t + dt + eps)) return {};
+  const auto s = samplers(grid);
+  const std::size_t nodes = s->nodes_x.size() * s->nodes_y.size();
+  std::vector<std::array<double, 2>> wind(nodes), current(nodes, {0.0, 0.0});
+  const double inv_cell = 1.0 / grid.cell_size;
+  std::vector<Interval> intervals;
+  const LeewayErrorMoments errors = leeway_error_moments(*class_);
+  for (double k = first; t0 + (k + 0.5) * span <= t + dt + eps; k += 1.0) {
+    const double mid = t0 + (k + 0.5) * span;
+    const double age = k * span;  // of the drift when the interval starts
+    s->wind->sample(mid, wind);
+    if (s->current) s->current->sample(mid, current);
+    Interval interval;
+    interval.jibe = jibe_probability(parameters_.leeway.jibing_rate, span);
+    const double growth = (2.0 * age * span + span * span) * inv_cell * inv_cell;
+    for (int b = 0; b < 2; ++b) {
+      const LeewayBranch branch = b == LeewayDrift::kRight ? LeewayBranch::right : LeewayBranch::left;
+      auto& out = interval.nodes[static_cast<std::size_t>(b)];
+      out.resize(nodes);
+      for (std::size_t p = 0; p < nodes; ++p) {
+        const LeewayResponse r = leeway_response(*class_, branch, wind[p]);
+        const auto& e = r.per_downwind_error;
+        const auto& x = r.per_crosswind_error;
+        const double vx = current[p][0] + r.nominal[0] + errors.downwind_mean * e[0];
+        const double vy = current[p][1] + r.nominal[1] + errors.downwind_mean * e[1];
+        const double var = errors.downwind_variance;
+        out[p].move = {vx * span * inv_cell, vy * span * inv_cell};
+        out[p].spread = {growth * (var * e[0] * e[0] + x[0] * x[0]),
+                         growth * (var * e[0] * e[1] + x[0] * x[1]),
+                         growth * (var * e[1] * e[1] + x[1] * x[1])};
+      }
+    }
+    intervals.push_back(std::move(interval));
+  }
+  Transition step;
+  step.varying =
+      std::make_shared<const LeewayStep>(grid, s->nodes_x, s->nodes_y, s->land, std::move(intervals));
+  return step;
+}
+
+void LeewayDrift::start_target(SimulatedTarget& target, std::mt19937_64& rng) const {
+  const LeewayObject object = sample_leeway_object(*class_, rng);
+  target.layer = object.branch == LeewayBranch::right ? kRight : kLeft;
+  target.traits = {object.downwind_error, object.crosswind_error};
+}
+
+void LeewayDrift::move_target(SimulatedTarget& target, double t, double dt, std::mt19937_64& rng) const {
+  if (target.layer == kStranded) return;
+  const double from = std::max(t, parameters_.drift_start);
+  const double span = t + dt - from;
+  if (!(span > 0.0)) return;
+  const double mid = from + 0.5 * span;
+  auto& p = target.position;
+  LeewayObject object{target.layer == kRight ? LeewayBranch::right : LeewayBranch::left, target.traits[0],
+                      target.traits[1]};
+  const auto leeway = object.velocity(*class_, wind_->value(p[0], p[1], mid));
+  std::array<double, 2> current{0.0, 0.0};
+  if (current_) current = current_->value(p[0], p[1], mid);
+  const std::array<double, 2> next{p[0] + (leeway[0] + current[0]) * span,
+                                   p[1] + (leeway[1] + current[1]) * span};
+  if (shore_ && shore_->on_land(next)) {
+    target.layer = kStranded;
+    return;
+  }
+  p = next;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  if (object.step_branch(jibe_probability(parameters_.leeway.jibing_rate, span), uniform(rng)))
+    target.layer = object.branch == LeewayBranch::right ? kRight : kLeft;
+}
+
+LatticeSpread selling_decomposition(std::array<double, 3> covariance) {
+  auto [xx, xy, yy] = covariance;
+  const double trace = xx + yy;
+  LatticeSpread out;
+  if (!(trace > 0.0)) return out;
+  // Keep the narrowest axis at kLeastSpreadShare of the trace or more: the smaller eigenvalue of a
+  // PSD matrix raised by adding the missing amount along the identity (it then has at least that).
+  const double half_gap = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+  const double smallest = 0.5 * trace - half_gap;
+  const double least = kLeastSpreadShare * trace;
+  if (smallest < least) {
+    xx += least - smallest;
+    yy += least - smallest;
+  }
+  const auto dot = [&](std::array<int, 2> a, std::array<int, 2> b) {
+    return a[0] * (xx * b[0] + xy * b[1]) + a[1] * (xy * b[0] + yy * b[1]);
+  };
+  // Selling's algorithm: from the superbase (1, 0), (0, 1), (−1, −1), flip any pair that is not
+  // obtuse for the covariance until all three are (it ends for a positive definite one).
+  std::array<std::array<int, 2>, 3> v{{{1, 0}, {0, 1}, {-1, -1}}};
+  for (int iteration = 0; iteration < 64; ++iteration) {
+    bool obtuse = true;
+    for (int a = 0; a < 3 && obtuse; ++a)
+      for (int b = a + 1; b < 3; ++b)
+        if (dot(v[a], v[b]) > 1e-14 * trace) {
+          const int c = 3 - a - b;
+          const std::array<int, 2> va = v[a], vb = v[b];
+          v[a] = {-va[0], -va[1]};
+          v[c] = {va[0] - vb[0], va[1] - vb[1]};
+          obtuse = false;
+          break;
+        }
+    if (obtuse) break;
+  }
+  // covariance = Σ_k −<v_i, D v_j> e_k e_kᵀ, e_k perpendicular to v_k, {i, j, k} = {0, 1, 2}.
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    out.weight[k] = std::max(0.0, -dot(v[a], v[b]));
+    out.direction[k] = {-v[k][1], v[k][0]};
+  }
+  return out;
+}
+
+}  // namespace castaway

@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "castaway/core/field.hpp"
+#include "castaway/core/leeway_drift.hpp"
+#include "castaway/core/mission.hpp"
+
+using namespace castaway;
+
+// Named, not anonymous: the unity build merges the anonymous namespaces of several test sources.
+namespace leeway_drift_test {
+
+//! Mean {x, y} and covariance {xx, xy, yy} of weighted points.
+struct Moments {
+  std::array<double, 2> mean{0.0, 0.0};
+  std::array<double, 3> covariance{0.0, 0.0, 0.0};
+  double weight = 0.0;
+};
+
+Moments layer_moments(const Belief& b, int layer) {
+  const std::vector<double> m = b.layer_mass(layer);
+  const Grid& g = b.grid();
+  Moments out;
+  double sx = 0, sy = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double w = m[g.index(i, j)];
+      out.weight += w;
+      sx += w * g.center_x(i);
+      sy += w * g.center_y(j);
+    }
+  out.mean = {sx / out.weight, sy / out.weight};
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double w = m[g.index(i, j)];
+      const double dx = g.center_x(i) - out.mean[0], dy = g.center_y(j) - out.mean[1];
+      out.covariance[0] += w * dx * dx;
+      out.covariance[1] += w * dx * dy;
+      out.covariance[2] += w * dy * dy;
+    }
+  for (double& c : out.covariance) c /= out.weight;
+  return out;
+}
+
+Moments sample_moments(const std::vector<SimulatedTarget>& targets, int layer) {
+  Moments out;
+  double sx = 0, sy = 0;
+  for (const auto& t : targets)
+    if (t.layer == layer) {
+      out.weight += 1;
+      sx += t.position[0];
+      sy += t.position[1];
+    }
+  out.mean = {sx / out.weight, sy / out.weight};
+  for (const auto& t : targets)
+    if (t.layer == layer) {
+      const double dx = t.position[0] - out.mean[0], dy = t.position[1] - out.mean[1];
+      out.covariance[0] += dx * dx;
+      out.covariance[1] += dx * dy;
+      out.covariance[2] += dy * dy;
+    }
+  for (double& c : out.covariance) c /= out.weight;
+  return out;
+}
+
+//! The issue's acceptance: per branch, the belief's mean within 2 % of the displacement and its
+//! covariance within 5 % (the cross term within 5 % of sqrt(xx yy)).
+void expect_branch_agrees(const Moments& belief, const Moments& truth, std::array<double, 2> start,
+                          const char* what) {
+  const double moved = std::hypot(truth.mean[0] - start[0], truth.mean[1] - start[1]);
+  const double off = std::hypot(belief.mean[0] - truth.mean[0], belief.mean[1] - truth.mean[1]);
+  EXPECT_LT(off, 0.02 * moved) << what << ": mean off by " << off << " m of a " << moved << " m drift";
+  const auto& b = belief.covariance;
+  const auto& t = truth.covariance;
+  EXPECT_NEAR(b[0] / t[0], 1.0, 0.05) << what << ": xx " << b[0] << " vs " << t[0];
+  EXPECT_NEAR(b[2] / t[2], 1.0, 0.05) << what << ": yy " << b[2] << " vs " << t[2];
+  EXPECT_NEAR(b[1], t[1], 0.05 * std::sqrt(t[0] * t[2])) << what << ": xy " << b[1] << " vs " << t[1];
+}
+
+TEST(SellingDecomposition, RebuildsEveryCovarianceWithNonNegativeWeights) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, std::numbers::pi), log_ratio(-4.0, 4.0);
+  for (int n = 0; n < 2000; ++n) {
+    const double a = angle(rng), ratio = std::exp(log_ratio(rng));
+    const double l1 = 3.0, l2 = std::max(3.0 * ratio, 0.0);
+    const double c = std::cos(a), s = std::sin(a);
+    std::array<double, 3> cov{l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c};
+    const LatticeSpread d = selling_decomposition(cov);
+    std::array<double, 3> back{0.0, 0.0, 0.0};
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(d.weight[k], 0.0);
+      const auto [ex, ey] = d.direction[k];
+      back[0] += d.weight[k] * ex * ex;
+      back[1] += d.weight[k] * ex * ey;
+      back[2] += d.weight[k] * ey * ey;
+    }
+    const double trace = cov[0] + cov[2];
+    // Exact unless the narrow axis is below 1 % of the trace, which is then raised to it.
+    const double widened = std::min(l1, l2) < 0.01 * trace ? 0.011 * trace : 1e-12 * trace;
+    EXPECT_NEAR(back[0], cov[0], widened) << n;
+    EXPECT_NEAR(back[1], cov[1], widened) << n;
+    EXPECT_NEAR(back[2], cov[2], widened) << n;
+  }
+}
+
+//! Predicts a point datum at the origin through `hours` of the model, interval by interval, and
+//! drifts `objects` simulated objects alongside in steps of the same length.
+struct Drifted {
+  Belief belief;
+  std::vector<SimulatedTarget> targets;
+};
+
+Drifted drift_both(const LeewayDrift& model, const Grid& g, double hours, int objects, std::uint64_t seed) {
+  Belief b(g);
+  const auto cell = g.cell_of(0.0, 0.0);
+  b.cell_mass()[g.index(cell->i, cell->j)] = 1.0;
+  const std::array<double, 2> start{g.center_x(cell->i), g.center_y(cell->j)};
+  const double step = model.parameters().prediction_interval;
+  const int steps = static_cast<int>(std::lround(hours * 3600.0 / step));
+  MotionWorkspace workspace;
+  for (int k = 0; k < steps; ++k) workspace.predict(model, b, k * step, step);
+  std::mt19937_64 rng(seed);
+  std::vector<SimulatedTarget> targets(static_cast<std::size_t>(objects));
+  for (auto& t : targets) {
+    t.position = start;
+    model.start_target(t, rng);
+    for (int k = 0; k < steps; ++k) model.move_target(t, k * step, step, rng);
+  }
+  return {std::move(b), std::move(targets)};
+}
+
+// Issue 12: a 4–14 person deep-ballast raft in a steady 10 m/s wind for 24 h. Against 100 000
+// simulated objects with the same coefficients (their errors kept for life, jibing at 4 % an hour),
+// each branch of the belief keeps its mean within 2 % of the drift and its covariance within 5 %.
+TEST(LeewayDrift, EachBranchKeepsTheMomentsOfTheObjectsInASteadyWind) {
+  LeewayDriftParameters p;
+  p.leeway.object_class = "LIFE-RAFT-DB-11";
+  // Cells of 300 m and the drift moved every 10 min: a 24 h old datum spreads over tens of
+  // kilometres. (The grid's own spread, a quarter of a cell² per axis at most per interval, is paid
+  // only in the first hours, while the objects' errors have spread them less than that.)
+  p.prediction_interval = 600.0;
+  // A wind from the south-south-west (towards 20° east of north): the branches' axes lie across the
+  // grid's.
+  const double towards = (90.0 - 20.0) * std::numbers::pi / 180.0;
+  auto wind = std::make_shared<ConstantField>(
+      std::array<double, 2>{10.0 * std::cos(towards), 10.0 * std::sin(towards)});
+  auto current = std::make_shared<ConstantField>(std::array<double, 2>{0.10, -0.05});
+  const LeewayDrift model(p, wind, current);
+  const Grid g = Grid::centered(18000.0, 23000.0, 64000.0, 64000.0, 300.0);
+  const Drifted d = drift_both(model, g, 24.0, 100000, 12);
+  EXPECT_NEAR(d.belief.total_mass(), 1.0, 1e-12);
+  EXPECT_LT(d.belief.outside_mass(), 1e-6);
+  const auto cell = g.cell_of(0.0, 0.0);
+  const std::array<double, 2> start{g.center_x(cell->i), g.center_y(cell->j)};
+  for (int layer : {LeewayDrift::kRight, LeewayDrift::kLeft}) {
+    const Moments belief = layer_moments(d.belief, layer);
+    const Moments truth = sample_moments(d.targets, layer);
+    // Jibing at 4 % an hour leaves each branch half the objects.
+    EXPECT_NEAR(belief.weight, truth.weight / 100000.0, 0.01);
+    expect_branch_agrees(belief, truth, start, layer == LeewayDrift::kRight ? "right" : "left");
+  }
+}
+
+}  // namespace leeway_drift_test
