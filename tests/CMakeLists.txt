@@ -43,7 +43,7 @@ add_test(NAME core.links_no_file_format
 
 # The geography layer: local frame, UTC times, NetCDF wind and current fields (the AROME forecast of
 # ../shared/data/met and small CF files the tests write with the netCDF C library).
-add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp)
+add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp test_leeway_fields.cpp)
 target_link_libraries(castaway_geo_tests PRIVATE castaway::geo castaway_warnings GTest::gtest_main
                       PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF)
 target_compile_definitions(castaway_geo_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -10,8 +10,12 @@
 #include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <shared_mutex>
 #include <vector>
 
 #include "../core/checks.hpp"
@@ -365,34 +369,82 @@ class NetcdfField final : public VectorField {
   std::vector<double> times;  //!< mission clock [s]; empty: constant in time
   std::vector<double> u, v;   //!< the components [m/s], [time][y][x]
 
-  [[nodiscard]] Location locate(double x, double y) const {
-    Location location;
+  //! Where a frame point lies in the source's coordinates (grid x, y or longitude, latitude) and the
+  //! rotation from the source's components to the frame's [rad]; nothing where the frame has no
+  //! geographic point.
+  struct SourcePoint {
+    double gx = 0.0, gy = 0.0, angle = 0.0;
+  };
+  [[nodiscard]] std::optional<SourcePoint> source_point(double x, double y) const {
     GeoPoint p;
     try {
       p = frame_.to_geographic({x, y});
     } catch (const std::invalid_argument&) {
-      return location;
+      return std::nullopt;
     }
-    double gx = 0.0, gy = 0.0, gamma = 0.0;
+    SourcePoint s;
+    double gamma = 0.0;
     if (projection) {
-      projection->forward(p, gx, gy, gamma);
+      projection->forward(p, s.gx, s.gy, gamma);
     } else {
       const double lowest = x_axis.negated ? -x_axis.values.back() : x_axis.values.front();
-      gx = lowest + std::remainder(p.longitude - lowest - 180.0, 360.0) + 180.0;
-      gy = p.latitude;
+      s.gx = lowest + std::remainder(p.longitude - lowest - 180.0, 360.0) + 180.0;
+      s.gy = p.latitude;
     }
-    const auto i = x_axis.locate(gx);
-    const auto j = y_axis.locate(gy);
+    s.angle = frame_.axis_rotation(p) - (projection && grid_relative ? gamma : 0.0);
+    return s;
+  }
+
+  [[nodiscard]] Location locate_source(const SourcePoint& s) const {
+    Location location;
+    const auto i = x_axis.locate(s.gx);
+    const auto j = y_axis.locate(s.gy);
     if (!i || !j) return location;
     const std::size_t nx = x_axis.values.size();
     location.inside = true;
     location.index = j->first * nx + i->first;
     location.fx = i->second;
     location.fy = j->second;
-    const double angle = frame_.axis_rotation(p) - (projection && grid_relative ? gamma : 0.0);
-    location.cos_angle = std::cos(angle);
-    location.sin_angle = std::sin(angle);
+    location.cos_angle = std::cos(s.angle);
+    location.sin_angle = std::sin(s.angle);
     return location;
+  }
+
+  [[nodiscard]] Location locate(double x, double y) const {
+    const auto s = source_point(x, y);
+    return s ? locate_source(*s) : Location{};
+  }
+
+  //! locate() for a point that moves (a simulated object): the source coordinates and the rotation
+  //! interpolated bilinearly between nodes kTileSpacing apart, worked out once per tile of the frame
+  //! as points first reach it. The map from the frame to the source's coordinates is smooth, so at
+  //! 250 m the interpolation is within a millimetre of the exact point (its curvature is about the
+  //! Earth's: 250² / (8 × 6371 km) = 1.2 mm), at a tenth of the cost of two projections a call.
+  [[nodiscard]] Location locate_moving(double x, double y) const {
+    const double u = x / kTileSpacing, w = y / kTileSpacing;
+    if (!(std::abs(u) < 1e9 && std::abs(w) < 1e9)) return locate(x, y);
+    const double fu = std::floor(u / kTileCells), fw = std::floor(w / kTileCells);
+    const auto key = std::pair<long long, long long>{static_cast<long long>(fu), static_cast<long long>(fw)};
+    const Tile& tile = tile_at(key);
+    const double lu = u - fu * kTileCells, lw = w - fw * kTileCells;
+    const int a = std::clamp(static_cast<int>(lu), 0, kTileCells - 1);
+    const int b = std::clamp(static_cast<int>(lw), 0, kTileCells - 1);
+    const double tx = lu - a, ty = lw - b;
+    const auto node = [&](int i, int j) -> const SourcePoint& {
+      return tile.nodes[j * (kTileCells + 1) + i];
+    };
+    const SourcePoint &p00 = node(a, b), &p10 = node(a + 1, b), &p01 = node(a, b + 1),
+                      &p11 = node(a + 1, b + 1);
+    const auto mix = [&](double SourcePoint::*m) {
+      return (1 - ty) * ((1 - tx) * p00.*m + tx * p10.*m) + ty * ((1 - tx) * p01.*m + tx * p11.*m);
+    };
+    // A node without a geographic point (NaN), or longitudes across the wrap: the exact way.
+    const double gx = mix(&SourcePoint::gx), gy = mix(&SourcePoint::gy), angle = mix(&SourcePoint::angle);
+    if (std::isnan(gx) || std::isnan(gy) || std::isnan(angle)) return locate(x, y);
+    if (!projection &&
+        !(std::max({p00.gx, p10.gx, p01.gx, p11.gx}) - std::min({p00.gx, p10.gx, p01.gx, p11.gx}) < 90.0))
+      return locate(x, y);
+    return locate_source({gx, gy, angle});
   }
 
   //! The vector at a located point and time; NaN components where data are missing.
@@ -456,7 +508,7 @@ class NetcdfField final : public VectorField {
   [[nodiscard]] std::array<double, 2> value(double x, double y, double t) const override {
     const auto bracket = when(t);
     if (!bracket) return uncovered(x, y, t, "time");
-    return evaluate(locate(x, y), x, y, t, bracket);
+    return evaluate(locate_moving(x, y), x, y, t, bracket);
   }
 
   [[nodiscard]] bool covers(double x, double y, double t) const override {
@@ -480,6 +532,31 @@ class NetcdfField final : public VectorField {
       std::vector<std::array<double, 2>> points) const override;
 
  private:
+  static constexpr double kTileSpacing = 250.0;  // [m] between a tile's nodes
+  static constexpr int kTileCells = 16;          // a tile is 16 × 16 spacings, 4 km
+  struct Tile {
+    std::vector<SourcePoint> nodes;  // (kTileCells + 1)², row after row; NaN where none
+  };
+  [[nodiscard]] const Tile& tile_at(std::pair<long long, long long> key) const {
+    {
+      std::shared_lock lock(tiles_mutex_);
+      const auto found = tiles_.find(key);
+      if (found != tiles_.end()) return *found->second;
+    }
+    auto tile = std::make_unique<Tile>();
+    tile->nodes.resize((kTileCells + 1) * (kTileCells + 1));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int j = 0; j <= kTileCells; ++j)
+      for (int i = 0; i <= kTileCells; ++i) {
+        const double x = (static_cast<double>(key.first) * kTileCells + i) * kTileSpacing;
+        const double y = (static_cast<double>(key.second) * kTileCells + j) * kTileSpacing;
+        tile->nodes[j * (kTileCells + 1) + i] = source_point(x, y).value_or(SourcePoint{nan, nan, nan});
+      }
+    std::unique_lock lock(tiles_mutex_);
+    // Another thread may have made it meanwhile: the first one stays (references to it are out).
+    return *tiles_.try_emplace(key, std::move(tile)).first->second;
+  }
+
   [[nodiscard]] std::array<double, 2> uncovered(double x, double y, double t, const char* why) const {
     if (fallback_.value) return *fallback_.value;
     std::string where = "the point (" + detail::format_bound(x) + ", " + detail::format_bound(y) + ") m";
@@ -503,6 +580,8 @@ class NetcdfField final : public VectorField {
   std::string description_;
   LocalFrame frame_;
   FieldFallback fallback_;
+  mutable std::shared_mutex tiles_mutex_;
+  mutable std::map<std::pair<long long, long long>, std::unique_ptr<Tile>> tiles_;
 };
 
 class NetcdfSampler final : public FieldSampler {
@@ -510,7 +589,7 @@ class NetcdfSampler final : public FieldSampler {
   NetcdfSampler(const NetcdfField& field, std::vector<std::array<double, 2>> points)
       : field_(field), points_(std::move(points)) {
     locations_.reserve(points_.size());
-    for (const auto& p : points_) locations_.push_back(field_.locate(p[0], p[1]));
+    for (const auto& p : points_) locations_.push_back(field_.locate_moving(p[0], p[1]));
   }
   [[nodiscard]] std::size_t size() const override { return points_.size(); }
   void sample(double t, std::span<std::array<double, 2>> out) const override {

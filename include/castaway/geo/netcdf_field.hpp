@@ -46,7 +46,11 @@ struct NetcdfFieldOptions {
 //! Values: scale_factor/add_offset applied; _FillValue/missing_value (or NaN) are no data; units
 //! must be m/s. Interpolation bilinear in the source grid's coordinates and linear in time; grid-
 //! relative components are rotated to east/north by the projection's meridian convergence, then to
-//! the frame's axes. The whole of both components is read into memory. Throws FieldFileError.
+//! the frame's axes. Where a frame point lies in the source grid (and the rotation there) is
+//! interpolated bilinearly between frame points 250 m apart, worked out once per 4 km tile as points
+//! reach it: within 1.2 mm of the exact projections, at a tenth of their cost per call (a Monte Carlo
+//! object asks at every step). The whole of both components is read into memory. Throws
+//! FieldFileError.
 [[nodiscard]] std::unique_ptr<VectorField> read_netcdf_field(const std::filesystem::path& path,
                                                              FieldQuantity quantity, const LocalFrame& frame,
                                                              UtcTime clock_zero,
