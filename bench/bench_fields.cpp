@@ -111,6 +111,7 @@ BENCHMARK(BM_LeewayDriftPrediction)
     ->Args({10, 1})
     ->Args({10, 6})
     ->Args({50, 1})
+    ->Args({50, 6})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
