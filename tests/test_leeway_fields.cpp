@@ -79,9 +79,11 @@ Moments sample_moments(const std::vector<SimulatedTarget>& targets, int layer) {
 // (cells of 50 m, the drift moved every 5 min) keeps its mean within 2 % of the drift and its
 // covariance within 5 %, from the 1 NM position error of the example. From a point, where
 // the spread is the leeway's alone, the mean holds as well, and the covariance along the wind
-// (north-south here); across it the belief spreads 22 % wider than the objects, because a Markov
-// density cannot know that an object's error displacement turns with the wind (docs/model.md,
-// "Leeway drift on the grid"): that case is held to 30 %, and the gap is measured, not hidden.
+// (north-south here); across it the belief spreads 14 % (right) and 20 % (left) wider than the
+// objects: the wind turns from 9° west to 12° east of north over the two hours, and the objects'
+// error displacements, kept from the old direction, partly cancel (the cloud narrows), which a
+// density spread by a diffusion cannot do (docs/model.md, "Leeway drift on the grid"). That case is
+// held to 25 %, and the gap is measured, not hidden.
 TEST(LeewayDrift, EachBranchKeepsTheMomentsOfTheObjectsOnTheAromeForecast) {
   const geo::LocalFrame frame({61.0, 4.0});
   const std::shared_ptr<const VectorField> wind = geo::read_netcdf_field(
@@ -134,7 +136,7 @@ TEST(LeewayDrift, EachBranchKeepsTheMomentsOfTheObjectsOnTheAromeForecast) {
       EXPECT_LT(off, 0.02 * moved) << "mean off by " << off << " m of a " << moved << " m drift";
       const auto& bc = belief.covariance;
       const auto& tc = truth.covariance;
-      EXPECT_NEAR(bc[0] / tc[0], 1.0, error == 0.0 ? 0.30 : 0.05) << bc[0] << " vs " << tc[0];
+      EXPECT_NEAR(bc[0] / tc[0], 1.0, error == 0.0 ? 0.25 : 0.05) << bc[0] << " vs " << tc[0];
       EXPECT_NEAR(bc[2] / tc[2], 1.0, 0.05) << bc[2] << " vs " << tc[2];
       EXPECT_NEAR(bc[1], tc[1], 0.05 * std::sqrt(tc[0] * tc[2])) << bc[1] << " vs " << tc[1];
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "castaway/core/parameter_error.hpp"
@@ -18,7 +19,9 @@ namespace {
 constexpr double kLeastSpreadShare = 0.01;
 //! Most of a cell's mass one sub-step of the spread moves (the rest stays): the spread runs in
 //! ceil(Σ weights / kMostSpreadPerSubstep) equal sub-steps, each stencil non-negative.
-constexpr double kMostSpreadPerSubstep = 0.5;
+constexpr double kMostSpreadPerSubstep = 0.9;
+//! Grids of at least this many cells move their two branches on two threads.
+constexpr std::size_t kThreadedCells = 20000;
 //! A cell holding less than this share of its layer's mass does not move: the far tails of the
 //! density (a total of at most 1e-30 per cell of the grid) stay where they are instead of being
 //! spread to every cell of the grid, at no cost in mass.
@@ -111,13 +114,35 @@ class LeewayStep final : public CellTransition {
       layer[LeewayDrift::kStranded].assign(n, 0.0);
     }
     double outside = belief.outside_mass();
-    std::vector<double> scratch(n);
-    std::vector<LatticeSpread> spread(n);
-    std::vector<std::uint8_t> ready(n);
+    // Each branch moves on its own (its own scratch, and what it strands or loses kept apart until
+    // both are done): on two threads when the grid is large enough to pay for one.
+    struct Work {
+      std::vector<double> scratch, stranded;
+      std::vector<LatticeSpread> spread;
+      std::vector<std::uint8_t> ready;
+      double outside = 0.0;
+    };
+    std::array<Work, 2> work;
+    for (Work& w : work) {
+      w.scratch.resize(n);
+      w.stranded.assign(n, 0.0);
+      w.spread.resize(n);
+      w.ready.resize(n);
+    }
+    const bool threaded = n >= kThreadedCells;
     for (const Interval& interval : intervals_) {
-      for (int b = 0; b < 2; ++b)
-        move(interval.nodes[static_cast<std::size_t>(b)], layer[static_cast<std::size_t>(b)],
-             layer[LeewayDrift::kStranded], outside, scratch, spread, ready);
+      const auto run = [&](std::size_t b) {
+        Work& w = work[b];
+        move(interval.nodes[b], layer[b], w.stranded, w.outside, w.scratch, w.spread, w.ready);
+      };
+      if (threaded) {
+        std::thread left(run, std::size_t{1});
+        run(0);
+        left.join();
+      } else {
+        run(0);
+        run(1);
+      }
       if (interval.jibe > 0.0) {
         auto& r = layer[LeewayDrift::kRight];
         auto& l = layer[LeewayDrift::kLeft];
@@ -128,6 +153,10 @@ class LeewayStep final : public CellTransition {
           l[c] += to_left - to_right;
         }
       }
+    }
+    for (Work& w : work) {
+      for (std::size_t c = 0; c < n; ++c) layer[LeewayDrift::kStranded][c] += w.stranded[c];
+      outside += w.outside;
     }
     auto& mass = belief.cell_mass();
     std::vector<double> shares(LeewayDrift::kLayers * n);
@@ -266,11 +295,41 @@ class LeewayStep final : public CellTransition {
 
 }  // namespace
 
+namespace {
+
+//! The leeway of one interval at a lattice node: the branch's mean velocity [m/s] and its response
+//! to the object's errors, {e_dw, e_cw} (x, y each) [m/s per unit error] (LeewayResponse).
+struct NodeLeeway {
+  std::array<double, 2> velocity{0.0, 0.0};
+  std::array<double, 4> response{0.0, 0.0, 0.0, 0.0};
+};
+using BranchNodes = std::array<std::vector<NodeLeeway>, 2>;
+
+//! Where a continuous cell coordinate lies on a lattice axis (clamped to its ends).
+AxisWeight on_axis(const std::vector<int>& nodes, double c) {
+  if (nodes.size() == 1) return {0, 0.0};
+  c = std::clamp(c, static_cast<double>(nodes.front()), static_cast<double>(nodes.back()));
+  std::size_t a = static_cast<std::size_t>(std::upper_bound(nodes.begin(), nodes.end(), c) - nodes.begin());
+  a = std::clamp<std::size_t>(a, 1, nodes.size() - 1) - 1;
+  return {static_cast<int>(a), (c - nodes[a]) / (nodes[a + 1] - nodes[a])};
+}
+
+}  // namespace
+
+//! ∫ E dt [m per unit error] of each node, per branch: {dw x, dw y, cw x, cw y}.
+struct LeewayDrift::Accumulated {
+  std::array<std::vector<std::array<double, 4>>, 2> branch;
+};
+
 struct LeewayDrift::Samplers {
   Grid grid;
   std::vector<int> nodes_x, nodes_y;
   std::unique_ptr<FieldSampler> wind, current;
   std::shared_ptr<const std::vector<std::uint8_t>> land;
+  //! accumulated[k]: ∫ E dt from the drift's start to t0 + k Δ along the mean path that reaches each
+  //! node then, per branch (worked out interval after interval as transitions ask for them).
+  mutable std::mutex mutex;
+  mutable std::vector<std::shared_ptr<const Accumulated>> accumulated;
 };
 
 void LeewayDriftParameters::validate() const {
@@ -336,6 +395,81 @@ std::shared_ptr<const LeewayDrift::Samplers> LeewayDrift::samplers(const Grid& g
   return s;
 }
 
+namespace {
+
+BranchNodes node_leeway(const LeewayClass& c, const FieldSampler& wind_sampler,
+                        const FieldSampler* current_sampler, double t) {
+  const std::size_t n = wind_sampler.size();
+  std::vector<std::array<double, 2>> wind(n), current(n, {0.0, 0.0});
+  wind_sampler.sample(t, wind);
+  if (current_sampler) current_sampler->sample(t, current);
+  const LeewayErrorMoments errors = leeway_error_moments(c);
+  BranchNodes out;
+  for (int b = 0; b < 2; ++b) {
+    const LeewayBranch branch = b == LeewayDrift::kRight ? LeewayBranch::right : LeewayBranch::left;
+    auto& nodes = out[static_cast<std::size_t>(b)];
+    nodes.resize(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      const LeewayResponse r = leeway_response(c, branch, wind[p]);
+      const auto& e = r.per_downwind_error;
+      const auto& x = r.per_crosswind_error;
+      nodes[p].velocity = {current[p][0] + r.nominal[0] + errors.downwind_mean * e[0],
+                           current[p][1] + r.nominal[1] + errors.downwind_mean * e[1]};
+      nodes[p].response = {e[0], e[1], x[0], x[1]};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::shared_ptr<const LeewayDrift::Accumulated> LeewayDrift::accumulated_response(const Samplers& s,
+                                                                                  long long k) const {
+  std::lock_guard lock(s.mutex);
+  const std::size_t n = s.nodes_x.size() * s.nodes_y.size();
+  if (s.accumulated.empty()) {
+    auto zero = std::make_shared<Accumulated>();
+    for (auto& branch : zero->branch) branch.assign(n, {0.0, 0.0, 0.0, 0.0});
+    s.accumulated.push_back(std::move(zero));
+  }
+  const double span = parameters_.prediction_interval;
+  const double inv_cell = 1.0 / s.grid.cell_size;
+  const std::size_t mx = s.nodes_x.size();
+  while (static_cast<long long>(s.accumulated.size()) <= k) {
+    const long long j = static_cast<long long>(s.accumulated.size()) - 1;
+    const Accumulated& before = *s.accumulated.back();
+    const BranchNodes leeway = node_leeway(*class_, *s.wind, s.current.get(),
+                                           parameters_.drift_start + (static_cast<double>(j) + 0.5) * span);
+    auto next = std::make_shared<Accumulated>();
+    for (std::size_t b = 0; b < 2; ++b) {
+      auto& out = next->branch[b];
+      out.resize(n);
+      for (std::size_t q = 0; q < s.nodes_y.size(); ++q)
+        for (std::size_t p = 0; p < mx; ++p) {
+          const std::size_t node = q * mx + p;
+          const NodeLeeway& here = leeway[b][node];
+          // What reaches the node came from where the mean velocity leads back to (semi-Lagrangian).
+          const AxisWeight ax = on_axis(s.nodes_x, s.nodes_x[p] - here.velocity[0] * span * inv_cell);
+          const AxisWeight ay = on_axis(s.nodes_y, s.nodes_y[q] - here.velocity[1] * span * inv_cell);
+          const std::size_t i1 = std::min<std::size_t>(static_cast<std::size_t>(ax.node) + 1, mx - 1);
+          const std::size_t j1 =
+              std::min<std::size_t>(static_cast<std::size_t>(ay.node) + 1, s.nodes_y.size() - 1);
+          const auto& m = before.branch[b];
+          const auto& m00 = m[static_cast<std::size_t>(ay.node) * mx + static_cast<std::size_t>(ax.node)];
+          const auto& m10 = m[static_cast<std::size_t>(ay.node) * mx + i1];
+          const auto& m01 = m[j1 * mx + static_cast<std::size_t>(ax.node)];
+          const auto& m11 = m[j1 * mx + i1];
+          const double fx = ax.fraction, fy = ay.fraction;
+          for (std::size_t c = 0; c < 4; ++c)
+            out[node][c] = (1 - fy) * ((1 - fx) * m00[c] + fx * m10[c]) +
+                           fy * ((1 - fx) * m01[c] + fx * m11[c]) + here.response[c] * span;
+        }
+    }
+    s.accumulated.push_back(std::move(next));
+  }
+  return s.accumulated[static_cast<std::size_t>(k)];
+}
+
 Transition LeewayDrift::transition(const Grid& grid, double t, double dt) const {
   const double span = parameters_.prediction_interval;
   const double t0 = parameters_.drift_start;
@@ -345,33 +479,33 @@ Transition LeewayDrift::transition(const Grid& grid, double t, double dt) const 
   if (!(t0 + (first + 0.5) * span <= t + dt + eps)) return {};
   const auto s = samplers(grid);
   const std::size_t nodes = s->nodes_x.size() * s->nodes_y.size();
-  std::vector<std::array<double, 2>> wind(nodes), current(nodes, {0.0, 0.0});
   const double inv_cell = 1.0 / grid.cell_size;
+  const double var = leeway_error_moments(*class_).downwind_variance;
   std::vector<Interval> intervals;
-  const LeewayErrorMoments errors = leeway_error_moments(*class_);
   for (double k = first; t0 + (k + 0.5) * span <= t + dt + eps; k += 1.0) {
     const double mid = t0 + (k + 0.5) * span;
-    const double age = k * span;  // of the drift when the interval starts
-    s->wind->sample(mid, wind);
-    if (s->current) s->current->sample(mid, current);
+    const BranchNodes leeway = node_leeway(*class_, *s->wind, s->current.get(), mid);
+    const auto accumulated = accumulated_response(*s, static_cast<long long>(k));
     Interval interval;
     interval.jibe = jibe_probability(parameters_.leeway.jibing_rate, span);
-    const double growth = (2.0 * age * span + span * span) * inv_cell * inv_cell;
-    for (int b = 0; b < 2; ++b) {
-      const LeewayBranch branch = b == LeewayDrift::kRight ? LeewayBranch::right : LeewayBranch::left;
-      auto& out = interval.nodes[static_cast<std::size_t>(b)];
+    for (std::size_t b = 0; b < 2; ++b) {
+      auto& out = interval.nodes[b];
       out.resize(nodes);
       for (std::size_t p = 0; p < nodes; ++p) {
-        const LeewayResponse r = leeway_response(*class_, branch, wind[p]);
-        const auto& e = r.per_downwind_error;
-        const auto& x = r.per_crosswind_error;
-        const double vx = current[p][0] + r.nominal[0] + errors.downwind_mean * e[0];
-        const double vy = current[p][1] + r.nominal[1] + errors.downwind_mean * e[1];
-        const double var = errors.downwind_variance;
-        out[p].move = {vx * span * inv_cell, vy * span * inv_cell};
-        out[p].spread = {growth * (var * e[0] * e[0] + x[0] * x[0]),
-                         growth * (var * e[0] * e[1] + x[0] * x[1]),
-                         growth * (var * e[1] * e[1] + x[1] * x[1])};
+        const auto& v = leeway[b][p].velocity;
+        const auto& e = leeway[b][p].response;      // e_dw = (e[0], e[1]), e_cw = (e[2], e[3])
+        const auto& m = accumulated->branch[b][p];  // ∫ E dt so far, the same layout
+        // The error displacement's covariance grows from M Cz Mᵀ to (M + E Δ) Cz (M + E Δ)ᵀ,
+        // Cz = diag(Var z_dw, 1): by Δ (E Cz Mᵀ + M Cz Eᵀ) + Δ² E Cz Eᵀ. In a steady wind M = a E and
+        // this is (2 a Δ + Δ²) E Cz Eᵀ; where the wind has turned, M remembers the old direction.
+        const auto grow = [&](int r, int c) {
+          const double cross =
+              var * (e[r] * m[c] + m[r] * e[c]) + (e[2 + r] * m[2 + c] + m[2 + r] * e[2 + c]);
+          const double own = var * e[r] * e[c] + e[2 + r] * e[2 + c];
+          return (span * cross + span * span * own) * inv_cell * inv_cell;
+        };
+        out[p].move = {v[0] * span * inv_cell, v[1] * span * inv_cell};
+        out[p].spread = {grow(0, 0), grow(0, 1), grow(1, 1)};
       }
     }
     intervals.push_back(std::move(interval));

@@ -118,8 +118,11 @@ class LeewayDrift final : public MotionModel {
 
  private:
   struct Samplers;
+  struct Accumulated;
   //! The samplers of the fields at the lattice of `grid` (kept for the last grid asked).
   std::shared_ptr<const Samplers> samplers(const Grid& grid) const;
+  //! ∫ E dt to the lattice's nodes at the start of interval k, kept in `samplers` (docs/model.md).
+  std::shared_ptr<const Accumulated> accumulated_response(const Samplers& samplers, long long k) const;
 
   LeewayDriftParameters parameters_;
   const LeewayClass* class_;
