@@ -84,6 +84,20 @@ struct Interval {
   double jibe = 0.0;                           // share of a branch's mass that jibes
 };
 
+//! One cell's spread for one sub-step: the share of its mass sent each way along its three lattice
+//! directions, and the directions as offsets in the padded grid.
+struct CellSpread {
+  std::array<double, 3> half{0.0, 0.0, 0.0};
+  std::array<std::ptrdiff_t, 3> offset{0, 0, 0};
+  std::array<std::array<int, 2>, 3> direction{};
+};
+
+//! A branch's scratch for the spread at sea.
+struct Padded {
+  std::vector<CellSpread> cells;
+  std::vector<double> a, b;
+};
+
 class LeewayStep final : public CellTransition {
  public:
   LeewayStep(const Grid& grid, std::vector<int> nodes_x, std::vector<int> nodes_y,
@@ -120,20 +134,29 @@ class LeewayStep final : public CellTransition {
       std::vector<double> scratch, stranded;
       std::vector<LatticeSpread> spread;
       std::vector<std::uint8_t> ready;
+      Padded padded;
       double outside = 0.0;
     };
-    std::array<Work, 2> work;
+    // Kept by the thread from one transition to the next: a 1 M-cell grid's scratch is a few
+    // hundred MB that would otherwise be faulted in afresh at every interval.
+    thread_local std::array<Work, 2> kept;
+    // A reference, so that the other thread works in this thread's scratch, not in a thread_local of
+    // its own.
+    std::array<Work, 2>& work = kept;
     for (Work& w : work) {
       w.scratch.resize(n);
       w.stranded.assign(n, 0.0);
-      w.spread.resize(n);
-      w.ready.resize(n);
+      if (land_) {
+        w.spread.resize(n);
+        w.ready.resize(n);
+      }
+      w.outside = 0.0;
     }
     const bool threaded = n >= kThreadedCells;
     for (const Interval& interval : intervals_) {
       const auto run = [&](std::size_t b) {
         Work& w = work[b];
-        move(interval.nodes[b], layer[b], w.stranded, w.outside, w.scratch, w.spread, w.ready);
+        move(interval.nodes[b], layer[b], w.stranded, w.outside, w.scratch, w.spread, w.ready, w.padded);
       };
       if (threaded) {
         std::thread left(run, std::size_t{1});
@@ -207,9 +230,104 @@ class LeewayStep final : public CellTransition {
     to[c] += m;
   }
 
+  //! The spread without a coast, on a copy of the grid padded by the stencils' reach: no bounds to
+  //! check in the sub-steps, and what reaches the padding is outside the grid.
+  void spread_at_sea(const std::vector<NodeMove>& nodes, std::vector<double>& mass, double& outside,
+                     double still, Padded& padded) const {
+    const int nx = grid_.nx, ny = grid_.ny;
+    auto& cells = padded.cells;
+    cells.resize(static_cast<std::size_t>(nx) * ny);
+    double most = 0.0;
+    int reach = 0;
+    // First each cell's weights and directions (in cells), then the sub-steps' shares and offsets.
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = grid_.index(i, j);
+        const NodeMove here = at(nodes, i, j);
+        const double fx = here.move[0] - std::floor(here.move[0]);
+        const double fy = here.move[1] - std::floor(here.move[1]);
+        const LatticeSpread sp = selling_decomposition(
+            positive_part({here.spread[0] - fx * (1 - fx), here.spread[1], here.spread[2] - fy * (1 - fy)}));
+        for (int k = 0; k < 3; ++k) {
+          cells[c].half[k] = sp.weight[k];
+          cells[c].direction[k] = sp.direction[k];
+          if (sp.weight[k] > 0.0)
+            reach = std::max({reach, std::abs(sp.direction[k][0]), std::abs(sp.direction[k][1])});
+        }
+        if (mass[c] >= still) most = std::max(most, sp.weight[0] + sp.weight[1] + sp.weight[2]);
+      }
+    if (!(most > 0.0)) return;
+    const int substeps = static_cast<int>(std::ceil(most / kMostSpreadPerSubstep));
+    const double per = 1.0 / substeps;
+    const int pad = reach;
+    const std::size_t width = static_cast<std::size_t>(nx + 2 * pad);
+    const std::size_t height = static_cast<std::size_t>(ny + 2 * pad);
+    for (CellSpread& cs : cells) {
+      const double total = per * (cs.half[0] + cs.half[1] + cs.half[2]);
+      // A cell that asks for more than its mass in one sub-step (a field that changes that fast
+      // over a cell, where no mass was when the sub-steps were counted) moves all of it.
+      const double scale = total > 1.0 ? 1.0 / total : 1.0;
+      for (int k = 0; k < 3; ++k) {
+        cs.half[k] *= 0.5 * scale * per;
+        cs.offset[k] = static_cast<std::ptrdiff_t>(cs.direction[k][1]) * static_cast<std::ptrdiff_t>(width) +
+                       cs.direction[k][0];
+      }
+    }
+    auto& a = padded.a;
+    auto& b = padded.b;
+    a.assign(width * height, 0.0);
+    b.resize(width * height);
+    for (int j = 0; j < ny; ++j)
+      std::copy_n(&mass[grid_.index(0, j)], nx, &a[(static_cast<std::size_t>(j) + pad) * width + pad]);
+    // Row r of b receives from rows r − reach … r + reach of a: it is cleared just before the first
+    // of them is spread (the rows of the top padding and the first 2 reach before any).
+    const auto clear_row = [&](std::size_t r) {
+      if (r < height) std::fill_n(&b[r * width], width, 0.0);
+    };
+    for (int s = 0; s < substeps; ++s) {
+      for (std::size_t r = 0; r < 2 * static_cast<std::size_t>(pad); ++r) clear_row(r);
+      for (int j = 0; j < ny; ++j) {
+        clear_row(static_cast<std::size_t>(j) + 2 * static_cast<std::size_t>(pad));
+        const std::size_t row = (static_cast<std::size_t>(j) + pad) * width + pad;
+        const CellSpread* sp = &cells[grid_.index(0, j)];
+        for (int i = 0; i < nx; ++i) {
+          const std::size_t c = row + static_cast<std::size_t>(i);
+          const double m = a[c];
+          if (m == 0.0) continue;
+          if (m < still) {
+            b[c] += m;
+            continue;
+          }
+          const CellSpread& cs = sp[i];
+          const double a0 = m * cs.half[0], a1 = m * cs.half[1], a2 = m * cs.half[2];
+          b[c] += m - 2.0 * (a0 + a1 + a2);
+          b[c + cs.offset[0]] += a0;
+          b[c - cs.offset[0]] += a0;
+          b[c + cs.offset[1]] += a1;
+          b[c - cs.offset[1]] += a1;
+          b[c + cs.offset[2]] += a2;
+          b[c - cs.offset[2]] += a2;
+        }
+      }
+      // What reached the padding has left the grid.
+      if (pad > 0) {
+        for (std::size_t j = 0; j < height; ++j) {
+          const bool edge_row = j < static_cast<std::size_t>(pad) || j >= height - pad;
+          for (std::size_t i = 0; i < width; ++i) {
+            if (!edge_row && i == static_cast<std::size_t>(pad)) i = width - pad;
+            outside += b[j * width + i];
+          }
+        }
+      }
+      a.swap(b);
+    }
+    for (int j = 0; j < ny; ++j)
+      std::copy_n(&a[(static_cast<std::size_t>(j) + pad) * width + pad], nx, &mass[grid_.index(0, j)]);
+  }
+
   void move(const std::vector<NodeMove>& nodes, std::vector<double>& mass, std::vector<double>& stranded,
             double& outside, std::vector<double>& scratch, std::vector<LatticeSpread>& spread,
-            std::vector<std::uint8_t>& ready) const {
+            std::vector<std::uint8_t>& ready, Padded& padded) const {
     const int nx = grid_.nx, ny = grid_.ny;
     double layer_mass = 0.0;
     for (double m : mass) layer_mass += m;
@@ -237,7 +355,13 @@ class LeewayStep final : public CellTransition {
     mass.swap(scratch);
     // 2. The spread still to add once the move's own f (1 − f) per axis is paid, at every cell the
     // mass reaches (what came there moved as the cell's own centre would), in sub-steps along the
-    // cell's three lattice directions. A cell's stencil is worked out when mass first reaches it.
+    // cell's three lattice directions.
+    if (!land_) {
+      spread_at_sea(nodes, mass, outside, still, padded);
+      return;
+    }
+    // With a coast: a cell's stencil is worked out when mass first reaches it, and every deposit
+    // asks whether it lands ashore.
     std::fill(ready.begin(), ready.end(), std::uint8_t{0});
     const auto stencil = [&](std::size_t c, int i, int j) -> const LatticeSpread& {
       if (!ready[c]) {
