@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "castaway/core/prior.hpp"
 
@@ -238,4 +242,180 @@ TEST(Prior, APolygonFarLargerThanTheGridCoversAllOfIt) {
   const double share = g.cell_area() / (2e11 * 1200.0);
   for (double m : b.cell_mass()) ASSERT_NEAR(m, share, 1e-9 * share);
   EXPECT_NEAR(b.outside_mass(), 1.0 - share * static_cast<double>(g.cell_count()), 1e-12);
+}
+
+// Issue 12: IAMSAR's datum line, a track between waypoints with a cross-track error.
+
+namespace {
+
+double phi(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
+//! ∫ Φ(z) dz = z Φ(z) + φ(z).
+double integral_of_phi(double z) {
+  return z * phi(z) + std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi);
+}
+
+//! Mass of a uniform segment [a, b] smoothed by N(0, sd²) in [x0, x1], divided by nothing: the
+//! along-track factor of an axis-aligned segment's cell mass (erf differences, integrated).
+double smoothed_segment_mass(double x0, double x1, double a, double b, double sd) {
+  const auto integral = [&](double c) {
+    return sd * (integral_of_phi((x1 - c) / sd) - integral_of_phi((x0 - c) / sd));
+  };
+  return (integral(a) - integral(b)) / (b - a);
+}
+
+//! The closed form of a segment along x from (a, y) to (b, y), a < b, on grid g: erf products.
+std::vector<double> along_x_masses(const Grid& g, double a, double b, double y, double sd_across,
+                                   double sd_along) {
+  std::vector<double> out(g.cell_count());
+  for (int j = 0; j < g.ny; ++j) {
+    const double y0 = g.y_min + j * g.cell_size;
+    const double fy = phi((y0 + g.cell_size - y) / sd_across) - phi((y0 - y) / sd_across);
+    for (int i = 0; i < g.nx; ++i) {
+      const double x0 = g.x_min + i * g.cell_size;
+      out[g.index(i, j)] = smoothed_segment_mass(x0, x0 + g.cell_size, a, b, sd_along) * fy;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(LinePrior, AnAxisAlignedSegmentMatchesTheErfProductsInEveryCell) {
+  // The segment runs off the east edge: what falls outside is the outside mass. Cells of σ/10, σ,
+  // 2 σ and 20 σ; an isotropic error and a longer one along the track.
+  for (const double sd : {100.0, 10.0}) {
+    for (const double cell : {sd / 10.0, sd, 200.0}) {
+      for (const std::optional<double> along : {std::optional<double>{}, std::optional<double>{2.5 * sd}}) {
+        const Grid g{-1000.0, -600.0, cell, static_cast<int>(2000.0 / cell), static_cast<int>(1200.0 / cell)};
+        LinePrior p;
+        p.waypoints = {{-300.0, 37.0}, {1200.0, 37.0}};
+        p.cross_track_sd = sd;
+        p.along_track_sd = along;
+        const Belief b = make_prior_belief(g, p);
+        const auto expected = along_x_masses(g, -300.0, 1200.0, 37.0, sd, p.along_sd());
+        double worst = 0.0;
+        for (std::size_t k = 0; k < g.cell_count(); ++k)
+          worst = std::max(worst, std::abs(b.cell_mass()[k] - expected[k]));
+        EXPECT_LT(worst, 1e-9) << "sd " << sd << ", cell " << cell;
+        const double on_grid = smoothed_segment_mass(g.x_min, g.x_max(), -300.0, 1200.0, p.along_sd()) *
+                               (phi((g.y_max() - 37.0) / sd) - phi((g.y_min - 37.0) / sd));
+        EXPECT_NEAR(b.grid_mass(), on_grid, 1e-9);
+        EXPECT_NEAR(b.outside_mass(), 1.0 - on_grid, 1e-9);
+        // The 200 m of 1500 m east of the grid, when the east end's rounding (σa) is short of it.
+        if (!along) EXPECT_NEAR(on_grid, 1300.0 / 1500.0, 0.01);
+        for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
+      }
+    }
+  }
+}
+
+TEST(LinePrior, ASegmentAlongYEitherWayIsTheTransposeOfOneAlongX) {
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 20.0);
+  LinePrior east{{{-400.0, 60.0}, {500.0, 60.0}}, 80.0, 120.0};
+  LinePrior south{{{60.0, 500.0}, {60.0, -400.0}}, 80.0, 120.0};
+  const Belief be = make_prior_belief(g, east), bs = make_prior_belief(g, south);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) ASSERT_NEAR(bs.mass(j, i), be.mass(i, j), 1e-12);
+}
+
+TEST(LinePrior, AnObliqueSegmentHasTheMeanAndCovarianceOfTheClosedForm) {
+  // A uniform segment of length L has variance L²/12 along it; the error adds σa² along and σc²
+  // across. Cell-centre moments add Sheppard's h²/12 to each variance; cells of σ/10.
+  const double sd = 100.0, cell = 10.0;
+  const std::array<double, 2> a{-400.0, -300.0}, c{500.0, 450.0};
+  const double length = std::hypot(c[0] - a[0], c[1] - a[1]);
+  const std::array<double, 2> d{(c[0] - a[0]) / length, (c[1] - a[1]) / length};
+  const Grid g = Grid::centered(50.0, 75.0, 3200.0, 3000.0, cell);  // 9 σ clear of the track
+  for (const double along : {sd, 1.5 * sd}) {
+    const LinePrior p{{a, c}, sd, along};
+    const Belief b = make_prior_belief(g, p);
+    EXPECT_NEAR(b.grid_mass(), 1.0, 1e-9);
+    const auto mean = b.grid_mean();
+    EXPECT_NEAR(mean[0], 50.0, 1e-6);
+    EXPECT_NEAR(mean[1], 75.0, 1e-6);
+    const auto pm = prior_mean(p);
+    EXPECT_NEAR(pm[0], 50.0, 1e-12);
+    EXPECT_NEAR(pm[1], 75.0, 1e-12);
+    const double var_along = length * length / 12.0 + along * along, var_across = sd * sd;
+    const double sheppard = cell * cell / 12.0;
+    const std::array<double, 3> expected{
+        var_along * d[0] * d[0] + var_across * d[1] * d[1] + sheppard,
+        (var_along - var_across) * d[0] * d[1],
+        var_along * d[1] * d[1] + var_across * d[0] * d[0] + sheppard,
+    };
+    const auto cov = b.grid_covariance();
+    // Sheppard's correction is exact to far below the cell's own h²/12 for a density this smooth.
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(cov[k], expected[k], 0.01 * sheppard) << k;
+  }
+}
+
+TEST(LinePrior, CellsFarLargerOrSmallerThanTheErrorGiveTheSameMassesOnTheSameCells) {
+  // The quadrature on cells of 5 σ against cells of σ/2 summed ten by ten: the same integrals,
+  // computed on panels of different shapes, agree to well within 1e-6 of the mass.
+  const double sd = 20.0;
+  LinePrior p{{{-330.0, -210.0}, {170.0, 260.0}, {390.0, -120.0}}, sd, 35.0};
+  const Grid fine{-600.0, -500.0, 0.5 * sd, 120, 100};
+  const Grid coarse{-600.0, -500.0, 5.0 * sd, 12, 10};
+  const Belief bf = make_prior_belief(fine, p).coarsened(10), bc = make_prior_belief(coarse, p);
+  for (std::size_t k = 0; k < coarse.cell_count(); ++k)
+    ASSERT_NEAR(bf.cell_mass()[k], bc.cell_mass()[k], 1e-9);
+  EXPECT_NEAR(bc.grid_mass(), 1.0, 1e-9);
+}
+
+TEST(LinePrior, EachSegmentCarriesItsShareOfTheTracksLength) {
+  const Grid g = Grid::centered(0.0, 0.0, 2000.0, 2000.0, 10.0);
+  const double sd = 20.0;
+  const LinePrior track{{{-600.0, 0.0}, {0.0, 0.0}, {0.0, 300.0}}, sd, std::nullopt};
+  const Belief b = make_prior_belief(g, track);
+  const Belief first = make_prior_belief(g, LinePrior{{{-600.0, 0.0}, {0.0, 0.0}}, sd, std::nullopt});
+  const Belief second = make_prior_belief(g, LinePrior{{{0.0, 0.0}, {0.0, 300.0}}, sd, std::nullopt});
+  for (std::size_t k = 0; k < g.cell_count(); ++k)
+    ASSERT_NEAR(b.cell_mass()[k], (600.0 * first.cell_mass()[k] + 300.0 * second.cell_mass()[k]) / 900.0,
+                1e-15);
+  // Away from the corner each part of the track holds its length over 900 m: 500 m of the first
+  // segment west of x = −100 m, 200 m of the second north of y = 100 m (5 σ from the other one;
+  // the rounding at the far ends keeps the mass within the part).
+  double west = 0.0, north = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      if (g.center_x(i) < -100.0) west += b.mass(i, j);
+      if (g.center_y(j) > 100.0) north += b.mass(i, j);
+    }
+  EXPECT_NEAR(west, 500.0 / 900.0, 1e-6);
+  EXPECT_NEAR(north, 200.0 / 900.0, 1e-6);
+  const auto mean = prior_mean(track);
+  EXPECT_NEAR(mean[0], 600.0 / 900.0 * -300.0, 1e-12);
+  EXPECT_NEAR(mean[1], 300.0 / 900.0 * 150.0, 1e-12);
+}
+
+TEST(LinePrior, ValidateNamesTheField) {
+  auto field = [](const LinePrior& p) {
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      return what.substr(0, what.find(':'));
+    }
+    return std::string();
+  };
+  LinePrior p{{{0.0, 0.0}, {100.0, 0.0}}, 50.0, std::nullopt};
+  EXPECT_EQ(field(p), "");
+  EXPECT_EQ(p.along_sd(), 50.0);
+  p.waypoints = {{0.0, 0.0}};
+  EXPECT_EQ(field(p), "LinePrior.waypoints");
+  p.waypoints = {{0.0, 0.0}, {100.0, 0.0}, {100.0, 0.0}};
+  EXPECT_EQ(field(p), "LinePrior.waypoints");
+  p.waypoints = {{0.0, 0.0}, {std::nan(""), 0.0}};
+  EXPECT_EQ(field(p), "LinePrior.waypoints");
+  p.waypoints = {{-1e308, 0.0}, {1e308, 0.0}};
+  EXPECT_EQ(field(p), "LinePrior.waypoints");
+  p.waypoints = {{0.0, 0.0}, {100.0, 0.0}};
+  p.cross_track_sd = 0.0;
+  EXPECT_EQ(field(p), "LinePrior.cross_track_sd");
+  p.cross_track_sd = 50.0;
+  p.along_track_sd = -1.0;
+  EXPECT_EQ(field(p), "LinePrior.along_track_sd");
+  p.along_track_sd = 2e7;
+  EXPECT_EQ(field(p), "LinePrior.along_track_sd");
+  EXPECT_THROW((void)make_prior_belief(Grid{}, p), std::invalid_argument);
 }

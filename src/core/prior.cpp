@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -62,6 +63,169 @@ void add_gaussian(const Grid& g, const GaussianPrior& p, double weight, std::vec
   }
 }
 
+//! The part of a simple polygon inside the axis-aligned rectangle [x0, x1] × [y0, y1]:
+//! Sutherland–Hodgman against its four half-planes, exact as far as the clipped area is concerned
+//! (for a convex subject polygon, the intersection itself). Fewer than 3 vertices: none.
+std::vector<std::array<double, 2>> clipped_to_rectangle(const std::vector<std::array<double, 2>>& polygon,
+                                                        double x0, double y0, double x1, double y1) {
+  std::vector<std::array<double, 2>> in = polygon, out;
+  auto clip = [&](auto inside, auto intersect) {
+    out.clear();
+    const std::size_t n = in.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& cur = in[k];
+      const auto& prev = in[(k + n - 1) % n];
+      const bool ci = inside(cur), pi = inside(prev);
+      if (ci) {
+        if (!pi) out.push_back(intersect(prev, cur));
+        out.push_back(cur);
+      } else if (pi) {
+        out.push_back(intersect(prev, cur));
+      }
+    }
+    std::swap(in, out);
+  };
+  using P = std::array<double, 2>;
+  auto at_x = [](double x) {
+    return [x](const P& a, const P& b) {
+      const double t = (x - a[0]) / (b[0] - a[0]);
+      return P{x, a[1] + t * (b[1] - a[1])};
+    };
+  };
+  auto at_y = [](double y) {
+    return [y](const P& a, const P& b) {
+      const double t = (y - a[1]) / (b[1] - a[1]);
+      return P{a[0] + t * (b[0] - a[0]), y};
+    };
+  };
+  clip([x0](const P& p) { return p[0] >= x0; }, at_x(x0));
+  if (!in.empty()) clip([x1](const P& p) { return p[0] <= x1; }, at_x(x1));
+  if (!in.empty()) clip([y0](const P& p) { return p[1] >= y0; }, at_y(y0));
+  if (!in.empty()) clip([y1](const P& p) { return p[1] <= y1; }, at_y(y1));
+  if (in.size() < 3) in.clear();
+  return in;
+}
+
+//! Reach of a line prior's error [σ]: beyond 9 σ a segment's density holds under 1e-18 of its mass.
+constexpr double kLineReach = 9.0;
+
+//! Φ(hi) − Φ(lo) for lo ≤ hi, from the tail nearer both so that no mass is lost to rounding.
+double normal_mass(double lo, double hi) {
+  return lo > 0.0 ? normal_cdf(-lo) - normal_cdf(-hi) : normal_cdf(hi) - normal_cdf(lo);
+}
+
+//! Adds one segment a → b of a line prior, carrying `weight` of the mass, to the cells near it.
+//! Each cell is mapped into the segment's frame (u along, v across), clipped to the band where the
+//! density lives, and cut into slices between its vertices in u, where the cell's extent across
+//! the segment [v_lo(u), v_hi(u)] is linear: the v integral is exact, the u integral 8-point
+//! Gauss–Legendre on panels no wider than σa where the density changes along u (the ends) and
+//! no longer than a change of σc in v_lo or v_hi.
+void add_segment(const Grid& g, const std::array<double, 2>& a, const std::array<double, 2>& b,
+                 double sd_across, double sd_along, double weight, std::vector<double>& mass) {
+  using P = std::array<double, 2>;
+  const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+  const P d{(b[0] - a[0]) / length, (b[1] - a[1]) / length};
+  const auto to_segment = [&](const P& p) {
+    const double x = p[0] - a[0], y = p[1] - a[1];
+    return P{x * d[0] + y * d[1], -x * d[1] + y * d[0]};
+  };
+  const double u_lo = -kLineReach * sd_along, u_hi = length + kLineReach * sd_along;
+  const double v_reach = kLineReach * sd_across;
+  // The density changes along u only within the reach of the ends; between them it is 1 / L.
+  const double end_lo = kLineReach * sd_along, end_hi = length - kLineReach * sd_along;
+  const auto along = [&](double u) {  // [Φ(u / σa) − Φ((u − L) / σa)] / L, symmetric about L / 2
+    const double w = 0.5 * length - std::abs(u - 0.5 * length);
+    return (normal_cdf(w / sd_along) - normal_cdf((w - length) / sd_along)) / length;
+  };
+
+  // The band in the grid's frame, to bound the rows and, row by row, the columns.
+  std::vector<P> band;
+  for (const auto& [u, v] : {P{u_lo, -v_reach}, P{u_hi, -v_reach}, P{u_hi, v_reach}, P{u_lo, v_reach}})
+    band.push_back({a[0] + u * d[0] - v * d[1], a[1] + u * d[1] + v * d[0]});
+  double by0 = band[0][1], by1 = by0;
+  for (const auto& p : band) {
+    by0 = std::min(by0, p[1]);
+    by1 = std::max(by1, p[1]);
+  }
+  const int j0 = clamped_index(std::floor((by0 - g.y_min) / g.cell_size), 0, g.ny);
+  const int j1 = clamped_index(std::floor((by1 - g.y_min) / g.cell_size), -1, g.ny - 1);
+  std::vector<double> cuts;
+  for (int j = j0; j <= j1; ++j) {
+    const double y0 = g.y_min + j * g.cell_size, y1 = y0 + g.cell_size;
+    const auto strip = clipped_to_rectangle(band, g.x_min, y0, g.x_max(), y1);
+    if (strip.empty()) continue;
+    double sx0 = strip[0][0], sx1 = sx0;
+    for (const auto& p : strip) {
+      sx0 = std::min(sx0, p[0]);
+      sx1 = std::max(sx1, p[0]);
+    }
+    const int i0 = clamped_index(std::floor((sx0 - g.x_min) / g.cell_size), 0, g.nx);
+    const int i1 = clamped_index(std::floor((sx1 - g.x_min) / g.cell_size), -1, g.nx - 1);
+    for (int i = i0; i <= i1; ++i) {
+      const double x0 = g.x_min + i * g.cell_size, x1 = x0 + g.cell_size;
+      const auto cell = clipped_to_rectangle(
+          {to_segment({x0, y0}), to_segment({x1, y0}), to_segment({x1, y1}), to_segment({x0, y1})}, u_lo,
+          -v_reach, u_hi, v_reach);
+      if (cell.empty()) continue;
+      // The cell's extent across the segment at u: linear between the vertices' u.
+      const auto across = [&cell](double u) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (std::size_t k = 0; k < cell.size(); ++k) {
+          const P& p = cell[k];
+          const P& q = cell[(k + 1) % cell.size()];
+          if ((u < p[0] && u < q[0]) || (u > p[0] && u > q[0])) continue;
+          const double v = p[0] == q[0] ? p[1] : p[1] + (u - p[0]) / (q[0] - p[0]) * (q[1] - p[1]);
+          const double w = p[0] == q[0] ? q[1] : v;
+          lo = std::min({lo, v, w});
+          hi = std::max({hi, v, w});
+        }
+        return P{lo, hi};
+      };
+      cuts.clear();
+      for (const auto& p : cell) cuts.push_back(p[0]);
+      std::sort(cuts.begin(), cuts.end());
+      for (double c : {end_lo, end_hi})
+        if (c > cuts.front() && c < cuts.back()) cuts.push_back(c);
+      std::sort(cuts.begin(), cuts.end());
+      double sum = 0.0;
+      for (std::size_t s = 0; s + 1 < cuts.size(); ++s) {
+        const double s0 = cuts[s], s1 = cuts[s + 1];
+        if (!(s1 > s0)) continue;
+        // Just inside the slice's ends: at a vertical edge the extent jumps.
+        const double inset = 1e-9 * (s1 - s0), t0 = s0 + inset, t1 = s1 - inset;
+        const P e0 = across(t0), e1 = across(t1);
+        const bool changes_along = s0 < end_lo || s1 > end_hi;
+        const double spread =
+            std::max({changes_along ? (s1 - s0) / sd_along : 0.0, std::abs(e1[0] - e0[0]) / sd_across,
+                      std::abs(e1[1] - e0[1]) / sd_across});
+        const int panels = std::max(1, static_cast<int>(std::ceil(spread)));
+        const double h = (s1 - s0) / panels;
+        for (int k = 0; k < panels; ++k) {
+          const double mid = s0 + (k + 0.5) * h;
+          for (std::size_t n = 0; n < kGaussNodes.size(); ++n) {
+            const double u = mid + 0.5 * h * kGaussNodes[n];
+            const double t = (u - t0) / (t1 - t0);
+            const double lo = e0[0] + t * (e1[0] - e0[0]), hi = e0[1] + t * (e1[1] - e0[1]);
+            sum += 0.5 * h * kGaussWeights[n] * along(u) * normal_mass(lo / sd_across, hi / sd_across);
+          }
+        }
+      }
+      mass[g.index(i, j)] += weight * sum;
+    }
+  }
+}
+
+void add_line(const Grid& g, const LinePrior& p, double weight, std::vector<double>& mass) {
+  const auto& w = p.waypoints;
+  double total = 0.0;
+  for (std::size_t k = 0; k + 1 < w.size(); ++k)
+    total += std::hypot(w[k + 1][0] - w[k][0], w[k + 1][1] - w[k][1]);
+  for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+    const double share = std::hypot(w[k + 1][0] - w[k][0], w[k + 1][1] - w[k][1]) / total;
+    add_segment(g, w[k], w[k + 1], p.cross_track_sd, p.along_sd(), weight * share, mass);
+  }
+}
+
 void add_polygon(const Grid& g, const std::vector<std::array<double, 2>>& poly, double weight,
                  std::vector<double>& mass) {
   double px0 = poly[0][0], px1 = px0, py0 = poly[0][1], py1 = py0;
@@ -100,6 +264,8 @@ void add_prior(const Grid& g, const Prior& prior, double weight, std::vector<dou
                                                   {rp->max[0], rp->max[1]},
                                                   {rp->min[0], rp->max[1]}};
     add_polygon(g, poly, weight / polygon_area(poly), mass);
+  } else if (const auto* lp = std::get_if<LinePrior>(&prior)) {
+    add_line(g, *lp, weight, mass);
   } else {
     const auto& poly = std::get<PolygonPrior>(prior).vertices;
     add_polygon(g, poly, weight / std::abs(polygon_area(poly)), mass);
@@ -153,6 +319,32 @@ void PolygonPrior::validate() const {
                          "must be a simple polygon: " + crossing->describe(vertices.size()));
   if (!(std::abs(polygon_area(vertices)) > 0.0))
     throw ParameterError("PolygonPrior.vertices", "the polygon has zero area");
+}
+
+void LinePrior::validate() const {
+  if (waypoints.size() < 2) throw ParameterError("LinePrior.waypoints", "a track needs at least 2 waypoints");
+  if (waypoints.size() > kMaxWaypoints)
+    throw ParameterError("LinePrior.waypoints", "a track may have at most " + std::to_string(kMaxWaypoints) +
+                                                    " waypoints (got " + std::to_string(waypoints.size()) +
+                                                    ")");
+  for (const auto& v : waypoints)
+    if (!finite2(v)) throw ParameterError("LinePrior.waypoints", "must be finite [m]");
+  for (std::size_t k = 1; k < waypoints.size(); ++k) {
+    const double length =
+        std::hypot(waypoints[k][0] - waypoints[k - 1][0], waypoints[k][1] - waypoints[k - 1][1]);
+    if (!(length > 0.0))
+      throw ParameterError("LinePrior.waypoints",
+                           "waypoint " + std::to_string(k) + " repeats waypoint " + std::to_string(k - 1));
+    if (!std::isfinite(length))
+      throw ParameterError("LinePrior.waypoints", "the segment from waypoint " + std::to_string(k - 1) +
+                                                      " is longer than a double holds");
+  }
+  const auto check_sd = [](double sd, const char* field) {
+    if (!(sd > 0.0) || !(sd <= GaussianPrior::kMaxSigma))
+      throw ParameterError(field, "must be a standard deviation in (0, 1e7] [m]");
+  };
+  check_sd(cross_track_sd, "LinePrior.cross_track_sd");
+  if (along_track_sd) check_sd(*along_track_sd, "LinePrior.along_track_sd");
 }
 
 namespace {
@@ -223,45 +415,7 @@ double polygon_area(const std::vector<std::array<double, 2>>& polygon) {
 
 double polygon_rectangle_overlap(const std::vector<std::array<double, 2>>& polygon, double x0, double y0,
                                  double x1, double y1) {
-  // Sutherland–Hodgman against the four half-planes of the (convex) rectangle: exact for any
-  // simple subject polygon as far as the clipped area is concerned.
-  std::vector<std::array<double, 2>> in = polygon, out;
-  auto clip = [&](auto inside, auto intersect) {
-    out.clear();
-    const std::size_t n = in.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto& cur = in[k];
-      const auto& prev = in[(k + n - 1) % n];
-      const bool ci = inside(cur), pi = inside(prev);
-      if (ci) {
-        if (!pi) out.push_back(intersect(prev, cur));
-        out.push_back(cur);
-      } else if (pi) {
-        out.push_back(intersect(prev, cur));
-      }
-    }
-    std::swap(in, out);
-  };
-  using P = std::array<double, 2>;
-  auto at_x = [](double x) {
-    return [x](const P& a, const P& b) {
-      const double t = (x - a[0]) / (b[0] - a[0]);
-      return P{x, a[1] + t * (b[1] - a[1])};
-    };
-  };
-  auto at_y = [](double y) {
-    return [y](const P& a, const P& b) {
-      const double t = (y - a[1]) / (b[1] - a[1]);
-      return P{a[0] + t * (b[0] - a[0]), y};
-    };
-  };
-  clip([x0](const P& p) { return p[0] >= x0; }, at_x(x0));
-  if (in.empty()) return 0.0;
-  clip([x1](const P& p) { return p[0] <= x1; }, at_x(x1));
-  if (in.empty()) return 0.0;
-  clip([y0](const P& p) { return p[1] >= y0; }, at_y(y0));
-  if (in.empty()) return 0.0;
-  clip([y1](const P& p) { return p[1] <= y1; }, at_y(y1));
+  const auto in = clipped_to_rectangle(polygon, x0, y0, x1, y1);
   if (in.size() < 3) return 0.0;
   return std::abs(polygon_area(in));
 }
@@ -300,6 +454,17 @@ std::array<double, 2> prior_mean(const Prior& prior) {
           return {mean[0] / total, mean[1] / total};
         } else if constexpr (std::is_same_v<P, RectanglePrior>) {
           return {0.5 * (p.min[0] + p.max[0]), 0.5 * (p.min[1] + p.max[1])};
+        } else if constexpr (std::is_same_v<P, LinePrior>) {
+          const auto& w = p.waypoints;
+          double total = 0.0;
+          std::array<double, 2> mean{0.0, 0.0};
+          for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+            const double length = std::hypot(w[k + 1][0] - w[k][0], w[k + 1][1] - w[k][1]);
+            total += length;
+            mean[0] += length * 0.5 * (w[k][0] + w[k + 1][0]);
+            mean[1] += length * 0.5 * (w[k][1] + w[k + 1][1]);
+          }
+          return {mean[0] / total, mean[1] / total};
         } else {
           const auto& v = p.vertices;
           const double area = polygon_area(v);
