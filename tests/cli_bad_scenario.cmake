@@ -91,7 +91,10 @@ set(cases
     "mission:\n  start_time: 2016-01-14T00:30:00\n|geo.yaml:2|mission.start_time"
     "prior:\n  time: 2016-01-14T01:00:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n|geo.yaml:2|prior.time"
     "vehicles:\n  - name: a\n    launch_time: 2016-01-14T00:40:00Z\n|geo.yaml:3|vehicles[0].launch_time"
-    "vehicle:\n  start: {latitude: 61, longitude: 4}\n|geo.yaml:2|vehicle.start.latitude")
+    "vehicle:\n  start: {latitude: 61, longitude: 4}\n|geo.yaml:2|vehicle.start.latitude"
+    "${origin}prior:\n  type: datum_line\n  waypoints: [{latitude: 61, longitude: 4}]\n  error_nm: 1\n|geo.yaml:5|prior.waypoints"
+    "${origin}prior:\n  type: datum_line\n  waypoints:\n    - {latitude: 61, longitude: 4}\n    - {latitude: 61, longitude: 4}\n  error_nm: 1\n|geo.yaml:7|prior.waypoints[1]"
+    "${origin}prior:\n  type: datum_line\n  waypoints: [{latitude: 61, longitude: 4}, {latitude: 61.1, longitude: 4}]\n|geo.yaml:3|prior")
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")
   list(GET parts 0 text)

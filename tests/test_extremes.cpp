@@ -60,6 +60,7 @@ std::string section_form(const std::string& section, const std::string& variant)
     if (variant == "rectangle") return "{type: rectangle, min: [-300, -300], max: [300, 300]}";
     if (variant == "polygon") return "{type: polygon, vertices: [[-300, -300], [300, -300], [0, 300]]}";
     if (variant == "datum_point") return "{type: datum_point, position: [0, 0], error: 300}";
+    if (variant == "datum_line") return "{type: datum_line, waypoints: [[-300, 0], [300, 0]], error: 300}";
   }
   if (section == "sensor" && !variant.empty()) return "{type: " + variant + "}";
   if (section == "target") {

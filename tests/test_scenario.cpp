@@ -350,6 +350,27 @@ const BadInput kBadInputs[] = {
     {"DatumPointNegativeError", "prior:\n  type: datum_point\n  position: [0, 0]\n  error_nm: -1\n", 4,
      "prior.error_nm"},
     {"DatumPointSigma", "prior:\n  type: datum_point\n  position: [0, 0]\n  sigma: 100\n", 4, "prior.sigma"},
+    {"DatumLineWithOneWaypoint", "prior:\n  type: datum_line\n  waypoints: [[0, 0]]\n  error: 100\n", 3,
+     "prior.waypoints"},
+    {"DatumLineWithRepeatedWaypoints",
+     "prior:\n  type: datum_line\n  waypoints: [[0, 0], [500, 0], [500, 0]]\n  error: 100\n", 3,
+     "prior.waypoints[2]"},
+    {"DatumLineWithoutError", "prior:\n  type: datum_line\n  waypoints: [[0, 0], [500, 0]]\n", 1, "prior"},
+    {"DatumLineWithoutWaypoints", "prior:\n  type: datum_line\n  error_nm: 1\n", 1, "prior"},
+    {"DatumLineWithBothErrors",
+     "prior:\n  type: datum_line\n  waypoints: [[0, 0], [500, 0]]\n  error_nm: 1\n  error: 100\n", 5,
+     "prior.error"},
+    {"DatumLineZeroError", "prior:\n  type: datum_line\n  waypoints: [[0, 0], [500, 0]]\n  error: 0\n", 4,
+     "prior.error"},
+    {"DatumLineWaypointNotAPosition",
+     "prior:\n  type: datum_line\n  waypoints: [[0, 0], {north: 1}]\n  error: 100\n", 3,
+     "prior.waypoints[1]"},
+    {"DatumLinePosition", "prior:\n  type: datum_line\n  waypoints: [[0, 0], [500, 0]]\n  position: [0, 0]\n",
+     4, "prior.position"},
+    {"GeographicWaypointWithoutAnyOrigin",
+     "prior:\n  type: datum_line\n  waypoints:\n    - {latitude: 61, longitude: 4}\n    - {latitude: 61.1, "
+     "longitude: 4}\n  error: 100\n",
+     4, "prior.waypoints[0]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),
@@ -1430,6 +1451,36 @@ TEST(ScenarioGeography, ADatumPointsErrorIsItsFiftyPercentRadius) {
   EXPECT_NEAR(inside, 0.5, 5e-3);
 }
 
+TEST(ScenarioGeography, ADatumLineIsATrackOfGeographicWaypointsWithItsCrossTrackError) {
+  const geo::LocalFrame frame(geo::GeoPoint{61.0, 4.0});
+  const Scenario s = parse_scenario(
+      "geography: {origin: {latitude: 61.0, longitude: 4.0}}\n"
+      "prior:\n  type: datum_line\n  waypoints:\n"
+      "    - {latitude: 60.95, longitude: 3.9}\n"
+      "    - {latitude: 61.0, longitude: 4.0}\n"
+      "    - [2000, 3000]\n"
+      "  error_nm: 2\n",
+      "l.yaml");
+  const auto& line = std::get<LinePrior>(s.prior);
+  ASSERT_EQ(line.waypoints.size(), 3u);
+  const auto w0 = frame.to_local({60.95, 3.9});
+  EXPECT_NEAR(line.waypoints[0][0], w0[0], 1e-9);
+  EXPECT_NEAR(line.waypoints[0][1], w0[1], 1e-9);
+  EXPECT_NEAR(line.waypoints[1][0], 0.0, 1e-9);
+  EXPECT_NEAR(line.waypoints[1][1], 0.0, 1e-9);
+  EXPECT_EQ(line.waypoints[2][0], 2000.0);
+  // The cross-track error is read as the datum point's: σ = E / 1.1774; isotropic.
+  EXPECT_NEAR(line.cross_track_sd, 2.0 * 1852.0 / 1.1774100225154747, 1e-9);
+  EXPECT_FALSE(line.along_track_sd.has_value());
+  const Scenario metres =
+      parse_scenario("prior: {type: datum_line, waypoints: [[0, 0], [1000, 0]], error: 500}\n", "m.yaml");
+  EXPECT_NEAR(std::get<LinePrior>(metres.prior).cross_track_sd, 500.0 / std::sqrt(2.0 * std::log(2.0)), 1e-9);
+  // The prior is built on the grid: mass 1 less what falls off it.
+  const Belief prior = make_prior_belief(metres.grid, metres.prior);
+  EXPECT_NEAR(prior.total_mass(), 1.0, 1e-12);
+  EXPECT_GT(prior.outside_mass(), 0.0);
+}
+
 TEST(ScenarioGeography, TheGeographicExampleStartsHalfAnHourAfterItsDatum) {
   const Scenario s = load_scenario_file((kExamples / "raft-geo-point.yaml").string());
   ASSERT_TRUE(s.origin.has_value());
@@ -1441,6 +1492,14 @@ TEST(ScenarioGeography, TheGeographicExampleStartsHalfAnHourAfterItsDatum) {
   EXPECT_NEAR(std::sqrt(std::get<GaussianPrior>(s.prior).covariance[0]), 1852.0 / 1.1774100225154747, 1e-9);
   EXPECT_EQ(s.duration, 1800.0);
   EXPECT_TRUE(s.grid.contains(s.start.x, s.start.y));
+  // Its line twin: a three-waypoint track with a 2 NM cross-track error, mostly on the grid.
+  const Scenario line = load_scenario_file((kExamples / "raft-geo-line.yaml").string());
+  const auto& track = std::get<LinePrior>(line.prior);
+  EXPECT_EQ(track.waypoints.size(), 3u);
+  EXPECT_NEAR(track.cross_track_sd, 2.0 * 1852.0 / 1.1774100225154747, 1e-9);
+  EXPECT_EQ(line.prior_age, 1800.0);
+  EXPECT_TRUE(line.grid.contains(line.start.x, line.start.y));
+  EXPECT_GT(make_prior_belief(line.grid, line.prior).grid_mass(), 0.95);
 }
 
 #endif

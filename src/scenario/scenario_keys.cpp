@@ -104,8 +104,12 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"prior.max", "rectangle", K::point, closed(-kCoordinate, kCoordinate), "m", "RectanglePrior.max"},
     {"prior.vertices", "polygon", K::points, closed(-kCoordinate, kCoordinate), "m", "PolygonPrior.vertices"},
     {"prior.position", "datum_point", K::point, closed(-kCoordinate, kCoordinate), "m"},
-    {"prior.error", "datum_point", K::number, open_closed(0, kCoordinate), "m"},
-    {"prior.error_nm", "datum_point", K::number, open_closed(0, 5000), "NM"},
+    {"prior.waypoints", "datum_line", K::points, closed(-kCoordinate, kCoordinate), "m",
+     "LinePrior.waypoints"},
+    {"prior.error", "datum_point|datum_line", K::number, open_closed(0, kCoordinate), "m",
+     "LinePrior.cross_track_sd"},
+    {"prior.error_nm", "datum_point|datum_line", K::number, open_closed(0, 5000), "NM",
+     "LinePrior.cross_track_sd"},
     // sensor
     {"sensor.type", "", K::choice},
     // sensor.<key> of each sensor type: sections_sensors.cpp (sensor_types())

@@ -181,8 +181,26 @@ std::optional<geo::UtcTime> mission_start_time(const Reader& reader, const Locat
 constexpr double kProbableErrorPerSigma = 1.1774100225154747;  // sqrt(2 ln 2)
 constexpr double kMetresPerNauticalMile = 1852.0;
 
+//! The standard deviation [m] of a datum's Gaussian error from its IAMSAR probable error E:
+//! `error` [m] or `error_nm` [NM], one of them required; σ = E / 1.1774. `type` names the prior in
+//! the messages.
+double probable_error_sigma(const Reader& reader, const Located& at, const Mapping& map,
+                            const std::string& type) {
+  const Located* error = map.get("error");
+  const Located* error_nm = map.get("error_nm");
+  if (error && error_nm) {
+    const Located* second = map.position("error") > map.position("error_nm") ? error : error_nm;
+    reader.fail(second->key_line, second->key, "give either error [m] or error_nm [NM], not both");
+  }
+  if (!error && !error_nm)
+    reader.fail(at.key_line, at.key,
+                "a " + type + " prior needs its probable position error: error [m] or error_nm [NM]");
+  const double e = error ? reader.number(*error) : reader.number(*error_nm) * kMetresPerNauticalMile;
+  return e / kProbableErrorPerSigma;
+}
+
 Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time) {
-  enum class Kind { gaussian, mixture, rectangle, polygon, datum_point };
+  enum class Kind { gaussian, mixture, rectangle, polygon, datum_point, datum_line };
   const Mapping map = reader.mapping(at);
   Kind kind = Kind::gaussian;
   if (const auto* v = map.get("type")) {
@@ -190,7 +208,8 @@ Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time) {
                                     {"mixture", Kind::mixture},
                                     {"rectangle", Kind::rectangle},
                                     {"polygon", Kind::polygon},
-                                    {"datum_point", Kind::datum_point}});
+                                    {"datum_point", Kind::datum_point},
+                                    {"datum_line", Kind::datum_line}});
   }
   if (const auto* v = map.get("time")) {
     time.time = reader.utc_time(*v);
@@ -205,21 +224,37 @@ Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time) {
       if (!position)
         reader.fail(at.key_line, at.key,
                     "a datum_point prior needs its position: [x, y] or {latitude, longitude}");
-      const Located* error = map.get("error");
-      const Located* error_nm = map.get("error_nm");
-      if (error && error_nm) {
-        const Located* second = map.position("error") > map.position("error_nm") ? error : error_nm;
-        reader.fail(second->key_line, second->key, "give either error [m] or error_nm [NM], not both");
-      }
-      if (!error && !error_nm)
-        reader.fail(at.key_line, at.key,
-                    "a datum_point prior needs its probable position error: error [m] or error_nm [NM]");
-      const double e = error ? reader.number(*error) : reader.number(*error_nm) * kMetresPerNauticalMile;
-      const double sigma = e / kProbableErrorPerSigma;
+      const double sigma = probable_error_sigma(reader, at, map, "datum_point");
       GaussianPrior gaussian;
       gaussian.mean = reader.position(*position);
       gaussian.covariance = {sigma * sigma, 0.0, sigma * sigma};
       prior = gaussian;
+      break;
+    }
+    case Kind::datum_line: {
+      reader.allow(map, "prior", "datum_line", "for a datum_line prior");
+      const Located* waypoints = map.get("waypoints");
+      if (!waypoints)
+        reader.fail(at.key_line, at.key,
+                    "a datum_line prior needs its waypoints: [[x, y] or {latitude, longitude}, ...]");
+      LinePrior line;
+      line.cross_track_sd = probable_error_sigma(reader, at, map, "datum_line");
+      const std::string constraint =
+          "must be a list of at least 2 waypoints, each [x, y] or {latitude, longitude}";
+      const auto items = reader.list(*waypoints, constraint);
+      if (items.size() < 2)
+        reader.fail(*waypoints, constraint + " (got " + std::to_string(items.size()) + ")");
+      if (items.size() > LinePrior::kMaxWaypoints) {
+        reader.fail(*waypoints, "must have at most " + std::to_string(LinePrior::kMaxWaypoints) +
+                                    " waypoints (got " + std::to_string(items.size()) + ")");
+      }
+      for (std::size_t k = 0; k < items.size(); ++k) {
+        line.waypoints.push_back(reader.position(items[k]));
+        if (k > 0 && line.waypoints[k] == line.waypoints[k - 1])
+          reader.fail(items[k], "repeats waypoint " + std::to_string(k - 1) +
+                                    ": consecutive waypoints must be distinct");
+      }
+      prior = std::move(line);
       break;
     }
     case Kind::gaussian: {
