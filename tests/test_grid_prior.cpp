@@ -302,7 +302,9 @@ TEST(LinePrior, AnAxisAlignedSegmentMatchesTheErfProductsInEveryCell) {
         EXPECT_NEAR(b.grid_mass(), on_grid, 1e-9);
         EXPECT_NEAR(b.outside_mass(), 1.0 - on_grid, 1e-9);
         // The 200 m of 1500 m east of the grid, when the east end's rounding (σa) is short of it.
-        if (!along) EXPECT_NEAR(on_grid, 1300.0 / 1500.0, 0.01);
+        if (!along) {
+          EXPECT_NEAR(on_grid, 1300.0 / 1500.0, 0.01);
+        }
         for (double m : b.cell_mass()) ASSERT_GE(m, 0.0);
       }
     }
