@@ -86,15 +86,16 @@ struct Interval {
 
 //! One cell's spread for one sub-step: the share of its mass sent each way along its three lattice
 //! directions, and the directions as offsets in the padded grid.
+//! 24 bytes, read at every sub-step: the sub-steps' memory traffic is mostly these.
 struct CellSpread {
-  std::array<double, 3> half{0.0, 0.0, 0.0};
-  std::array<std::ptrdiff_t, 3> offset{0, 0, 0};
-  std::array<std::array<int, 2>, 3> direction{};
+  std::array<float, 3> half{0.0F, 0.0F, 0.0F};
+  std::array<std::int32_t, 3> offset{0, 0, 0};
 };
 
 //! A branch's scratch for the spread at sea.
 struct Padded {
   std::vector<CellSpread> cells;
+  std::vector<std::array<std::int8_t, 6>> directions;  // each cell's three lattice directions
   std::vector<double> a, b;
 };
 
@@ -236,7 +237,9 @@ class LeewayStep final : public CellTransition {
                      double still, Padded& padded) const {
     const int nx = grid_.nx, ny = grid_.ny;
     auto& cells = padded.cells;
+    auto& directions = padded.directions;
     cells.resize(static_cast<std::size_t>(nx) * ny);
+    directions.resize(cells.size());
     double most = 0.0;
     int reach = 0;
     // First each cell's weights and directions (in cells), then the sub-steps' shares and offsets.
@@ -249,10 +252,18 @@ class LeewayStep final : public CellTransition {
         const LatticeSpread sp = selling_decomposition(
             positive_part({here.spread[0] - fx * (1 - fx), here.spread[1], here.spread[2] - fy * (1 - fy)}));
         for (int k = 0; k < 3; ++k) {
-          cells[c].half[k] = sp.weight[k];
-          cells[c].direction[k] = sp.direction[k];
-          if (sp.weight[k] > 0.0)
-            reach = std::max({reach, std::abs(sp.direction[k][0]), std::abs(sp.direction[k][1])});
+          cells[c].half[k] = static_cast<float>(sp.weight[k]);
+          // Selling's directions for a spread no narrower than 1 % of its trace stay within about
+          // ten cells; one beyond an int8 spreads nothing (its weight is dropped with it).
+          const auto [ex, ey] = sp.direction[k];
+          if (std::abs(ex) > 127 || std::abs(ey) > 127) {
+            cells[c].half[k] = 0.0F;
+            directions[c][2 * k] = directions[c][2 * k + 1] = 0;
+            continue;
+          }
+          directions[c][2 * k] = static_cast<std::int8_t>(ex);
+          directions[c][2 * k + 1] = static_cast<std::int8_t>(ey);
+          if (sp.weight[k] > 0.0) reach = std::max({reach, std::abs(ex), std::abs(ey)});
         }
         if (mass[c] >= still) most = std::max(most, sp.weight[0] + sp.weight[1] + sp.weight[2]);
       }
@@ -262,15 +273,16 @@ class LeewayStep final : public CellTransition {
     const int pad = reach;
     const std::size_t width = static_cast<std::size_t>(nx + 2 * pad);
     const std::size_t height = static_cast<std::size_t>(ny + 2 * pad);
-    for (CellSpread& cs : cells) {
-      const double total = per * (cs.half[0] + cs.half[1] + cs.half[2]);
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      CellSpread& cs = cells[c];
+      const double total = per * (static_cast<double>(cs.half[0]) + cs.half[1] + cs.half[2]);
       // A cell that asks for more than its mass in one sub-step (a field that changes that fast
       // over a cell, where no mass was when the sub-steps were counted) moves all of it.
       const double scale = total > 1.0 ? 1.0 / total : 1.0;
       for (int k = 0; k < 3; ++k) {
-        cs.half[k] *= 0.5 * scale * per;
-        cs.offset[k] = static_cast<std::ptrdiff_t>(cs.direction[k][1]) * static_cast<std::ptrdiff_t>(width) +
-                       cs.direction[k][0];
+        cs.half[k] = static_cast<float>(cs.half[k] * 0.5 * scale * per);
+        cs.offset[k] = static_cast<std::int32_t>(
+            directions[c][2 * k + 1] * static_cast<std::ptrdiff_t>(width) + directions[c][2 * k]);
       }
     }
     auto& a = padded.a;
@@ -299,7 +311,8 @@ class LeewayStep final : public CellTransition {
             continue;
           }
           const CellSpread& cs = sp[i];
-          const double a0 = m * cs.half[0], a1 = m * cs.half[1], a2 = m * cs.half[2];
+          const double a0 = m * static_cast<double>(cs.half[0]), a1 = m * static_cast<double>(cs.half[1]),
+                       a2 = m * static_cast<double>(cs.half[2]);
           b[c] += m - 2.0 * (a0 + a1 + a2);
           b[c + cs.offset[0]] += a0;
           b[c - cs.offset[0]] += a0;
