@@ -24,6 +24,7 @@ add_library(castaway_core
   core/evaluation.cpp
   core/leeway.cpp
   core/field.cpp
+  core/area.cpp
 )
 add_library(castaway::core ALIAS castaway_core)
 target_include_directories(castaway_core PUBLIC

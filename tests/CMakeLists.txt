@@ -24,6 +24,7 @@ add_executable(castaway_tests
   test_scenario.cpp
   test_figures.cpp
   test_leeway.cpp
+  test_area.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)

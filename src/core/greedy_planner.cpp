@@ -218,6 +218,11 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
   // Searcher s's candidates scored on `on`: the mass it would detect, or below zero by the share of
   // the separation a candidate breaks, the others holding their turn rates as they are while s
   // chooses (shortfall passes over those too far to meet).
+  // The no-fly rule of each planned searcher: a command it does not admit scores below every
+  // other, the worse the violation the lower (in (−4, −3)).
+  std::vector<NoFlyGuard> guards(problem.no_fly.empty() ? 0 : n);
+  for (std::size_t s : planned)
+    if (!guards.empty()) guards[s] = problem.guard(s);
   const auto score_for = [&](std::size_t s, const Belief& on) {
     const DetectionTable& table = planning_tables_.of(team[s].detection);
     std::vector<Other> others;
@@ -227,6 +232,10 @@ Plan GreedyPlanner::plan(const PlanningProblem& problem) {
     return [&, s, &table = table, others = std::move(others)](double u) {
       ++plan.evaluations;
       const Pose next = next_pose(s, u);
+      if (!guards.empty() && !guards[s].empty()) {
+        const double v = guards[s].violation(team[s].pose, u, dt);
+        if (v > 0.0) return -3.0 - v / (1.0 + v);
+      }
       if (!others.empty()) {
         const double miss =
             shortfall(team[s].pose, u, team[s].vehicle.speed, others, problem.separation, sep_horizon, dt);

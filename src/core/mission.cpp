@@ -108,6 +108,17 @@ void SearchProblem::validate() const {
                              detail::format_value(separation) + " m, apart (the closest pair is " +
                              detail::format_value(closest) +
                              " m apart): move a start or set separation to 0");
+  for (const NoFlyZone& zone : no_fly) zone.validate();
+  // No planner can leave a zone it starts in.
+  for (const auto& s : searchers)
+    if (const NoFlyZone* zone = zone_containing(no_fly, s.altitude, {s.start.x, s.start.y}))
+      throw ParameterError("Searcher.start", "searcher '" + s.name + "' starts inside no-fly zone '" +
+                                                 zone->name + "' (at x " + detail::format_value(s.start.x) +
+                                                 " m, y " + detail::format_value(s.start.y) +
+                                                 " m, altitude " + detail::format_value(s.altitude) + " m)");
+  if (!(prior_on_land >= 0.0 && prior_on_land < 1.0))
+    throw ParameterError("SearchProblem.prior_on_land",
+                         "must be in [0, 1) (got " + detail::format_value(prior_on_land) + ")");
 }
 
 std::string to_string(PlanKnowledge knowledge) {
@@ -304,6 +315,11 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   for (const auto& s : team) slowest_turn_rate = std::min(slowest_turn_rate, s.vehicle.max_turn_rate);
   const int apart_horizon = detail::separation_horizon(slowest_turn_rate, options.dt);
   std::vector<detail::Other> seen;  // the others as a searcher sees them fly
+  // Each searcher's no-fly rule: the last word on every command flown, whatever the planner chose.
+  std::vector<NoFlyGuard> guards;
+  for (const auto& s : team)
+    guards.push_back(problem.no_fly.empty() ? NoFlyGuard{}
+                                            : NoFlyGuard(problem.no_fly, s.vehicle, s.altitude));
   std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
   for (auto& p : own_planners) p = planner.fresh();
   // NLopt's CRS2 draws from a process-wide generator: its plans must not run concurrently.
@@ -322,6 +338,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::vector<std::vector<std::vector<double>>> team_plans(own ? n : 0, std::vector<std::vector<double>>(n));
 
   MissionResult result;
+  result.prior_on_land = problem.prior_on_land;
   result.steps.reserve(total_steps);
   for (const auto& s : team) {
     Track& track = result.tracks.emplace_back();
@@ -358,7 +375,8 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                          std::move(commands),
                          team[s].launch_time,
                          team[s].endurance,
-                         role};
+                         role,
+                         team[s].altitude};
   };
   const auto account = [&](const Plan& p) {
     ++result.plans;
@@ -381,6 +399,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                                  options.dt,      total_steps - k + 1, options.stop};
         planning.time = filter.time();
         planning.separation = problem.separation;
+        planning.no_fly = problem.no_fly;
         // The filter predicts this step anyway: its prediction, made now, serves the planner too.
         planning.predicted = &filter.prediction(options.dt);
         Plan p = planner.plan(planning);
@@ -401,6 +420,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
             PlanningProblem alone{own->belief(me), filter.motion(),     states,
                                   options.dt,      total_steps - k + 1, options.stop};
             alone.time = filter.time();
+            alone.no_fly = problem.no_fly;
             plans[me] = planner_of(me).plan(alone);
             check_plan(plans[me], 1, planner);
             chosen[me] = plans[me].controls.front();
@@ -424,6 +444,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                                    options.dt,      total_steps - k + 1, options.stop};
           planning.time = filter.time();
           planning.separation = problem.separation;
+          planning.no_fly = problem.no_fly;
           plans[me] = planner_of(me).plan(planning);
           check_plan(plans[me], n, planner);
           chosen[me] = plans[me].controls[me];
@@ -460,6 +481,12 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                               team[o].vehicle.speed});
           u = detail::keep_apart(poses[s], u, v.speed, v.max_turn_rate, seen, problem.separation,
                                  apart_horizon, options.dt);
+        }
+        if (!guards[s].empty()) {
+          const NoFlyGuard::Command c = guards[s].keep_clear(poses[s], u, options.dt);
+          if (c.u != u) ++result.no_fly_corrections;
+          if (c.trapped) ++result.no_fly_trapped;
+          u = c.u;
         }
         poses[s] = advance(poses[s], u, v.speed, options.dt);
         scans.push_back(Scan{k * options.dt, static_cast<int>(s), poses[s]});

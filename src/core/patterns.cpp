@@ -284,6 +284,26 @@ PatternOptions sub_area(const PatternOptions& options, std::size_t index, std::s
   return o;
 }
 
+void check_pattern_clear(Pattern pattern, const std::vector<std::array<double, 2>>& waypoints,
+                         std::span<const NoFlyZone> zones, double altitude, std::array<double, 2> offset) {
+  if (zones.empty()) return;
+  std::vector<std::array<double, 2>> laid(waypoints);
+  for (auto& p : laid) p = {p[0] + offset[0], p[1] + offset[1]};
+  const ZoneCrossing crossing = first_zone_crossing(zones, altitude, laid, /*closed=*/true);
+  if (!crossing.zone) return;
+  const std::size_t a = crossing.leg, b = (crossing.leg + 1) % laid.size();
+  const auto at = [&](std::size_t k) {
+    return "(" + detail::format_value(std::round(laid[k][0])) + ", " +
+           detail::format_value(std::round(laid[k][1])) + ") m";
+  };
+  throw ParameterError("PatternOptions",
+                       "the " + to_string(pattern) + " pattern's leg " + std::to_string(a) + " (waypoint " +
+                           std::to_string(a) + " " + at(a) + " to waypoint " + std::to_string(b) + " " +
+                           at(b) + ") crosses no-fly zone '" + crossing.zone->name +
+                           "': a pattern is flown as laid, not routed around a zone; move it (datum, "
+                           "orientation) or make it smaller");
+}
+
 PatternPlanner::PatternPlanner(PatternOptions options) : given_(options) {
   given_.validate();
   reset();
@@ -334,6 +354,10 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
       leg.waypoints = pattern_waypoints(leg.options);
       leg.resolved = true;
     }
+    if (!leg.checked) {
+      check_pattern_clear(leg.options.pattern, leg.waypoints, problem.no_fly, me.altitude, moved);
+      leg.checked = true;
+    }
     const double u_max = me.vehicle.max_turn_rate;
     const double turn_radius = me.vehicle.speed / u_max;
     const Pose& pose = me.pose;
@@ -374,6 +398,12 @@ Plan PatternPlanner::plan(const PlanningProblem& problem) {
                                              problem.dt)};
     }
   }
+  // The no-fly rule has the last word.
+  if (!problem.no_fly.empty())
+    for (std::size_t s = 0; s < n; ++s)
+      if (problem.team[s].role == SearcherRole::planned && problem.team[s].flies(problem.time, problem.dt))
+        plan.controls[s] = {
+            problem.guard(s).keep_clear(problem.team[s].pose, plan.controls[s].front(), problem.dt).u};
   return plan;
 }
 
@@ -385,9 +415,21 @@ Plan RandomWalkPlanner::plan(const PlanningProblem& problem) {
   Plan plan;
   // Commands past the mission's end would never be flown: a huge hold must not allocate them.
   const auto steps = static_cast<std::size_t>(std::clamp(problem.steps_remaining, 1, hold_));
-  for (const SearcherState& me : problem.team) {
+  for (std::size_t s = 0; s < problem.team.size(); ++s) {
+    const SearcherState& me = problem.team[s];
     std::uniform_real_distribution<double> u(-me.vehicle.max_turn_rate, me.vehicle.max_turn_rate);
-    plan.controls.emplace_back(steps, me.role == SearcherRole::planned ? u(rng_) : me.assumed_command(0));
+    auto& controls =
+        plan.controls.emplace_back(steps, me.role == SearcherRole::planned ? u(rng_) : me.assumed_command(0));
+    if (me.role != SearcherRole::planned || problem.no_fly.empty()) continue;
+    // Each step of the held turn as the no-fly rule allows, along the path it flies.
+    const NoFlyGuard guard = problem.guard(s);
+    Pose pose = me.pose;
+    for (std::size_t i = 0; i < steps; ++i) {
+      const double t = problem.time + static_cast<double>(i) * problem.dt;
+      if (!me.flies(t, problem.dt)) continue;
+      controls[i] = guard.keep_clear(pose, controls[i], problem.dt).u;
+      pose = advance(pose, controls[i], me.vehicle.speed, problem.dt);
+    }
   }
   return plan;
 }

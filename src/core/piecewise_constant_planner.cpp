@@ -41,6 +41,8 @@ class PlanObjective {
       if (problem.team[s].role != SearcherRole::apart_only) rolled_.push_back(s);
     views_.resize(rolled_.size());
     separate_ = problem.separation > 0.0 && problem.team.size() > 1;
+    if (!problem.no_fly.empty())
+      for (std::size_t s : planned_) guards_.emplace_back(s, problem.guard(s));
   }
 
   [[nodiscard]] int dimension() const { return blocks_ * static_cast<int>(planned_.size()); }
@@ -67,6 +69,10 @@ class PlanObjective {
     ++evaluations_;
     double j = utility(options_.objective, engine_.evaluate(views_));
     if (separate_) j -= separation_penalty();
+    // In the objective's units: J_P lies in [0, 1], J_T in [−horizon, 0] seconds.
+    if (!guards_.empty())
+      j -= no_fly_penalty() *
+           (options_.objective == Objective::detection_probability ? 1.0 : horizon_ * problem_.dt);
     if (j > best_value_) {
       best_value_ = j;
       best_x_ = x;
@@ -118,6 +124,23 @@ class PlanObjective {
     return penalty / problem_.separation;
   }
 
+  //! Σ over the planned searchers' steps of NoFlyGuard::violation (each at least 1 where the step
+  //! or the pose it ends at breaks the safe-orbit rule): a plan that breaks it anywhere scores below
+  //! every plan that keeps it.
+  double no_fly_penalty() const {
+    double penalty = 0.0;
+    for (const auto& [s, guard] : guards_) {
+      const SearcherState& st = problem_.team[s];
+      Pose pose = st.pose;
+      for (int i = 0; i < horizon_; ++i) {
+        if (!st.flies(problem_.time + i * problem_.dt, problem_.dt)) continue;
+        penalty += guard.violation(pose, controls_[s][i], problem_.dt);
+        pose = advance(pose, controls_[s][i], st.vehicle.speed, problem_.dt);
+      }
+    }
+    return penalty;
+  }
+
   const PlanningProblem& problem_;
   const PiecewiseConstantOptions& options_;
   int horizon_;
@@ -131,6 +154,7 @@ class PlanObjective {
   std::vector<Pose> poses_;
   std::vector<bool> flying_;
   bool separate_ = false;
+  std::vector<std::pair<std::size_t, NoFlyGuard>> guards_;  // of the planned searchers, with zones
   int evaluations_ = 0;
   double best_value_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
@@ -173,6 +197,7 @@ std::vector<std::vector<double>> greedy_commands(const PlanningProblem& problem,
     PlanningProblem step{belief, problem.motion, now, problem.dt, horizon - i};
     step.time = problem.time + i * problem.dt;
     step.separation = problem.separation;
+    step.no_fly = problem.no_fly;
     if (!problem.motion.is_stationary()) {
       // One prediction, made with the planner's workspace, for greedy's choice and the next step.
       predicted = belief;
@@ -382,7 +407,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   team.reserve(full_problem.team.size());
   for (const auto& given : full_problem.team)
     team.push_back({planning_tables_.of(given.detection), given.vehicle, given.pose, given.previous_plan,
-                    given.launch_time, given.endurance, given.role});
+                    given.launch_time, given.endurance, given.role, given.altitude});
   PlanningProblem problem{options_.planning_cell_factor > 1 ? planning_belief : full_problem.belief,
                           full_problem.motion,
                           team,
@@ -391,6 +416,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
                           full_problem.stop};
   problem.time = full_problem.time;
   problem.separation = full_problem.separation;
+  problem.no_fly = full_problem.no_fly;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
   PlanObjective f(problem, options_, horizon, motion_workspace_);
   const int n = f.dimension();

@@ -16,6 +16,7 @@ void Searcher::validate() const {
     throw ParameterError("Searcher.launch_time", "must be a finite time >= 0 s");
   if (!(endurance > 0.0))
     throw ParameterError("Searcher.endurance", "must be > 0 s (infinite: to the end of the mission)");
+  if (!std::isfinite(altitude)) throw ParameterError("Searcher.altitude", "must be a finite altitude [m]");
 }
 
 bool Searcher::flies(double time, double dt) const { return flies_during(launch_time, endurance, time, dt); }

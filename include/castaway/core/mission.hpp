@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/filter.hpp"
 #include "castaway/core/planner.hpp"
 #include "castaway/core/searcher.hpp"
@@ -150,6 +151,14 @@ struct MissionResult {
   //! K + 1 origins {x_min, y_min} of the belief's grid, the start first [m]: the grid moves when
   //! it follows the target's mean drift.
   std::vector<std::array<double, 2>> grid_origins;
+  //! SearchProblem::prior_on_land: the share of the prior removed as lying on land.
+  double prior_on_land = 0.0;
+  //! Commands flown other than the planner's because the planner's broke the safe-orbit rule of
+  //! the no-fly zones (NoFlyGuard::keep_clear), over the team and the mission.
+  long long no_fly_corrections = 0;
+  //! Of those, the steps where no command was admitted (a start too near a zone): the one that
+  //! broke the rule least was flown.
+  long long no_fly_trapped = 0;
   //! Whether the grid moved during the mission.
   [[nodiscard]] bool grid_moved() const {
     return !grid_origins.empty() && grid_origins.back() != grid_origins.front();
@@ -188,10 +197,20 @@ struct SearchProblem {
   //! search starts): the belief is predicted over it, in steps of options.dt on the mission clock
   //! from −prior_age to 0, before the first scan; the Monte Carlo truth drifts over it too.
   double prior_age = 0.0;
+  //! The land of a coast (null: none). Aircraft may overfly it; the prior's mass on it is removed
+  //! where the problem is composed (remove_land), and drifting mass strands at it (motion models).
+  std::shared_ptr<const Area> land{};
+  //! Zones no searcher may enter where they apply at its altitude: every planner keeps to the
+  //! safe-orbit rule (NoFlyGuard), and run_mission corrects any command flown that breaks it.
+  std::vector<NoFlyZone> no_fly{};
+  //! The share of the prior's mass that lay on land and was removed before the search (remove_land's
+  //! result, kept by whoever composed the problem, reported as MissionResult::prior_on_land).
+  double prior_on_land = 0.0;
   //! Throws std::invalid_argument naming the field: valid options and searchers with distinct
   //! names, each launched before the mission ends, a motion model, a prior with cells and an age
-  //! in [0, kMaxPriorAge], and a separation in [0, kMaxSeparation] that the searchers flying from
-  //! the start already keep.
+  //! in [0, kMaxPriorAge], a separation in [0, kMaxSeparation] that the searchers flying from
+  //! the start already keep, valid no-fly zones and no searcher starting inside one that applies
+  //! at its altitude (naming Searcher.start, the searcher and the zone), and prior_on_land in [0, 1).
   void validate() const;
 };
 

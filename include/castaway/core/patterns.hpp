@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,14 @@ struct PatternPlacement {
 //! PatternOptions.track_spacing when the pattern would take more than PatternOptions::kMaxWaypoints.
 [[nodiscard]] std::vector<std::array<double, 2>> pattern_waypoints(const PatternOptions& options);
 
+//! Throws ParameterError naming PatternOptions when a leg between `waypoints` (shifted by `offset`
+//! [m]; the leg from the last back to the first included, as the pattern starts again) crosses a
+//! no-fly zone that applies at `altitude` [m], naming the pattern, the leg and the zone. A pattern
+//! is flown as laid, never routed around a zone: move it (datum, orientation) or shrink it.
+void check_pattern_clear(Pattern pattern, const std::vector<std::array<double, 2>>& waypoints,
+                         std::span<const NoFlyZone> zones, double altitude,
+                         std::array<double, 2> offset = {0.0, 0.0});
+
 //! The part of a pattern that searcher `index` of a team of `count` flies, as IAMSAR assigns
 //! sub-areas to search units: a parallel-track or lawnmower area split across its tracks into
 //! `count` strips of equal width, the first to the right of the tracks' direction; an expanding
@@ -107,7 +116,10 @@ struct PatternPlacement {
 //! heading towards the next waypoint (proportional, saturated at ±u_max); a waypoint counts as
 //! reached within one turn radius, or once passed abeam. After the last waypoint the pattern starts
 //! again from its first. Each searcher of a team flies its own sub_area(), its spacing from its
-//! own sensor.
+//! own sensor. Among no-fly zones: a pattern whose legs cross a zone that applies to its searcher
+//! is refused when it is laid (check_pattern_clear, at the first plan), and each command is the
+//! nearest one the searcher's NoFlyGuard admits (the turns at the ends of the legs, the way to the
+//! first waypoint).
 class PatternPlanner final : public Planner {
  public:
   explicit PatternPlanner(PatternOptions options);
@@ -127,6 +139,7 @@ class PatternPlanner final : public Planner {
     std::vector<std::array<double, 2>> waypoints;
     std::size_t next = 0;
     bool resolved = false;
+    bool checked = false;  // against the no-fly zones (check_pattern_clear)
   };
   PatternOptions given_;                          // as constructed: reset() starts from it
   std::vector<Leg> legs_;                         // one per searcher, laid at the first plan
@@ -135,7 +148,8 @@ class PatternPlanner final : public Planner {
 };
 
 //! A sanity baseline: a turn rate drawn uniformly from [−u_max, u_max] and held for `hold` steps
-//! (each plan holds it for at most the steps the mission has left).
+//! (each plan holds it for at most the steps the mission has left). Among no-fly zones each step
+//! of the held turn is the nearest command the searcher's NoFlyGuard admits.
 class RandomWalkPlanner final : public Planner {
  public:
   //! Most steps a turn rate may be held (10^9 s is 30 years at 1 s).

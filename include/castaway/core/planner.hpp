@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/belief.hpp"
 #include "castaway/core/motion.hpp"
 #include "castaway/core/objective.hpp"
@@ -68,6 +69,7 @@ struct SearcherState {
   double launch_time = 0.0;                                    //!< Searcher::launch_time [s]
   double endurance = std::numeric_limits<double>::infinity();  //!< Searcher::endurance [s]
   SearcherRole role = SearcherRole::planned;
+  double altitude = Searcher::kDefaultAltitude;  //!< Searcher::altitude [m]: which no-fly zones apply
   //! Whether it flies the step from `time` to `time` + `dt` [s] (flies_during).
   [[nodiscard]] bool flies(double time, double dt) const {
     return flies_during(launch_time, endurance, time, dt);
@@ -94,6 +96,13 @@ struct PlanningProblem {
   double time = 0.0;  //!< of `belief`, from the start of the mission [s]
   //! Least distance to keep between two flying searchers at every scan [m]; 0: none.
   double separation = 0.0;
+  //! The zones no searcher may enter (each where it applies at the searcher's altitude): planners
+  //! choose only commands their NoFlyGuard admits where one is (the safe-orbit rule, area.hpp).
+  std::span<const NoFlyZone> no_fly{};
+  //! The guard of searcher `s` of the team among `no_fly` (empty without zones).
+  [[nodiscard]] NoFlyGuard guard(std::size_t s) const {
+    return no_fly.empty() ? NoFlyGuard{} : NoFlyGuard(no_fly, team[s].vehicle, team[s].altitude);
+  }
   [[nodiscard]] bool stop_requested() const {
     return stop != nullptr && stop->load(std::memory_order_relaxed);
   }

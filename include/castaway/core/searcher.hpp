@@ -23,8 +23,12 @@ struct Searcher {
   //! How long it searches once launched [s]; it leaves (stops moving and scanning) when the time
   //! is up. Infinite: to the end of the mission.
   double endurance = std::numeric_limits<double>::infinity();
+  //! Its altitude [m]: which no-fly zones apply to it (NoFlyZone::floor, ceiling); nothing else
+  //! depends on it (a sensor keeps its own height).
+  double altitude = kDefaultAltitude;
+  static constexpr double kDefaultAltitude = 300.0;  //!< [m]
   //! Throws std::invalid_argument naming the field: a valid vehicle, a detection table, a finite
-  //! launch time >= 0 and an endurance > 0.
+  //! launch time >= 0, an endurance > 0 and a finite altitude.
   void validate() const;
   //! Whether it flies (moves and scans at the end) the step from `time` to `time` + `dt` [s].
   [[nodiscard]] bool flies(double time, double dt) const;
