@@ -43,16 +43,19 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/leeway_classes.hpp.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/leeway-classes.csv)
 target_include_directories(castaway_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
-# castaway::geo: positions on the Earth in a local metric frame (GeographicLib), UTC times, and wind
-# and current fields read from CF NetCDF files (the netCDF C library).
+# castaway::geo: positions on the Earth in a local metric frame (GeographicLib), UTC times, wind
+# and current fields read from CF NetCDF files (the netCDF C library), and polygons read from
+# GeoJSON (nlohmann-json).
 add_library(castaway_geo
   geo/local_frame.cpp
   geo/utc_time.cpp
   geo/netcdf_field.cpp
+  geo/geojson.cpp
 )
 add_library(castaway::geo ALIAS castaway_geo)
 target_link_libraries(castaway_geo PUBLIC castaway_core
-                      PRIVATE castaway_warnings PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF)
+                      PRIVATE castaway_warnings PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF
+                              nlohmann_json::nlohmann_json)
 
 # castaway::scenario: the scenario format (docs/scenario.md), its table of keys, the estimates of
 # a search's memory and time, and the comparison of planners over scenarios.

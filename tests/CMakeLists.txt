@@ -42,8 +42,8 @@ add_test(NAME core.links_no_file_format
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_line.cmake)
 
 # The geography layer: local frame, UTC times, NetCDF wind and current fields (the AROME forecast of
-# ../shared/data/met and small CF files the tests write with the netCDF C library).
-add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp)
+# ../shared/data/met and small CF files the tests write with the netCDF C library), GeoJSON polygons.
+add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp test_geojson.cpp)
 target_link_libraries(castaway_geo_tests PRIVATE castaway::geo castaway_warnings GTest::gtest_main
                       PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF)
 target_compile_definitions(castaway_geo_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
