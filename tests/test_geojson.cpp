@@ -62,9 +62,9 @@ TEST(GeoJson, ReadsFeatureCollectionsFeaturesAndBareGeometriesIntoTheLocalFrame)
 
 TEST(GeoJson, EachRefusalNamesTheFeatureAndRing) {
   const auto in_collection = [](const std::string& geometry) {
-    return R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": )" +
-           kSquare.substr(0, 0) + R"({"type": "Polygon", "coordinates": [)" + kSquare +
-           R"(]}}, {"type": "Feature", "geometry": )" + geometry + "}]}";
+    return std::string(R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": )") +
+           R"({"type": "Polygon", "coordinates": [)" + kSquare + R"(]}}, {"type": "Feature", "geometry": )" +
+           geometry + "}]}";
   };
   const auto expect = [](const std::string& text, const std::string& part) {
     const std::string e = error_of(text);
