@@ -66,6 +66,7 @@ add_library(castaway_scenario
   scenario/sections_models.cpp
   scenario/sections_sensors.cpp
   scenario/sections_planning.cpp
+  scenario/sections_areas.cpp
   scenario/scenario_keys.cpp
   scenario/resources.cpp
   scenario/compare.cpp

@@ -11,6 +11,7 @@ function(expect_refused name text where key what)
   if(NOT rc EQUAL 2 OR at EQUAL -1 OR EXISTS ${WORK}/out)
     message(FATAL_ERROR "${what} (${key}): rc ${rc}, ${err}")
   endif()
+  set(err "${err}" PARENT_SCOPE)
 endfunction()
 
 file(WRITE ${WORK}/bad.yaml "name: bad\ngrid:\n  cell_size: -25\n")
@@ -98,4 +99,54 @@ foreach(c IN LISTS cases)
   list(GET parts 1 where)
   list(GET parts 2 key)
   expect_refused(geo.yaml "${text}" ${where} ${key} "bad geography")
+endforeach()
+# The coast and no-fly zones: a valid scenario first (its summary reports the prior's mass removed
+# from land and the zones), then each bad input refused with exit status 2 at its file, line and key,
+# with no output directory: a ring that does not close, a GeoJSON file that is missing or not JSON,
+# a start inside a no-fly zone, a pattern whose legs cross one.
+set(ring "[[4.01, 60.9], [4.2, 60.9], [4.2, 61.1], [4.01, 61.1], [4.01, 60.9]]")
+file(WRITE ${WORK}/land.geojson
+     "{\"type\": \"FeatureCollection\", \"features\": [{\"type\": \"Feature\", \"properties\": {},\n  \"geometry\": {\"type\": \"Polygon\", \"coordinates\": [${ring}]}}]}\n")
+string(REPLACE ", [4.01, 60.9]]" "]" open_ring "${ring}")
+file(WRITE ${WORK}/open.geojson
+     "{\"type\": \"FeatureCollection\", \"features\": [{\"type\": \"Feature\", \"properties\": {},\n  \"geometry\": {\"type\": \"Polygon\", \"coordinates\": [${open_ring}]}}]}\n")
+file(WRITE ${WORK}/broken.geojson "{\"type\": \"Polygon\", \"coordinates\": [[[4.01, 60.9], [4.2, 60.9]]\n")
+set(coast_ok "${geo_ok}coast:\n  file: land.geojson\nno_fly_zones:\n  - name: range\n    vertices: [[-1500, 500], [-500, 500], [-500, 1500], [-1500, 1500]]\n    ceiling: 2000\n")
+file(WRITE ${WORK}/coast.yaml "${coast_ok}")
+execute_process(COMMAND ${CLI} run ${WORK}/coast.yaml --out ${WORK}/coast-out --quiet RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a valid scenario with a coast and a no-fly zone failed: rc ${rc}, ${err}")
+endif()
+file(READ ${WORK}/coast-out/summary.json summary)
+foreach(part "\"prior_on_land\"" "\"file\": \"land.geojson\"" "\"no_fly_zones\"" "\"name\": \"range\""
+             "\"commands_corrected\"")
+  string(FIND "${summary}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "summary.json lacks ${part}")
+  endif()
+endforeach()
+string(REPLACE "file: land.geojson" "file: open.geojson" open_case "${coast_ok}")
+string(REPLACE "file: land.geojson" "file: missing.geojson" missing_case "${coast_ok}")
+string(REPLACE "file: land.geojson" "file: broken.geojson" broken_case "${coast_ok}")
+string(REPLACE "vertices: [[-1500, 500], [-500, 500], [-500, 1500], [-1500, 1500]]"
+               "vertices: [[-800, -1300], [-300, -1300], [-300, -900], [-800, -900]]" start_case "${coast_ok}")
+set(pattern_case "${coast_ok}planner: {type: pattern, pattern: lawnmower, datum: [-1000, 1000], track_spacing: 200}\n")
+set(cases
+    "${open_case}|coast.yaml:14|coast.file|open.geojson: feature 0, ring 0: does not close"
+    "${missing_case}|coast.yaml:14|coast.file|missing.geojson: cannot read file"
+    "${broken_case}|coast.yaml:14|coast.file|broken.geojson: not JSON"
+    "${start_case}|coast.yaml:9|vehicle.start|lies inside no-fly zone 'range'"
+    "${pattern_case}|coast.yaml:19|planner|crosses no-fly zone 'range'")
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 text)
+  list(GET parts 1 where)
+  list(GET parts 2 key)
+  list(GET parts 3 says)
+  expect_refused(coast.yaml "${text}" ${where} ${key} "bad coast or no-fly zone")
+  string(FIND "${err}" "${says}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "the message for ${key} lacks '${says}': ${err}")
+  endif()
 endforeach()

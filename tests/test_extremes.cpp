@@ -159,6 +159,9 @@ std::string scenario_with(const ScenarioKey& key, const std::string& value) {
       root["vehicles"][0]["sensor"] = YAML::Load("{type: " + variant + "}");
   }
   if (path.starts_with("comms.")) root["team"] = YAML::Load("{planning: decentralised}");
+  // A no-fly zone north-east of the prior, clear of the start.
+  if (path.starts_with("no_fly_zones[]."))
+    root["no_fly_zones"] = YAML::Load("[{name: z, vertices: [[300, 300], [500, 300], [500, 500]]}]");
   // Walk to the parent mapping and set the leaf.
   std::vector<std::string> parts;
   for (std::size_t begin = 0; begin <= path.size();) {

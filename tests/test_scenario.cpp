@@ -350,6 +350,43 @@ const BadInput kBadInputs[] = {
     {"DatumPointNegativeError", "prior:\n  type: datum_point\n  position: [0, 0]\n  error_nm: -1\n", 4,
      "prior.error_nm"},
     {"DatumPointSigma", "prior:\n  type: datum_point\n  position: [0, 0]\n  sigma: 100\n", 4, "prior.sigma"},
+    // The coast and no-fly zones (the GeoJSON files themselves: CoastAndNoFly below).
+    {"CoastWithoutFile", "coast: {}\n", 1, "coast"},
+    {"CoastUnknownKey", "coast:\n  polygons: []\n", 2, "coast.polygons"},
+    {"CoastGeoJsonWithoutOrigin", "coast:\n  file: land.geojson\n", 2, "coast.file"},
+    {"CoastGeoJsonMissing",
+     "geography: {origin: {latitude: 61, longitude: 4}}\ncoast:\n  file: /nonexistent/land.geojson\n", 3,
+     "coast.file"},
+    {"NoFlyZonesNotAList", "no_fly_zones: {name: a}\n", 1, "no_fly_zones"},
+    {"NoFlyZoneWithoutFootprint", "no_fly_zones:\n  - name: a\n", 2, "no_fly_zones[0]"},
+    {"NoFlyZoneVerticesAndFile",
+     "no_fly_zones:\n  - vertices: [[0, 0], [1, 0], [0, 1]]\n    file: zone.geojson\n", 3,
+     "no_fly_zones[0].file"},
+    {"NoFlyZoneTwoVertices", "no_fly_zones:\n  - vertices: [[0, 0], [1, 0]]\n", 2,
+     "no_fly_zones[0].vertices"},
+    {"NoFlyZoneBowTie", "no_fly_zones:\n  - vertices: [[0, 0], [100, 100], [100, 0], [0, 100]]\n", 2,
+     "no_fly_zones[0].vertices"},
+    {"NoFlyZoneCeilingBelowFloor",
+     "no_fly_zones:\n  - vertices: [[0, 0], [100, 0], [0, 100]]\n    floor: 500\n    ceiling: 100\n", 4,
+     "no_fly_zones[0].ceiling"},
+    {"NoFlyZoneNamedTwice",
+     "no_fly_zones:\n  - {name: a, vertices: [[0, 0], [100, 0], [0, 100]]}\n  - {name: a, vertices: [[0, 0], "
+     "[100, 0], [0, 100]]}\n",
+     3, "no_fly_zones[1].name"},
+    {"StartInsideANoFlyZone",
+     "vehicle:\n  start: {x: -900, y: -900}\nno_fly_zones:\n  - vertices: [[-1000, -1000], [-800, -1000], "
+     "[-800, "
+     "-800], [-1000, -800]]\n",
+     2, "vehicle.start"},
+    {"TeamStartInsideANoFlyZone",
+     "vehicles:\n  - name: a\n  - name: b\n    start: {x: 900, y: 900}\nno_fly_zones:\n  - vertices: [[800, "
+     "800], [1000, 800], [1000, 1000], [800, 1000]]\n",
+     4, "vehicles[1].start"},
+    {"PatternAcrossANoFlyZone",
+     "planner: {type: pattern, pattern: lawnmower}\nno_fly_zones:\n  - vertices: [[-300, -300], [300, -300], "
+     "[300, 300], [-300, 300]]\n",
+     1, "planner"},
+    {"VehicleAltitudeNegative", "vehicle:\n  altitude: -5\n", 2, "vehicle.altitude"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),
@@ -1517,3 +1554,125 @@ TEST(ScenarioGrid, ASearchThatCannotFitInMemoryIsRefusedWithItsEstimate) {
     EXPECT_NE(what.find(" GB"), std::string::npos) << what;
   }
 }
+
+namespace castaway {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The coast and no-fly zones, from files beside the scenario
+
+//! A folder of its own for a test's files.
+std::filesystem::path fresh_folder(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("castaway_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void write(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* const kCoastScenario = R"(geography: {origin: {latitude: 61, longitude: 4}}
+prior: {type: gaussian, mean: [0, 0], sigma: 500}
+coast:
+  file: geo/land.geojson
+no_fly_zones:
+  - name: range
+    file: zone.geojson
+    floor: 0
+    ceiling: 1000
+  - name: high
+    vertices: [[-1500, 1000], [-1000, 1000], [-1000, 1500]]
+    floor: 2000
+vehicles:
+  - name: low
+  - name: high
+    altitude: 2500
+    start: {x: 900, y: -900}
+mission: {duration: 30}
+)";
+
+// Land east of 4.005° E (about 270 m east of the prior's mean), and a zone north of the prior.
+const char* const kLand =
+    R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
+    {"type": "MultiPolygon", "coordinates": [[[[4.005, 60.9], [4.2, 60.9], [4.2, 61.1], [4.005, 61.1],
+    [4.005, 60.9]]]]}}]})";
+const char* const kZone =
+    R"({"type": "Polygon", "coordinates": [[[3.99, 61.01], [4.0, 61.01], [4.0, 61.015], [3.99, 61.01]]]})";
+
+TEST(CoastAndNoFly, TheCoastAndZonesAreReadBesideTheScenarioAndThePriorOnLandIsRemoved) {
+  const auto dir = fresh_folder("coast");
+  std::filesystem::create_directories(dir / "geo");
+  write(dir / "geo" / "land.geojson", kLand);
+  write(dir / "zone.geojson", kZone);
+  const Scenario s = parse_scenario(kCoastScenario, (dir / "coast.yaml").string());
+  ASSERT_TRUE(s.coast);
+  EXPECT_EQ(s.coast->file, "geo/land.geojson");
+  ASSERT_EQ(s.coast->land->polygons().size(), 1u);
+  ASSERT_EQ(s.no_fly.size(), 2u);
+  EXPECT_EQ(s.no_fly[0].name, "range");
+  EXPECT_EQ(s.no_fly[0].floor, 0.0);
+  EXPECT_EQ(s.no_fly[0].ceiling, 1000.0);
+  EXPECT_TRUE(std::isinf(s.no_fly[1].ceiling));
+  // The zone from the file lies where its corners project.
+  EXPECT_TRUE(s.no_fly[0].area.contains({-200.0, 1150.0}));
+  // The default altitude is the radar's; a vehicle's own overrides it.
+  const auto team = team_of(s);
+  EXPECT_EQ(altitude_of(s, team[0]), 250.0);
+  EXPECT_EQ(altitude_of(s, team[1]), 2500.0);
+  const PreparedScenario p = prepare(s);
+  EXPECT_EQ(p.problem.searchers[0].altitude, 250.0);
+  EXPECT_EQ(p.problem.searchers[1].altitude, 2500.0);
+  ASSERT_EQ(p.problem.no_fly.size(), 2u);
+  // About Φ(−270 / 500) ≈ 0.29 of the prior lay east of the coast line.
+  EXPECT_NEAR(p.problem.prior_on_land, 0.29, 0.03);
+  const auto mask = s.coast->land->cell_mask(p.prior().grid());
+  double on_land = 0.0;
+  for (std::size_t c = 0; c < mask.size(); ++c)
+    if (mask[c]) on_land += p.prior().cell_mass()[c];
+  EXPECT_EQ(on_land, 0.0);
+  EXPECT_NEAR(p.prior().total_mass(), 1.0, 1e-9);
+  // Flown: neither vehicle enters a zone that applies to it, and the share removed is reported.
+  const MissionResult r = run_scenario(s);
+  EXPECT_EQ(r.prior_on_land, p.problem.prior_on_land);
+  for (std::size_t v = 0; v < r.tracks.size(); ++v)
+    for (const Pose& pose : r.tracks[v].poses)
+      EXPECT_EQ(zone_containing(s.no_fly, p.problem.searchers[v].altitude, {pose.x, pose.y}), nullptr);
+}
+
+TEST(CoastAndNoFly, BadGeoJsonIsRefusedNamingTheFileAndWhereInIt) {
+  const auto dir = fresh_folder("coast_bad");
+  const auto refused = [&](const std::string& geojson, const std::string& says) {
+    write(dir / "land.geojson", geojson);
+    try {
+      (void)parse_scenario("geography: {origin: {latitude: 61, longitude: 4}}\ncoast: {file: land.geojson}\n",
+                           (dir / "bad.yaml").string());
+      ADD_FAILURE() << "accepted: " << geojson;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.key(), "coast.file") << e.what();
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_EQ(e.constraint().rfind("land.geojson: ", 0), 0u) << e.what();
+      EXPECT_NE(e.constraint().find(says), std::string::npos) << e.what();
+    }
+  };
+  refused(R"({"type": "Polygon", "coordinates": [[[4, 61], [4.1, 61], [4.1, 61.1], [4, 61.1]]]})",
+          "ring 0: does not close");
+  refused(R"({"type": "Polygon", "coordinates": [[[4, 61], [4.1, 61], [4.1, 91], [4, 61]]]})",
+          "ring 0, position 2: latitude 91 lies beyond ±90°");
+  refused(R"({"type": "Polygon", "coordinates": [[[4, 61], [4.1, 61])", "not JSON");
+  refused(R"({"type": "Point", "coordinates": [4, 61]})", "a Point is not an area");
+  // The land holding all the prior's grid mass: refused by prepare().
+  write(dir / "land.geojson",
+        R"({"type": "Polygon", "coordinates": [[[3, 60], [5, 60], [5, 62], [3, 62], [3, 60]]]})");
+  const Scenario drowned =
+      parse_scenario("geography: {origin: {latitude: 61, longitude: 4}}\ncoast: {file: land.geojson}\n",
+                     (dir / "s.yaml").string());
+  try {
+    (void)prepare(drowned);
+    ADD_FAILURE() << "a prior all on land was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "coast.file") << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace castaway

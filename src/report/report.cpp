@@ -149,6 +149,25 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
         {"tail_model", "geometric: detection continues at the mean hazard of the last 30 scans"}}},
       {"vehicles", shares},
       {"least_separation_m", finite_or_null(r.least_separation)}};
+  // Only for a scenario with a coast or no-fly zones, so that other summaries stay as they were.
+  if (scenario.coast) {
+    const Area* land = scenario.coast->land.get();
+    out["coast"] = {{"file", scenario.coast->file},
+                    {"polygons", land ? land->polygons().size() : 0},
+                    {"vertices", land ? land->vertex_count() : 0}};
+    out["result"]["prior_on_land"] = r.prior_on_land;
+  }
+  if (!scenario.no_fly.empty()) {
+    json zones = json::array();
+    for (const NoFlyZone& z : scenario.no_fly)
+      zones.push_back({{"name", z.name},
+                       {"polygons", z.area.polygons().size()},
+                       {"floor_m", finite_or_null(z.floor)},
+                       {"ceiling_m", finite_or_null(z.ceiling)}});
+    out["no_fly_zones"] = zones;
+    out["result"]["no_fly"] = {{"commands_corrected", r.no_fly_corrections},
+                               {"steps_trapped", r.no_fly_trapped}};
+  }
   if (r.communication) {
     const CommunicationRecord& c = *r.communication;
     json divergence = json::array();
@@ -235,6 +254,14 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
     s << std::setprecision(0) << "closest    " << r.least_separation << " m between two vehicles\n"
       << std::setprecision(3);
   }
+  if (scenario.coast)
+    s << "coast      " << std::setprecision(4) << r.prior_on_land
+      << " of the prior lay on land and was removed (" << printable(scenario.coast->file) << ")\n"
+      << std::setprecision(3);
+  if (!scenario.no_fly.empty())
+    s << "no-fly     " << scenario.no_fly.size() << (scenario.no_fly.size() == 1 ? " zone; " : " zones; ")
+      << r.no_fly_corrections << " commands corrected by the safe-orbit rule, " << r.no_fly_trapped
+      << " steps with no safe command\n";
   if (r.communication) {
     const CommunicationRecord& c = *r.communication;
     double worst = 0.0;

@@ -149,11 +149,19 @@ std::vector<VehicleSpec> team_of(const Scenario& scenario) {
   one.name = "vehicle";
   one.vehicle = scenario.vehicle;
   one.start = scenario.start;
+  one.altitude = scenario.altitude;
   return {one};
 }
 
 const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle) {
   return vehicle.sensor ? *vehicle.sensor : scenario.sensor;
+}
+
+double altitude_of(const Scenario& scenario, const VehicleSpec& vehicle) {
+  if (vehicle.altitude) return *vehicle.altitude;
+  if (const auto* radar = sensor_of(scenario, vehicle).model.get_if<RadarParameters>())
+    return radar->altitude;
+  return Searcher::kDefaultAltitude;
 }
 
 std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) { return scenario.sensor.model.make(); }
@@ -260,12 +268,19 @@ PreparedScenario prepare(const Scenario& scenario) {
     Searcher searcher = make_searcher(v.vehicle, table, v.start, v.name);
     searcher.launch_time = v.launch_time;
     searcher.endurance = v.endurance;
+    searcher.altitude = altitude_of(scenario, v);
     problem.searchers.push_back(std::move(searcher));
   }
   prepared.sensor = prepared.sensors.front();
   problem.options = mission_options(scenario);
   problem.separation = scenario.team.separation;
   problem.prior_age = scenario.prior_age;
+  problem.no_fly = scenario.no_fly;
+  if (scenario.coast && scenario.coast->land) {
+    // The target is afloat: the prior's mass on land is removed, and the share reported.
+    problem.land = scenario.coast->land;
+    problem.prior_on_land = at_key("coast.file", [&] { return remove_land(problem.prior, *problem.land); });
+  }
   prepared.origin = scenario.origin;
   prepared.start_time = scenario.start_time;
   if (scenario.team.planning == TeamPlanning::decentralised) {
@@ -284,9 +299,13 @@ PreparedScenario prepare(const Scenario& scenario) {
   prepared.planner = at_key("planner", [&] {
     // A pattern's spacing comes from its sensor's sweep width: one that sweeps nothing is refused now.
     if (const auto* pattern = std::get_if<PatternOptions>(&scenario.planner.options))
-      for (std::size_t k = 0; k < team.size(); ++k)
-        (void)resolve_pattern(sub_area(*pattern, k, team.size()), *problem.searchers[k].detection,
-                              team[k].vehicle.speed, scenario.dt);
+      for (std::size_t k = 0; k < team.size(); ++k) {
+        const PatternOptions laid =
+            resolve_pattern(sub_area(*pattern, k, team.size()), *problem.searchers[k].detection,
+                            team[k].vehicle.speed, scenario.dt);
+        check_pattern_clear(laid.pattern, pattern_waypoints(laid), problem.no_fly,
+                            problem.searchers[k].altitude);
+      }
     return make_planner(scenario);
   });
   return prepared;

@@ -68,7 +68,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   int convolution_line = 0;
   if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
   int start_line = 0;
-  if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
+  if (const auto* v = root.get("vehicle"))
+    parse_vehicle(reader, *v, s.vehicle, s.start, start_line, s.altitude);
   std::vector<VehicleLines> vehicle_lines;
   if (const auto* v = root.get("vehicles")) {
     if (const auto* one = root.get("vehicle")) {
@@ -88,6 +89,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                       to_string(s.team.planning) + ")");
     parse_comms(reader, *v, s.team.comms);
   }
+  if (const auto* v = root.get("coast")) s.coast = parse_coast(reader, *v);
+  if (const auto* v = root.get("no_fly_zones")) s.no_fly = parse_no_fly_zones(reader, *v);
   PatternKeys pattern_keys;
   if (const auto* v = root.get("planner")) s.planner = parse_planner(reader, *v, pattern_keys);
   if (const auto* v = root.get("mission")) {
@@ -138,6 +141,24 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       reader.fail(first_positive({at.launch_time, at.item}), key + ".launch_time",
                   "must be before the mission's end, " + format_number(s.duration) + " s (got " +
                       format_number(v.launch_time) + " s)");
+  }
+  // No vehicle may start inside a no-fly zone that applies at its altitude.
+  {
+    const auto team = team_of(s);
+    for (std::size_t k = 0; k < team.size(); ++k) {
+      const double altitude = altitude_of(s, team[k]);
+      const NoFlyZone* zone = zone_containing(s.no_fly, altitude, {team[k].start.x, team[k].start.y});
+      if (!zone) continue;
+      const bool one = s.vehicles.empty();
+      const int line =
+          one ? first_positive({start_line, section_line("vehicle"), section_line("no_fly_zones")})
+              : first_positive({vehicle_lines[k].start, vehicle_lines[k].item});
+      reader.fail(line, one ? "vehicle.start" : "vehicles[" + std::to_string(k) + "].start",
+                  "lies inside no-fly zone '" + zone->name + "' (x " + format_number(team[k].start.x) +
+                      " m, y " + format_number(team[k].start.y) + " m, at an altitude of " +
+                      format_number(altitude) +
+                      " m): start the vehicle outside it, or fly it outside the zone's floor and ceiling");
+    }
   }
   if (s.vehicles.size() > 1 && s.team.separation > 0.0) {
     for (std::size_t a = 0; a < s.vehicles.size(); ++a)
@@ -194,9 +215,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       const auto team = team_of(s);
       for (std::size_t k = 0; k < team.size(); ++k) {
         const SensorSpec& spec = sensor_of(s, team[k]);
-        (void)resolve_pattern(sub_area(*pattern, k, team.size()),
-                              DetectionTable(*spec.model.make(), spec.threshold), team[k].vehicle.speed,
-                              s.dt);
+        const PatternOptions laid =
+            resolve_pattern(sub_area(*pattern, k, team.size()),
+                            DetectionTable(*spec.model.make(), spec.threshold), team[k].vehicle.speed, s.dt);
+        // Its legs must keep out of the no-fly zones: a pattern is never routed around one.
+        check_pattern_clear(laid.pattern, pattern_waypoints(laid), s.no_fly, altitude_of(s, team[k]));
       }
     });
   }

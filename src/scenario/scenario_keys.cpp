@@ -66,6 +66,8 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"planner", "", K::section},
     {"mission", "", K::section},
     {"geography", "", K::section},
+    {"coast", "", K::section},
+    {"no_fly_zones", "", K::list},
     // geography: the origin of the local metric frame
     {"geography.origin", "", K::section},
     {"geography.origin.latitude", "", K::number, closed(-90, 90), "deg", "GeoPoint.latitude"},
@@ -143,6 +145,7 @@ const std::vector<ScenarioKey> kCommonKeys{
      "VehicleParameters.min_speed"},
     {"vehicle.max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
      "VehicleParameters.max_speed"},
+    {"vehicle.altitude", "", K::number, closed(0, 1e5), "m", "Searcher.altitude"},
     {"vehicle.start", "", K::section},
     {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
@@ -160,6 +163,14 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"vehicles[].sensor.type", "", K::choice},
     // vehicles[].sensor.<key> of each sensor type: as sensor.<key>
     {"vehicles[].sensor.threshold", "", K::number, open(0, 0.1), "", "DetectionTable.threshold"},
+    // coast: land from a GeoJSON file
+    {"coast.file", "", K::text, {}, "", "SearchProblem.land"},
+    // no_fly_zones: areas no vehicle may enter, each within an altitude band
+    {"no_fly_zones[].name", "", K::text, {}, "", "NoFlyZone.name"},
+    {"no_fly_zones[].vertices", "", K::points, closed(-kCoordinate, kCoordinate), "m", "NoFlyZone.area"},
+    {"no_fly_zones[].file", "", K::text},
+    {"no_fly_zones[].floor", "", K::number, any(), "m", "NoFlyZone.floor"},
+    {"no_fly_zones[].ceiling", "", K::number, any(), "m", "NoFlyZone.ceiling"},
     // team
     {"team.separation", "", K::number, closed(0, SearchProblem::kMaxSeparation), "m",
      "SearchProblem.separation"},

@@ -53,7 +53,7 @@ struct SensorType {
 //! sections.
 [[nodiscard]] MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line);
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
-                   int& start_line);
+                   int& start_line, std::optional<double>& altitude);
 //! Where a vehicle of the team was written, for the checks across sections.
 struct VehicleLines {
   int item = 0, name = 0, start = 0, launch_time = 0;
@@ -67,6 +67,13 @@ struct VehicleLines {
 //! `team:`; `separation_line`: where team.separation was written (0 when not).
 [[nodiscard]] TeamSpec parse_team(const Reader& reader, const Located& at, int& separation_line);
 void parse_comms(const Reader& reader, const Located& at, Communication& comms);
+
+//! `coast:` (sections_areas.cpp): the land of a GeoJSON file, its path relative to the folder of
+//! the scenario file (reader.source()); needs the reader's local frame.
+[[nodiscard]] CoastSpec parse_coast(const Reader& reader, const Located& at);
+//! `no_fly_zones:`: each zone's name (default "no-fly-<n>", unique), its polygon (`vertices`) or
+//! GeoJSON polygons (`file`), and its altitude band.
+[[nodiscard]] std::vector<NoFlyZone> parse_no_fly_zones(const Reader& reader, const Located& at);
 
 //! `pattern_keys`: which placement keys a pattern planner was given (unused for other types).
 [[nodiscard]] PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& pattern_keys);

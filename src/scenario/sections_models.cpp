@@ -498,10 +498,11 @@ void read_vehicle(const Reader& reader, const Located& at, const Mapping& map, c
 }  // namespace
 
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
-                   int& start_line) {
+                   int& start_line, std::optional<double>& altitude) {
   const Mapping map = reader.mapping(at);
   reader.allow(map, "vehicle");
   read_vehicle(reader, at, map, "vehicle", vehicle, start, start_line);
+  if (const auto* v = map.get("altitude")) altitude = reader.number(*v);
 }
 
 std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
@@ -552,6 +553,7 @@ std::vector<VehicleSpec> parse_vehicles(const Reader& reader, const Located& at,
       where.launch_time = t->line;
     }
     if (const auto* e = map.get("endurance")) v.endurance = reader.number(*e);
+    if (const auto* a = map.get("altitude")) v.altitude = reader.number(*a);
     team.push_back(std::move(v));
     lines.push_back(where);
   }

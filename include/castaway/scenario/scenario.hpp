@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/grid.hpp"
 #include "castaway/core/kernel.hpp"
 #include "castaway/core/mission.hpp"
@@ -170,6 +171,8 @@ struct VehicleSpec {
   std::optional<SensorSpec> sensor;  //!< its own sensor; empty: the scenario's `sensor`
   double launch_time = 0.0;          //!< [s] from the start of the mission
   double endurance = std::numeric_limits<double>::infinity();  //!< [s] from its launch
+  //! Its altitude [m], for the no-fly zones' bands; empty: altitude_of()'s default.
+  std::optional<double> altitude;
 };
 
 //! How the team plans (team.planning).
@@ -186,6 +189,12 @@ struct TeamSpec {
   double separation = SearchProblem::kDefaultSeparation;  //!< [m]; 0 disables
   TeamPlanning planning = TeamPlanning::centralised;
   Communication comms;  //!< for decentralised planning
+};
+
+//! The coast (`coast:`): land read from a GeoJSON file.
+struct CoastSpec {
+  std::string file;                  //!< as the scenario wrote it (relative to the scenario file's folder)
+  std::shared_ptr<const Area> land;  //!< its polygons in the local frame
 };
 
 struct Scenario {
@@ -220,6 +229,12 @@ struct Scenario {
   //! start_time − prior_time [s] (SearchProblem::prior_age): the prior is predicted over it before
   //! the first scan; 0 without times.
   double prior_age = 0.0;
+  //! vehicle.altitude [m]: the one vehicle's altitude; empty: altitude_of()'s default.
+  std::optional<double> altitude;
+  //! `coast`: the land, whose prior mass is removed (SearchProblem::land); empty: no coast.
+  std::optional<CoastSpec> coast;
+  //! `no_fly_zones`: areas the vehicles must not enter (SearchProblem::no_fly).
+  std::vector<NoFlyZone> no_fly;
 };
 
 //! Parses and validates a scenario. `source` names the input in messages.
@@ -233,6 +248,9 @@ struct Scenario {
 [[nodiscard]] std::vector<VehicleSpec> team_of(const Scenario& scenario);
 //! The sensor a vehicle of the team flies: its own, or the scenario's.
 [[nodiscard]] const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle);
+//! The altitude a vehicle of the team flies at [m] (Searcher::altitude): its own, else its radar's
+//! (RadarParameters::altitude), else Searcher::kDefaultAltitude.
+[[nodiscard]] double altitude_of(const Scenario& scenario, const VehicleSpec& vehicle);
 
 [[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
 //! StationaryTarget, or KernelMotion for a drifting target; throws std::invalid_argument (naming
@@ -253,10 +271,11 @@ struct PreparedScenario {
   [[nodiscard]] const MotionModel& motion() const { return *problem.motion; }
   [[nodiscard]] const DetectionTable& detection() const { return *problem.searchers.front().detection; }
 };
-//! Builds the prior belief, the models, the team of one and the planner; throws ScenarioError
-//! (line 0) for what parsing would refuse: a value outside its model's range, a start outside the
-//! grid, report or snapshot times outside the mission or two on one scan, a prior with no mass on
-//! the grid.
+//! Builds the prior belief (less its mass on the coast's land: SearchProblem::prior_on_land), the
+//! models, the team and the planner; throws ScenarioError (line 0) for what parsing would refuse: a
+//! value outside its model's range, a start outside the grid or inside a no-fly zone, report or
+//! snapshot times outside the mission or two on one scan, a prior with no mass on the grid or all
+//! of it on land, a pattern whose legs cross a no-fly zone.
 [[nodiscard]] PreparedScenario prepare(const Scenario& scenario);
 //! Names of the planners `with_named_planner` knows.
 [[nodiscard]] const std::vector<std::string>& planner_names();
