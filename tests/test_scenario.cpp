@@ -1168,6 +1168,24 @@ TEST(ScenarioExamples, EveryExampleParses) {
   EXPECT_GE(count, 5);
 }
 
+TEST(ScenarioExamples, TheRaftOffTheCoastKeepsOutOfTheNoFlyZoneAndReportsThePriorOnLand) {
+  const Scenario s = load_scenario_file((kExamples / "raft-coast-nofly.yaml").string());
+  ASSERT_TRUE(s.coast);
+  ASSERT_EQ(s.no_fly.size(), 1u);
+  const MissionResult r = run_scenario(s);
+  EXPECT_NEAR(r.prior_on_land, 0.0965, 5e-4);  // docs/scenario.md
+  EXPECT_NEAR(r.cumulative_pod_at(1200.0), 0.758, 5e-3);
+  EXPECT_EQ(r.no_fly_trapped, 0);
+  for (std::size_t k = 0; k < r.track().poses.size(); ++k) {
+    const Pose& p = r.track().poses[k];
+    ASSERT_FALSE(s.no_fly.front().area.contains({p.x, p.y})) << k;
+    if (k > 0) {
+      const Pose& q = r.track().poses[k - 1];
+      ASSERT_FALSE(s.no_fly.front().area.crosses({q.x, q.y}, {p.x, p.y})) << k;
+    }
+  }
+}
+
 TEST(ScenarioExamples, PaperComparisonAt120Seconds) {
   const Scenario piecewise = load_scenario_file((kExamples / "paper-static-120s-piecewise.yaml").string());
   const Scenario greedy = load_scenario_file((kExamples / "paper-static-120s-greedy.yaml").string());
