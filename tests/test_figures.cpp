@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/mission.hpp"
 #include "castaway/core/motion.hpp"
 #include "castaway/core/prior.hpp"
@@ -155,6 +156,35 @@ TEST(BeliefFigure, WritesPngOfPromisedSize) {
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img.width(), 800);
   EXPECT_EQ(img.height(), 700);
+}
+
+TEST(BeliefFigure, LandIsFilledGreyAndANoFlyZoneOutlinedRed) {
+  const fs::path dir = fresh_dir("areas");
+  const MissionResult result = straight_leg_mission(60, 0.01);
+  // Land over the east quarter of the grid, a zone in its south-west.
+  const Area land({Polygon{{{500.0, -900.0}, {1100.0, -900.0}, {1100.0, 900.0}, {500.0, 900.0}}, {}}});
+  const std::vector<NoFlyZone> zones{
+      {"z", Area({Polygon{{{-900.0, -700.0}, {-600.0, -700.0}, {-600.0, -400.0}, {-900.0, -400.0}}, {}}})}};
+  save(dir / "plain.png", belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "plain"));
+  save(dir / "areas.png",
+       belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "areas", MapAreas{&land, zones}));
+  const Image plain(dir / "plain.png"), areas(dir / "areas.png");
+  ASSERT_TRUE(plain.ok() && areas.ok());
+  const PixelBox box = find_heat_map(plain);
+  const auto on_land = cell_centre(box, 36, 16);  // x = 825 m, y = 25 m
+  const Rgb grey = areas.pixel(on_land[0], on_land[1]);
+  EXPECT_TRUE(std::abs(grey[0] - grey[1]) < 12 && std::abs(grey[1] - grey[2]) < 12 && grey[0] > 100)
+      << grey[0] << " " << grey[1] << " " << grey[2];
+  EXPECT_FALSE(near(plain.pixel(on_land[0], on_land[1]), grey, 12));
+  // Along the zone's west edge (x = −900 m, a cell boundary) the outline is red.
+  const auto west = cell_centre(box, 2, 4);  // x = −875 m, y = −575 m
+  const int edge_x = west[0] - static_cast<int>((box.right - box.left + 1.0) / kGrid.nx / 2.0);
+  bool red = false;
+  for (int dx = -2; dx <= 2; ++dx) {
+    const Rgb c = areas.pixel(edge_x + dx, west[1]);
+    red = red || (c[0] > 180 && c[1] < 90 && c[2] < 90);
+  }
+  EXPECT_TRUE(red);
 }
 
 TEST(BeliefFigure, HottestCellHasTopColourAndZeroCellsBottomColourRightWayUp) {

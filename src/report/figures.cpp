@@ -292,8 +292,48 @@ std::string final_pod(const MissionResult& result) {
 
 // ---------------------------------------------------------------- public figures
 
+//! The rings of `area` as one cairo path (even-odd fill: holes stay open), vertices clamped far
+//! outside the plot so that cairo's fixed-point coordinates cannot overflow.
+void area_path(cairo_t* cr, const Axes& ax, const Area& area) {
+  constexpr double kFar = 1e6;  // [px]
+  const auto ring = [&](const std::vector<std::array<double, 2>>& vertices) {
+    cairo_new_sub_path(cr);
+    for (const auto& v : vertices)
+      cairo_line_to(cr, std::clamp(ax.px(v[0]), -kFar, kFar), std::clamp(ax.py(v[1]), -kFar, kFar));
+    cairo_close_path(cr);
+  };
+  for (const Polygon& polygon : area.polygons()) {
+    ring(polygon.outer);
+    for (const auto& hole : polygon.holes) ring(hole);
+  }
+}
+
+//! Land filled grey, no-fly zones outlined red over a light red fill, inside the axes.
+void draw_areas(cairo_t* cr, const Axes& ax, const MapAreas& areas) {
+  cairo_save(cr);
+  ax.clip(cr);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+  if (areas.land != nullptr) {
+    cairo_new_path(cr);
+    area_path(cr, ax, *areas.land);
+    set_colour(cr, hex(0x8c8c8c), 0.75);  // mass stranded at the coast still shows through
+    cairo_fill(cr);
+  }
+  for (const NoFlyZone& zone : areas.no_fly) {
+    cairo_new_path(cr);
+    area_path(cr, ax, zone.area);
+    set_colour(cr, hex(0xd62728), 0.18);
+    cairo_fill_preserve(cr);
+    set_colour(cr, hex(0xd62728));
+    cairo_set_line_width(cr, 2.0);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+}
+
 std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& result,
-                          const std::string& title) {
+                          const std::string& title, const MapAreas& areas) {
   const Belief& belief = snapshot.belief;
   const Grid& g = belief.grid();
   if (g.nx <= 0 || g.ny <= 0 || !(g.cell_size > 0.0) || belief.cell_mass().size() != g.cell_count()) {
@@ -318,6 +358,8 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   const bool drifting = result.grid_moved() && result.grid_origins.size() == pose_count &&
                         static_cast<std::size_t>(snapshot.step) < result.grid_origins.size();
   if (drifting) subtitle += ", path drawn relative to the drifting grid";
+  if (areas.land != nullptr) subtitle += ", land grey";
+  if (!areas.no_fly.empty()) subtitle += ", no-fly zones red";
 
   Canvas canvas(800, 700);
   cairo_t* cr = canvas.cr();
@@ -332,6 +374,7 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   const Axes ax(box, g.x_min, g.x_max(), g.y_min, g.y_max());
 
   draw_heat_map(cr, ax, belief, colour_scale);
+  draw_areas(cr, ax, areas);
   // Each vehicle of the team in its own line, named in a legend when there are several.
   if (snapshot.step >= 0) {
     const auto last = static_cast<std::size_t>(snapshot.step);

@@ -376,8 +376,10 @@ void write_mission_outputs(OutputFolder& folder, const std::string& prefix, cons
                            const MissionResult& r) {
   folder.write(prefix + "summary.json", json_text(summary_json(scenario, r)));
   folder.write(prefix + "trajectory.csv", trajectory_csv(r));
+  const MapAreas areas{scenario.coast ? scenario.coast->land.get() : nullptr, scenario.no_fly};
   for (const auto& snap : r.snapshots)
-    folder.write(prefix + snapshot_file(snap.time, scenario.dt), belief_figure(snap, r, scenario.name));
+    folder.write(prefix + snapshot_file(snap.time, scenario.dt),
+                 belief_figure(snap, r, scenario.name, areas));
   folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
 }
 

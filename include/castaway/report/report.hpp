@@ -2,6 +2,7 @@
 //! Mission outputs: JSON summary, CSV trajectory, PNG figures, comparison tables.
 
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -29,9 +30,16 @@ namespace castaway {
 [[nodiscard]] std::string time_label(double seconds);
 
 // PNG images, as bytes.
-//! Belief heat map with the path flown up to the snapshot (like the paper's Fig. 4a–d).
+//! What a map shows besides the belief: the coast's land (filled grey) and the no-fly zones
+//! (outlined red over a light red fill). Refers to them: they must outlive the call.
+struct MapAreas {
+  const Area* land = nullptr;
+  std::span<const NoFlyZone> no_fly{};
+};
+//! Belief heat map with the path flown up to the snapshot (like the paper's Fig. 4a–d), over the
+//! `areas` given.
 [[nodiscard]] std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& result,
-                                        const std::string& title);
+                                        const std::string& title, const MapAreas& areas = {});
 //! 1 − q_k and p_k against time (Fig. 4e), and P_k against time (Fig. 4f), in one figure.
 [[nodiscard]] std::string detection_curves_figure(const MissionResult& result, const std::string& title);
 //! P_k of several named runs on one axis (like the paper's Fig. 5c and Fig. 8). No run may be null.
