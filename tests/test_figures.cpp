@@ -172,10 +172,13 @@ TEST(BeliefFigure, LandIsFilledGreyAndANoFlyZoneOutlinedRed) {
   ASSERT_TRUE(plain.ok() && areas.ok());
   const PixelBox box = find_heat_map(plain);
   const auto on_land = cell_centre(box, 36, 16);  // x = 825 m, y = 25 m
-  const Rgb grey = areas.pixel(on_land[0], on_land[1]);
-  EXPECT_TRUE(std::abs(grey[0] - grey[1]) < 12 && std::abs(grey[1] - grey[2]) < 12 && grey[0] > 100)
-      << grey[0] << " " << grey[1] << " " << grey[2];
-  EXPECT_FALSE(near(plain.pixel(on_land[0], on_land[1]), grey, 12));
+  // Grey over the heat map, translucent: far less saturated than the map alone.
+  const auto spread = [](const Rgb& c) {
+    return std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]});
+  };
+  const Rgb over = areas.pixel(on_land[0], on_land[1]), under = plain.pixel(on_land[0], on_land[1]);
+  EXPECT_LT(2 * spread(over), spread(under)) << over[0] << " " << over[1] << " " << over[2];
+  EXPECT_GT(over[1], under[1] + 50);
   // Along the zone's west edge (x = −900 m, a cell boundary) the outline is red.
   const auto west = cell_centre(box, 2, 4);  // x = −875 m, y = −575 m
   const int edge_x = west[0] - static_cast<int>((box.right - box.left + 1.0) / kGrid.nx / 2.0);
