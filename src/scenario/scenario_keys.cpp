@@ -145,7 +145,8 @@ const std::vector<ScenarioKey> kCommonKeys{
      "VehicleParameters.min_speed"},
     {"vehicle.max_speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
      "VehicleParameters.max_speed"},
-    {"vehicle.altitude", "", K::number, closed(0, 1e5), "m", "Searcher.altitude"},
+    // No field: Searcher's other fields keep being reported at the team's keys (key_of_field).
+    {"vehicle.altitude", "", K::number, closed(0, 1e5), "m"},
     {"vehicle.start", "", K::section},
     {"vehicle.start.x", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
     {"vehicle.start.y", "", K::number, closed(-kCoordinate, kCoordinate), "m"},
