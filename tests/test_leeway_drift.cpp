@@ -4,9 +4,11 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/field.hpp"
 #include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/mission.hpp"
@@ -165,6 +167,62 @@ TEST(LeewayDrift, EachBranchKeepsTheMomentsOfTheObjectsInASteadyWind) {
     EXPECT_NEAR(belief.weight, truth.weight / 100000.0, 0.01);
     expect_branch_agrees(belief, truth, start, layer == LeewayDrift::kRight ? "right" : "left");
   }
+}
+
+// Issue 12: mass drifting ashore strands at the coast and stays searchable. A westerly of 10 m/s
+// drives the raft onto a straight coast 3 km east of its datum: the belief's stranded layer holds
+// what the simulated objects that reached the coast hold (within 0.02), it lies in the sea cells
+// along the coast, no mass is ever on land, and none is lost.
+TEST(LeewayDrift, MassDrivenAshoreStrandsAtTheCoastAsTheObjectsDo) {
+  LeewayDriftParameters p;
+  p.leeway.object_class = "LIFE-RAFT-DB-11";
+  auto wind = std::make_shared<ConstantField>(std::array<double, 2>{10.0, 0.0});
+  constexpr double kCoast = 3000.0;
+  auto land = std::make_shared<const Area>(std::vector<Polygon>{
+      Polygon{{{kCoast, -40000.0}, {60000.0, -40000.0}, {60000.0, 40000.0}, {kCoast, 40000.0}}, {}}});
+  const LeewayDrift model(p, wind, nullptr, land);
+  const Grid g = Grid::centered(0.0, 0.0, 16000.0, 16000.0, 100.0);  // cell edges at multiples of 100 m
+  Belief b(g);
+  const auto cell = g.cell_of(50.0, 50.0);
+  b.cell_mass()[g.index(cell->i, cell->j)] = 1.0;
+  std::mt19937_64 rng(2);
+  std::vector<SimulatedTarget> targets(20000);
+  for (auto& t : targets) {
+    t.position = {g.center_x(cell->i), g.center_y(cell->j)};
+    model.start_target(t, rng);
+  }
+  const std::vector<std::uint8_t> on_land = land->cell_mask(g);
+  MotionWorkspace workspace;
+  const double step = p.prediction_interval;
+  int checked = 0;
+  for (int k = 0; k < 12 * 3600 / static_cast<int>(step); ++k) {
+    workspace.predict(model, b, k * step, step);
+    for (auto& t : targets)
+      for (int s = 0; s < 5; ++s) model.move_target(t, k * step + s * step / 5, step / 5, rng);
+    if ((k + 1) % 12 != 0) continue;  // each hour
+    ++checked;
+    double stranded_objects = 0.0;
+    for (const auto& t : targets) stranded_objects += t.layer == LeewayDrift::kStranded ? 1.0 : 0.0;
+    stranded_objects /= static_cast<double>(targets.size());
+    const std::vector<double> stranded = b.layer_mass(LeewayDrift::kStranded);
+    double held = 0.0, on_land_mass = 0.0, x = 0.0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.index(i, j);
+        held += stranded[c];
+        x += stranded[c] * g.center_x(i);
+        if (on_land[c]) on_land_mass += b.cell_mass()[c];
+      }
+    EXPECT_NEAR(b.total_mass(), 1.0, 1e-12);
+    EXPECT_EQ(on_land_mass, 0.0);
+    EXPECT_NEAR(held, stranded_objects, 0.02) << "after " << (k + 1) * step / 3600.0 << " h";
+    // At the coast: the last sea cells, within the spread's reach of the shore line.
+    if (held > 0.01) EXPECT_GT(x / held, kCoast - 500.0);
+  }
+  EXPECT_EQ(checked, 12);
+  // Twelve hours of a 0.33 m/s drift towards a coast 3 km away: nearly everything is ashore.
+  const std::vector<double> stranded = b.layer_mass(LeewayDrift::kStranded);
+  EXPECT_GT(std::accumulate(stranded.begin(), stranded.end(), 0.0), 0.9);
 }
 
 }  // namespace leeway_drift_test

@@ -215,17 +215,19 @@ class LeewayStep final : public CellTransition {
     return m;
   }
 
-  //! Adds `m` from cell `from` to cell (i, j): outside the grid to `outside`, on land to the
-  //! stranded layer at `from`.
+  //! Adds `m` from cell `from` to cell (i, j): outside the grid to `outside`; on land, to the
+  //! stranded layer at `from` (the mean move: the drift takes it ashore) or back to `from` itself
+  //! (the spread: reflected at the coast, which it reaches by the mean move at a later interval).
+  enum class AtCoast { strand, reflect };
   void deposit(std::vector<double>& to, std::vector<double>& stranded, double& outside, std::size_t from,
-               int i, int j, double m) const {
+               int i, int j, double m, AtCoast at_coast) const {
     if (i < 0 || j < 0 || i >= grid_.nx || j >= grid_.ny) {
       outside += m;
       return;
     }
     const std::size_t c = grid_.index(i, j);
     if (land_ && (*land_)[c]) {
-      stranded[from] += m;
+      (at_coast == AtCoast::strand ? stranded : to)[from] += m;
       return;
     }
     to[c] += m;
@@ -360,10 +362,10 @@ class LeewayStep final : public CellTransition {
         const double fx = x - std::floor(x), fy = y - std::floor(y);
         const int i0 = clamped_index(std::floor(i + x), -2, nx + 1);
         const int j0 = clamped_index(std::floor(j + y), -2, ny + 1);
-        deposit(scratch, stranded, outside, c, i0, j0, m * (1 - fx) * (1 - fy));
-        deposit(scratch, stranded, outside, c, i0 + 1, j0, m * fx * (1 - fy));
-        deposit(scratch, stranded, outside, c, i0, j0 + 1, m * (1 - fx) * fy);
-        deposit(scratch, stranded, outside, c, i0 + 1, j0 + 1, m * fx * fy);
+        deposit(scratch, stranded, outside, c, i0, j0, m * (1 - fx) * (1 - fy), AtCoast::strand);
+        deposit(scratch, stranded, outside, c, i0 + 1, j0, m * fx * (1 - fy), AtCoast::strand);
+        deposit(scratch, stranded, outside, c, i0, j0 + 1, m * (1 - fx) * fy, AtCoast::strand);
+        deposit(scratch, stranded, outside, c, i0 + 1, j0 + 1, m * fx * fy, AtCoast::strand);
       }
     mass.swap(scratch);
     // 2. The spread still to add once the move's own f (1 − f) per axis is paid, at every cell the
@@ -415,8 +417,8 @@ class LeewayStep final : public CellTransition {
             if (half == 0.0) continue;
             const auto [ex, ey] = sp.direction[k];
             scratch[c] -= 2.0 * half;
-            deposit(scratch, stranded, outside, c, i + ex, j + ey, half);
-            deposit(scratch, stranded, outside, c, i - ex, j - ey, half);
+            deposit(scratch, stranded, outside, c, i + ex, j + ey, half, AtCoast::reflect);
+            deposit(scratch, stranded, outside, c, i - ex, j - ey, half, AtCoast::reflect);
           }
         }
       mass.swap(scratch);
@@ -478,12 +480,12 @@ void LeewayDriftParameters::validate() const {
 }
 
 LeewayDrift::LeewayDrift(LeewayDriftParameters parameters, std::shared_ptr<const VectorField> wind,
-                         std::shared_ptr<const VectorField> current, std::shared_ptr<const Shore> shore)
+                         std::shared_ptr<const VectorField> current, std::shared_ptr<const Area> land)
     : parameters_(std::move(parameters)),
       class_(nullptr),
       wind_(std::move(wind)),
       current_(std::move(current)),
-      shore_(std::move(shore)) {
+      land_(std::move(land)) {
   parameters_.validate();
   if (!wind_) throw std::invalid_argument("LeewayDrift: a wind field is needed");
   class_ = &parameters_.leeway.leeway_class();
@@ -492,7 +494,7 @@ LeewayDrift::LeewayDrift(LeewayDriftParameters parameters, std::shared_ptr<const
 std::string LeewayDrift::name() const { return "leeway"; }
 
 std::unique_ptr<MotionModel> LeewayDrift::clone() const {
-  return std::make_unique<LeewayDrift>(parameters_, wind_, current_, shore_);
+  return std::make_unique<LeewayDrift>(parameters_, wind_, current_, land_);
 }
 
 LeewayDrift::LocalDrift LeewayDrift::local_drift(LeewayBranch branch, double x, double y, double t) const {
@@ -526,7 +528,8 @@ std::shared_ptr<const LeewayDrift::Samplers> LeewayDrift::samplers(const Grid& g
     for (int i : s->nodes_x) points.push_back({grid.center_x(i), grid.center_y(j)});
   s->wind = wind_->sampler(points);
   if (current_) s->current = current_->sampler(points);
-  if (shore_) s->land = std::make_shared<const std::vector<std::uint8_t>>(shore_->land_cells(grid));
+  if (land_ && !land_->empty())
+    s->land = std::make_shared<const std::vector<std::uint8_t>>(land_->cell_mask(grid));
   std::lock_guard lock(kept_mutex_);
   kept_ = s;
   return s;
@@ -673,7 +676,7 @@ void LeewayDrift::move_target(SimulatedTarget& target, double t, double dt, std:
   if (current_) current = current_->value(p[0], p[1], mid);
   const std::array<double, 2> next{p[0] + (leeway[0] + current[0]) * span,
                                    p[1] + (leeway[1] + current[1]) * span};
-  if (shore_ && shore_->on_land(next)) {
+  if (land_ && land_->contains(next)) {
     target.layer = kStranded;
     return;
   }

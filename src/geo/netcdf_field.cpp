@@ -421,12 +421,12 @@ class NetcdfField final : public VectorField {
   //! 250 m the interpolation is within a millimetre of the exact point (its curvature is about the
   //! Earth's: 250² / (8 × 6371 km) = 1.2 mm), at a tenth of the cost of two projections a call.
   [[nodiscard]] Location locate_moving(double x, double y) const {
-    const double u = x / kTileSpacing, w = y / kTileSpacing;
-    if (!(std::abs(u) < 1e9 && std::abs(w) < 1e9)) return locate(x, y);
-    const double fu = std::floor(u / kTileCells), fw = std::floor(w / kTileCells);
+    const double along_x = x / kTileSpacing, along_y = y / kTileSpacing;
+    if (!(std::abs(along_x) < 1e9 && std::abs(along_y) < 1e9)) return locate(x, y);
+    const double fu = std::floor(along_x / kTileCells), fw = std::floor(along_y / kTileCells);
     const auto key = std::pair<long long, long long>{static_cast<long long>(fu), static_cast<long long>(fw)};
     const Tile& tile = tile_at(key);
-    const double lu = u - fu * kTileCells, lw = w - fw * kTileCells;
+    const double lu = along_x - fu * kTileCells, lw = along_y - fw * kTileCells;
     const int a = std::clamp(static_cast<int>(lu), 0, kTileCells - 1);
     const int b = std::clamp(static_cast<int>(lw), 0, kTileCells - 1);
     const double tx = lu - a, ty = lw - b;

@@ -13,22 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/field.hpp"
 #include "castaway/core/grid.hpp"
 #include "castaway/core/leeway.hpp"
 #include "castaway/core/motion.hpp"
 
 namespace castaway {
-
-//! Where drifting objects cannot go (land): what the prediction and the Monte Carlo truth ask of it.
-class Shore {
- public:
-  virtual ~Shore() = default;
-  //! Whether the point (x, y) [m] lies on land.
-  [[nodiscard]] virtual bool on_land(std::array<double, 2> point) const = 0;
-  //! 1 for each cell of `grid` whose centre lies on land, 0 elsewhere (cell_count() values).
-  [[nodiscard]] virtual std::vector<std::uint8_t> land_cells(const Grid& grid) const = 0;
-};
 
 struct LeewayDriftParameters {
   //! Limits of validate(): the drift is applied at least every hour (a raft moves a few kilometres
@@ -85,11 +76,10 @@ class LeewayDrift final : public MotionModel {
   static constexpr int kLayers = 3;
 
   //! `wind`: the 10 m wind [m/s] in frame axes; `current`: the surface current (null: none);
-  //! `shore`: the land (null: none). Throws as parameters.validate() and std::invalid_argument when
-  //! `wind` is null.
+  //! `land`: where objects strand (null: none; a cell is land when its centre is, Area::cell_mask).
+  //! Throws as parameters.validate() and std::invalid_argument when `wind` is null.
   LeewayDrift(LeewayDriftParameters parameters, std::shared_ptr<const VectorField> wind,
-              std::shared_ptr<const VectorField> current = nullptr,
-              std::shared_ptr<const Shore> shore = nullptr);
+              std::shared_ptr<const VectorField> current = nullptr, std::shared_ptr<const Area> land = nullptr);
 
   //! The steps whose interval of scans [t, t + dt] holds interval midpoints move the mass over those
   //! intervals; the others are the identity. Throws FieldCoverageError (naming the field) where a
@@ -115,6 +105,9 @@ class LeewayDrift final : public MotionModel {
 
   [[nodiscard]] const LeewayDriftParameters& parameters() const { return parameters_; }
   [[nodiscard]] const LeewayClass& object_class() const { return *class_; }
+  [[nodiscard]] const std::shared_ptr<const VectorField>& wind() const { return wind_; }
+  [[nodiscard]] const std::shared_ptr<const VectorField>& current() const { return current_; }
+  [[nodiscard]] const std::shared_ptr<const Area>& land() const { return land_; }
 
  private:
   struct Samplers;
@@ -128,7 +121,7 @@ class LeewayDrift final : public MotionModel {
   const LeewayClass* class_;
   std::shared_ptr<const VectorField> wind_;
   std::shared_ptr<const VectorField> current_;
-  std::shared_ptr<const Shore> shore_;
+  std::shared_ptr<const Area> land_;
   mutable std::mutex kept_mutex_;
   mutable std::shared_ptr<const Samplers> kept_;
 };
