@@ -13,7 +13,7 @@ UNITY    ?= ON
 UNITY_FLAGS := -DCMAKE_UNITY_BUILD=$(UNITY) -DCMAKE_UNITY_BUILD_BATCH_SIZE=8
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
-            libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libgeographiclib-dev libnetcdf-dev
+            libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libgeographiclib-dev libnetcdf-dev netcdf-bin
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench clean

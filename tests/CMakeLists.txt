@@ -25,10 +25,19 @@ add_executable(castaway_tests
   test_figures.cpp
   test_leeway.cpp
   test_leeway_drift.cpp
+  test_scenario_fields.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)
-target_compile_definitions(castaway_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Bad field files are written by the tests as CDL text and turned into NetCDF by ncgen (Debian's
+# netcdf-bin, which `make deps` installs).
+find_program(CASTAWAY_NCGEN ncgen)
+if(NOT CASTAWAY_NCGEN)
+  message(FATAL_ERROR "ncgen not found: the tests write their NetCDF files with it (apt-get install netcdf-bin)")
+endif()
+target_compile_definitions(castaway_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           CASTAWAY_NCGEN="${CASTAWAY_NCGEN}"
+                           CASTAWAY_FIELD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/scenario_field_files")
 # The scenario layer's internal YAML unit is tested on its own (test_yaml_reader.cpp).
 target_include_directories(castaway_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/scenario)
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

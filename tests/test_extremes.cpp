@@ -66,6 +66,9 @@ std::string section_form(const std::string& section, const std::string& variant)
     if (variant == "wind_drift")
       return "{motion: wind_drift, drift_towards_deg: 90, max_wind_speed: 10, leeway: 0.5}";
     if (variant == "drift_diffusion") return "{motion: drift_diffusion, velocity: [2, 0], diffusion: 5}";
+    if (variant == "leeway")
+      return "{motion: leeway, object_class: LIFE-RAFT-DB-11, wind: {constant: {speed: 10, from_deg: 270}}, "
+             "current: {constant: {east: 0.1, north: 0.1}}}";
   }
   if (section == "planner") {
     if (variant == "piecewise_constant")
@@ -141,7 +144,9 @@ std::string scenario_with(const ScenarioKey& key, const std::string& value) {
   YAML::Node root = YAML::Load(kBase);
   const std::string path(key.path);
   const std::string section = path.substr(0, path.find('.'));
-  const std::string variant(key.variants.substr(0, key.variants.find('|')));
+  // A leeway target's field keys belong to its motion, though their own sections have no variants.
+  const bool field = path.starts_with("target.wind.") || path.starts_with("target.current.");
+  const std::string variant = field ? "leeway" : std::string(key.variants.substr(0, key.variants.find('|')));
   const bool corner =
       path == "grid.x_min" || path == "grid.y_min" || path == "grid.columns" || path == "grid.rows";
   const std::string form =

@@ -350,6 +350,109 @@ const BadInput kBadInputs[] = {
     {"DatumPointNegativeError", "prior:\n  type: datum_point\n  position: [0, 0]\n  error_nm: -1\n", 4,
      "prior.error_nm"},
     {"DatumPointSigma", "prior:\n  type: datum_point\n  position: [0, 0]\n  sigma: 100\n", 4, "prior.sigma"},
+    // Leeway targets: the object class, the fields' forms, their vectors and their times.
+    {"LeewayUnknownObjectClass",
+     "target:\n  motion: leeway\n  object_class: LIFE-RAFT-DB11\n  wind:\n    constant: {east: 5, north: "
+     "0}\n",
+     3, "target.object_class"},
+    {"LeewayWithoutObjectClass", "target:\n  motion: leeway\n  wind:\n    constant: {east: 5, north: 0}\n", 1,
+     "target"},
+    {"LeewayWithoutWind", "target:\n  motion: leeway\n  object_class: PIW-1\n", 1, "target"},
+    {"LeewayConvolution",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  convolution: fft\n  wind:\n    constant: {east: 5, "
+     "north: 0}\n",
+     4, "target.convolution"},
+    {"LeewayJibingAboveOnceAMinute",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  jibing_per_hour: 61\n  wind:\n    constant: {east: "
+     "5, "
+     "north: 0}\n",
+     4, "target.jibing_per_hour"},
+    {"LeewayPredictionIntervalBelowASecond",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  prediction_interval: 0.5\n  wind:\n    constant: "
+     "{east: "
+     "5, north: 0}\n",
+     4, "target.prediction_interval"},
+    {"LeewayWindWithoutValues", "target:\n  motion: leeway\n  object_class: PIW-1\n  wind: {}\n", 4,
+     "target.wind"},
+    {"LeewayWindWithTwoSources",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant: {east: 5, north: 0}\n    "
+     "file: "
+     "w.nc\n",
+     6, "target.wind.file"},
+    {"LeewayFallbackOfAConstant",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant: {east: 5, north: 0}\n    "
+     "fallback: {east: 1, north: 0}\n",
+     6, "target.wind.fallback"},
+    {"LeewayUnknownFieldKey",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant: {east: 5, north: 0, up: 1}\n",
+     5, "target.wind.constant.up"},
+    {"LeewayComponentsAndSpeed",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant:\n      east: 5\n      speed: "
+     "3\n",
+     7, "target.wind.constant.speed"},
+    {"LeewayEastWithoutNorth",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant: {east: 5}\n", 5,
+     "target.wind.constant"},
+    {"LeewaySpeedWithoutBearing",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant: {speed: 5}\n", 5,
+     "target.wind.constant.speed"},
+    {"LeewayFromAndTowards",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    constant:\n      speed: 5\n      "
+     "from_deg: "
+     "0\n      towards_deg: 180\n",
+     8, "target.wind.constant.towards_deg"},
+    {"LeewaySpeedAboveTheLimit",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  current:\n    constant: {speed: 151, towards_deg: "
+     "0}\n  "
+     "wind:\n    constant: {east: 5, north: 0}\n",
+     5, "target.current.constant.speed"},
+    {"LeewaySeriesWithoutStartTime",
+     "target:\n  motion: leeway\n  object_class: PIW-1\n  wind:\n    series:\n      - {time: "
+     "2016-01-14T00:00:00Z, east: 5, north: 0}\n",
+     6, "target.wind.series[0].time"},
+    {"LeewaySeriesTimesNotIncreasing",
+     "mission:\n  start_time: 2016-01-14T00:00:00Z\ntarget:\n  motion: leeway\n  object_class: PIW-1\n  "
+     "wind:\n    "
+     "series:\n      - {time: 2016-01-14T01:00:00Z, east: 5, north: 0}\n      - {time: 2016-01-14T01:00:00Z, "
+     "east: 6, "
+     "north: 0}\n",
+     9, "target.wind.series[1].time"},
+    {"LeewaySeriesItemWithoutTime",
+     "mission:\n  start_time: 2016-01-14T00:00:00Z\ntarget:\n  motion: leeway\n  object_class: PIW-1\n  "
+     "wind:\n    "
+     "series:\n      - {east: 5, north: 0}\n",
+     8, "target.wind.series[0]"},
+    {"LeewaySeriesNotCoveringTheSearch",
+     "mission:\n  start_time: 2016-01-14T00:00:00Z\n  duration: 600\ntarget:\n  motion: leeway\n  "
+     "object_class: "
+     "PIW-1\n  wind:\n    series:\n      - {time: 2016-01-14T00:00:00Z, east: 5, north: 0}\n      - {time: "
+     "2016-01-14T00:05:00Z, east: 6, north: 0}\n",
+     8, "target.wind.series"},
+    {"LeewayFileWithoutAnOrigin",
+     "mission:\n  start_time: 2016-01-14T00:00:00Z\ntarget:\n  motion: leeway\n  object_class: PIW-1\n  "
+     "wind:\n    "
+     "file: w.nc\n",
+     7, "target.wind.file"},
+    {"LeewayFileWithoutAStartTime",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\ntarget:\n  motion: leeway\n  object_class: PIW-1\n "
+     " "
+     "wind:\n    file: w.nc\n",
+     7, "target.wind.file"},
+    {"LeewayFileNamedByAnEmptyString",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\nmission:\n  start_time: "
+     "2016-01-14T00:00:00Z\ntarget:\n  "
+     "motion: leeway\n  object_class: PIW-1\n  wind:\n    file: \"\"\n",
+     9, "target.wind.file"},
+    {"LeewayFileMissing",
+     "geography:\n  origin: {latitude: 61, longitude: 4}\nmission:\n  start_time: "
+     "2016-01-14T00:00:00Z\ntarget:\n  "
+     "motion: leeway\n  object_class: PIW-1\n  wind:\n    file: no-such-castaway-forecast.nc\n",
+     9, "target.wind.file"},
+    {"OriginLatitudeBeyondNinety", "geography:\n  origin: {latitude: 90.5, longitude: 4}\n", 2,
+     "geography.origin.latitude"},
+    {"DatumLatitudeBeyondMinusNinety",
+     "prior:\n  type: datum_point\n  position: {latitude: -91, longitude: 4}\n  error: 100\n", 3,
+     "prior.position.latitude"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Scenario, ScenarioBadInput, ::testing::ValuesIn(kBadInputs),

@@ -137,6 +137,16 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
     if (scenario.start_time) geography["prior_age_s"] = scenario.prior_age;
     out["geography"] = geography;
   }
+  // Only for a leeway target, so that other summaries stay as they were.
+  if (const auto* leeway = std::get_if<LeewaySpec>(&scenario.motion.model)) {
+    out["target"] = {{"motion", "leeway"},
+                     {"object_class", leeway->leeway.object_class},
+                     {"object_description", leeway->leeway.leeway_class().description},
+                     {"jibing_per_hour", leeway->leeway.jibing_rate * 3600.0},
+                     {"prediction_interval_s", leeway->prediction_interval},
+                     {"wind", leeway->wind.summary},
+                     {"current", leeway->current ? json(leeway->current->summary) : json(nullptr)}};
+  }
   out["result"] = {
       {"cumulative_pod_at", at},
       {"final_cumulative_pod", r.steps.empty() ? 0.0 : r.steps.back().cumulative_pod},
@@ -209,6 +219,13 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
   if (r.interrupted)
     s << "INTERRUPTED after " << r.steps.size() << " of " << std::llround(scenario.duration / scenario.dt)
       << " scans: a partial result\n";
+  if (const auto* leeway = std::get_if<LeewaySpec>(&scenario.motion.model)) {
+    s << "target     leeway, " << leeway->leeway.object_class << " ("
+      << leeway->leeway.leeway_class().description << "), jibing " << std::setprecision(3)
+      << std::defaultfloat << leeway->leeway.jibing_rate * 3600.0 << " per hour\n";
+    s << "wind       " << leeway->wind.summary << "\n";
+    s << "current    " << (leeway->current ? leeway->current->summary : "none") << "\n" << std::fixed;
+  }
   s << "search     " << std::setprecision(0) << scenario.duration << " s, " << r.steps.size() << " scans\n";
   s << std::setprecision(3);
   for (double t : scenario.report_times) {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <vector>
 
+#include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/planner.hpp"
 #include "castaway/core/sensor.hpp"
@@ -33,6 +34,13 @@ constexpr double kLogBytesPerVehicleScan = 1500.0;
 constexpr double kFixedBeliefs = 10.0;  //!< prior, filter, prediction, rollout copies, convolution buffers
 constexpr double kProcessBytes = 40e6;  //!< the process itself: code, libraries, figures being drawn
 constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernels, a pattern's sweep width
+//! A leeway prediction (LeewayDrift), per grid cell and prediction interval: the fields sampled and
+//! interpolated, each branch's move, spread and jibing (measured 280 ns on the AROME example's
+//! 160 000 cells, docs/results.md).
+constexpr double kLeewaySecondsPerCellInterval = 300e-9;
+//! One Monte Carlo trial of a leeway target, per scan: the object moved through the fields, sampled
+//! at its position (measured 640 ns on the AROME example, docs/results.md).
+constexpr double kLeewayTrialSecondsPerScan = 700e-9;
 
 //! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's
 //! memory.limit_in_bytes ("max" and v1's huge "no limit" value are no limit).
@@ -117,8 +125,9 @@ std::string format_duration(double seconds) {
 }
 
 std::string WorkEstimate::describe_memory() const {
-  std::string text = "about " + format_bytes(bytes) + " (" + number_text(cells, 6) + " cells × 8 bytes × " +
-                     number_text(beliefs, 6) + " beliefs held at once";
+  std::string text = "about " + format_bytes(bytes) + " (" + number_text(cells, 6) + " cells × " +
+                     number_text(bytes_per_cell, 3) + " bytes × " + number_text(beliefs, 6) +
+                     " beliefs held at once";
   if (kernel_bytes > 0.01 * bytes) text += ", " + format_bytes(kernel_bytes) + " for the drift kernel";
   if (log_bytes > 0.01 * bytes)
     text += ", " + format_bytes(log_bytes) + " for the log of " + number_text(scans, 6) + " scans";
@@ -162,7 +171,17 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
           : vehicles * (1.0 + (s.team.planning == TeamPlanning::decentralised ? s.team.comms.latency : 0));
   e.beliefs += 2.0 * (s.team.planning == TeamPlanning::centralised ? 0.0 : vehicles);
   double predict_seconds = 0.0;  // the prediction's share of a scan
-  if (moving) {
+  const auto* leeway = std::get_if<LeewaySpec>(&s.motion.model);
+  if (leeway) {
+    // Not one kernel (Transition::uniform_kernel() is null): the grid is moved once per prediction
+    // interval, and each belief holds a share per layer besides its masses.
+    e.bytes_per_cell = 8.0 * (1.0 + LeewayDrift::kLayers);
+    // Every scan the filter's prediction is a copy of the belief, moved only at the scans that hold
+    // an interval's midpoint.
+    filter_seconds += e.cells * kFilterSecondsPerCell;
+    predict_seconds = e.cells * kLeewaySecondsPerCellInterval * s.dt / leeway->prediction_interval;
+    filter_seconds += predict_seconds;
+  } else if (moving) {
     const double before = filter_seconds;
     const auto motion = make_motion(s);
     const Transition step = motion->transition(g, 0.0, s.dt);
@@ -200,9 +219,12 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   e.log_bytes = e.scans * (kLogBytesPerScan + vehicles * kLogBytesPerVehicleScan);
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;
-    e.trial_seconds = trials * e.scans * kTrialSecondsPerScan / std::max(1, threads);
+    // A leeway object is moved through its fields from the prior's time, the age included.
+    const double trial_scans = leeway ? e.scans + std::ceil(s.prior_age / s.dt) : e.scans;
+    e.trial_seconds = trials * trial_scans * (leeway ? kLeewayTrialSecondsPerScan : kTrialSecondsPerScan) /
+                      std::max(1, threads);
   }
-  e.belief_bytes = 8.0 * e.cells * e.beliefs;
+  e.belief_bytes = e.bytes_per_cell * e.cells * e.beliefs;
   e.bytes = kProcessBytes + e.belief_bytes + e.kernel_bytes + e.log_bytes + e.trial_bytes;
   e.seconds = e.mission_seconds + e.trial_seconds;
   return e;

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <utility>
 
+#include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/motion.hpp"
 #include "castaway/paper_scenario.hpp"  // generated from examples/paper-static-greedy.yaml
 #include "castaway/scenario/scenario_keys.hpp"
@@ -159,6 +160,17 @@ const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle
 std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario) { return scenario.sensor.model.make(); }
 
 std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
+  if (const auto* leeway = std::get_if<LeewaySpec>(&scenario.motion.model)) {
+    if (!leeway->wind.field)
+      throw std::invalid_argument(
+          "target.wind: a leeway target needs a wind field (file, constant or series)");
+    LeewayDriftParameters parameters;
+    parameters.leeway = leeway->leeway;
+    parameters.drift_start = -scenario.prior_age;  // the prior holds at the datum's time
+    parameters.prediction_interval = leeway->prediction_interval;
+    return std::make_unique<LeewayDrift>(parameters, leeway->wind.field,
+                                         leeway->current ? leeway->current->field : nullptr);
+  }
   if (auto motion = make_kernel_motion(scenario.motion)) return motion;
   return std::make_unique<StationaryTarget>();
 }

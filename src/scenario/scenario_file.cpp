@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -26,6 +27,76 @@
 namespace castaway {
 
 using namespace detail;
+
+namespace {
+
+//! "61.0012 N, 3.99 E"
+std::string geographic_text(const geo::LocalFrame& frame, std::array<double, 2> point) {
+  try {
+    const geo::GeoPoint p = frame.to_geographic(point);
+    char text[64];
+    std::snprintf(text, sizeof text, "%.4f %c, %.4f %c", std::abs(p.latitude), p.latitude < 0 ? 'S' : 'N',
+                  std::abs(p.longitude), p.longitude < 0 ? 'W' : 'E');
+    return text;
+  } catch (const std::exception&) {
+    return "x " + format_number(point[0]) + " m, y " + format_number(point[1]) + " m";
+  }
+}
+
+//! A leeway target's field must answer wherever and whenever the prediction asks it: at the datum
+//! at the prior's time, over the grid (a lattice at the prediction's sampling spacing, its edges
+//! and corners included), and over the whole search, from the prior's time to the mission's end.
+//! A field with a fallback answers everywhere. Refused at the field's source key (its file, its
+//! series), naming the file and the variable.
+void check_field_coverage(const Reader& reader, const Scenario& s, const FieldSpec& spec,
+                          const FieldLines& lines) {
+  if (!spec.field || spec.fallback) return;
+  const VectorField& field = *spec.field;
+  const double begin = -s.prior_age;  // the datum's time, on the mission clock
+  const double end = s.duration;
+  const auto clock = [&](double t) {
+    return s.start_time ? geo::format_utc_time(geo::UtcTime{s.start_time->seconds + t})
+                        : format_number(t) + " s";
+  };
+  const std::string advice =
+      " (set " + lines.key.substr(0, lines.key.rfind('.')) + ".fallback to give a value outside it)";
+  const auto [first, last] = field.time_coverage();
+  if (!(first <= begin && end <= last))
+    reader.fail(lines.line, lines.key,
+                field.description() + ": its times, " + clock(first) + " to " + clock(last) +
+                    ", do not cover the search, from the prior's time " + clock(begin) + " to the end " +
+                    clock(end) + advice);
+  const std::array<double, 2> datum = prior_mean(s.prior);
+  const auto where = [&](std::array<double, 2> p) {
+    return s.origin ? geographic_text(geo::LocalFrame(*s.origin), p) + " (x " +
+                          format_number(std::round(p[0]) + 0.0) + " m, y " +
+                          format_number(std::round(p[1]) + 0.0) + " m)"
+                    : "x " + format_number(p[0]) + " m, y " + format_number(p[1]) + " m";
+  };
+  if (!field.covers(datum[0], datum[1], begin))
+    reader.fail(lines.line, lines.key,
+                field.description() + ": the datum (the prior's mean), " + where(datum) +
+                    ", lies outside it at " + clock(begin) + advice);
+  // The lattice: at most 201 points a side, at least every kFieldSampleSpacing.
+  const Grid& g = s.grid;
+  const double width = g.x_max() - g.x_min, height = g.y_max() - g.y_min;
+  const auto count = [](double extent) {
+    return static_cast<int>(
+        std::clamp(std::ceil(extent / LeewayDriftParameters::kFieldSampleSpacing), 1.0, 200.0));
+  };
+  const int nx = count(width), ny = count(height);
+  std::vector<std::array<double, 2>> points;
+  points.reserve(static_cast<std::size_t>(nx + 1) * static_cast<std::size_t>(ny + 1));
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) points.push_back({g.x_min + width * i / nx, g.y_min + height * j / ny});
+  for (const auto& p : points)
+    if (!field.covers(p[0], p[1], begin))
+      reader.fail(lines.line, lines.key,
+                  field.description() + ": the grid reaches " + where(p) + ", outside it at " + clock(begin) +
+                      ": use a smaller grid" + advice);
+}
+
+}  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   Reader reader(source);
@@ -65,8 +136,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   PriorTime prior_time;
   if (const auto* v = root.get("prior")) s.prior = parse_prior(reader, *v, prior_time);
   if (const auto* v = root.get("sensor")) s.sensor = parse_sensor(reader, *v);
-  int convolution_line = 0;
-  if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, convolution_line);
+  TargetLines target_lines;
+  if (const auto* v = root.get("target")) s.motion = parse_target(reader, *v, target_lines, s.start_time);
   int start_line = 0;
   if (const auto* v = root.get("vehicle")) parse_vehicle(reader, *v, s.vehicle, s.start, start_line);
   std::vector<VehicleLines> vehicle_lines;
@@ -156,8 +227,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
                           " m apart (move a start, launch one later, or set team.separation to 0)");
       }
   }
-  reader.backstop(first_positive({convolution_line, section_line("target")}), "target",
+  reader.backstop(first_positive({target_lines.convolution, section_line("target")}), "target",
                   [&] { check_convolution(s); });
+  if (const auto* leeway = std::get_if<LeewaySpec>(&s.motion.model)) {
+    check_field_coverage(reader, s, leeway->wind, target_lines.wind);
+    if (leeway->current) check_field_coverage(reader, s, *leeway->current, target_lines.current);
+  }
   // Memory before the first belief is built: a grid too large for this machine is refused, with
   // the estimate, instead of running out of memory.
   WorkEstimate work;

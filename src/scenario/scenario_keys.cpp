@@ -134,6 +134,16 @@ const std::vector<ScenarioKey> kCommonKeys{
      "KernelMotion.diffusion"},
     {"target.convolution", "wind_drift|drift_diffusion", K::choice},
     {"target.follow_drift", "wind_drift|drift_diffusion", K::boolean},
+    {"target.object_class", "leeway", K::choice, {}, "", "LeewayParameters.object_class"},
+    {"target.jibing_per_hour", "leeway", K::number, closed(0, LeewayParameters::kMaxJibingRate * 3600.0),
+     "1/h", "LeewayParameters.jibing_rate"},
+    {"target.prediction_interval", "leeway", K::number,
+     closed(LeewayDriftParameters::kMinPredictionInterval, LeewayDriftParameters::kMaxPredictionInterval),
+     "s", "LeewayDriftParameters.prediction_interval"},
+    {"target.wind", "leeway", K::section},
+    // target.wind.<key>: the field keys below (all_keys())
+    {"target.current", "leeway", K::section},
+    // target.current.<key>: as target.wind.<key>
     // vehicle
     {"vehicle.speed", "", K::number, open_closed(0, VehicleParameters::kMaxSpeed), "m/s",
      "VehicleParameters.speed"},
@@ -232,6 +242,22 @@ const std::vector<ScenarioKey> kCommonKeys{
      "MissionOptions.snapshot_times"},
 };
 
+//! The keys of a wind or current field of a leeway target, after "target.wind." or
+//! "target.current.": a file (with a fallback), a constant or a time series, each vector as
+//! east/north components or a speed with a compass bearing.
+const std::vector<ScenarioKey> kFieldKeys{
+    {"file", "", K::path},   {"fallback", "", K::section},        {"constant", "", K::section},
+    {"series", "", K::list}, {"series[].time", "", K::date_time},
+};
+//! The keys of one vector (under fallback, constant, series[]).
+const std::vector<ScenarioKey> kVectorKeys{
+    {"east", "", K::number, closed(-FieldSpec::kMaxSpeed, FieldSpec::kMaxSpeed), "m/s"},
+    {"north", "", K::number, closed(-FieldSpec::kMaxSpeed, FieldSpec::kMaxSpeed), "m/s"},
+    {"speed", "", K::number, closed(0, FieldSpec::kMaxSpeed), "m/s"},
+    {"from_deg", "", K::number, any(), "deg"},
+    {"towards_deg", "", K::number, any(), "deg"},
+};
+
 //! The common keys with each sensor type's keys after sensor.type, in the order of the docs.
 std::vector<ScenarioKey> all_keys() {
   // The paths of the team's airframe and sensor keys, kept for the program's lifetime (keys hold
@@ -249,6 +275,23 @@ std::vector<ScenarioKey> all_keys() {
           k.path = prefixed.emplace_back("vehicles[]." + std::string(k.path.substr(8)));
           keys.push_back(k);
         }
+    if (key.path == "target.wind" || key.path == "target.current") {
+      const std::string field(key.path);
+      for (ScenarioKey k : kFieldKeys) {
+        const std::string path = field + "." + std::string(k.path);
+        k.path = prefixed.emplace_back(path);
+        keys.push_back(k);
+        // A vector's keys under each mapping that holds one: fallback, constant, each series item.
+        std::string vector;
+        if (path.ends_with(".fallback") || path.ends_with(".constant")) vector = path;
+        if (path.ends_with(".series[].time")) vector = field + ".series[]";
+        if (vector.empty()) continue;
+        for (ScenarioKey v : kVectorKeys) {
+          v.path = prefixed.emplace_back(vector + "." + std::string(v.path));
+          keys.push_back(v);
+        }
+      }
+    }
     if (key.path == "vehicles[].sensor.type")
       for (const auto& type : detail::sensor_types())
         for (ScenarioKey k : type.keys) {

@@ -49,9 +49,20 @@ struct SensorType {
   SensorParameters (*parse)(const Reader& reader, const Mapping& map);
 };
 [[nodiscard]] const std::vector<SensorType>& sensor_types();
-//! `convolution_line`: where target.convolution was written (0 when not), for the check across
-//! sections.
-[[nodiscard]] MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line);
+//! Where a leeway target's field was given, for the checks across sections.
+struct FieldLines {
+  std::string key;   //!< its source's key: "target.wind.file", "target.current.series", ...
+  int line = 0;      //!< of that key
+  int fallback = 0;  //!< of its fallback key; 0 when none
+};
+//! Where target keys were written (0 when not), for the checks across sections.
+struct TargetLines {
+  int convolution = 0;  //!< target.convolution
+  FieldLines wind, current;
+};
+//! `start_time` (mission.start_time) is the clock zero of a leeway target's field files and series.
+[[nodiscard]] MotionSpec parse_target(const Reader& reader, const Located& at, TargetLines& lines,
+                                      const std::optional<geo::UtcTime>& start_time = {});
 void parse_vehicle(const Reader& reader, const Located& at, VehicleParameters& vehicle, Pose& start,
                    int& start_line);
 //! Where a vehicle of the team was written, for the checks across sections.

@@ -3,11 +3,18 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <system_error>
 
+#include "castaway/core/field.hpp"
+#include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/motion.hpp"
+#include "castaway/core/parameter_error.hpp"
+#include "castaway/geo/netcdf_field.hpp"
 #include "sections.hpp"
 
 namespace castaway::detail {
@@ -393,14 +400,233 @@ DriftDiffusionSpec parse_drift_diffusion(const Reader& reader, const Located& at
   return spec;
 }
 
-MotionSpec parse_target(const Reader& reader, const Located& at, int& convolution_line) {
-  enum class Kind { stationary, wind_drift, drift_diffusion };
+namespace {
+
+//! "3", "-0.5", "1e-3": a number as the file could have written it, for summaries.
+std::string short_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+//! One vector of a field [m/s] in the frame's axes (x east, y north at the origin), and how it
+//! reads in a summary: {east, north}, or {speed, from_deg} (where it comes from, as winds are
+//! reported) or {speed, towards_deg} (where it goes, as currents are reported).
+struct FieldVector {
+  std::array<double, 2> value{0.0, 0.0};
+  std::string text;  //!< "10 m/s from 270°", "east 0.1, north 0.2 m/s"
+};
+
+FieldVector read_field_vector(const Reader& reader, const Located& at, const Mapping& map) {
+  const Located* east = map.get("east");
+  const Located* north = map.get("north");
+  const Located* speed = map.get("speed");
+  const Located* from = map.get("from_deg");
+  const Located* towards = map.get("towards_deg");
+  const char* component = east ? "east" : (north ? "north" : nullptr);
+  const char* polar = speed ? "speed" : (from ? "from_deg" : (towards ? "towards_deg" : nullptr));
+  if (component && polar) {
+    const Located& second = second_of(map, component, polar);
+    reader.fail(second.key_line, second.key,
+                "give the vector either as east and north [m/s] or as speed [m/s] with from_deg or "
+                "towards_deg, not both");
+  }
+  FieldVector v;
+  if (component) {
+    if (!east || !north)
+      reader.fail(at.key_line, at.key, "a vector given by components needs both east and north [m/s]");
+    v.value = {reader.number(*east), reader.number(*north)};
+    v.text = "east " + short_number(v.value[0]) + ", north " + short_number(v.value[1]) + " m/s";
+    return v;
+  }
+  if (!speed)
+    reader.fail(
+        at.key_line, at.key,
+        "needs a vector: east and north [m/s], or speed [m/s] with from_deg (the compass bearing it "
+        "comes from, as winds are reported) or towards_deg (the bearing it goes to, as currents are)");
+  if (from && towards) {
+    const Located& second = second_of(map, "from_deg", "towards_deg");
+    reader.fail(second.key_line, second.key,
+                "give either from_deg (where it comes from) or towards_deg (where it goes to), not both");
+  }
+  if (!from && !towards)
+    reader.fail(speed->key_line, speed->key,
+                "needs its direction: from_deg (the compass bearing it comes from, as winds are reported) "
+                "or towards_deg (the bearing it goes to, as currents are)");
+  const double magnitude = reader.number(*speed);
+  const double bearing = reader.number(from ? *from : *towards);
+  // Wrapped in degrees first, where it is exact, so that any finite bearing works.
+  const double goes_to = degrees_to_radians(std::remainder(from ? bearing + 180.0 : bearing, 360.0));
+  v.value = {magnitude * std::sin(goes_to), magnitude * std::cos(goes_to)};
+  v.text = short_number(magnitude) + " m/s " + (from ? "from " : "towards ") + short_number(bearing) + "°";
+  return v;
+}
+
+//! A wind or current field: `file:` (a CF NetCDF file, with an optional `fallback`), `constant:`
+//! or `series:` (with an optional `fallback`).
+FieldSpec parse_field(const Reader& reader, const Located& at, geo::FieldQuantity quantity,
+                      const std::optional<geo::UtcTime>& start_time, FieldLines& lines) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, at.key);
+  const Located* file = map.get("file");
+  const Located* constant = map.get("constant");
+  const Located* series = map.get("series");
+  const Located* fallback = map.get("fallback");
+  const char* source_name = nullptr;
+  for (const char* name : {"file", "constant", "series"}) {
+    if (!map.get(name)) continue;
+    if (source_name) {
+      const Located& second = second_of(map, source_name, name);
+      reader.fail(second.key_line, second.key, "give one of file, constant and series, not two");
+    }
+    source_name = name;
+  }
+  const Located* source = source_name ? map.get(source_name) : nullptr;
+  if (!source)
+    reader.fail(at.key_line, at.key,
+                "needs its values: file: <a CF NetCDF file>, constant: {east, north} or {speed, from_deg | "
+                "towards_deg}, or series: [{time, ...}, ...]");
+  lines.key = source->key;
+  lines.line = source->key_line;
+
+  FieldSpec spec;
+  std::string fallback_text;
+  if (fallback) {
+    if (constant)
+      reader.fail(fallback->key_line, fallback->key,
+                  "is for a file or a series, outside their coverage: a constant covers everything");
+    const Mapping values = reader.mapping(*fallback);
+    reader.allow(values, fallback->key);
+    const FieldVector v = read_field_vector(reader, *fallback, values);
+    spec.fallback = v.value;
+    fallback_text = ", fallback " + v.text;
+    lines.fallback = fallback->key_line;
+  }
+
+  if (constant) {
+    const Mapping values = reader.mapping(*constant);
+    reader.allow(values, constant->key);
+    const FieldVector v = read_field_vector(reader, *constant, values);
+    spec.field = std::make_shared<const ConstantField>(v.value, constant->key);
+    spec.summary = "constant " + v.text;
+  } else if (series) {
+    const std::string constraint =
+        "must be a non-empty list of {time, east, north} or {time, speed, "
+        "from_deg | towards_deg}";
+    const auto items = reader.list(*series, constraint);
+    if (items.empty()) reader.fail(*series, constraint);
+    std::vector<double> times;
+    std::vector<std::array<double, 2>> vectors;
+    for (const Located& item : items) {
+      const Mapping values = reader.mapping(item);
+      reader.allow(values, series->key + "[]");
+      const Located* time = values.get("time");
+      if (!time) reader.fail(item.line, item.key, "needs its time: an ISO 8601 date-time");
+      const geo::UtcTime instant = reader.utc_time(*time);
+      if (!start_time)
+        reader.fail(*time,
+                    "a series' times need mission.start_time, the instant of the mission clock's zero");
+      const double t = geo::seconds_between(*start_time, instant);
+      if (!times.empty() && !(t > times.back()))
+        reader.fail(*time, "must be after the time before it, " +
+                               geo::format_utc_time(geo::UtcTime{start_time->seconds + times.back()}) +
+                               " (got " + geo::format_utc_time(instant) + ")");
+      times.push_back(t);
+      vectors.push_back(read_field_vector(reader, item, values).value);
+    }
+    const std::string first = geo::format_utc_time(geo::UtcTime{start_time->seconds + times.front()});
+    const std::string last = geo::format_utc_time(geo::UtcTime{start_time->seconds + times.back()});
+    reader.backstop(series->key_line, series->key, [&] {
+      spec.field =
+          std::make_shared<const TimeSeriesField>(times, vectors, series->key, FieldFallback{spec.fallback});
+    });
+    spec.summary = "series of " + std::to_string(times.size()) +
+                   (times.size() == 1 ? " value at " : " values from ") + first +
+                   (times.size() == 1 ? "" : " to " + last);
+  } else {
+    // A path, the only kind of key that names a file: relative to the scenario file's folder.
+    constexpr std::size_t kMaxPathLength = 4096;
+    const std::string written = reader.label(*file, kMaxPathLength, false, true);
+    if (!reader.frame())
+      reader.fail(*file,
+                  "a field file needs the local frame's origin, to place its grid: give geography.origin: "
+                  "{latitude, longitude}, or a geographic prior position");
+    if (!start_time)
+      reader.fail(*file,
+                  "a field file needs mission.start_time, the instant of the mission clock's zero, to read "
+                  "its times against");
+    std::filesystem::path path(written);
+    if (path.is_relative()) path = std::filesystem::path(reader.source()).parent_path() / path;
+    path = path.lexically_normal();
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    if (!std::filesystem::is_regular_file(status))
+      reader.fail(*file, path.string() + ": " +
+                             (std::filesystem::exists(status) ? "not a regular file" : "no such file") +
+                             " (a relative path is relative to the scenario file's folder)");
+    geo::NetcdfFieldOptions options;
+    options.fallback.value = spec.fallback;
+    try {
+      spec.field = geo::read_netcdf_field(path, quantity, *reader.frame(), *start_time, options);
+    } catch (const geo::FieldFileError& e) {
+      reader.fail(*file, e.what());
+    } catch (const std::logic_error& e) {
+      reader.fail(*file, path.string() + ": " + e.what());
+    }
+    spec.file = path.string();
+    spec.summary = "file " + spec.field->description();
+  }
+  spec.summary += fallback_text;
+  return spec;
+}
+
+LeewaySpec parse_leeway(const Reader& reader, const Located& at, const Mapping& map,
+                        const std::optional<geo::UtcTime>& start_time, TargetLines& lines) {
+  LeewaySpec spec;
+  const Located* object_class = map.get("object_class");
+  if (!object_class)
+    reader.fail(at.key_line, at.key,
+                "a leeway target needs its object_class, a class of the leeway table (e.g. LIFE-RAFT-DB-11, "
+                "PIW-1; docs/scenario.md lists them)");
+  try {
+    // As the table spells it: the key is matched ignoring case.
+    spec.leeway.object_class = leeway_class(reader.label(*object_class, kMaxNameLength, false, true)).key;
+  } catch (const ParameterError& e) {
+    reader.fail(*object_class, e.constraint() + " (the classes: docs/scenario.md, data/leeway-classes.csv)");
+  }
+  if (const auto* v = map.get("jibing_per_hour")) spec.leeway.jibing_rate = reader.number(*v) / 3600.0;
+  if (const auto* v = map.get("prediction_interval")) spec.prediction_interval = reader.number(*v);
+  const Located* wind = map.get("wind");
+  if (!wind)
+    reader.fail(at.key_line, at.key,
+                "a leeway target needs its wind: wind: {file: ...}, {constant: ...} or {series: [...]}");
+  spec.wind = parse_field(reader, *wind, geo::FieldQuantity::wind, start_time, lines.wind);
+  if (const auto* current = map.get("current"))
+    spec.current = parse_field(reader, *current, geo::FieldQuantity::current, start_time, lines.current);
+  reader.backstop(
+      at.key_line, at.key,
+      [&] {
+        LeewayDriftParameters p;
+        p.leeway = spec.leeway;
+        p.prediction_interval = spec.prediction_interval;
+        p.validate();
+      },
+      &map);
+  return spec;
+}
+
+}  // namespace
+
+MotionSpec parse_target(const Reader& reader, const Located& at, TargetLines& lines,
+                        const std::optional<geo::UtcTime>& start_time) {
+  enum class Kind { stationary, wind_drift, drift_diffusion, leeway };
   const Mapping map = reader.mapping(at);
   Kind kind = Kind::stationary;
   if (const auto* v = map.get("motion")) {
     kind = reader.choice<Kind>(*v, {{"static", Kind::stationary},
                                     {"wind_drift", Kind::wind_drift},
-                                    {"drift_diffusion", Kind::drift_diffusion}});
+                                    {"drift_diffusion", Kind::drift_diffusion},
+                                    {"leeway", Kind::leeway}});
   }
 
   MotionSpec spec;
@@ -416,13 +642,17 @@ MotionSpec parse_target(const Reader& reader, const Located& at, int& convolutio
       reader.allow(map, "target", "drift_diffusion", "for a drift_diffusion target");
       spec.model = parse_drift_diffusion(reader, at, map);
       break;
+    case Kind::leeway:
+      reader.allow(map, "target", "leeway", "for a leeway target");
+      spec.model = parse_leeway(reader, at, map, start_time, lines);
+      return spec;
   }
   if (const auto* v = map.get("convolution")) {
     spec.convolution = reader.choice<ConvolutionMethod>(*v, {{"automatic", ConvolutionMethod::automatic},
                                                              {"direct", ConvolutionMethod::direct},
                                                              {"separable", ConvolutionMethod::separable},
                                                              {"fft", ConvolutionMethod::fft}});
-    convolution_line = v->line;
+    lines.convolution = v->line;
   }
   if (const auto* v = map.get("follow_drift")) spec.follow_drift = reader.boolean(*v);
   return spec;
@@ -432,7 +662,7 @@ std::unique_ptr<KernelMotion> make_kernel_motion(const MotionSpec& motion) {
   return std::visit(
       [&](const auto& model) -> std::unique_ptr<KernelMotion> {
         using M = std::decay_t<decltype(model)>;
-        if constexpr (std::is_same_v<M, StationaryTargetSpec>) {
+        if constexpr (std::is_same_v<M, StationaryTargetSpec> || std::is_same_v<M, LeewaySpec>) {
           return nullptr;
         } else if constexpr (std::is_same_v<M, WindDrift>) {
           return std::make_unique<KernelMotion>(model, motion.convolution, motion.follow_drift);

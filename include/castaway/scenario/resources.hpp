@@ -21,14 +21,15 @@ struct MemoryLimit {
 //! of a machine like the project's (the costs per cell were measured there; docs/performance.md
 //! compares the estimate with measured runs).
 struct WorkEstimate {
-  double scans = 0.0;         //!< scans the mission flies
-  double cells = 0.0;         //!< cells of the belief's grid
-  double beliefs = 0.0;       //!< beliefs held at once
-  double belief_bytes = 0.0;  //!< cells × 8 bytes × beliefs
-  double kernel_bytes = 0.0;  //!< the displacement kernel and its convolution buffers
-  double log_bytes = 0.0;     //!< the per-scan log and its JSON summary
-  double trial_bytes = 0.0;   //!< Monte Carlo detection times
-  double bytes = 0.0;         //!< the sum
+  double scans = 0.0;           //!< scans the mission flies
+  double cells = 0.0;           //!< cells of the belief's grid
+  double beliefs = 0.0;         //!< beliefs held at once
+  double bytes_per_cell = 8.0;  //!< of one belief: its mass, and a share per layer of a layered model
+  double belief_bytes = 0.0;    //!< cells × bytes_per_cell × beliefs
+  double kernel_bytes = 0.0;    //!< the displacement kernel and its convolution buffers
+  double log_bytes = 0.0;       //!< the per-scan log and its JSON summary
+  double trial_bytes = 0.0;     //!< Monte Carlo detection times
+  double bytes = 0.0;           //!< the sum
   double mission_seconds = 0.0;
   double trial_seconds = 0.0;
   double seconds = 0.0;  //!< the sum

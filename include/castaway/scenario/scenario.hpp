@@ -12,8 +12,11 @@
 #include <variant>
 #include <vector>
 
+#include "castaway/core/field.hpp"
 #include "castaway/core/grid.hpp"
 #include "castaway/core/kernel.hpp"
+#include "castaway/core/leeway.hpp"
+#include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/mission.hpp"
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/planner.hpp"
@@ -128,10 +131,39 @@ struct DriftDiffusionSpec {
   void validate() const;
 };
 
+//! A wind or a surface current of a leeway target (target.wind, target.current): the field the
+//! models sample and how outputs describe it.
+struct FieldSpec {
+  //! Limit of the keys' vectors (constant, series, fallback): each component and the speed [m/s]
+  //! (the strongest gust measured at the surface is 113 m/s).
+  static constexpr double kMaxSpeed = 150.0;
+  //! The field in the local frame's axes (x east, y north) on the mission clock [m/s]. A file's is
+  //! read when the scenario is, and its coverage of the search checked then.
+  std::shared_ptr<const VectorField> field;
+  //! Where it comes from, for outputs: "file arome.nc: x_wind_10m, y_wind_10m", "constant 0.2 m/s
+  //! towards 45°", "series of 3 values from 2016-01-14T00:00:00Z to 2016-01-14T02:00:00Z".
+  std::string summary;
+  std::string file;  //!< the file as resolved (relative to the scenario file's folder); empty for none
+  //! The value given outside the field's coverage [m/s] (frame axes); empty: outside is an error.
+  std::optional<std::array<double, 2>> fallback;
+};
+
+//! A drifting object by its leeway class, through wind and current fields that vary over the area
+//! and the hours (LeewayDrift; its drift starts at the prior's time, −Scenario::prior_age).
+struct LeewaySpec {
+  LeewayParameters leeway;  //!< the object class and its jibing rate [1/s]
+  //! How often the belief is moved (LeewayDriftParameters::prediction_interval) [s].
+  double prediction_interval = LeewayDriftParameters{}.prediction_interval;
+  FieldSpec wind;                    //!< the 10 m wind: required
+  std::optional<FieldSpec> current;  //!< the surface current; empty: none
+};
+
 //! How the target moves between scans, and how the prediction convolves the belief.
 struct MotionSpec {
-  std::variant<StationaryTargetSpec, WindDrift, DriftDiffusionSpec> model = StationaryTargetSpec{};
-  ConvolutionMethod convolution = ConvolutionMethod::automatic;  //!< ignored for a stationary target
+  std::variant<StationaryTargetSpec, WindDrift, DriftDiffusionSpec, LeewaySpec> model =
+      StationaryTargetSpec{};
+  //! Ignored for a stationary target and for leeway (which has no kernel).
+  ConvolutionMethod convolution = ConvolutionMethod::automatic;
   //! The grid moves with the mean drift, so a long drift needs no larger grid (KernelMotion).
   bool follow_drift = true;
   [[nodiscard]] bool is_stationary() const { return std::holds_alternative<StationaryTargetSpec>(model); }
@@ -222,7 +254,8 @@ struct Scenario {
   double prior_age = 0.0;
 };
 
-//! Parses and validates a scenario. `source` names the input in messages.
+//! Parses and validates a scenario. `source` names the input in messages, and its folder is where
+//! the paths of `file:` keys are relative to (the current directory for a bare name).
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& source);
 [[nodiscard]] Scenario load_scenario_file(const std::string& path);
 //! The paper's stationary-target scenario: greedy, 300 s (examples/paper-static-greedy.yaml).
@@ -235,8 +268,9 @@ struct Scenario {
 [[nodiscard]] const SensorSpec& sensor_of(const Scenario& scenario, const VehicleSpec& vehicle);
 
 [[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
-//! StationaryTarget, or KernelMotion for a drifting target; throws std::invalid_argument (naming
-//! the target.* field) for invalid motion parameters set in code.
+//! StationaryTarget, KernelMotion for a drifting target, or LeewayDrift for a leeway target
+//! (drifting from the prior's time, −prior_age); throws std::invalid_argument (naming the target.*
+//! field) for invalid motion parameters set in code.
 [[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
 [[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
 

@@ -27,6 +27,8 @@ enum class KeyKind {
   list,     //!< a list of mappings (the keys of `path` + "[]")
   //! an ISO 8601 date-time with its zone, e.g. 2016-01-14T00:30:00Z (geo::parse_utc_time)
   date_time,
+  //! a file's path, relative to the scenario file's folder (the only keys that name files)
+  path,
 };
 
 //! An interval of the real line, each end open or closed; infinite ends are left out.
