@@ -62,7 +62,8 @@ gtest_discover_tests(castaway_geo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 # The command line, end to end: exit status and the files it writes (or must not write).
 add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
-                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scenario.cmake)
+                 -DNCGEN=${CASTAWAY_NCGEN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scenario.cmake)
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)

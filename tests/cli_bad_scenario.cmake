@@ -99,3 +99,75 @@ foreach(c IN LISTS cases)
   list(GET parts 2 key)
   expect_refused(geo.yaml "${text}" ${where} ${key} "bad geography")
 endforeach()
+# Leeway targets and their field files (CF NetCDF written here by ncgen from CDL text): each refused
+# with exit status 2 at its file, line and key, the message naming the file and the variable, with
+# no output directory; the valid one first, to check that the cases fail for their own reason.
+function(write_current name south units standard_name hours)
+  set(values "0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1")
+  math(EXPR north "${south} + 2")
+  file(WRITE ${WORK}/${name}.cdl "netcdf current {
+dimensions:
+  time = 2 ; lat = 2 ; lon = 2 ;
+variables:
+  double time(time) ; time:standard_name = \"time\" ; time:units = \"hours since 2016-01-14 00:00:00\" ;
+  double lat(lat) ; lat:standard_name = \"latitude\" ; lat:units = \"degrees_north\" ;
+  double lon(lon) ; lon:standard_name = \"longitude\" ; lon:units = \"degrees_east\" ;
+  float u(time, lat, lon) ; u:standard_name = \"eastward_${standard_name}\" ; u:units = \"${units}\" ;
+  float v(time, lat, lon) ; v:standard_name = \"northward_${standard_name}\" ; v:units = \"${units}\" ;
+data:
+  time = ${hours} ; lat = ${south}, ${north} ; lon = 3, 5 ;
+  u = ${values} ; v = ${values} ;
+}
+")
+  execute_process(COMMAND ${NCGEN} -o ${WORK}/${name} ${WORK}/${name}.cdl RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ncgen ${name}: ${err}")
+  endif()
+endfunction()
+write_current(current.nc 60 "m s-1" sea_water_velocity "0, 3")
+write_current(sst.nc 60 "m s-1" sea_water_temperature "0, 3")
+write_current(knots.nc 60 knots sea_water_velocity "0, 3")
+write_current(south.nc 50 "m s-1" sea_water_velocity "0, 3")
+write_current(late.nc 60 "m s-1" sea_water_velocity "0.5, 3")
+set(leeway_base "${origin}grid: {center: [0, 0], width: 4000, height: 4000, cell_size: 100}\nprior:\n  type: datum_point\n  position: {latitude: 61, longitude: 4}\n  error_nm: 0.3\n  time: 2016-01-14T00:00:00Z\nvehicle:\n  start: {x: -1500, y: -1500}\nmission:\n  start_time: 2016-01-14T00:10:00Z\n  duration: 60\n  report_times: [60]\n  snapshot_times: [60]\ntarget:\n  motion: leeway\n")
+set(leeway_wind "  wind:\n    constant: {speed: 10, from_deg: 200}\n")
+file(WRITE ${WORK}/leeway.yaml "${leeway_base}  object_class: LIFE-RAFT-DB-11\n${leeway_wind}  current:\n    file: current.nc\n")
+execute_process(COMMAND ${CLI} run ${WORK}/leeway.yaml --out ${WORK}/leeway-out --quiet RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a valid leeway scenario failed: rc ${rc}, ${err}")
+endif()
+file(READ ${WORK}/leeway-out/summary.json summary)
+foreach(part "\"motion\": \"leeway\"" "\"object_class\": \"LIFE-RAFT-DB-11\"" "current.nc: u, v"
+        "\"wind\": \"constant 10 m/s from 200°\"")
+  string(FIND "${summary}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "summary.json lacks ${part}")
+  endif()
+endforeach()
+# name|object class|current file|line|key|what the message must also say
+set(cases
+    "class|LIFE-RAFT-DB11|current.nc|18|target.object_class|nearest: LIFE-RAFT-DB-11"
+    "variables|LIFE-RAFT-DB-11|sst.nc|22|target.current.file|sst.nc: no current variables"
+    "units|LIFE-RAFT-DB-11|knots.nc|22|target.current.file|knots.nc: variable 'u': units 'knots' are not m/s"
+    "datum|LIFE-RAFT-DB-11|south.nc|22|target.current.file|south.nc: u, v: the datum"
+    "times|LIFE-RAFT-DB-11|late.nc|22|target.current.file|late.nc: u, v: its times"
+    "missing|LIFE-RAFT-DB-11|absent.nc|22|target.current.file|absent.nc: no such file")
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 name)
+  list(GET parts 1 object_class)
+  list(GET parts 2 current)
+  list(GET parts 3 line)
+  list(GET parts 4 key)
+  list(GET parts 5 says)
+  file(WRITE ${WORK}/leeway.yaml "${leeway_base}  object_class: ${object_class}\n${leeway_wind}  current:\n    file: ${current}\n")
+  execute_process(COMMAND ${CLI} run ${WORK}/leeway.yaml --out ${WORK}/out RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "leeway.yaml:${line}: ${key}: " at)
+  string(FIND "${err}" "${says}" said)
+  if(NOT rc EQUAL 2 OR at EQUAL -1 OR said EQUAL -1 OR EXISTS ${WORK}/out)
+    message(FATAL_ERROR "bad leeway target (${name}: ${key} saying '${says}'): rc ${rc}, ${err}")
+  endif()
+endforeach()
+expect_refused(geo.yaml "geography:\n  origin: {latitude: 91, longitude: 4}\n" geo.yaml:2 geography.origin.latitude
+               "latitude beyond 90")
