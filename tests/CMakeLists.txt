@@ -67,6 +67,9 @@ add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)
+add_test(NAME cli.leeway_arome_examples_run_evaluate_compare
+         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_leeway -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_leeway_run.cmake)
 
 # castaway evaluate under MPI: two ranks give the single-process result exactly.
 if(CASTAWAY_WITH_MPI)

@@ -39,7 +39,7 @@ constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernel
 //! 160 000 cells, docs/results.md).
 constexpr double kLeewaySecondsPerCellInterval = 300e-9;
 //! One Monte Carlo trial of a leeway target, per scan: the object moved through the fields, sampled
-//! at its position (measured 640 ns on the AROME example, docs/results.md).
+//! at its position (measured about 600 ns on the AROME example, docs/results.md).
 constexpr double kLeewayTrialSecondsPerScan = 700e-9;
 
 //! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's

@@ -1,0 +1,50 @@
+# The AROME leeway examples end to end, shortened to 600 s on 100 m cells: `run` (one aircraft and
+# the team), `evaluate` (the Monte Carlo truth drifting through the same fields) and `compare`, each
+# exit status 0 with its outputs, the summary saying the motion, its object class and field sources.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+set(arome ${SRC}/../shared/data/met/arome-metcoop-20160114-subset.nc)
+foreach(example raft-arome-leeway raft-arome-leeway-team)
+  file(READ ${SRC}/examples/${example}.yaml text)
+  # The copy lives elsewhere: its forecast by its absolute path.
+  string(REGEX REPLACE "file: [^\n]*arome-metcoop-20160114-subset.nc" "file: ${arome}" text "${text}")
+  string(REGEX REPLACE "duration: [0-9]+" "duration: 600" text "${text}")
+  string(REGEX REPLACE "report_times: [^\n]*" "report_times: [300, 600]" text "${text}")
+  string(REGEX REPLACE "snapshot_times: [^\n]*" "snapshot_times: [600]" text "${text}")
+  string(REGEX REPLACE "cell_size: [0-9]+" "cell_size: 100" text "${text}")
+  file(WRITE ${WORK}/${example}.yaml "${text}")
+  execute_process(COMMAND ${CLI} run ${WORK}/${example}.yaml --out ${WORK}/${example}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "castaway run ${example} failed (${rc}): ${err}")
+  endif()
+  foreach(part "target     leeway, LIFE-RAFT-DB-11" "wind       file " "arome-metcoop-20160114-subset.nc: x_wind_10m, y_wind_10m"
+          "current    constant 0.2 m/s towards 45°" "P(600 s)")
+    string(FIND "${out}" "${part}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "the report of ${example} lacks '${part}': ${out}")
+    endif()
+  endforeach()
+  file(READ ${WORK}/${example}/summary.json summary)
+  foreach(part "\"motion\": \"leeway\"" "\"object_class\": \"LIFE-RAFT-DB-11\"" "\"jibing_per_hour\": 0.04"
+          "\"current\": \"constant 0.2 m/s towards 45°\"" "\"prior_age_s\": 1800.0")
+    string(FIND "${summary}" "${part}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "summary.json of ${example} lacks ${part}")
+    endif()
+  endforeach()
+endforeach()
+execute_process(COMMAND ${CLI} evaluate ${WORK}/raft-arome-leeway.yaml -n 200 --out ${WORK}/evaluate
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/evaluate/raft-arome-leeway/evaluation.json)
+  message(FATAL_ERROR "castaway evaluate failed (${rc}): ${err}")
+endif()
+string(FIND "${out}" "200 trials" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the evaluation report lacks its trials: ${out}")
+endif()
+execute_process(COMMAND ${CLI} compare ${WORK}/raft-arome-leeway.yaml --planners greedy,expanding_square -n 100
+                        --out ${WORK}/compare RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/compare/compare.csv)
+  message(FATAL_ERROR "castaway compare failed (${rc}): ${err}")
+endif()
