@@ -156,6 +156,24 @@ TEST(ScenarioLeeway, ASeriesIsLinearInTimeOnTheMissionClockWithItsFallbackOutsid
             "series of 2 values from 2016-01-14T00:00:00Z to 2016-01-14T02:00:00Z, fallback 1 m/s from 180°");
 }
 
+TEST(ScenarioLeeway, TheEstimateCountsTheLayersAndTheWholeGridRollouts) {
+  // No kernel to ask for (Transition::uniform_kernel() is null): three layer shares a cell, and a
+  // piecewise-constant plan's rollouts copy and predict the whole grid at every step.
+  const std::string target = "  wind:\n    constant: {speed: 10, from_deg: 270}\n";
+  const Scenario greedy = parse_scenario(scenario_with_target(target), "leeway.yaml");
+  const Scenario receding =
+      parse_scenario(scenario_with_target(target) +
+                         "planner: {type: piecewise_constant, parameters: 3, steps_per_parameter: 10, "
+                         "replan_period: 10, max_evaluations: 300}\n",
+                     "leeway.yaml");
+  const WorkEstimate g = estimate_work(greedy), r = estimate_work(receding);
+  EXPECT_EQ(g.bytes_per_cell, 32.0);
+  EXPECT_GE(g.belief_bytes, 32.0 * 1600 * 10);
+  // 60 plans of 300 rollouts of 30 steps over 1600 cells, at about a nanosecond a cell and step.
+  EXPECT_GT(r.mission_seconds - g.mission_seconds, 60 * 300 * 30 * 1600 * 0.9e-9);
+  EXPECT_GT(estimate_work(greedy, 1000).trial_seconds, 1000 * (600 + 1800) * 0.5e-6);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Files
 

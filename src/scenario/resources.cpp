@@ -41,6 +41,10 @@ constexpr double kLeewaySecondsPerCellInterval = 300e-9;
 //! One Monte Carlo trial of a leeway target, per scan: the object moved through the fields, sampled
 //! at its position (measured about 600 ns on the AROME example, docs/results.md).
 constexpr double kLeewayTrialSecondsPerScan = 700e-9;
+//! A planner's rollout of a motion that is not one kernel (a leeway target), per planning cell and
+//! step of the horizon: the belief copied and predicted whole (measured 0.95 ns, receding horizon on
+//! the AROME example at 100 m cells).
+constexpr double kVaryingRolloutSecondsPerCellStep = 1.2e-9;
 
 //! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's
 //! memory.limit_in_bytes ("max" and v1's huge "no limit" value are no limit).
@@ -210,9 +214,23 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   const double plans_per_scan =
       s.team.planning == TeamPlanning::decentralised && s.team.comms.plans == PlanKnowledge::joint ? vehicles
                                                                                                    : 1.0;
-  const double planning_seconds =
+  double planning_seconds =
       plans_per_scan * vehicles *
       std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
+  // A motion that is not one kernel has no incremental rollout: each of a plan's rollouts copies
+  // and predicts the whole planning grid at every step of its horizon.
+  if (const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options); pc && leeway) {
+    const double evaluations = pc->budget.max_evaluations > 0
+                                   ? pc->budget.max_evaluations
+                                   : PiecewiseConstantOptions::kUnlimitedEvaluations;
+    const double horizon = pc->horizon_steps();
+    const double period = pc->replan_period > 0 ? pc->replan_period : horizon;
+    const double f = pc->planning_cell_factor;
+    double rollouts =
+        evaluations * horizon * std::max(1.0, e.cells / (f * f)) * kVaryingRolloutSecondsPerCellStep / period;
+    if (pc->budget.max_seconds > 0.0) rollouts = std::min(rollouts, pc->budget.max_seconds / period);
+    planning_seconds += plans_per_scan * rollouts;
+  }
   e.mission_seconds = kStartSeconds + e.scans * (filter_seconds * (1.0 + own_filters) + planning_seconds);
   // The prior predicted over its age (prior.time before mission.start_time), a step of dt at a time.
   if (s.prior_age > 0.0) e.mission_seconds += std::ceil(s.prior_age / s.dt) * predict_seconds;
