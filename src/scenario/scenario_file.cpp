@@ -77,7 +77,8 @@ void check_field_coverage(const Reader& reader, const Scenario& s, const FieldSp
     reader.fail(lines.line, lines.key,
                 field.description() + ": the datum (the prior's mean), " + where(datum) +
                     ", lies outside it at " + clock(begin) + advice);
-  // The lattice: at most 201 points a side, at least every kFieldSampleSpacing.
+  // The lattice: points kFieldSampleSpacing apart or closer, at most 201 a side (wider grids are
+  // checked more coarsely).
   const Grid& g = s.grid;
   const double width = g.x_max() - g.x_min, height = g.y_max() - g.y_min;
   const auto count = [](double extent) {
