@@ -30,16 +30,20 @@ using namespace detail;
 
 namespace {
 
-//! "61.0012 N, 3.99 E"
-std::string geographic_text(const geo::LocalFrame& frame, std::array<double, 2> point) {
+//! "61.0012 N, 3.9900 E (x 1 m, y 134 m)"; the metric part alone where the point has no latitude
+//! and longitude (too far from the origin).
+std::string position_text(const std::optional<geo::GeoPoint>& origin, std::array<double, 2> point) {
+  const std::string metric = "x " + format_number(std::round(point[0]) + 0.0) + " m, y " +
+                             format_number(std::round(point[1]) + 0.0) + " m";
+  if (!origin) return metric;
   try {
-    const geo::GeoPoint p = frame.to_geographic(point);
+    const geo::GeoPoint p = geo::LocalFrame(*origin).to_geographic(point);
     char text[64];
     std::snprintf(text, sizeof text, "%.4f %c, %.4f %c", std::abs(p.latitude), p.latitude < 0 ? 'S' : 'N',
                   std::abs(p.longitude), p.longitude < 0 ? 'W' : 'E');
-    return text;
-  } catch (const std::exception&) {
-    return "x " + format_number(point[0]) + " m, y " + format_number(point[1]) + " m";
+    return std::string(text) + " (" + metric + ")";
+  } catch (const std::invalid_argument&) {
+    return metric;
   }
 }
 
@@ -67,12 +71,7 @@ void check_field_coverage(const Reader& reader, const Scenario& s, const FieldSp
                     ", do not cover the search, from the prior's time " + clock(begin) + " to the end " +
                     clock(end) + advice);
   const std::array<double, 2> datum = prior_mean(s.prior);
-  const auto where = [&](std::array<double, 2> p) {
-    return s.origin ? geographic_text(geo::LocalFrame(*s.origin), p) + " (x " +
-                          format_number(std::round(p[0]) + 0.0) + " m, y " +
-                          format_number(std::round(p[1]) + 0.0) + " m)"
-                    : "x " + format_number(p[0]) + " m, y " + format_number(p[1]) + " m";
-  };
+  const auto where = [&](std::array<double, 2> p) { return position_text(s.origin, p); };
   if (!field.covers(datum[0], datum[1], begin))
     reader.fail(lines.line, lines.key,
                 field.description() + ": the datum (the prior's mean), " + where(datum) +
