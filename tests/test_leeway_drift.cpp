@@ -217,7 +217,9 @@ TEST(LeewayDrift, MassDrivenAshoreStrandsAtTheCoastAsTheObjectsDo) {
     EXPECT_EQ(on_land_mass, 0.0);
     EXPECT_NEAR(held, stranded_objects, 0.02) << "after " << (k + 1) * step / 3600.0 << " h";
     // At the coast: the last sea cells, within the spread's reach of the shore line.
-    if (held > 0.01) EXPECT_GT(x / held, kCoast - 500.0);
+    if (held > 0.01) {
+      EXPECT_GT(x / held, kCoast - 500.0);
+    }
   }
   EXPECT_EQ(checked, 12);
   // Twelve hours of a 0.33 m/s drift towards a coast 3 km away: nearly everything is ashore.

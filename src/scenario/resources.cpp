@@ -12,6 +12,7 @@
 #include <sstream>
 #include <vector>
 
+#include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/planner.hpp"
 #include "castaway/core/sensor.hpp"
@@ -33,6 +34,17 @@ constexpr double kLogBytesPerVehicleScan = 1500.0;
 constexpr double kFixedBeliefs = 10.0;  //!< prior, filter, prediction, rollout copies, convolution buffers
 constexpr double kProcessBytes = 40e6;  //!< the process itself: code, libraries, figures being drawn
 constexpr double kStartSeconds = 0.05;  //!< preparing a mission: tables, kernels, a pattern's sweep width
+//! A leeway prediction (LeewayDrift), per grid cell and prediction interval: the fields sampled and
+//! interpolated, each branch's move, spread and jibing (measured 280 ns on the AROME example's
+//! 160 000 cells, docs/results.md).
+constexpr double kLeewaySecondsPerCellInterval = 300e-9;
+//! One Monte Carlo trial of a leeway target, per scan: the object moved through the fields, sampled
+//! at its position (measured about 600 ns on the AROME example, docs/results.md).
+constexpr double kLeewayTrialSecondsPerScan = 700e-9;
+//! A planner's rollout of a motion that is not one kernel (a leeway target), per planning cell and
+//! step of the horizon: the belief copied and predicted whole (measured 0.95 ns, receding horizon on
+//! the AROME example at 100 m cells).
+constexpr double kVaryingRolloutSecondsPerCellStep = 1.2e-9;
 
 //! The least of the limits of a control group and its ancestors: cgroup v2's memory.max, v1's
 //! memory.limit_in_bytes ("max" and v1's huge "no limit" value are no limit).
@@ -117,8 +129,9 @@ std::string format_duration(double seconds) {
 }
 
 std::string WorkEstimate::describe_memory() const {
-  std::string text = "about " + format_bytes(bytes) + " (" + number_text(cells, 6) + " cells × 8 bytes × " +
-                     number_text(beliefs, 6) + " beliefs held at once";
+  std::string text = "about " + format_bytes(bytes) + " (" + number_text(cells, 6) + " cells × " +
+                     number_text(bytes_per_cell, 3) + " bytes × " + number_text(beliefs, 6) +
+                     " beliefs held at once";
   if (kernel_bytes > 0.01 * bytes) text += ", " + format_bytes(kernel_bytes) + " for the drift kernel";
   if (log_bytes > 0.01 * bytes)
     text += ", " + format_bytes(log_bytes) + " for the log of " + number_text(scans, 6) + " scans";
@@ -162,7 +175,17 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
           : vehicles * (1.0 + (s.team.planning == TeamPlanning::decentralised ? s.team.comms.latency : 0));
   e.beliefs += 2.0 * (s.team.planning == TeamPlanning::centralised ? 0.0 : vehicles);
   double predict_seconds = 0.0;  // the prediction's share of a scan
-  if (moving) {
+  const auto* leeway = std::get_if<LeewaySpec>(&s.motion.model);
+  if (leeway) {
+    // Not one kernel (Transition::uniform_kernel() is null): the grid is moved once per prediction
+    // interval, and each belief holds a share per layer besides its masses.
+    e.bytes_per_cell = 8.0 * (1.0 + LeewayDrift::kLayers);
+    // Every scan the filter's prediction is a copy of the belief, moved only at the scans that hold
+    // an interval's midpoint.
+    filter_seconds += e.cells * kFilterSecondsPerCell;
+    predict_seconds = e.cells * kLeewaySecondsPerCellInterval * s.dt / leeway->prediction_interval;
+    filter_seconds += predict_seconds;
+  } else if (moving) {
     const double before = filter_seconds;
     const auto motion = make_motion(s);
     const Transition step = motion->transition(g, 0.0, s.dt);
@@ -191,18 +214,35 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   const double plans_per_scan =
       s.team.planning == TeamPlanning::decentralised && s.team.comms.plans == PlanKnowledge::joint ? vehicles
                                                                                                    : 1.0;
-  const double planning_seconds =
+  double planning_seconds =
       plans_per_scan * vehicles *
       std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
+  // A motion that is not one kernel has no incremental rollout: each of a plan's rollouts copies
+  // and predicts the whole planning grid at every step of its horizon.
+  if (const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options); pc && leeway) {
+    const double evaluations = pc->budget.max_evaluations > 0
+                                   ? pc->budget.max_evaluations
+                                   : PiecewiseConstantOptions::kUnlimitedEvaluations;
+    const double horizon = pc->horizon_steps();
+    const double period = pc->replan_period > 0 ? pc->replan_period : horizon;
+    const double f = pc->planning_cell_factor;
+    double rollouts =
+        evaluations * horizon * std::max(1.0, e.cells / (f * f)) * kVaryingRolloutSecondsPerCellStep / period;
+    if (pc->budget.max_seconds > 0.0) rollouts = std::min(rollouts, pc->budget.max_seconds / period);
+    planning_seconds += plans_per_scan * rollouts;
+  }
   e.mission_seconds = kStartSeconds + e.scans * (filter_seconds * (1.0 + own_filters) + planning_seconds);
   // The prior predicted over its age (prior.time before mission.start_time), a step of dt at a time.
   if (s.prior_age > 0.0) e.mission_seconds += std::ceil(s.prior_age / s.dt) * predict_seconds;
   e.log_bytes = e.scans * (kLogBytesPerScan + vehicles * kLogBytesPerVehicleScan);
   if (trials > 0) {
     e.trial_bytes = 16.0 * trials;
-    e.trial_seconds = trials * e.scans * kTrialSecondsPerScan / std::max(1, threads);
+    // A leeway object is moved through its fields from the prior's time, the age included.
+    const double trial_scans = leeway ? e.scans + std::ceil(s.prior_age / s.dt) : e.scans;
+    e.trial_seconds = trials * trial_scans * (leeway ? kLeewayTrialSecondsPerScan : kTrialSecondsPerScan) /
+                      std::max(1, threads);
   }
-  e.belief_bytes = 8.0 * e.cells * e.beliefs;
+  e.belief_bytes = e.bytes_per_cell * e.cells * e.beliefs;
   e.bytes = kProcessBytes + e.belief_bytes + e.kernel_bytes + e.log_bytes + e.trial_bytes;
   e.seconds = e.mission_seconds + e.trial_seconds;
   return e;
