@@ -1,10 +1,12 @@
-# The AROME leeway examples end to end, shortened to 600 s on 100 m cells: `run` (one aircraft and
-# the team), `evaluate` (the Monte Carlo truth drifting through the same fields) and `compare`, each
-# exit status 0 with its outputs, the summary saying the motion, its object class and field sources.
+# The AROME leeway examples end to end, shortened to 600 s on 100 m cells: `run` (one aircraft, the
+# team, the team by a coast), `evaluate` (the Monte Carlo truth drifting through the same fields)
+# and `compare`, each exit status 0 with its outputs, the summary saying the motion, its object class
+# and field sources, and how the undetected probability divides between the branches and the coast.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 set(arome ${SRC}/../shared/data/met/arome-metcoop-20160114-subset.nc)
-foreach(example raft-arome-leeway raft-arome-leeway-team)
+file(COPY ${SRC}/examples/coast-61n-5e.geojson DESTINATION ${WORK})
+foreach(example raft-arome-leeway raft-arome-leeway-team raft-arome-coast-team)
   file(READ ${SRC}/examples/${example}.yaml text)
   # The copy lives elsewhere: its forecast by its absolute path.
   string(REGEX REPLACE "file: [^\n]*arome-metcoop-20160114-subset.nc" "file: ${arome}" text "${text}")
@@ -18,8 +20,12 @@ foreach(example raft-arome-leeway raft-arome-leeway-team)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "castaway run ${example} failed (${rc}): ${err}")
   endif()
-  foreach(part "target     leeway, LIFE-RAFT-DB-11" "wind       file " "arome-metcoop-20160114-subset.nc: x_wind_10m, y_wind_10m"
-          "current    constant 0.2 m/s towards 45°" "P(600 s)")
+  set(parts "target     leeway, LIFE-RAFT-DB-11" "wind       file " "arome-metcoop-20160114-subset.nc: x_wind_10m, y_wind_10m"
+      "current    constant 0.2 m/s towards 45°" "P(600 s)" "branches   at the end, of the undetected probability: right ")
+  if(example STREQUAL raft-arome-coast-team)
+    list(APPEND parts "coast      0.09" "stranded on the coast")
+  endif()
+  foreach(part IN LISTS parts)
     string(FIND "${out}" "${part}" at)
     if(at EQUAL -1)
       message(FATAL_ERROR "the report of ${example} lacks '${part}': ${out}")

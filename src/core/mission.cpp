@@ -1,6 +1,7 @@
 #include "castaway/core/mission.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -523,6 +524,12 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
                         std::chrono::duration<double>(clock::now() - started).count()});
   }
   if (own) result.communication = own->record();
+  if (const Belief& last = filter.belief(); last.layer_count() > 1 && last.grid_mass() > 0.0) {
+    for (int l = 0; l < last.layer_count(); ++l) {
+      const std::vector<double> m = last.layer_mass(l);
+      result.final_layer_shares.push_back(std::accumulate(m.begin(), m.end(), 0.0) / last.grid_mass());
+    }
+  }
   result.mttd = mean_time_to_detection(result.steps, options.dt);
   result.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
   return result;

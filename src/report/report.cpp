@@ -1,5 +1,7 @@
 #include "castaway/report/report.hpp"
 
+#include "castaway/core/leeway_drift.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -167,6 +169,11 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
                     {"vertices", land ? land->vertex_count() : 0}};
     out["result"]["prior_on_land"] = r.prior_on_land;
   }
+  // A leeway target: how the undetected probability divides between the branches and the coast.
+  if (r.final_layer_shares.size() == LeewayDrift::kLayers)
+    out["result"]["final_layers"] = {{"right_branch", r.final_layer_shares[LeewayDrift::kRight]},
+                                     {"left_branch", r.final_layer_shares[LeewayDrift::kLeft]},
+                                     {"stranded", r.final_layer_shares[LeewayDrift::kStranded]}};
   if (!scenario.no_fly.empty()) {
     json zones = json::array();
     for (const NoFlyZone& z : scenario.no_fly)
@@ -275,6 +282,10 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
     s << "coast      " << std::setprecision(4) << r.prior_on_land
       << " of the prior lay on land and was removed (" << printable(scenario.coast->file) << ")\n"
       << std::setprecision(3);
+  if (r.final_layer_shares.size() == LeewayDrift::kLayers)
+    s << "branches   at the end, of the undetected probability: right " << r.final_layer_shares[LeewayDrift::kRight]
+      << ", left " << r.final_layer_shares[LeewayDrift::kLeft] << ", stranded on the coast "
+      << r.final_layer_shares[LeewayDrift::kStranded] << "\n";
   if (!scenario.no_fly.empty())
     s << "no-fly     " << scenario.no_fly.size() << (scenario.no_fly.size() == 1 ? " zone; " : " zones; ")
       << r.no_fly_corrections << " commands corrected by the safe-orbit rule, " << r.no_fly_trapped

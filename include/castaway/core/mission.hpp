@@ -159,6 +159,9 @@ struct MissionResult {
   //! Of those, the steps where no command was admitted (a start too near a zone): the one that
   //! broke the rule least was flown.
   long long no_fly_trapped = 0;
+  //! The share of the final belief's mass in each layer of a layered motion model (LeewayDrift:
+  //! right branch, left branch, stranded), of the probability still undetected; empty with one layer.
+  std::vector<double> final_layer_shares;
   //! Whether the grid moved during the mission.
   [[nodiscard]] bool grid_moved() const {
     return !grid_origins.empty() && grid_origins.back() != grid_origins.front();
