@@ -16,6 +16,7 @@
 #include "castaway/geo/local_frame.hpp"
 #include "castaway/geo/netcdf_field.hpp"
 #include "castaway/geo/utc_time.hpp"
+#include "leeway_moments.hpp"
 
 using namespace castaway;
 
@@ -24,53 +25,9 @@ namespace leeway_fields_test {
 
 const std::string kArome = CASTAWAY_SOURCE_DIR "/../shared/data/met/arome-metcoop-20160114-subset.nc";
 
-struct Moments {
-  std::array<double, 2> mean{0.0, 0.0};
-  std::array<double, 3> covariance{0.0, 0.0, 0.0};
-  double weight = 0.0;
-};
-
-Moments layer_moments(const Belief& b, int layer) {
-  const std::vector<double> m = b.layer_mass(layer);
-  const Grid& g = b.grid();
-  Moments out;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const double w = m[g.index(i, j)], x = g.center_x(i), y = g.center_y(j);
-      out.weight += w;
-      sx += w * x;
-      sy += w * y;
-      sxx += w * x * x;
-      sxy += w * x * y;
-      syy += w * y * y;
-    }
-  out.mean = {sx / out.weight, sy / out.weight};
-  out.covariance = {sxx / out.weight - out.mean[0] * out.mean[0],
-                    sxy / out.weight - out.mean[0] * out.mean[1],
-                    syy / out.weight - out.mean[1] * out.mean[1]};
-  return out;
-}
-
-Moments sample_moments(const std::vector<SimulatedTarget>& targets, int layer) {
-  Moments out;
-  double sx = 0, sy = 0;
-  for (const auto& t : targets)
-    if (t.layer == layer) {
-      out.weight += 1;
-      sx += t.position[0];
-      sy += t.position[1];
-    }
-  out.mean = {sx / out.weight, sy / out.weight};
-  for (const auto& t : targets)
-    if (t.layer == layer) {
-      const double dx = t.position[0] - out.mean[0], dy = t.position[1] - out.mean[1];
-      out.covariance[0] += dx * dx / out.weight;
-      out.covariance[1] += dx * dy / out.weight;
-      out.covariance[2] += dy * dy / out.weight;
-    }
-  return out;
-}
+using leeway_moments::layer_moments;
+using leeway_moments::Moments;
+using leeway_moments::sample_moments;
 
 // A 4–14 person deep-ballast raft at 61° N, 4° E from 00:00 UTC on 14 January 2016, on the AROME
 // 10 m wind (which turns and changes over the area and the two hours) plus a current of 0.2 m/s
