@@ -227,4 +227,65 @@ TEST(LeewayDrift, MassDrivenAshoreStrandsAtTheCoastAsTheObjectsDo) {
   EXPECT_GT(std::accumulate(stranded.begin(), stranded.end(), 0.0), 0.9);
 }
 
+// Issue 12: a distress window. The raft sat at its datum until it began to drift at a time uniform
+// in the window's 3 h of a 6 h old datum: the aged prior keeps its branches (half each, none
+// stranded at sea), each branch's mean where the objects' is, and its spread at least theirs (the
+// belief counts each object's leeway errors from the window's start, the objects from their own).
+TEST(LeewayDrift, AWindowedStartKeepsTheBranchesAndTheObjectsMeans) {
+  constexpr double kAge = 6.0 * 3600.0, kWindow = 3.0 * 3600.0;
+  LeewayDriftParameters p;
+  p.leeway.object_class = "LIFE-RAFT-DB-11";
+  p.prediction_interval = 600.0;
+  p.drift_start = -kAge;
+  auto wind = std::make_shared<ConstantField>(std::array<double, 2>{10.0, 0.0});
+  auto model = std::make_shared<const LeewayDrift>(p, wind);
+  const Grid g = Grid::centered(5000.0, 0.0, 30000.0, 30000.0, 300.0);
+  SearchProblem problem;
+  problem.prior = Belief(g);
+  const auto cell = g.cell_of(0.0, 0.0);
+  problem.prior.cell_mass()[g.index(cell->i, cell->j)] = 1.0;
+  problem.motion = model;
+  problem.options.dt = 600.0;
+  problem.options.duration = 600.0;
+  problem.prior_age = kAge;
+  problem.distress_window = kWindow;
+  const Belief aged = aged_prior(problem);
+  ASSERT_EQ(aged.layer_count(), LeewayDrift::kLayers);
+  EXPECT_NEAR(aged.total_mass(), 1.0, 1e-12);
+  const std::vector<double> stranded = aged.layer_mass(LeewayDrift::kStranded);
+  EXPECT_LT(std::accumulate(stranded.begin(), stranded.end(), 0.0), 1e-12);
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<SimulatedTarget> targets(40000);
+  const std::array<double, 2> start{g.center_x(cell->i), g.center_y(cell->j)};
+  const auto steps = prior_age_steps(kAge, problem.options.dt);
+  for (auto& t : targets) {
+    t.position = start;
+    model->start_target(t, rng);
+    const double begins = -kAge + kWindow * uniform(rng);
+    for (const auto& [time, step] : steps) {
+      if (time + step <= begins) continue;
+      if (time < begins) {
+        model->move_target(t, begins, time + step - begins, rng);
+      } else {
+        model->move_target(t, time, step, rng);
+      }
+    }
+  }
+  for (int layer : {LeewayDrift::kRight, LeewayDrift::kLeft}) {
+    const Moments belief = layer_moments(aged, layer);
+    const Moments truth = sample_moments(targets, layer);
+    EXPECT_NEAR(belief.weight, truth.weight / 40000.0, 0.02);
+    const double moved = std::hypot(truth.mean[0] - start[0], truth.mean[1] - start[1]);
+    const double off = std::hypot(belief.mean[0] - truth.mean[0], belief.mean[1] - truth.mean[1]);
+    EXPECT_LT(off, 0.03 * moved) << "mean off by " << off << " m of a " << moved << " m drift";
+    // Along the drift the belief's variance is at least the objects', and more: an object adrift
+    // for a of the A = 6 h since the window's start has error variance a² C, the belief a (2 A − a) C
+    // (33 h² C against 21 on average here); with the window's own spread, 1.30 times the objects'.
+    EXPECT_GT(belief.covariance[0], 0.95 * truth.covariance[0]);
+    EXPECT_LT(belief.covariance[0], 1.4 * truth.covariance[0]);
+  }
+}
+
 }  // namespace leeway_drift_test

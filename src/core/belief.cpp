@@ -77,6 +77,59 @@ std::vector<double> Belief::layer_mass(int layer) const {
   return m;
 }
 
+void Belief::add_new_mass(const Grid& from, std::span<const double> mass,
+                          std::span<const double> new_shares) {
+  if (from.cell_size != grid_.cell_size || from.nx != grid_.nx || from.ny != grid_.ny)
+    throw std::invalid_argument("Belief::add_new_mass: the grid must have this belief's cell size and shape");
+  const std::size_t n = grid_.cell_count();
+  if (mass.size() != n)
+    throw std::invalid_argument("Belief::add_new_mass: " + std::to_string(mass.size()) + " masses for " +
+                                std::to_string(n) + " cells");
+  if (layers_ > 1 && new_shares.size() != static_cast<std::size_t>(layers_))
+    throw std::invalid_argument("Belief::add_new_mass: " + std::to_string(new_shares.size()) +
+                                " new-object shares for " + std::to_string(layers_) + " layers");
+  // The mass added to each cell of this grid: `from`'s cells, offset by (ox, oy) cells, each split
+  // over the four cells around its centre (onto its own cell at a whole offset).
+  const double ox = (from.x_min - grid_.x_min) / grid_.cell_size;
+  const double oy = (from.y_min - grid_.y_min) / grid_.cell_size;
+  const double bx = std::floor(ox), by = std::floor(oy);
+  const double fx = ox - bx, fy = oy - by;
+  const long long sx = static_cast<long long>(bx), sy = static_cast<long long>(by);
+  std::vector<double> added(n, 0.0);
+  double off = 0.0;
+  const auto put = [&](long long i, long long j, double m) {
+    if (m == 0.0) return;
+    if (i < 0 || j < 0 || i >= grid_.nx || j >= grid_.ny) {
+      off += m;
+      return;
+    }
+    added[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid_.nx) + static_cast<std::size_t>(i)] +=
+        m;
+  };
+  for (int j = 0; j < from.ny; ++j)
+    for (int i = 0; i < from.nx; ++i) {
+      const double m = mass[from.index(i, j)];
+      if (m == 0.0) continue;
+      const long long ti = i + sx, tj = j + sy;
+      put(ti, tj, (1.0 - fx) * (1.0 - fy) * m);
+      put(ti + 1, tj, fx * (1.0 - fy) * m);
+      put(ti, tj + 1, (1.0 - fx) * fy * m);
+      put(ti + 1, tj + 1, fx * fy * m);
+    }
+  outside_mass_ += off;
+  if (layers_ == 1) {
+    for (std::size_t c = 0; c < n; ++c) mass_[c] += added[c];
+    return;
+  }
+  // Each layer's mass after, as the shares (set_layers scales each cell's to sum to one).
+  std::vector<double> layer(static_cast<std::size_t>(layers_) * n);
+  for (int l = 0; l < layers_; ++l)
+    for (std::size_t c = 0; c < n; ++c)
+      layer[l * n + c] = shares_[l * n + c] * mass_[c] + new_shares[static_cast<std::size_t>(l)] * added[c];
+  for (std::size_t c = 0; c < n; ++c) mass_[c] += added[c];
+  set_layers(layers_, std::move(layer));
+}
+
 double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }
 
 void Belief::normalize() {

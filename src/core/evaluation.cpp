@@ -154,6 +154,7 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
   const std::vector<double> cell_cum = cumulative(weights);
 
   const auto age_steps = prior_age_steps(problem.prior_age, dt);
+  const double window = problem.distress_window;
 
   Evaluation e;
   e.trials = options.trials;
@@ -172,8 +173,22 @@ Evaluation evaluate_mission(const SearchProblem& problem, const MissionResult& m
     target.position = {g0.x_min + (i + uniform(rng)) * g0.cell_size,
                        g0.y_min + (j + uniform(rng)) * g0.cell_size};
     motion.start_target(target, rng);
-    // From the datum's time to the search's start, in the steps aged_prior takes.
-    for (const auto& [time, step] : age_steps) motion.move_target(target, time, step, rng);
+    // From the datum's time to the search's start, in the steps aged_prior takes; with a distress
+    // window, from the object's own start in it (drawn last: window 0 keeps every trial's draws),
+    // a step that straddles the start moving only over its part after it.
+    if (window > 0.0) {
+      const double start = -problem.prior_age + window * uniform(rng);
+      for (const auto& [time, step] : age_steps) {
+        if (time + step <= start) continue;
+        if (time < start) {
+          motion.move_target(target, start, time + step - start, rng);
+        } else {
+          motion.move_target(target, time, step, rng);
+        }
+      }
+    } else {
+      for (const auto& [time, step] : age_steps) motion.move_target(target, time, step, rng);
+    }
     for (int k = 1; k <= steps; ++k) {
       motion.move_target(target, (k - 1) * dt, dt, rng);
       // Each searcher's scan, independently: the first to detect ends the trial.

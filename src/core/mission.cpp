@@ -95,6 +95,8 @@ void SearchProblem::validate() const {
                                                   searchers[a].name + "' twice)");
   detail::require_in(separation, "SearchProblem.separation", 0.0, true, kMaxSeparation, true, "m");
   detail::require_in(prior_age, "SearchProblem.prior_age", 0.0, true, kMaxPriorAge, true, "s");
+  // The window ends by the search's start.
+  detail::require_in(distress_window, "SearchProblem.distress_window", 0.0, true, prior_age, true, "s");
   // The searchers flying from the start must already keep the separation: no planner can undo a
   // start that breaks it.
   std::vector<Pose> starts;
@@ -257,14 +259,14 @@ std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt) 
   return steps;
 }
 
-Belief aged_prior(const SearchProblem& problem) {
-  Belief belief = problem.prior;
-  if (problem.motion->is_stationary()) return belief;
-  MotionWorkspace workspace;
-  auto steps = prior_age_steps(problem.prior_age, problem.options.dt);
-  // A uniform model's whole steps in one convolution with their composed kernel: an age of hours
-  // costs one FFT instead of one convolution a second. The same prediction but for mass that
-  // crosses the grid's edge and comes back, which this keeps and step by step would lose.
+namespace {
+
+//! `belief` predicted over `steps` (in order, those of length dt first): a uniform model's whole
+//! steps in one convolution with their composed kernel, an age of hours costing one FFT instead of
+//! one convolution a second. The same prediction but for mass that crosses the grid's edge and
+//! comes back, which this keeps and step by step would lose.
+void predict_over(const SearchProblem& problem, MotionWorkspace& workspace, Belief& belief,
+                  std::vector<std::array<double, 2>> steps) {
   const std::size_t whole = static_cast<std::size_t>(
       std::count_if(steps.begin(), steps.end(), [&](const auto& s) { return s[1] == problem.options.dt; }));
   if (problem.motion->is_uniform() && whole >= 2) {
@@ -286,7 +288,43 @@ Belief aged_prior(const SearchProblem& problem) {
     }
   }
   for (const auto& [t, step] : steps) workspace.predict(*problem.motion, belief, t, step);
-  return belief;
+}
+
+}  // namespace
+
+Belief aged_prior(const SearchProblem& problem) {
+  if (problem.motion->is_stationary()) return problem.prior;
+  MotionWorkspace workspace;
+  auto steps = prior_age_steps(problem.prior_age, problem.options.dt);
+  const double window = problem.distress_window;
+  if (!(window > 0.0) || steps.empty()) {
+    Belief belief = problem.prior;
+    predict_over(problem, workspace, belief, std::move(steps));
+    return belief;
+  }
+  // The undrifted prior enters the drifting belief at a uniform rate over the window, each step's
+  // share before the step's prediction; the prior's outside mass is off the grid either way.
+  const Belief& prior = problem.prior;
+  Belief drifting(prior.grid(), std::vector<double>(prior.grid().cell_count(), 0.0), prior.outside_mass());
+  const std::vector<double> shares = problem.motion->new_object_shares();
+  const double end = -problem.prior_age + window;  // on the mission clock [s]
+  const double eps = 1e-9 * problem.options.dt;
+  double entered = 0.0;  // share of the prior in the drifting belief
+  std::vector<double> mass(prior.cell_mass().size());
+  std::size_t k = 0;
+  for (; k < steps.size() && steps[k][0] < end - eps; ++k) {
+    const auto [t, step] = steps[k];
+    // The last step within the window takes what is left: the shares sum to one exactly.
+    const bool last = t + step >= end - eps;
+    const double share = last ? 1.0 - entered : (std::min(t + step, end) - t) / window;
+    entered += share;
+    for (std::size_t c = 0; c < mass.size(); ++c) mass[c] = share * prior.cell_mass()[c];
+    drifting.add_new_mass(prior.grid(), mass, shares);
+    workspace.predict(*problem.motion, drifting, t, step);
+  }
+  steps.erase(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(k));
+  predict_over(problem, workspace, drifting, std::move(steps));
+  return drifting;
 }
 
 MissionResult run_mission(const SearchProblem& problem, Planner& planner) {

@@ -63,6 +63,15 @@ class Belief {
   //! The mass of layer `layer` in each cell: its share times the cell's mass (with one layer, the
   //! cell masses).
   [[nodiscard]] std::vector<double> layer_mass(int layer) const;
+  //! Adds `mass`, cell masses on `from` (a grid of this belief's cell size and shape, anywhere), as
+  //! objects that have not moved yet: each cell's mass onto the four cells of this grid around its
+  //! centre by the sub-cell fractions of the grids' offset (onto its own cell where the grids
+  //! coincide), what falls off this grid joining the outside mass. With layers, the mass added to
+  //! a cell divides over them by `new_shares` (MotionModel::new_object_shares, layer_count()
+  //! values) and each cell's shares are those of its layers' masses after; without layers
+  //! `new_shares` is not read. Throws std::invalid_argument for another cell size or shape, a mass of another
+  //! size, or (with layers) shares of another count.
+  void add_new_mass(const Grid& from, std::span<const double> mass, std::span<const double> new_shares);
 
  private:
   Grid grid_;

@@ -34,7 +34,11 @@ struct LeewayDriftParameters {
   LeewayParameters leeway;  //!< the object class and its jibing rate
   //! When the object started drifting, on the mission clock [s]: the datum's time (−prior_age for a
   //! prior that holds at the datum). Before it the object does not move; after it, its leeway errors,
-  //! drawn once for its life, have displaced it in proportion to the time since.
+  //! drawn once for its life, have displaced it in proportion to the time since. With a distress
+  //! window (SearchProblem::distress_window) it is the window's start: the belief's spread then
+  //! counts each object's errors from there, which over-spreads the objects that started late
+  //! (docs/model.md, "A distress window"); the Monte Carlo truth counts from each object's own
+  //! start.
   double drift_start = 0.0;
   //! The prediction moves the mass once per interval of this length [s], counted from drift_start:
   //! the drift of [t0 + k Δ, t0 + (k + 1) Δ] is applied at the scan that holds its midpoint, so
@@ -90,6 +94,8 @@ class LeewayDrift final : public MotionModel {
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override;
   //! A branch drawn with probability 1/2 each and the object's errors (sample_leeway_object).
   void start_target(SimulatedTarget& target, std::mt19937_64& rng) const override;
+  //! Half on each branch, none stranded: as the prediction reads a belief without layers.
+  [[nodiscard]] std::vector<double> new_object_shares() const override { return {0.5, 0.5, 0.0}; }
   //! The object's own velocity (current + its leeway with its errors, at its position and the step's
   //! midpoint time) over the step, then a jibe with probability jibe_probability(rate, dt). A step
   //! that would end on land leaves it where it was, stranded for good. No motion before drift_start.

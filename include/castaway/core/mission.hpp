@@ -209,11 +209,19 @@ struct SearchProblem {
   //! The share of the prior's mass that lay on land and was removed before the search (remove_land's
   //! result, kept by whoever composed the problem, reported as MissionResult::prior_on_land).
   double prior_on_land = 0.0;
+  //! When the distress began, as a window after the datum's time [s]: the object sat at the datum
+  //! (the prior) until it began to drift at a time uniform in [−prior_age, −prior_age +
+  //! distress_window] on the mission clock, the window ending by the search's start. 0: it drifted
+  //! from the datum's time. aged_prior lets the prior's mass enter the drifting belief at a uniform
+  //! rate over the window; the Monte Carlo truth draws each object's start in it. LeewayDrift
+  //! counts its errors from the window's start (LeewayDriftParameters::drift_start).
+  double distress_window = 0.0;
   //! Throws std::invalid_argument naming the field: valid options and searchers with distinct
   //! names, each launched before the mission ends, a motion model, a prior with cells and an age
-  //! in [0, kMaxPriorAge], a separation in [0, kMaxSeparation] that the searchers flying from
-  //! the start already keep, valid no-fly zones and no searcher starting inside one that applies
-  //! at its altitude (naming Searcher.start, the searcher and the zone), and prior_on_land in [0, 1).
+  //! in [0, kMaxPriorAge], a distress window in [0, prior_age], a separation in [0, kMaxSeparation]
+  //! that the searchers flying from the start already keep, valid no-fly zones and no searcher
+  //! starting inside one that applies at its altitude (naming Searcher.start, the searcher and the
+  //! zone), and prior_on_land in [0, 1).
   void validate() const;
 };
 
@@ -226,7 +234,13 @@ struct SearchProblem {
 [[nodiscard]] std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt);
 
 //! The prior predicted over problem.prior_age (prior_age_steps): the belief the first scan's
-//! period starts from.
+//! period starts from. With a distress window W, the undrifted prior U and a drifting belief B
+//! (empty at first, on the prior's grid): each step that starts within the window first moves the
+//! share (part of the step within the window) / W of the prior from U into B, as objects that have
+//! not yet moved (Belief::add_new_mass with MotionModel::new_object_shares), then predicts B over
+//! the step; the steps after the window predict B alone. Mass that enters during a step is
+//! predicted over the whole step: its mean runs ahead by up to dt / 2 of drift. Window 0: the
+//! prior predicted over every step, as without a window.
 [[nodiscard]] Belief aged_prior(const SearchProblem& problem);
 
 //! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.

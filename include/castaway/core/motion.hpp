@@ -78,6 +78,10 @@ class MotionModel {
   //! Draws what a target keeps for its life (its layer and traits) where it starts, at `position`.
   //! Models without such draws leave it as it is.
   virtual void start_target(SimulatedTarget& target, std::mt19937_64& rng) const;
+  //! A layered model's shares of an object that has not moved yet, one per layer (Belief layers,
+  //! summing to one): how the prediction reads a belief without layers, and how mass that starts to
+  //! drift late (SearchProblem::distress_window) joins a layered belief. Empty: one layer.
+  [[nodiscard]] virtual std::vector<double> new_object_shares() const { return {}; }
   //! Moves one target over the step from t to t + dt [s], drawn from the model's continuous
   //! displacement, not from its grid operator: the Monte Carlo truth of evaluate_mission, which
   //! then checks the discretisation instead of sharing it.
