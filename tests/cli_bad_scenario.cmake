@@ -91,6 +91,7 @@ set(cases
     "${origin}vehicle:\n  start: {latitude: 91, longitude: 4}\n|geo.yaml:4|vehicle.start.latitude"
     "mission:\n  start_time: 2016-01-14T00:30:00\n|geo.yaml:2|mission.start_time"
     "prior:\n  time: 2016-01-14T01:00:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n|geo.yaml:2|prior.time"
+    "prior:\n  time: 2016-01-14T00:00:00Z\n  distress_until: 2016-01-14T00:30:01Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n|geo.yaml:3|prior.distress_until"
     "vehicles:\n  - name: a\n    launch_time: 2016-01-14T00:40:00Z\n|geo.yaml:3|vehicles[0].launch_time"
     "vehicle:\n  start: {latitude: 61, longitude: 4}\n|geo.yaml:2|vehicle.start.latitude"
     "${origin}prior:\n  type: datum_line\n  waypoints: [{latitude: 61, longitude: 4}]\n  error_nm: 1\n|geo.yaml:5|prior.waypoints"

@@ -332,6 +332,21 @@ const BadInput kBadInputs[] = {
     {"PriorTimeMoreThanAWeekBeforeTheStart",
      "prior:\n  time: 2016-01-01T00:00:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n", 2, "prior.time"},
     {"PriorTimeWithoutAStartTime", "prior:\n  time: 2016-01-14T00:00:00Z\n", 2, "prior.time"},
+    {"DistressUntilWithoutPriorTime",
+     "prior:\n  distress_until: 2016-01-14T00:10:00Z\nmission:\n  start_time: 2016-01-14T00:30:00Z\n", 2,
+     "prior.distress_until"},
+    {"DistressUntilBeforePriorTime",
+     "prior:\n  time: 2016-01-14T00:00:00Z\n  distress_until: 2016-01-13T23:59:59Z\nmission:\n  start_time: "
+     "2016-01-14T00:30:00Z\n",
+     3, "prior.distress_until"},
+    {"DistressUntilAfterTheStart",
+     "prior:\n  time: 2016-01-14T00:00:00Z\n  distress_until: 2016-01-14T00:30:01Z\nmission:\n  start_time: "
+     "2016-01-14T00:30:00Z\n",
+     3, "prior.distress_until"},
+    {"DistressUntilWithoutZone",
+     "prior:\n  time: 2016-01-14T00:00:00Z\n  distress_until: 2016-01-14T00:10:00\nmission:\n  start_time: "
+     "2016-01-14T00:30:00Z\n",
+     3, "prior.distress_until"},
     {"IsoLaunchTimeWithoutAStartTime",
      "vehicles:\n  - name: a\n    start: {x: -900, y: -900}\n    launch_time: 2016-01-14T00:40:00Z\n", 4,
      "vehicles[0].launch_time"},
@@ -1563,6 +1578,27 @@ TEST(ScenarioGeography, PriorAgeIsTheStartTimeLessThePriorTime) {
   const Scenario plain = parse_scenario("mission: {duration: 20}\n", "p.yaml");
   EXPECT_FALSE(plain.start_time.has_value());
   EXPECT_EQ(prepare(plain).problem.prior_age, 0.0);
+  EXPECT_EQ(prepare(plain).problem.distress_window, 0.0);
+}
+
+TEST(ScenarioGeography, TheDistressWindowRunsFromThePriorTimeToDistressUntil) {
+  const Scenario s = parse_scenario(
+      "prior: {type: gaussian, mean: [0, 0], sigma: 500, time: 2016-01-14T00:00:00Z,\n"
+      "        distress_until: '2016-01-14T01:20:00+01:00'}\n"
+      "mission: {start_time: 2016-01-14T00:30:00Z, duration: 20}\n",
+      "w.yaml");
+  EXPECT_EQ(s.prior_age, 1800.0);
+  EXPECT_EQ(s.distress_window, 1200.0);
+  EXPECT_EQ(prepare(s).problem.distress_window, 1200.0);
+  // The window may end at the start; without distress_until there is none.
+  const Scenario whole = parse_scenario(
+      "prior: {time: 2016-01-14T00:00:00Z, distress_until: 2016-01-14T00:30:00Z}\n"
+      "mission: {start_time: 2016-01-14T00:30:00Z}\n",
+      "a.yaml");
+  EXPECT_EQ(whole.distress_window, 1800.0);
+  const Scenario none = parse_scenario(
+      "prior: {time: 2016-01-14T00:00:00Z}\nmission: {start_time: 2016-01-14T00:30:00Z}\n", "n.yaml");
+  EXPECT_EQ(none.distress_window, 0.0);
 }
 
 TEST(ScenarioGeography, AnIsoLaunchTimeIsSecondsAfterTheStart) {

@@ -137,6 +137,7 @@ nlohmann::json summary_json(const Scenario& scenario, const MissionResult& r) {
     if (scenario.start_time) geography["start_time"] = geo::format_utc_time(*scenario.start_time);
     if (scenario.prior_time) geography["prior_time"] = geo::format_utc_time(*scenario.prior_time);
     if (scenario.start_time) geography["prior_age_s"] = scenario.prior_age;
+    if (scenario.distress_window > 0.0) geography["distress_window_s"] = scenario.distress_window;
     out["geography"] = geography;
   }
   // Only for a leeway target, so that other summaries stay as they were.

@@ -174,7 +174,10 @@ std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
           "target.wind: a leeway target needs a wind field (file, constant or series)");
     LeewayDriftParameters parameters;
     parameters.leeway = leeway->leeway;
-    parameters.drift_start = -scenario.prior_age;  // the prior holds at the datum's time
+    // The prior holds at the datum's time. With a distress window the drift starts at the window's
+    // start: the belief counts each object's leeway errors from then, which over-spreads the objects
+    // that started late (the Monte Carlo truth counts from each object's own start).
+    parameters.drift_start = -scenario.prior_age;
     parameters.prediction_interval = leeway->prediction_interval;
     // Objects driven onto the coast strand there (docs/model.md, "Leeway drift on the grid").
     return std::make_unique<LeewayDrift>(parameters, leeway->wind.field,
@@ -289,6 +292,7 @@ PreparedScenario prepare(const Scenario& scenario) {
   problem.options = mission_options(scenario);
   problem.separation = scenario.team.separation;
   problem.prior_age = scenario.prior_age;
+  problem.distress_window = scenario.distress_window;
   problem.no_fly = scenario.no_fly;
   if (scenario.coast && scenario.coast->land) {
     // The target is afloat: the prior's mass on land is removed, and the share reported.

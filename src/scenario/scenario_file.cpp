@@ -190,6 +190,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     s.prior_time = prior_time.time;
     s.prior_age = age;
   }
+  if (prior_time.distress_until) {
+    const int line = prior_time.distress_until_line;
+    if (!prior_time.time)
+      reader.fail(line, "prior.distress_until",
+                  "needs prior.time, the datum's time, at which the window of the distress's start opens");
+    const double window = geo::seconds_between(*prior_time.time, *prior_time.distress_until);
+    if (window < 0.0)
+      reader.fail(line, "prior.distress_until",
+                  "must not be before prior.time, " + geo::format_utc_time(*prior_time.time) + " (got " +
+                      geo::format_utc_time(*prior_time.distress_until) + ", " + format_number(-window) +
+                      " s before it)");
+    if (window > s.prior_age)
+      reader.fail(line, "prior.distress_until",
+                  "must not be after mission.start_time, " + geo::format_utc_time(*s.start_time) +
+                      ": the distress began before the search (got " +
+                      geo::format_utc_time(*prior_time.distress_until) + ", " +
+                      format_number(window - s.prior_age) + " s after it)");
+    s.distress_window = window;
+  }
   if (!s.grid.contains(s.start.x, s.start.y)) {
     reader.fail(first_positive({start_line, section_line("vehicle"), section_line("grid")}), "vehicle.start",
                 "must lie inside the grid, x in [" + format_number(s.grid.x_min) + ", " +

@@ -84,6 +84,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     // prior
     {"prior.type", "", K::choice},
     {"prior.time", "", K::date_time, {}, "", "SearchProblem.prior_age"},
+    {"prior.distress_until", "", K::date_time, {}, "", "SearchProblem.distress_window"},
     {"prior.mean", "gaussian", K::point, closed(-kCoordinate, kCoordinate), "m", "GaussianPrior.mean"},
     {"prior.sigma", "gaussian", K::number, open_closed(0, GaussianPrior::kMaxSigma), "m",
      "GaussianPrior.covariance"},

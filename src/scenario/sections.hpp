@@ -32,6 +32,8 @@ namespace castaway::detail {
 struct PriorTime {
   std::optional<geo::UtcTime> time;
   int line = 0;
+  std::optional<geo::UtcTime> distress_until;  //!< prior.distress_until
+  int distress_until_line = 0;
 };
 [[nodiscard]] Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time);
 //! mission.start_time, when given (read before the sections that need it).

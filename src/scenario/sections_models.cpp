@@ -222,6 +222,10 @@ Prior parse_prior(const Reader& reader, const Located& at, PriorTime& time) {
     time.time = reader.utc_time(*v);
     time.line = v->line;
   }
+  if (const auto* v = map.get("distress_until")) {
+    time.distress_until = reader.utc_time(*v);
+    time.distress_until_line = v->line;
+  }
 
   Prior prior;
   switch (kind) {

@@ -261,6 +261,9 @@ struct Scenario {
   //! start_time − prior_time [s] (SearchProblem::prior_age): the prior is predicted over it before
   //! the first scan; 0 without times.
   double prior_age = 0.0;
+  //! prior.distress_until − prior.time [s] (SearchProblem::distress_window): the object began to
+  //! drift at a time uniform between the two; 0 without prior.distress_until.
+  double distress_window = 0.0;
   //! vehicle.altitude [m]: the one vehicle's altitude; empty: altitude_of()'s default.
   std::optional<double> altitude;
   //! `coast`: the land, whose prior mass is removed (SearchProblem::land); empty: no coast.
