@@ -181,14 +181,16 @@ TEST(LeewayDrift, MassDrivenAshoreStrandsAtTheCoastAsTheObjectsDo) {
 
 // Issue 12: a distress window. The raft sat at its datum until it began to drift at a time uniform
 // in the window's 3 h of a 6 h old datum: the aged prior keeps its branches (half each, none
-// stranded at sea), each branch's mean where the objects' is, and its spread at least theirs (the
-// belief counts each object's leeway errors from the window's start, the objects from their own).
+// stranded at sea), each branch's mean where the objects' is, and its spread theirs within 5 % (the
+// belief counts the leeway errors from the window's midpoint, the objects' mean start; the objects
+// each from their own).
 TEST(LeewayDrift, AWindowedStartKeepsTheBranchesAndTheObjectsMeans) {
   constexpr double kAge = 6.0 * 3600.0, kWindow = 3.0 * 3600.0;
   LeewayDriftParameters p;
   p.leeway.object_class = "LIFE-RAFT-DB-11";
   p.prediction_interval = 600.0;
   p.drift_start = -kAge;
+  p.error_start = -kAge + 0.5 * kWindow;
   auto wind = std::make_shared<ConstantField>(std::array<double, 2>{10.0, 0.0});
   auto model = std::make_shared<const LeewayDrift>(p, wind);
   const Grid g = Grid::centered(5000.0, 0.0, 30000.0, 30000.0, 300.0);
@@ -232,11 +234,11 @@ TEST(LeewayDrift, AWindowedStartKeepsTheBranchesAndTheObjectsMeans) {
     const double moved = std::hypot(truth.mean[0] - start[0], truth.mean[1] - start[1]);
     const double off = std::hypot(belief.mean[0] - truth.mean[0], belief.mean[1] - truth.mean[1]);
     EXPECT_LT(off, 0.03 * moved) << "mean off by " << off << " m of a " << moved << " m drift";
-    // Along the drift the belief's variance is at least the objects', and more: an object adrift
-    // for a of the A = 6 h since the window's start has error variance a² C, the belief a (2 A − a) C
-    // (33 h² C against 21 on average here); with the window's own spread, 1.30 times the objects'.
-    EXPECT_GT(belief.covariance[0], 0.95 * truth.covariance[0]);
-    EXPECT_LT(belief.covariance[0], 1.4 * truth.covariance[0]);
+    // An object adrift for a has error variance a² C: on average (ā² + W² / 12) C, 21 h² C here; the
+    // belief, counting from the mean start, ā² C = 20.25 h² C (measured: along the drift 1.5 % and
+    // 1.8 % over the objects', across 2.7 % and 4.3 %; counting from the window's start it was 30 %).
+    EXPECT_NEAR(belief.covariance[0] / truth.covariance[0], 1.0, 0.05);
+    EXPECT_NEAR(belief.covariance[2] / truth.covariance[2], 1.0, 0.06);
   }
 }
 

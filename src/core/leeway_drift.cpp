@@ -475,6 +475,9 @@ void LeewayDriftParameters::validate() const {
   leeway.validate();
   if (!std::isfinite(drift_start))
     throw ParameterError("LeewayDriftParameters.drift_start", "must be finite [s]");
+  if (error_start && !(std::isfinite(*error_start) && *error_start >= drift_start))
+    throw ParameterError("LeewayDriftParameters.error_start",
+                         "must be finite and at or after drift_start [s]");
   detail::require_in(prediction_interval, "LeewayDriftParameters.prediction_interval", kMinPredictionInterval,
                      true, kMaxPredictionInterval, true, "s");
 }
@@ -580,6 +583,7 @@ std::shared_ptr<const LeewayDrift::Accumulated> LeewayDrift::accumulated_respons
     const Accumulated& before = *s.accumulated.back();
     const BranchNodes leeway = node_leeway(*class_, *s.wind, s.current.get(),
                                            parameters_.drift_start + (static_cast<double>(j) + 0.5) * span);
+    const double counted = error_share(j);  // of the interval, after the errors' start
     auto next = std::make_shared<Accumulated>();
     for (std::size_t b = 0; b < 2; ++b) {
       auto& out = next->branch[b];
@@ -602,12 +606,19 @@ std::shared_ptr<const LeewayDrift::Accumulated> LeewayDrift::accumulated_respons
           const double fx = ax.fraction, fy = ay.fraction;
           for (std::size_t c = 0; c < 4; ++c)
             out[node][c] = (1 - fy) * ((1 - fx) * m00[c] + fx * m10[c]) +
-                           fy * ((1 - fx) * m01[c] + fx * m11[c]) + here.response[c] * span;
+                           fy * ((1 - fx) * m01[c] + fx * m11[c]) + here.response[c] * span * counted;
         }
     }
     s.accumulated.push_back(std::move(next));
   }
   return s.accumulated[static_cast<std::size_t>(k)];
+}
+
+double LeewayDrift::error_share(long long k) const {
+  const double span = parameters_.prediction_interval;
+  if (!parameters_.error_start) return 1.0;
+  const double end = parameters_.drift_start + (static_cast<double>(k) + 1.0) * span;
+  return std::clamp((end - *parameters_.error_start) / span, 0.0, 1.0);
 }
 
 Transition LeewayDrift::transition(const Grid& grid, double t, double dt) const {
@@ -638,11 +649,13 @@ Transition LeewayDrift::transition(const Grid& grid, double t, double dt) const 
         // The error displacement's covariance grows from M Cz Mᵀ to (M + E Δ) Cz (M + E Δ)ᵀ,
         // Cz = diag(Var z_dw, 1): by Δ (E Cz Mᵀ + M Cz Eᵀ) + Δ² E Cz Eᵀ. In a steady wind M = a E and
         // this is (2 a Δ + Δ²) E Cz Eᵀ; where the wind has turned, M remembers the old direction.
+        // Only the part of the interval after error_start counts (all of it but with a distress window).
+        const double counted = span * error_share(static_cast<long long>(k));
         const auto grow = [&](int r, int c) {
           const double cross =
               var * (e[r] * m[c] + m[r] * e[c]) + (e[2 + r] * m[2 + c] + m[2 + r] * e[2 + c]);
           const double own = var * e[r] * e[c] + e[2 + r] * e[2 + c];
-          return (span * cross + span * span * own) * inv_cell * inv_cell;
+          return (counted * cross + counted * counted * own) * inv_cell * inv_cell;
         };
         out[p].move = {v[0] * span * inv_cell, v[1] * span * inv_cell};
         out[p].spread = {grow(0, 0), grow(0, 1), grow(1, 1)};

@@ -175,9 +175,11 @@ std::unique_ptr<MotionModel> make_motion(const Scenario& scenario) {
     LeewayDriftParameters parameters;
     parameters.leeway = leeway->leeway;
     // The prior holds at the datum's time. With a distress window the drift starts at the window's
-    // start: the belief counts each object's leeway errors from then, which over-spreads the objects
-    // that started late (the Monte Carlo truth counts from each object's own start).
+    // start and the leeway errors count from its midpoint, the objects' mean start (the Monte Carlo
+    // truth counts from each object's own start).
     parameters.drift_start = -scenario.prior_age;
+    if (scenario.distress_window > 0.0)
+      parameters.error_start = -scenario.prior_age + 0.5 * scenario.distress_window;
     parameters.prediction_interval = leeway->prediction_interval;
     // Objects driven onto the coast strand there (docs/model.md, "Leeway drift on the grid").
     return std::make_unique<LeewayDrift>(parameters, leeway->wind.field,

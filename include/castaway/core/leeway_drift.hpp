@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,13 +34,15 @@ struct LeewayDriftParameters {
 
   LeewayParameters leeway;  //!< the object class and its jibing rate
   //! When the object started drifting, on the mission clock [s]: the datum's time (−prior_age for a
-  //! prior that holds at the datum). Before it the object does not move; after it, its leeway errors,
-  //! drawn once for its life, have displaced it in proportion to the time since. With a distress
-  //! window (SearchProblem::distress_window) it is the window's start: the belief's spread then
-  //! counts each object's errors from there, which over-spreads the objects that started late
-  //! (docs/model.md, "A distress window"); the Monte Carlo truth counts from each object's own
-  //! start.
+  //! prior that holds at the datum), or the start of the distress window
+  //! (SearchProblem::distress_window). Before it nothing moves; the intervals are counted from it.
   double drift_start = 0.0;
+  //! When the objects' persistent leeway errors start to displace them, on average [s]: unset,
+  //! drift_start. With a distress window, its midpoint: the belief's spread then grows as that of an
+  //! object of the objects' mean age, (t − error_start)² C in a steady wind, short of their mean
+  //! square age by the window's W² / 12 (docs/model.md, "A distress window"). The Monte Carlo truth
+  //! counts each object's errors from its own start.
+  std::optional<double> error_start;
   //! The prediction moves the mass once per interval of this length [s], counted from drift_start:
   //! the drift of [t0 + k Δ, t0 + (k + 1) Δ] is applied at the scan that holds its midpoint, so
   //! the belief at any time is the prediction at the nearest interval end (within Δ / 2 of the
@@ -47,7 +50,8 @@ struct LeewayDriftParameters {
   //! the grid cannot hold, is paid once per interval instead of once per scan.
   double prediction_interval = 300.0;
   //! Throws ParameterError naming LeewayParameters.* (see LeewayParameters::validate),
-  //! LeewayDriftParameters.drift_start (finite) or LeewayDriftParameters.prediction_interval (in
+  //! LeewayDriftParameters.drift_start (finite), LeewayDriftParameters.error_start (finite, at or
+  //! after drift_start) or LeewayDriftParameters.prediction_interval (in
   //! [kMinPredictionInterval, kMaxPredictionInterval]).
   void validate() const;
 };
@@ -83,7 +87,8 @@ class LeewayDrift final : public MotionModel {
   //! `land`: where objects strand (null: none; a cell is land when its centre is, Area::cell_mask).
   //! Throws as parameters.validate() and std::invalid_argument when `wind` is null.
   LeewayDrift(LeewayDriftParameters parameters, std::shared_ptr<const VectorField> wind,
-              std::shared_ptr<const VectorField> current = nullptr, std::shared_ptr<const Area> land = nullptr);
+              std::shared_ptr<const VectorField> current = nullptr,
+              std::shared_ptr<const Area> land = nullptr);
 
   //! The steps whose interval of scans [t, t + dt] holds interval midpoints move the mass over those
   //! intervals; the others are the identity. Throws FieldCoverageError (naming the field) where a
@@ -120,6 +125,8 @@ class LeewayDrift final : public MotionModel {
   struct Accumulated;
   //! The samplers of the fields at the lattice of `grid` (kept for the last grid asked).
   std::shared_ptr<const Samplers> samplers(const Grid& grid) const;
+  //! The share of interval k after error_start: 1 without one.
+  [[nodiscard]] double error_share(long long k) const;
   //! ∫ E dt to the lattice's nodes at the start of interval k, kept in `samplers` (docs/model.md).
   std::shared_ptr<const Accumulated> accumulated_response(const Samplers& samplers, long long k) const;
 
