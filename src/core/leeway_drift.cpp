@@ -700,7 +700,8 @@ void LeewayDrift::move_target(SimulatedTarget& target, double t, double dt, std:
 }
 
 LatticeSpread selling_decomposition(std::array<double, 3> covariance) {
-  auto [xx, xy, yy] = covariance;
+  // Plain names, not a structured binding: clang 14 does not let a lambda capture one.
+  double xx = covariance[0], xy = covariance[1], yy = covariance[2];
   const double trace = xx + yy;
   LatticeSpread out;
   if (!(trace > 0.0)) return out;
