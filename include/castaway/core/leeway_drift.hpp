@@ -72,9 +72,11 @@ struct LeewayDriftParameters {
 //!      covariance (Fehrenbach and Mirebeau 2014), so that every covariance, however elongated
 //!      across the grid's axes, is met exactly;
 //!   3. the branches exchange the share 1 − exp(−rate Δ) of their mass (jibing).
-//! Mass that step 1 or 2 would put on land stays in its cell in the stranded layer, which no longer
-//! moves and stays searchable; mass leaving the grid joins the outside mass. A constant wind and
-//! current give one transition for every cell. Immutable; safe to use from several threads.
+//! Mass that step 1 would put on land stays in its cell in the stranded layer, which no longer moves
+//! and stays searchable; mass that step 2 would put on land stays in its cell on its branch (the
+//! spread is reflected at the coast, which the mean move reaches later); mass leaving the grid joins
+//! the outside mass. Each branch moves on a thread of its own on grids of 20 000 cells or more.
+//! Immutable; safe to use from several threads.
 class LeewayDrift final : public MotionModel {
  public:
   //! The belief's layers (Belief::layer_count() == kLayers once predicted).
