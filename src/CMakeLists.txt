@@ -26,6 +26,7 @@ add_library(castaway_core
   core/leeway_drift.cpp
   core/field.cpp
   core/area.cpp
+  core/regions.cpp
 )
 add_library(castaway::core ALIAS castaway_core)
 target_include_directories(castaway_core PUBLIC

@@ -14,6 +14,7 @@
 
 #include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/motion.hpp"
+#include "castaway/core/parameter_error.hpp"
 #include "castaway/paper_scenario.hpp"  // generated from examples/paper-static-greedy.yaml
 #include "castaway/scenario/scenario_keys.hpp"
 #include "scenario_detail.hpp"
@@ -49,6 +50,42 @@ MissionOptions mission_options(const Scenario& s) {
   options.dt = s.dt;
   options.snapshot_times = s.snapshot_times;
   return options;
+}
+
+void OutputSpec::validate() const {
+  if (!(route_tolerance > 0.0 && route_tolerance <= kMaxRouteTolerance))
+    throw ParameterError("OutputSpec.route_tolerance", "must be in (0, " + format_number(kMaxRouteTolerance) +
+                                                           "] m (got " + format_number(route_tolerance) +
+                                                           ")");
+  if (!(map_interval >= 0.0 && std::isfinite(map_interval)))
+    throw ParameterError("OutputSpec.map_interval", "must be 0 or a positive number of seconds (got " +
+                                                        format_number(map_interval) + ")");
+}
+
+std::vector<double> output_times(const Scenario& s) {
+  std::vector<double> times;
+  if (!s.geographic() || !s.outputs.any()) return times;
+  times = s.report_times;
+  times.insert(times.end(), s.snapshot_times.begin(), s.snapshot_times.end());
+  if (s.outputs.netcdf && s.outputs.map_interval > 0.0) {
+    const double frames = std::floor(s.duration / s.outputs.map_interval);
+    if (frames > OutputSpec::kMaxMapFrames)
+      throw ParameterError("OutputSpec.map_interval",
+                           "gives " + format_number(frames) + " NetCDF frames over the " +
+                               format_number(s.duration) + " s mission: at most " +
+                               format_number(OutputSpec::kMaxMapFrames) +
+                               " (each keeps a copy of the belief); take a longer interval");
+    for (double k = 1.0; k <= frames; ++k) times.push_back(k * s.outputs.map_interval);
+  }
+  std::sort(times.begin(), times.end());
+  // One a scan, the first time asked for it.
+  std::vector<double> kept;
+  for (const double t : times) {
+    if (scan_at_or_before(t, s.dt) < 1) continue;
+    if (!kept.empty() && scan_at_or_before(t, s.dt) == scan_at_or_before(kept.back(), s.dt)) continue;
+    kept.push_back(t);
+  }
+  return kept;
 }
 
 double drift_direction_from_bearing(double bearing_deg, BearingConvention convention) {
@@ -334,6 +371,14 @@ PreparedScenario prepare(const Scenario& scenario) {
 MissionResult run_scenario(const Scenario& scenario, std::function<void(const MissionProgress&)> progress,
                            const std::atomic<bool>* stop) {
   PreparedScenario prepared = prepare(scenario);
+  // The geographic outputs read the belief at their own times too.
+  auto& snapshots = prepared.problem.options.snapshot_times;
+  for (const double t : output_times(scenario)) {
+    const bool known = std::any_of(snapshots.begin(), snapshots.end(), [&](double s) {
+      return scan_at_or_before(s, scenario.dt) == scan_at_or_before(t, scenario.dt);
+    });
+    if (!known) snapshots.push_back(t);
+  }
   prepared.problem.options.progress = std::move(progress);
   prepared.problem.options.stop = stop;
   return run_mission(prepared.problem, *prepared.planner);

@@ -169,6 +169,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   } else {
     reader.backstop(0, "mission", [&] { mission_options(s).validate(); });
   }
+  if (const auto* v = root.get("outputs")) {
+    s.outputs = parse_outputs(reader, *v, s);
+  } else if (!s.geographic()) {
+    s.outputs.geojson = s.outputs.kml = s.outputs.netcdf = s.outputs.routes = false;
+  }
 
   // Checks across sections. A default value that clashes with a given one is reported where the
   // given one was written.

@@ -68,6 +68,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"geography", "", K::section},
     {"coast", "", K::section},
     {"no_fly_zones", "", K::list},
+    {"outputs", "", K::section},
     // geography: the origin of the local metric frame
     {"geography.origin", "", K::section},
     {"geography.origin.latitude", "", K::number, closed(-90, 90), "deg", "GeoPoint.latitude"},
@@ -257,6 +258,15 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
     {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s",
      "MissionOptions.snapshot_times"},
+    // outputs: the geographic files
+    {"outputs.geojson", "", K::boolean},
+    {"outputs.kml", "", K::boolean},
+    {"outputs.netcdf", "", K::boolean},
+    {"outputs.routes", "", K::boolean},
+    {"outputs.route_tolerance", "", K::number, open_closed(0, OutputSpec::kMaxRouteTolerance), "m",
+     "OutputSpec.route_tolerance"},
+    {"outputs.map_interval", "", K::number, closed(0, MissionOptions::kMaxDuration), "s",
+     "OutputSpec.map_interval"},
 };
 
 //! The keys of a wind or current field of a leeway target, after "target.wind." or

@@ -91,5 +91,8 @@ void parse_comms(const Reader& reader, const Located& at, Communication& comms);
 //! `pattern_keys`: which placement keys a pattern planner was given (unused for other types).
 [[nodiscard]] PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& pattern_keys);
 void parse_mission(const Reader& reader, const Located& at, Scenario& s);
+//! `outputs:`, after the mission and the geography: a file format asked for (set true) in a scenario
+//! without positions on the Earth is refused.
+[[nodiscard]] OutputSpec parse_outputs(const Reader& reader, const Located& at, const Scenario& s);
 
 }  // namespace castaway::detail

@@ -239,6 +239,38 @@ void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
       at.key_line, at.key, [&] { mission_options(s).validate(); }, &map);
 }
 
+OutputSpec parse_outputs(const Reader& reader, const Located& at, const Scenario& s) {
+  const Mapping map = reader.mapping(at);
+  reader.allow(map, "outputs");
+  OutputSpec outputs;
+  const std::pair<const char*, bool OutputSpec::*> formats[] = {{"geojson", &OutputSpec::geojson},
+                                                                {"kml", &OutputSpec::kml},
+                                                                {"netcdf", &OutputSpec::netcdf},
+                                                                {"routes", &OutputSpec::routes}};
+  for (const auto& [key, flag] : formats) {
+    const Located* v = map.get(key);
+    if (!v) continue;
+    outputs.*flag = reader.boolean(*v);
+    if (outputs.*flag && !s.geographic())
+      reader.fail(*v,
+                  "needs positions on the Earth, and this scenario has none: give geography.origin (or "
+                  "a prior at a latitude and longitude) so that the file's coordinates mean something");
+  }
+  if (const auto* v = map.get("route_tolerance")) outputs.route_tolerance = reader.number(*v);
+  if (const auto* v = map.get("map_interval")) outputs.map_interval = reader.number(*v);
+  if (!s.geographic()) outputs.geojson = outputs.kml = outputs.netcdf = outputs.routes = false;
+  Scenario with = s;
+  with.outputs = outputs;
+  reader.backstop(
+      at.key_line, at.key,
+      [&] {
+        outputs.validate();
+        (void)output_times(with);
+      },
+      &map);
+  return outputs;
+}
+
 int first_positive(std::initializer_list<int> lines) {
   for (const int line : lines)
     if (line > 0) return line;

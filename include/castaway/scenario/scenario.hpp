@@ -229,6 +229,28 @@ struct CoastSpec {
   std::shared_ptr<const Area> land;  //!< its polygons in the local frame
 };
 
+//! The files a geographic search writes beside its summary (`outputs:`, docs/outputs.md): each is
+//! written when its flag is set and the scenario has positions on the Earth (Scenario::origin);
+//! without them none is written (and a file asking for one is refused).
+struct OutputSpec {
+  //! Limits of validate().
+  static constexpr double kMaxRouteTolerance = 10000.0;  //!< [m]
+  static constexpr double kMaxMapFrames = 1000;          //!< NetCDF frames, with the report times
+  bool geojson = true;  //!< search.geojson: paths, routes, datum, 50/90/95 % regions (RFC 7946)
+  bool kml = true;      //!< search.kml: the same for Google Earth, with the map as ground overlays
+  bool netcdf = true;   //!< probability.nc: the map over time (CF-1.8)
+  bool routes = true;   //!< route_<vehicle>.plan and .waypoints: each aircraft's route for its autopilot
+  //! The most a thinned route may stray from the planned path [m] (RouteOptions::tolerance).
+  double route_tolerance = 25.0;
+  //! The NetCDF map's frames: every map_interval [s] of the mission, besides the report and
+  //! snapshot times; 0: at those times only.
+  double map_interval = 600.0;
+  //! Throws std::invalid_argument naming OutputSpec.route_tolerance (in (0, kMaxRouteTolerance]) or
+  //! OutputSpec.map_interval (0 or positive and finite).
+  void validate() const;
+  [[nodiscard]] bool any() const { return geojson || kml || netcdf || routes; }
+};
+
 struct Scenario {
   std::string name = "paper-static-greedy";
   std::string description;
@@ -270,7 +292,16 @@ struct Scenario {
   std::optional<CoastSpec> coast;
   //! `no_fly_zones`: areas the vehicles must not enter (SearchProblem::no_fly).
   std::vector<NoFlyZone> no_fly;
+  //! `outputs`: the geographic files written beside the summary.
+  OutputSpec outputs;
+  //! Whether positions on the Earth are known, so that the geographic outputs can be written.
+  [[nodiscard]] bool geographic() const { return origin.has_value(); }
 };
+
+//! The times at which the geographic outputs need the belief [s]: the report and snapshot times and,
+//! for the NetCDF map, every outputs.map_interval, one a scan, sorted; empty when the scenario writes
+//! no geographic output.
+[[nodiscard]] std::vector<double> output_times(const Scenario& scenario);
 
 //! Parses and validates a scenario. `source` names the input in messages, and its folder is where
 //! the paths of `file:` keys are relative to (the current directory for a bare name).
