@@ -226,3 +226,17 @@ foreach(c IN LISTS cases)
 endforeach()
 expect_refused(geo.yaml "geography:\n  origin: {latitude: 91, longitude: 4}\n" geo.yaml:2 geography.origin.latitude
                "latitude beyond 90")
+# A geographic file asked for a scenario with no positions on the Earth: refused at its key, nothing
+# written (never a file with coordinates that mean nothing).
+expect_refused(local-geojson.yaml "name: local\noutputs:\n  geojson: true\n" local-geojson.yaml:3 outputs.geojson
+               "GeoJSON asked for a scenario without geography")
+string(FIND "${err}" "needs positions on the Earth" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the refusal of outputs.geojson does not say why: ${err}")
+endif()
+expect_refused(local-routes.yaml "name: local\noutputs:\n  kml: false\n  routes: true\n" local-routes.yaml:4
+               outputs.routes "routes asked for a scenario without geography")
+expect_refused(tolerance.yaml "geography:\n  origin: {latitude: 61, longitude: 4}\noutputs:\n  route_tolerance: 0\n"
+               tolerance.yaml:4 outputs.route_tolerance "a route tolerance of 0")
+expect_refused(frames.yaml "geography:\n  origin: {latitude: 61, longitude: 4}\nmission:\n  duration: 3600\noutputs:\n  map_interval: 1\n"
+               frames.yaml:6 outputs.map_interval "3600 NetCDF frames")

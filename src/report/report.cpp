@@ -1,6 +1,7 @@
 #include "castaway/report/report.hpp"
 
 #include "castaway/core/leeway_drift.hpp"
+#include "castaway/report/geo_outputs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -398,6 +399,7 @@ std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
 std::vector<std::string> mission_output_files(const Scenario& scenario) {
   std::vector<std::string> files{"summary.json", "trajectory.csv", "detection.png"};
   for (double t : scenario.snapshot_times) files.push_back(snapshot_file(t, scenario.dt));
+  for (auto& f : geographic_output_files(scenario)) files.push_back(std::move(f));
   return files;
 }
 
@@ -406,10 +408,12 @@ void write_mission_outputs(OutputFolder& folder, const std::string& prefix, cons
   folder.write(prefix + "summary.json", json_text(summary_json(scenario, r)));
   folder.write(prefix + "trajectory.csv", trajectory_csv(r));
   const MapAreas areas{scenario.coast ? scenario.coast->land.get() : nullptr, scenario.no_fly};
-  for (const auto& snap : r.snapshots)
-    folder.write(prefix + snapshot_file(snap.time, scenario.dt),
-                 belief_figure(snap, r, scenario.name, areas));
+  // The belief maps of the snapshot times (the mission keeps the geographic outputs' times too).
+  for (const double t : scenario.snapshot_times)
+    if (const BeliefSnapshot* snap = snapshot_at(r, t, scenario.dt))
+      folder.write(prefix + snapshot_file(snap->time, scenario.dt), belief_figure(*snap, r, scenario.name, areas));
   folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
+  write_geographic_outputs(folder, prefix, scenario, r);
 }
 
 std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int processes) {

@@ -3,6 +3,7 @@
 //! regions): "the target is within this area with probability 90 %", as a search coordinator maps it.
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "castaway/core/area.hpp"
@@ -32,5 +33,8 @@ struct ProbabilityRegion {
 //! by index) until their sum reaches level × total_mass(). Throws std::invalid_argument unless
 //! level is in (0, 1]. An empty region for a belief without mass.
 [[nodiscard]] ProbabilityRegion probability_region(const Belief& belief, double level);
+//! The regions of several levels, sorting the cells once.
+[[nodiscard]] std::vector<ProbabilityRegion> probability_regions(const Belief& belief,
+                                                                 std::span<const double> levels);
 
 }  // namespace castaway

@@ -67,7 +67,8 @@ void write_evaluation_outputs(OutputFolder& folder, const std::string& prefix, c
 [[nodiscard]] std::string comparison_csv(const std::vector<ComparisonRow>& rows);
 
 //! The files write_mission_outputs() writes for `scenario`: summary.json, trajectory.csv,
-//! detection.png and a belief map per snapshot time (belief_t<time>s.png).
+//! detection.png, a belief map per snapshot time (belief_t<time>s.png), and the geographic files
+//! (geographic_output_files(), geo_outputs.hpp).
 [[nodiscard]] std::vector<std::string> mission_output_files(const Scenario& scenario);
 
 //! Stages summary.json, trajectory.csv and the figures in `folder`, under `prefix` ("" or
