@@ -18,22 +18,15 @@ struct Edge {
   int direction = 0;
 };
 
-ProbabilityRegion probability_region(const Belief& belief, double level) {
-  if (!(level > 0.0 && level <= 1.0))
-    throw std::invalid_argument("probability_region: level must be in (0, 1], got " + std::to_string(level));
+//! The region of `level`, from the cells with mass by decreasing mass.
+ProbabilityRegion region_of(const Belief& belief, const std::vector<std::uint32_t>& order, double level) {
   ProbabilityRegion region;
   region.level = level;
   const Grid& grid = belief.grid();
   const std::vector<double>& mass = belief.cell_mass();
   const double total = belief.total_mass();
   if (!(total > 0.0)) return region;
-
   // The cells by decreasing mass, until they hold the level.
-  std::vector<std::uint32_t> order;
-  for (std::size_t c = 0; c < mass.size(); ++c)
-    if (mass[c] > 0.0) order.push_back(static_cast<std::uint32_t>(c));
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return mass[a] != mass[b] ? mass[a] > mass[b] : a < b; });
   std::vector<std::uint8_t> in(mass.size(), 0);
   long double held = 0.0L;
   const long double wanted = static_cast<long double>(level) * total;
