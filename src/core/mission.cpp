@@ -573,4 +573,36 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   return result;
 }
 
+std::vector<StepRecord> filter_tracks(const SearchProblem& problem, std::span<const Track> tracks) {
+  problem.validate();
+  const double dt = problem.options.dt;
+  const int total_steps = problem.options.scans();
+  const std::size_t n = problem.searchers.size();
+  if (tracks.size() != n)
+    throw std::invalid_argument("filter_tracks: " + std::to_string(tracks.size()) + " tracks for a team of " +
+                                std::to_string(n));
+  for (const Track& track : tracks)
+    if (track.poses.size() != static_cast<std::size_t>(total_steps) + 1 ||
+        track.scanned.size() != static_cast<std::size_t>(total_steps))
+      throw std::invalid_argument("filter_tracks: the track of " + track.searcher + " has " +
+                                  std::to_string(track.poses.size()) + " poses and " +
+                                  std::to_string(track.scanned.size()) + " scanned flags, not " +
+                                  std::to_string(total_steps + 1) + " and " + std::to_string(total_steps));
+  std::vector<std::shared_ptr<const DetectionTable>> sensors;
+  for (const auto& s : problem.searchers) sensors.push_back(s.detection);
+  SearchFilter filter(aged_prior(problem), problem.motion, sensors);
+  std::vector<StepRecord> steps;
+  steps.reserve(total_steps);
+  std::vector<Scan> scans;
+  scans.reserve(n);
+  for (int k = 1; k <= total_steps; ++k) {
+    scans.clear();
+    for (std::size_t s = 0; s < n; ++s)
+      if (tracks[s].scanned[k - 1]) scans.push_back(Scan{k * dt, static_cast<int>(s), tracks[s].poses[k]});
+    filter.predict(dt);
+    steps.push_back(filter.observe(scans));
+  }
+  return steps;
+}
+
 }  // namespace castaway

@@ -246,4 +246,14 @@ struct SearchProblem {
 //! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.
 [[nodiscard]] MissionResult run_mission(const SearchProblem& problem, Planner& planner);
 
+//! The filter's record of `problem`'s team flying `tracks` (one per searcher of problem.searchers,
+//! in order, each of K + 1 poses and K scanned flags, K = problem.options.scans()), without
+//! planning: from aged_prior, each step k predicts over dt, then observes the scans at k · dt of the
+//! searchers whose flag k is set, from their pose k, as run_mission does. Re-filtering
+//! run_mission's own tracks gives its steps to the last bit; other tracks (an autopilot's route,
+//! a track flown by hand) say what they would have found. Throws std::invalid_argument for a
+//! wrong number of tracks, poses or flags (and as problem.validate() does).
+[[nodiscard]] std::vector<StepRecord> filter_tracks(const SearchProblem& problem,
+                                                    std::span<const Track> tracks);
+
 }  // namespace castaway
