@@ -87,6 +87,7 @@ add_library(castaway_report
   report/report.cpp
   report/output.cpp
   report/figures.cpp
+  report/routes.cpp
 )
 add_library(castaway::report ALIAS castaway_report)
 target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")

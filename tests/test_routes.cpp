@@ -1,24 +1,22 @@
-// Re-filtering tracks (filter_tracks).
+// Routes an autopilot flies: re-filtering tracks (filter_tracks), Douglas–Peucker thinning, the P a
+// route loses against its plan.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "castaway/core/mission.hpp"
 #include "castaway/core/parameter_error.hpp"
+#include "castaway/report/routes.hpp"
 #include "castaway/scenario/scenario.hpp"
 
 namespace castaway {
@@ -92,6 +90,197 @@ TEST(FilterTracks, ThrowsForAWrongNumberOfTracksPosesOrFlags) {
   std::vector<Track> long_flags = f.result.tracks;
   long_flags[0].scanned.push_back(true);
   EXPECT_THROW((void)filter_tracks(problem, long_flags), std::invalid_argument);
+}
+
+// A track flown at `speed` with the turn rate `turn(k)` at step k, launched at step `launch` and
+// leaving after step `leave` (scanned flags false outside).
+Track synthetic_track(int steps, double dt, double speed, const std::function<double(int)>& turn,
+                      int launch = 0, int leave = -1) {
+  if (leave < 0) leave = steps;
+  Track t;
+  t.searcher = "synthetic";
+  t.poses.push_back(Pose{100.0, -200.0, 0.3});
+  for (int k = 0; k < steps; ++k) {
+    const bool flies = k >= launch && k < leave;
+    const double u = flies ? turn(k) : 0.0;
+    t.poses.push_back(flies ? advance(t.poses.back(), u, speed, dt) : t.poses.back());
+    t.turn_rates.push_back(u);
+    t.scanned.push_back(flies);
+    t.detected.push_back(0.0);
+  }
+  return t;
+}
+
+double segment_distance(const Pose& p, const Waypoint& a, const Waypoint& b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double u = std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+  return std::hypot(p.x - a.x - u * dx, p.y - a.y - u * dy);
+}
+
+TEST(ThinTrack, AStraightTrackIsTwoWaypoints) {
+  const Track t = synthetic_track(1000, 1.0, 50.0, [](int) { return 0.0; });
+  const Route r = thin_track(t, 1.0);
+  ASSERT_EQ(r.waypoints.size(), 2u);
+  EXPECT_EQ(r.waypoints.front().time, 0.0);
+  EXPECT_EQ(r.waypoints.back().time, 1000.0);
+  EXPECT_NEAR(r.deviation, 0.0, 1e-6);
+  EXPECT_NEAR(r.timed_deviation, 0.0, 1e-6);
+  EXPECT_EQ(r.planned_positions, 1001u);
+}
+
+TEST(ThinTrack, EveryPlannedPositionStaysWithinToleranceOfTheRoute) {
+  // Turns that change every few steps, at up to the paper's turn rate: a greedy search's track.
+  const auto turn = [](int k) { return 1.1607 * std::sin(0.37 * k) * std::cos(0.011 * k); };
+  const Track t = synthetic_track(6000, 1.0, 50.0, turn, 30, 5900);
+  for (double tolerance : {1.0, 10.0, 25.0, 100.0}) {
+    SCOPED_TRACE(tolerance);
+    const Route r = thin_track(t, 1.0, {.tolerance = tolerance});
+    ASSERT_GE(r.waypoints.size(), 2u);
+    EXPECT_LT(r.waypoints.size(), tolerance >= 25.0 ? r.planned_positions / 2 : r.planned_positions);
+    // First: the pose at launch; last: the last scanned pose.
+    EXPECT_EQ(r.waypoints.front().time, 30.0);
+    EXPECT_EQ(r.waypoints.front().x, t.poses[30].x);
+    EXPECT_EQ(r.waypoints.back().time, 5900.0);
+    EXPECT_EQ(r.waypoints.back().y, t.poses[5900].y);
+    for (std::size_t j = 1; j < r.waypoints.size(); ++j)
+      ASSERT_GT(r.waypoints[j].time, r.waypoints[j - 1].time);
+    EXPECT_LE(r.deviation, r.timed_deviation);
+    EXPECT_LE(r.timed_deviation, tolerance);
+    EXPECT_GT(r.timed_deviation, 0.5 * tolerance);  // not thinned far less than allowed
+    // Checked here apart from thin_track's own bookkeeping: each pose to the polyline, and to
+    // where the route flies at its time.
+    const Track f = follow_route(r, t, 1.0);
+    double worst = 0.0;
+    for (std::size_t i = 30; i <= 5900; ++i) {
+      double nearest = INFINITY;
+      for (std::size_t j = 0; j + 1 < r.waypoints.size(); ++j)
+        nearest = std::min(nearest, segment_distance(t.poses[i], r.waypoints[j], r.waypoints[j + 1]));
+      worst = std::max(worst, nearest);
+      ASSERT_LE(std::hypot(f.poses[i].x - t.poses[i].x, f.poses[i].y - t.poses[i].y), tolerance + 1e-9) << i;
+    }
+    EXPECT_LE(worst, r.deviation + 1e-9);
+  }
+}
+
+TEST(ThinTrack, ATrackThatNeverFliesHasNoRouteAndNoFiles) {
+  const Track t = synthetic_track(
+      50, 1.0, 50.0, [](int) { return 0.0; }, 60);
+  const Route r = thin_track(t, 1.0);
+  EXPECT_TRUE(r.waypoints.empty());
+  const geo::LocalFrame frame({61.0, 4.0});
+  EXPECT_THROW((void)qgc_plan(r, Searcher{}, frame), std::invalid_argument);
+  EXPECT_THROW((void)waypoint_list(r, Searcher{}, frame), std::invalid_argument);
+  EXPECT_EQ(follow_route(r, t, 1.0).poses.back().x, t.poses.back().x);
+}
+
+TEST(ThinTrack, RefusesBadOptionsAndTracks) {
+  const Track t = synthetic_track(10, 1.0, 50.0, [](int) { return 0.1; });
+  EXPECT_NO_THROW(RouteOptions{}.validate());
+  try {
+    (void)thin_track(t, 1.0, {.tolerance = 0.0});
+    FAIL() << "a tolerance of 0 was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "RouteOptions.tolerance");
+  }
+  EXPECT_THROW((void)thin_track(t, 1.0, {.tolerance = NAN}), ParameterError);
+  EXPECT_THROW((void)thin_track(t, 0.0), std::invalid_argument);
+  Track bad = t;
+  bad.poses.pop_back();
+  EXPECT_THROW((void)thin_track(bad, 1.0), std::invalid_argument);
+}
+
+TEST(FollowRoute, ReachesEachWaypointAtItsTimeNeverFasterThanPlanned) {
+  const auto turn = [](int k) { return k % 40 < 20 ? 0.9 : -0.4; };
+  const double dt = 0.5, speed = 50.0;
+  const Track t = synthetic_track(4000, dt, speed, turn, 10, 3900);
+  const Route r = thin_track(t, dt, {.tolerance = 25.0});
+  const Track f = follow_route(r, t, dt);
+  ASSERT_EQ(f.poses.size(), t.poses.size());
+  EXPECT_EQ(f.scanned, t.scanned);
+  for (const Waypoint& w : r.waypoints) {
+    const auto k = static_cast<std::size_t>(std::llround(w.time / dt));
+    EXPECT_EQ(f.poses[k].x, w.x);
+    EXPECT_EQ(f.poses[k].y, w.y);
+  }
+  for (std::size_t k = 0; k + 1 < f.poses.size(); ++k) {
+    const double step = std::hypot(f.poses[k + 1].x - f.poses[k].x, f.poses[k + 1].y - f.poses[k].y);
+    ASSERT_LE(step, speed * dt * (1.0 + 1e-9)) << k;
+    if (k < 10 || k >= 3900) {
+      EXPECT_EQ(f.poses[k + 1].x, t.poses[k + 1].x);  // waiting before launch, left after its endurance
+      EXPECT_EQ(step, 0.0);
+    } else {
+      // Heading along the leg.
+      const double along = std::atan2(f.poses[k + 1].y - f.poses[k].y, f.poses[k + 1].x - f.poses[k].x);
+      EXPECT_NEAR(std::remainder(along - f.poses[k + 1].heading, 2.0 * std::numbers::pi), 0.0, 1e-9);
+    }
+  }
+  Route late = r;
+  late.waypoints.back().time = 1e6;
+  EXPECT_THROW((void)follow_route(late, t, dt), std::invalid_argument);
+  Route back = r;
+  std::swap(back.waypoints[1], back.waypoints[2]);
+  EXPECT_THROW((void)follow_route(back, t, dt), std::invalid_argument);
+}
+
+// The examples: what flying the routes instead of the plans costs, and the files.
+void expect_small_loss(const std::string& example, double duration = 0.0) {
+  SCOPED_TRACE(example);
+  Scenario s = load_scenario_file((kExamples / example).string());
+  if (duration > 0.0) s = shortened(example, duration);
+  const Flown f = fly(s);
+  std::vector<Route> routes;
+  const SearchProblem& problem = f.prepared.problem;
+  for (std::size_t i = 0; i < f.result.tracks.size(); ++i)
+    routes.push_back(thin_track(f.result.tracks[i], problem.options.dt, {}, problem.no_fly,
+                                problem.searchers[i].altitude));
+  const RouteCheck check = check_routes(f.prepared.problem, f.result, routes);
+  for (std::size_t i = 0; i < routes.size(); ++i) {
+    const Route& r = routes[i];
+    std::cout << example << " " << r.searcher << ": " << r.waypoints.size() << " waypoints for "
+              << r.planned_positions << " poses, deviation " << r.deviation << " m, timed deviation "
+              << r.timed_deviation << " m\n";
+    EXPECT_LE(r.timed_deviation, r.tolerance);
+    EXPECT_LT(r.waypoints.size(), r.planned_positions / 3);
+    EXPECT_EQ(route_zone_crossing(r, f.prepared.problem.no_fly, f.prepared.problem.searchers[i].altitude),
+              nullptr);
+  }
+  std::cout << example << ": P planned " << check.planned_pod << ", route " << check.route_pod << ", loss "
+            << check.loss() << "\n";
+  EXPECT_GT(check.planned_pod, 0.05);
+  EXPECT_LE(std::abs(check.loss()), 0.005);
+}
+
+TEST(CheckRoutes, TheGeographicExamplesRoutesLoseAtMostHalfAPercentOfP) {
+  expect_small_loss("raft-geo-point.yaml");
+  expect_small_loss("raft-arome-leeway-team.yaml");
+  expect_small_loss("raft-coast-nofly.yaml");
+}
+
+TEST(CheckRoutes, ALegThatCutsIntoANoFlyZoneIsSplit) {
+  const Flown f = fly(load_scenario_file((kExamples / "raft-coast-nofly.yaml").string()));
+  const SearchProblem& problem = f.prepared.problem;
+  ASSERT_FALSE(problem.no_fly.empty());
+  const double altitude = problem.searchers.front().altitude;
+  // Thinned without the zones, the route at 25 m cuts a corner into the zone; with them it does not.
+  const Route blind = thin_track(f.result.track(0), 1.0);
+  EXPECT_NE(route_zone_crossing(blind, problem.no_fly, altitude), nullptr);
+  const Route aware = thin_track(f.result.track(0), 1.0, {}, problem.no_fly, altitude);
+  EXPECT_EQ(route_zone_crossing(aware, problem.no_fly, altitude), nullptr);
+  EXPECT_GT(aware.waypoints.size(), blind.waypoints.size());
+  EXPECT_LE(aware.timed_deviation, blind.tolerance);
+  // Zones above the aircraft do not apply.
+  const Route above = thin_track(f.result.track(0), 1.0, {}, problem.no_fly, 1e6);
+  EXPECT_EQ(above.waypoints.size(), blind.waypoints.size());
+}
+
+TEST(CheckRoutes, ThrowsForRoutesOfAnotherTeam) {
+  const Flown f = fly(shortened("paper-drift-team.yaml", 20.0));
+  std::vector<Route> routes;
+  for (const Track& t : f.result.tracks) routes.push_back(thin_track(t, 1.0));
+  EXPECT_THROW((void)check_routes(f.prepared.problem, f.result, std::span(routes).first(1)),
+               std::invalid_argument);
+  std::swap(routes[0], routes[1]);
+  EXPECT_THROW((void)check_routes(f.prepared.problem, f.result, routes), std::invalid_argument);
 }
 
 }  // namespace
