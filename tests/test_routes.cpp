@@ -1,21 +1,27 @@
 // Routes an autopilot flies: re-filtering tracks (filter_tracks), Douglas–Peucker thinning, the P a
-// route loses against its plan.
+// route loses against its plan, and the QGroundControl / MAVLink files (checked by an independent
+// strict reader, tests/check_routes.py).
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "castaway/core/mission.hpp"
 #include "castaway/core/parameter_error.hpp"
+#include "castaway/report/report.hpp"
 #include "castaway/report/routes.hpp"
 #include "castaway/scenario/scenario.hpp"
 
@@ -281,6 +287,107 @@ TEST(CheckRoutes, ThrowsForRoutesOfAnotherTeam) {
                std::invalid_argument);
   std::swap(routes[0], routes[1]);
   EXPECT_THROW((void)check_routes(f.prepared.problem, f.result, routes), std::invalid_argument);
+}
+
+std::filesystem::path test_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("castaway-routes-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+int check_files(const std::filesystem::path& dir, const std::string& extra = "") {
+  const std::string command = "/usr/bin/python3 " + (kSource / "tests" / "check_routes.py").string() +
+                              " --plan " + (dir / "route.plan").string() + " --waypoints " +
+                              (dir / "route.waypoints").string() + extra;
+  return std::system(command.c_str());
+}
+
+TEST(RouteFiles, TheIndependentReaderAcceptsThemAndFindsThemOnThePlannedTrack) {
+  const Flown f = fly(shortened("raft-geo-point.yaml", 300.0));
+  ASSERT_TRUE(f.prepared.origin);
+  const geo::LocalFrame frame(*f.prepared.origin);
+  const Searcher& aircraft = f.prepared.problem.searchers.front();
+  const Route r = thin_track(f.result.track(0), 1.0);
+  // A no-fly zone beside the track (its fence polygon), and one at another altitude (left out).
+  NoFlyZone zone{"wind farm", Area({Polygon{{{5000, 5000}, {6000, 5000}, {6000, 6500}, {5000, 6000}}, {}}})};
+  NoFlyZone high = zone;
+  high.floor = 5000.0;
+  const std::vector<NoFlyZone> zones{zone, high};
+  const std::string plan = qgc_plan(r, aircraft, frame, zones);
+  const std::string list = waypoint_list(r, aircraft, frame);
+  const auto dir = test_dir("files");
+  write(dir / "route.plan", plan);
+  write(dir / "route.waypoints", list);
+  write(dir / "trajectory.csv", trajectory_csv(f.result));
+  const auto origin = *f.prepared.origin;
+  std::ostringstream extra;
+  extra.precision(12);
+  extra << " --trajectory " << (dir / "trajectory.csv").string() << " --vehicle " << aircraft.name
+        << " --origin " << origin.latitude << "," << origin.longitude << " --tolerance "
+        << r.deviation + 1e-3;
+  EXPECT_EQ(check_files(dir, extra.str()), 0);
+  const auto json = nlohmann::json::parse(plan);
+  EXPECT_EQ(json["mission"]["items"].size(), r.waypoints.size());
+  EXPECT_EQ(json["mission"]["cruiseSpeed"], aircraft.vehicle.speed);
+  EXPECT_EQ(json["mission"]["items"][0]["params"][6], aircraft.altitude);
+  ASSERT_EQ(json["geoFence"]["polygons"].size(), 1u);
+  EXPECT_EQ(json["geoFence"]["polygons"][0]["polygon"].size(), 4u);
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), static_cast<long>(r.waypoints.size()) + 2);
+  // A tolerance tighter than the route's deviation is caught.
+  if (r.deviation > 1.0) {
+    EXPECT_NE(
+        check_files(dir, std::regex_replace(extra.str(), std::regex("--tolerance .*"), "--tolerance 0.5")),
+        0);
+  }
+}
+
+TEST(RouteFiles, TheIndependentReaderRefusesBrokenFiles) {
+  const Track t = synthetic_track(200, 1.0, 50.0, [](int k) { return k < 100 ? 0.5 : -0.2; });
+  const Route r = thin_track(t, 1.0);
+  const geo::LocalFrame frame({61.0, 4.0});
+  const std::string plan = qgc_plan(r, Searcher{}, frame);
+  const std::string list = waypoint_list(r, Searcher{}, frame);
+  const auto dir = test_dir("broken");
+  const auto check = [&](const std::string& p, const std::string& l) {
+    write(dir / "route.plan", p);
+    write(dir / "route.waypoints", l);
+    return check_files(dir);
+  };
+  EXPECT_EQ(check(plan, list), 0);
+  auto json = nlohmann::json::parse(plan);
+  for (const char* key : {"firmwareType", "plannedHomePosition", "items"}) {
+    auto broken = json;
+    broken["mission"].erase(key);
+    EXPECT_NE(check(broken.dump(), list), 0) << key;
+  }
+  for (const char* key : {"geoFence", "rallyPoints", "groundStation"}) {
+    auto broken = json;
+    broken.erase(key);
+    EXPECT_NE(check(broken.dump(), list), 0) << key;
+  }
+  auto wrong_type = json;
+  wrong_type["mission"]["items"][1]["autoContinue"] = 1;
+  EXPECT_NE(check(wrong_type.dump(), list), 0);
+  auto short_params = json;
+  short_params["mission"]["items"][0]["params"].erase(6);
+  EXPECT_NE(check(short_params.dump(), list), 0);
+  auto far = json;
+  far["mission"]["items"][0]["params"][4] = 91.0;
+  EXPECT_NE(check(far.dump(), list), 0);
+  // The waypoint list: spaces for tabs, a missing field, home not first, another header.
+  EXPECT_NE(check(plan, std::regex_replace(list, std::regex("\t"), " ")), 0);
+  EXPECT_NE(check(plan, std::regex_replace(list, std::regex("\t1\n"), "\n")), 0);
+  EXPECT_NE(check(plan, std::regex_replace(list, std::regex("\n0\t1\t0"), "\n0\t0\t0")), 0);
+  EXPECT_NE(check(plan, std::regex_replace(list, std::regex("QGC WPL 110"), "QGC WPL 120")), 0);
+  // Numbers as text.
+  EXPECT_NE(check(plan, std::regex_replace(list, std::regex("\t16\t"), "\tWAYPOINT\t")), 0);
 }
 
 }  // namespace
