@@ -14,10 +14,12 @@
 namespace castaway {
 
 void RouteOptions::validate() const {
-  if (!(tolerance >= kMinTolerance && tolerance <= kMaxTolerance))
-    throw ParameterError("RouteOptions.tolerance", "must be in [" + std::to_string(kMinTolerance) + ", " +
-                                                       std::to_string(kMaxTolerance) + "] m (got " +
-                                                       std::to_string(tolerance) + ")");
+  if (!(tolerance >= kMinTolerance && tolerance <= kMaxTolerance)) {
+    char text[128];
+    std::snprintf(text, sizeof text, "must be in [%g, %g] m (got %g)", kMinTolerance, kMaxTolerance,
+                  tolerance);
+    throw ParameterError("RouteOptions.tolerance", text);
+  }
 }
 
 namespace {
