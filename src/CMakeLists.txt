@@ -89,6 +89,7 @@ add_library(castaway_report
   report/output.cpp
   report/figures.cpp
   report/geo_outputs.cpp
+  report/routes.cpp
 )
 add_library(castaway::report ALIAS castaway_report)
 target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
