@@ -361,9 +361,10 @@ int fly(const std::vector<Scenario>& scenarios, OutputFolder& folder, bool quiet
     }
     // An interrupt may leave scenarios not flown: their results are not written.
     std::vector<std::pair<std::string, const MissionResult*>> runs;
+    std::vector<std::string> extra(results.size());
     for (std::size_t k = 0; k < results.size(); ++k) {
       const std::string prefix = several ? output_name(scenarios[k].name) + "/" : "";
-      write_mission_outputs(folder, prefix, scenarios[k], results[k]);
+      extra[k] = write_mission_outputs(folder, prefix, scenarios[k], results[k]);
       runs.emplace_back(scenarios[k].name, &results[k]);
     }
     if (several)
@@ -372,7 +373,7 @@ int fly(const std::vector<Scenario>& scenarios, OutputFolder& folder, bool quiet
     folder.commit();
     for (std::size_t k = 0; k < results.size() && !quiet; ++k) {
       const fs::path dir = several ? folder.path() / output_name(scenarios[k].name) : folder.path();
-      std::cout << brief_report(scenarios[k], results[k]) << "outputs    " << printable(dir.string())
+      std::cout << brief_report(scenarios[k], results[k]) << extra[k] << "outputs    " << printable(dir.string())
                 << "/\n";
     }
     if (several && !quiet)

@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "castaway/core/regions.hpp"
+#include "castaway/report/routes.hpp"
 #include "castaway/report/report.hpp"
 
 namespace castaway {
@@ -423,16 +424,76 @@ std::vector<std::string> geographic_output_files(const Scenario& scenario) {
   return files;
 }
 
-void write_geographic_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
-                              const MissionResult& result) {
-  if (!scenario.geographic() || !scenario.outputs.any()) return;
+GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::string& prefix,
+                                           const Scenario& scenario, const MissionResult& result) {
+  GeographicOutputs written;
+  if (!scenario.geographic() || !scenario.outputs.any()) return written;
   const OutputSpec& o = scenario.outputs;
-  std::vector<RouteLine> routes;
-  if (o.geojson) folder.write(prefix + "search.geojson", search_geojson(scenario, result, routes));
+  const geo::LocalFrame frame(*scenario.origin);
+  written.summary = nlohmann::json::object();
+  std::vector<RouteLine> lines;
+  if (o.routes) {
+    // The routes of the problem as flown: its searchers' altitudes and the zones that apply there.
+    const PreparedScenario prepared = prepare(scenario);
+    const SearchProblem& problem = prepared.problem;
+    std::vector<Route> routes;
+    nlohmann::json vehicles = nlohmann::json::array();
+    std::string report = "routes     ";
+    for (std::size_t s = 0; s < result.tracks.size() && s < problem.searchers.size(); ++s) {
+      const Searcher& aircraft = problem.searchers[s];
+      Route route = thin_track(result.tracks[s], scenario.dt, RouteOptions{o.route_tolerance}, problem.no_fly,
+                               aircraft.altitude);
+      const NoFlyZone* crossed = route_zone_crossing(route, problem.no_fly, aircraft.altitude);
+      nlohmann::json v = {{"vehicle", route.searcher},
+                          {"waypoints", route.waypoints.size()},
+                          {"planned_positions", route.planned_positions},
+                          {"tolerance_m", route.tolerance},
+                          {"deviation_m", route.deviation},
+                          {"timed_deviation_m", route.timed_deviation},
+                          {"crosses_no_fly_zone", crossed ? nlohmann::json(crossed->name) : nlohmann::json(nullptr)}};
+      if (route.waypoints.size() >= 2) {
+        const std::string name = "route_" + output_name(route.searcher);
+        folder.write(prefix + name + ".plan", qgc_plan(route, aircraft, frame, problem.no_fly));
+        folder.write(prefix + name + ".waypoints", waypoint_list(route, aircraft, frame));
+        v["files"] = {name + ".plan", name + ".waypoints"};
+      }
+      vehicles.push_back(std::move(v));
+      char line[256];
+      std::snprintf(line, sizeof line, "%s%s %zu waypoints (of %zu positions, within %.1f m)", s == 0 ? "" : "; ",
+                    printable(route.searcher).c_str(), route.waypoints.size(), route.planned_positions,
+                    route.timed_deviation);
+      report += line;
+      RouteLine& l = lines.emplace_back();
+      l.vehicle = route.searcher;
+      l.tolerance = route.tolerance;
+      l.deviation = route.timed_deviation;
+      for (const Waypoint& w : route.waypoints) {
+        l.points.push_back({w.x, w.y});
+        l.times.push_back(w.time);
+      }
+      routes.push_back(std::move(route));
+    }
+    written.summary["routes"] = std::move(vehicles);
+    if (!result.interrupted) {
+      // What flying the routes instead of the planned tracks costs (one more pass of the filter).
+      const RouteCheck check = check_routes(problem, result, routes);
+      written.summary["route_check"] = {{"planned_pod", check.planned_pod},
+                                        {"route_pod", check.route_pod},
+                                        {"loss", check.loss()}};
+      char line[160];
+      std::snprintf(line, sizeof line, "\n           P at the end %.5f on the routes, %.5f planned (%+.5f)",
+                    check.route_pod, check.planned_pod, -check.loss());
+      report += line;
+    }
+    written.report += report + "\n";
+  }
+  if (o.geojson) folder.write(prefix + "search.geojson", search_geojson(scenario, result, lines));
   if (o.kml) {
     std::vector<MapOverlay> overlays;
-    folder.write(prefix + "search.kml", search_kml(scenario, result, routes, overlays));
+    folder.write(prefix + "search.kml", search_kml(scenario, result, lines, overlays));
   }
+  written.summary["files"] = geographic_output_files(scenario);
+  return written;
 }
 
 const BeliefSnapshot* snapshot_at(const MissionResult& result, double time, double dt) {

@@ -403,9 +403,12 @@ std::vector<std::string> mission_output_files(const Scenario& scenario) {
   return files;
 }
 
-void write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
-                           const MissionResult& r) {
-  folder.write(prefix + "summary.json", json_text(summary_json(scenario, r)));
+std::string write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
+                                  const MissionResult& r) {
+  const GeographicOutputs geographic = write_geographic_outputs(folder, prefix, scenario, r);
+  nlohmann::json summary = summary_json(scenario, r);
+  if (!geographic.summary.is_null()) summary["geographic_outputs"] = geographic.summary;
+  folder.write(prefix + "summary.json", json_text(summary));
   folder.write(prefix + "trajectory.csv", trajectory_csv(r));
   const MapAreas areas{scenario.coast ? scenario.coast->land.get() : nullptr, scenario.no_fly};
   // The belief maps of the snapshot times (the mission keeps the geographic outputs' times too).
@@ -413,7 +416,7 @@ void write_mission_outputs(OutputFolder& folder, const std::string& prefix, cons
     if (const BeliefSnapshot* snap = snapshot_at(r, t, scenario.dt))
       folder.write(prefix + snapshot_file(snap->time, scenario.dt), belief_figure(*snap, r, scenario.name, areas));
   folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
-  write_geographic_outputs(folder, prefix, scenario, r);
+  return geographic.report;
 }
 
 std::string evaluation_report(const Scenario& scenario, const Evaluation& e, int processes) {

@@ -53,8 +53,9 @@ MissionOptions mission_options(const Scenario& s) {
 }
 
 void OutputSpec::validate() const {
-  if (!(route_tolerance > 0.0 && route_tolerance <= kMaxRouteTolerance))
-    throw ParameterError("OutputSpec.route_tolerance", "must be in (0, " + format_number(kMaxRouteTolerance) +
+  if (!(route_tolerance >= kMinRouteTolerance && route_tolerance <= kMaxRouteTolerance))
+    throw ParameterError("OutputSpec.route_tolerance", "must be in [" + format_number(kMinRouteTolerance) + ", " +
+                                                           format_number(kMaxRouteTolerance) +
                                                            "] m (got " + format_number(route_tolerance) +
                                                            ")");
   if (!(map_interval >= 0.0 && std::isfinite(map_interval)))

@@ -263,7 +263,7 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"outputs.kml", "", K::boolean},
     {"outputs.netcdf", "", K::boolean},
     {"outputs.routes", "", K::boolean},
-    {"outputs.route_tolerance", "", K::number, open_closed(0, OutputSpec::kMaxRouteTolerance), "m",
+    {"outputs.route_tolerance", "", K::number, closed(OutputSpec::kMinRouteTolerance, OutputSpec::kMaxRouteTolerance), "m",
      "OutputSpec.route_tolerance"},
     {"outputs.map_interval", "", K::number, closed(0, MissionOptions::kMaxDuration), "s",
      "OutputSpec.map_interval"},

@@ -4,6 +4,7 @@
 //! and 95 % of the probability at the report times (docs/outputs.md).
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
@@ -63,8 +64,18 @@ struct MapOverlay {
 //! probability.nc; route_<vehicle>.plan and route_<vehicle>.waypoints per aircraft. None without
 //! positions on the Earth. Throws OutputRefused when two vehicles' names give one file name.
 [[nodiscard]] std::vector<std::string> geographic_output_files(const Scenario& scenario);
-//! Stages the geographic_output_files() of `result` in `folder`, under `prefix`.
-void write_geographic_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
-                              const MissionResult& result);
+//! What write_geographic_outputs() wrote.
+struct GeographicOutputs {
+  //! For summary.json: the files, each aircraft's route (waypoints, tolerance, deviations, any
+  //! no-fly zone a leg crosses) and the route check (P at the end on the routes and as planned);
+  //! null when nothing was written.
+  nlohmann::json summary;
+  std::string report;  //!< lines for the brief report (the routes); empty when none
+};
+//! Stages the geographic_output_files() of `result` in `folder`, under `prefix`: the routes thinned
+//! to outputs.route_tolerance around the zones that apply at each aircraft's altitude, and flown
+//! through the filter in place of the plan (RouteCheck) unless the mission was interrupted.
+GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::string& prefix,
+                                           const Scenario& scenario, const MissionResult& result);
 
 }  // namespace castaway

@@ -72,8 +72,9 @@ void write_evaluation_outputs(OutputFolder& folder, const std::string& prefix, c
 [[nodiscard]] std::vector<std::string> mission_output_files(const Scenario& scenario);
 
 //! Stages summary.json, trajectory.csv and the figures in `folder`, under `prefix` ("" or
-//! "<name>/"); they take their place when the folder is committed.
-void write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
-                           const MissionResult& result);
+//! "<name>/"); they take their place when the folder is committed. Returns what the geographic
+//! outputs add to the brief report (GeographicOutputs::report): empty, or lines ending in '\n'.
+std::string write_mission_outputs(OutputFolder& folder, const std::string& prefix, const Scenario& scenario,
+                                  const MissionResult& result);
 
 }  // namespace castaway

@@ -234,6 +234,7 @@ struct CoastSpec {
 //! without them none is written (and a file asking for one is refused).
 struct OutputSpec {
   //! Limits of validate().
+  static constexpr double kMinRouteTolerance = 0.01;     //!< [m] (RouteOptions::kMinTolerance)
   static constexpr double kMaxRouteTolerance = 10000.0;  //!< [m]
   static constexpr double kMaxMapFrames = 1000;          //!< NetCDF frames, with the report times
   bool geojson = true;  //!< search.geojson: paths, routes, datum, 50/90/95 % regions (RFC 7946)
@@ -245,7 +246,7 @@ struct OutputSpec {
   //! The NetCDF map's frames: every map_interval [s] of the mission, besides the report and
   //! snapshot times; 0: at those times only.
   double map_interval = 600.0;
-  //! Throws std::invalid_argument naming OutputSpec.route_tolerance (in (0, kMaxRouteTolerance]) or
+  //! Throws std::invalid_argument naming OutputSpec.route_tolerance (in [kMinRouteTolerance, kMaxRouteTolerance]) or
   //! OutputSpec.map_interval (0 or positive and finite).
   void validate() const;
   [[nodiscard]] bool any() const { return geojson || kml || netcdf || routes; }
