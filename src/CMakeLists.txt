@@ -81,17 +81,19 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml)
 target_include_directories(castaway_scenario PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
-# castaway::report: summaries (JSON), trajectories (CSV), figures (PNG), comparison tables and the
-# output folders they are written to.
+# castaway::report: summaries (JSON), trajectories (CSV), figures (PNG), comparison tables, the
+# probability map over time as CF NetCDF (the netCDF C library) and
+# the output folders they are written to.
 add_library(castaway_report
   report/report.cpp
   report/output.cpp
   report/figures.cpp
+  report/netcdf_map.cpp
 )
 add_library(castaway::report ALIAS castaway_report)
 target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(castaway_report PUBLIC castaway_scenario nlohmann_json::nlohmann_json
-                      PRIVATE castaway_warnings PkgConfig::CAIRO)
+                      PRIVATE castaway_warnings PkgConfig::CAIRO PkgConfig::NETCDF)
 
 add_library(castaway INTERFACE)
 add_library(castaway::castaway ALIAS castaway)

@@ -27,6 +27,7 @@ add_executable(castaway_tests
   test_leeway_drift.cpp
   test_area.cpp
   test_scenario_fields.cpp
+  test_netcdf_map.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)
