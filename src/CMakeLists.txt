@@ -88,6 +88,7 @@ add_library(castaway_report
   report/report.cpp
   report/output.cpp
   report/figures.cpp
+  report/graticule.cpp
   report/netcdf_map.cpp
 )
 add_library(castaway::report ALIAS castaway_report)

@@ -22,6 +22,8 @@
 #include "castaway/core/mission.hpp"
 #include "castaway/core/motion.hpp"
 #include "castaway/core/prior.hpp"
+#include "castaway/geo/local_frame.hpp"
+#include "castaway/report/graticule.hpp"
 #include "castaway/report/report.hpp"
 
 namespace castaway {
@@ -55,6 +57,13 @@ class Image {
     const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[x];
     return {static_cast<int>((v >> 16) & 0xff), static_cast<int>((v >> 8) & 0xff),
             static_cast<int>(v & 0xff)};
+  }
+  //! Opacity of a pixel, 0 … 255 (cairo reads a PNG's alpha into the top byte).
+  [[nodiscard]] int alpha(int x, int y) const {
+    const unsigned char* row =
+        cairo_image_surface_get_data(surface_.get()) +
+        static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
+    return static_cast<int>(reinterpret_cast<const std::uint32_t*>(row)[x] >> 24);
   }
 
  private:
@@ -503,6 +512,140 @@ TEST(PodComparison, WritesPngOfPromisedSizeAndRejectsNullRuns) {
   EXPECT_EQ(img.height(), 600);
   EXPECT_THROW(save(png, pod_comparison_figure({{"missing", nullptr}}, "x")), std::invalid_argument);
   EXPECT_NO_THROW(save(png, pod_comparison_figure({}, "no runs")));
+}
+
+// ---------------------------------------------------------------- graticule
+
+TEST(Graticule, SpacingIsTheFinestOfTheChartStepsThatKeepsSevenLinesOrFewer) {
+  constexpr double minute = 1.0 / 60.0;
+  EXPECT_DOUBLE_EQ(graticule_spacing(7.6 * minute), 2.0 * minute);   // 14 km north–south
+  EXPECT_DOUBLE_EQ(graticule_spacing(15.6 * minute), 5.0 * minute);  // 14 km east–west at 61° N
+  EXPECT_DOUBLE_EQ(graticule_spacing(3.0 * minute), 0.5 * minute);   // 6 intervals: 7 lines
+  EXPECT_DOUBLE_EQ(graticule_spacing(3.01 * minute), 1.0 * minute);
+  EXPECT_DOUBLE_EQ(graticule_spacing(0.3 * minute), 0.1 * minute);
+  EXPECT_DOUBLE_EQ(graticule_spacing(80.0 * minute), 15.0 * minute);  // 10′ would give 8 intervals
+  EXPECT_DOUBLE_EQ(graticule_spacing(20.0), 5.0);
+  EXPECT_DOUBLE_EQ(graticule_spacing(400.0), 45.0);
+}
+
+TEST(Graticule, LabelsInDegreesAndMinutesWithTheHemisphere) {
+  constexpr double minute = 1.0 / 60.0;
+  EXPECT_EQ(graticule_label(61.0 + 5.0 * minute, true, 5.0 * minute), "61°05′N");
+  EXPECT_EQ(graticule_label(4.0 + 10.0 * minute, false, 5.0 * minute), "4°10′E");
+  EXPECT_EQ(graticule_label(-(3.0 + 57.5 * minute), false, 0.5 * minute), "3°57.5′W");
+  EXPECT_EQ(graticule_label(-(61.5), true, 30.0 * minute), "61°30′S");
+  EXPECT_EQ(graticule_label(61.0, true, 1.0), "61°N");
+  EXPECT_EQ(graticule_label(364.0, false, 2.0), "4°E");  // longitudes wrap
+  EXPECT_EQ(graticule_label(-180.0, false, 1.0), "180°");
+  EXPECT_EQ(graticule_label(0.0, true, 1.0 * minute), "0°00′");
+  // 59.96′ is 60.0′ at tenths: a whole degree, not "60°60.0′".
+  EXPECT_EQ(graticule_label(60.0 + 59.96 * minute, true, 0.1 * minute), "61°00.0′N");
+}
+
+//! Checks every line of `graticule` over `grid`: it lies on its latitude or longitude, crosses the
+//! map, and its label sits on the right edge at the right place.
+void expect_lines_on_their_coordinates(const Graticule& graticule, const Grid& grid,
+                                       const geo::LocalFrame& frame) {
+  for (const bool parallel : {true, false}) {
+    const auto& lines = parallel ? graticule.parallels : graticule.meridians;
+    EXPECT_GE(lines.size(), 3u);
+    EXPECT_LE(lines.size(), 7u);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const GraticuleLine& line = lines[k];
+      const double spacing = parallel ? graticule.parallel_spacing : graticule.meridian_spacing;
+      EXPECT_NEAR(std::remainder(line.degrees, spacing), 0.0, 1e-9) << line.label;
+      if (k > 0) {
+        EXPECT_NEAR(line.degrees - lines[k - 1].degrees, spacing, 1e-9);  // in order, none missing
+      }
+      EXPECT_EQ(line.label, graticule_label(line.degrees, parallel, spacing));
+      bool inside = false;
+      for (const auto& p : line.points) {
+        const geo::GeoPoint g = frame.to_geographic(p);
+        EXPECT_NEAR(parallel ? g.latitude : g.longitude, line.degrees, 1e-9) << line.label;
+        inside = inside || grid.contains(p[0], p[1]);
+      }
+      EXPECT_TRUE(inside) << line.label << " does not cross the map";
+      ASSERT_TRUE(line.label_at.has_value()) << line.label;
+      const auto& at = *line.label_at;
+      if (parallel) {
+        ASSERT_TRUE(line.label_edge == MapEdge::west || line.label_edge == MapEdge::east);
+        EXPECT_DOUBLE_EQ(at[0], line.label_edge == MapEdge::west ? grid.x_min : grid.x_max());
+        EXPECT_TRUE(at[1] >= grid.y_min && at[1] <= grid.y_max());
+      } else {
+        ASSERT_TRUE(line.label_edge == MapEdge::north || line.label_edge == MapEdge::south);
+        EXPECT_DOUBLE_EQ(at[1], line.label_edge == MapEdge::north ? grid.y_max() : grid.y_min);
+        EXPECT_TRUE(at[0] >= grid.x_min && at[0] <= grid.x_max());
+      }
+      const geo::GeoPoint g = frame.to_geographic(at);  // on the line to well under a metre
+      EXPECT_NEAR(parallel ? g.latitude : g.longitude, line.degrees, 1e-6) << line.label;
+    }
+  }
+}
+
+TEST(Graticule, RaftMapGetsParallelsEveryTwoMinutesAndMeridiansEveryFive) {
+  const geo::LocalFrame frame({61.0, 4.0});
+  const Grid grid = Grid::centered(0.0, 0.0, 14000.0, 14000.0, 100.0);  // examples/raft-geo-point.yaml
+  const Graticule graticule = graticule_lines(grid, frame);
+  EXPECT_DOUBLE_EQ(graticule.parallel_spacing, 2.0 / 60.0);
+  EXPECT_DOUBLE_EQ(graticule.meridian_spacing, 5.0 / 60.0);
+  expect_lines_on_their_coordinates(graticule, grid, frame);
+  // 61°00′N through the origin, straight along the frame's x axis there; 4°00′E along its y axis.
+  const auto at = [](const std::vector<GraticuleLine>& lines, const std::string& label) {
+    const auto it = std::find_if(lines.begin(), lines.end(), [&](const auto& l) { return l.label == label; });
+    return it == lines.end() ? nullptr : &*it;
+  };
+  const GraticuleLine* parallel = at(graticule.parallels, "61°00′N");
+  const GraticuleLine* meridian = at(graticule.meridians, "4°00′E");
+  ASSERT_TRUE(parallel != nullptr && meridian != nullptr);
+  // A parallel is not a geodesic: 7 km west it lies x² tan φ / 2N = 6.91 m north of the frame's
+  // x axis (N: the prime vertical's radius of curvature at 61°, 6394.6 km).
+  EXPECT_EQ(parallel->label_edge, MapEdge::west);
+  EXPECT_NEAR((*parallel->label_at)[1],
+              7000.0 * 7000.0 * std::tan(61.0 * std::numbers::pi / 180.0) / (2.0 * 6394.6e3), 0.05);
+  for (const auto& p : meridian->points) EXPECT_NEAR(p[0], 0.0, 1e-6);
+  EXPECT_NE(at(graticule.meridians, "4°05′E"), nullptr);
+  EXPECT_NE(at(graticule.parallels, "61°02′N"), nullptr);
+}
+
+TEST(Graticule, AMapFarFromTheOriginHasCurvedTiltedLinesStillOnTheirCoordinates) {
+  // 120 km east and 60 km north of the origin: meridians converge visibly (the frame's axes turn by
+  // about 1.9° there), and the lines are no longer straight in the frame.
+  const geo::LocalFrame frame({61.0, 4.0});
+  const Grid grid = Grid::centered(120000.0, 60000.0, 30000.0, 20000.0, 200.0);
+  const Graticule graticule = graticule_lines(grid, frame);
+  expect_lines_on_their_coordinates(graticule, grid, frame);
+  const GraticuleLine& meridian = graticule.meridians.front();
+  const auto& a = meridian.points.front();
+  const auto& b = meridian.points.back();
+  EXPECT_GT(std::abs(b[0] - a[0]), 0.01 * std::abs(b[1] - a[1])) << "a meridian here is not parallel to y";
+}
+
+TEST(BeliefFigure, AFrameAddsAGraticuleAlongItsMeridiansAndNothingElsewhere) {
+  const fs::path dir = fresh_dir("graticule");
+  const MissionResult result = straight_leg_mission(60, 0.01);
+  const geo::LocalFrame frame({61.0, 4.0});  // 4°00′E is x = 0, a cell boundary of kGrid
+  MapAreas areas;
+  areas.frame = &frame;
+  save(dir / "plain.png", belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "plain"));
+  save(dir / "graticule.png",
+       belief_figure(BeliefSnapshot{60.0, 60, blob_belief()}, result, "graticule", areas));
+  const Image plain(dir / "plain.png"), framed(dir / "graticule.png");
+  ASSERT_TRUE(plain.ok() && framed.ok());
+  const PixelBox box = find_heat_map(plain);
+  // Cell row 29 is empty (bottom colour) and clear of the parallels (every 0.2′, 370 m) and labels.
+  const auto [x0, y] = world_pixel(box, 0.0, 675.0);
+  bool lighter = false;
+  for (int dx = -1; dx <= 1; ++dx) {
+    const Rgb on = framed.pixel(x0 + dx, y), off = plain.pixel(x0 + dx, y);
+    lighter = lighter || (on[1] > off[1] + 40 && std::abs(on[0] - on[1]) < std::abs(off[0] - off[1]));
+  }
+  EXPECT_TRUE(lighter) << "no grey line along 4°00′E";
+  // 225 m west, between 4°00′E and 3°59.5′E: untouched.
+  const auto [xw, yw] = world_pixel(box, -225.0, 675.0);
+  EXPECT_EQ(framed.pixel(xw, yw), plain.pixel(xw, yw));
+  // The hottest cell's centre, between lines, keeps its colour.
+  const auto [px, py] = cell_centre(box, kPeakI, kPeakJ);
+  EXPECT_TRUE(near(framed.pixel(px, py), kColormapTop));
 }
 
 }  // namespace

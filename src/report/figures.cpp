@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "castaway/report/graticule.hpp"
 #include "castaway/report/report.hpp"
 #include "plot.hpp"
 
@@ -332,6 +333,62 @@ void draw_areas(cairo_t* cr, const Axes& ax, const MapAreas& areas) {
   cairo_restore(cr);
 }
 
+namespace {
+
+//! The graticule over the map: thin grey parallels and meridians, each labelled on a light box just
+//! inside the edge where GraticuleLine::label_at puts it (meridians north, parallels west).
+void draw_graticule(cairo_t* cr, const Axes& ax, const Grid& grid, const geo::LocalFrame& frame) {
+  const Graticule graticule = graticule_lines(grid, frame);
+  constexpr double kFar = 1e6;  // [px], as area_path: far outside, but within cairo's fixed point
+  cairo_save(cr);
+  ax.clip(cr);
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  cairo_set_line_width(cr, 1.0);
+  set_colour(cr, hex(0xc8c8c8), 0.8);
+  for (const auto* lines : {&graticule.parallels, &graticule.meridians}) {
+    for (const GraticuleLine& line : *lines) {
+      cairo_new_sub_path(cr);
+      for (const auto& p : line.points) {
+        cairo_line_to(cr, std::clamp(ax.px(p[0]), -kFar, kFar), std::clamp(ax.py(p[1]), -kFar, kFar));
+      }
+    }
+  }
+  cairo_stroke(cr);
+  constexpr double size = 11.0, pad = 2.5, inset = 3.0;  // [px]
+  std::vector<Rect> drawn;  // label boxes so far: a label that would overlap one is left out
+  const auto label = [&](const GraticuleLine& line) {
+    if (!line.label_at) return;
+    const double w = text_width(cr, line.label, size), h = 0.73 * size;
+    const double px = ax.px((*line.label_at)[0]), py = ax.py((*line.label_at)[1]);
+    // Just inside the edge the line meets, centred on the line.
+    double left = px - 0.5 * w, top = py - 0.5 * h;
+    switch (line.label_edge) {
+      case MapEdge::west:
+        left = ax.box.x + inset + pad;
+        break;
+      case MapEdge::east:
+        left = ax.box.right() - inset - pad - w;
+        break;
+      case MapEdge::north:
+        top = ax.box.y + inset + pad;
+        break;
+      case MapEdge::south:
+        top = ax.box.bottom() - inset - pad - h;
+        break;
+    }
+    cairo_rectangle(cr, left - pad, top - pad, w + 2.0 * pad, h + 2.0 * pad);
+    set_colour(cr, kWhite, 0.75);
+    cairo_fill(cr);
+    set_colour(cr, kInk);
+    text(cr, line.label, left, top, 0.0, 0.0, size);
+  };
+  for (const GraticuleLine& line : graticule.parallels) label(line);
+  for (const GraticuleLine& line : graticule.meridians) label(line);
+  cairo_restore(cr);
+}
+
+}  // namespace
+
 std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& result,
                           const std::string& title, const MapAreas& areas) {
   const Belief& belief = snapshot.belief;
@@ -375,6 +432,7 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
 
   draw_heat_map(cr, ax, belief, colour_scale);
   draw_areas(cr, ax, areas);
+  if (areas.frame != nullptr) draw_graticule(cr, ax, g, *areas.frame);
   // Each vehicle of the team in its own line, named in a legend when there are several.
   if (snapshot.step >= 0) {
     const auto last = static_cast<std::size_t>(snapshot.step);

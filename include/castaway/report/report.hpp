@@ -10,6 +10,7 @@
 
 #include "castaway/core/evaluation.hpp"
 #include "castaway/core/mission.hpp"
+#include "castaway/geo/local_frame.hpp"
 #include "castaway/report/output.hpp"
 #include "castaway/scenario/compare.hpp"
 #include "castaway/scenario/scenario.hpp"
@@ -30,11 +31,13 @@ namespace castaway {
 [[nodiscard]] std::string time_label(double seconds);
 
 // PNG images, as bytes.
-//! What a map shows besides the belief: the coast's land (filled grey) and the no-fly zones
-//! (outlined red over a light red fill). Refers to them: they must outlive the call.
+//! What a map shows besides the belief: the coast's land (filled grey), the no-fly zones (outlined
+//! red over a light red fill) and, given the local frame, a graticule of parallels and meridians
+//! labelled in degrees and minutes (graticule_lines()). Refers to them: they must outlive the call.
 struct MapAreas {
   const Area* land = nullptr;
   std::span<const NoFlyZone> no_fly{};
+  const geo::LocalFrame* frame = nullptr;
 };
 //! Belief heat map with the path flown up to the snapshot (like the paper's Fig. 4a–d), over the
 //! `areas` given.
