@@ -81,14 +81,15 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml)
 target_include_directories(castaway_scenario PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
-# castaway::report: summaries (JSON), trajectories (CSV), figures (PNG), comparison tables, the
-# probability map over time as CF NetCDF (the netCDF C library) and
-# the output folders they are written to.
+# castaway::report: summaries (JSON), trajectories (CSV), figures (PNG) with their graticule,
+# comparison tables, the probability map over time as CF NetCDF (the netCDF C library) and as a KML
+# overlay's image, and the output folders they are written to.
 add_library(castaway_report
   report/report.cpp
   report/output.cpp
   report/figures.cpp
   report/graticule.cpp
+  report/overlay.cpp
   report/netcdf_map.cpp
 )
 add_library(castaway::report ALIAS castaway_report)

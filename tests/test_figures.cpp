@@ -24,6 +24,7 @@
 #include "castaway/core/prior.hpp"
 #include "castaway/geo/local_frame.hpp"
 #include "castaway/report/graticule.hpp"
+#include "castaway/report/overlay.hpp"
 #include "castaway/report/report.hpp"
 
 namespace castaway {
@@ -646,6 +647,96 @@ TEST(BeliefFigure, AFrameAddsAGraticuleAlongItsMeridiansAndNothingElsewhere) {
   // The hottest cell's centre, between lines, keeps its colour.
   const auto [px, py] = cell_centre(box, kPeakI, kPeakJ);
   EXPECT_TRUE(near(framed.pixel(px, py), kColormapTop));
+}
+
+// ---------------------------------------------------------------- KML overlay
+
+//! blob_belief with two faint cells in its empty south-west: 0.5 % and 2 % of the peak.
+Belief blob_with_faint_cells() {
+  Belief b = blob_belief();
+  const double peak = b.mass(kPeakI, kPeakJ);
+  b.cell_mass()[kGrid.index(2, 2)] = 0.005 * peak;
+  b.cell_mass()[kGrid.index(3, 2)] = 0.02 * peak;
+  return b;
+}
+
+TEST(ProbabilityOverlay, OnePixelPerCellNorthUpMostOpaqueAtTheMaximumAndClearWhereNegligible) {
+  const fs::path png = fresh_dir("overlay") / "overlay.png";
+  save(png, probability_overlay_png(blob_with_faint_cells()));
+  ASSERT_TRUE(has_png_signature(png));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  ASSERT_EQ(img.width(), kGrid.nx);
+  ASSERT_EQ(img.height(), kGrid.ny);
+  // Cell (i, j) is pixel (i, ny − 1 − j): the top row is the northernmost.
+  const int peak_row = kGrid.ny - 1 - kPeakJ;
+  const int peak_alpha = img.alpha(kPeakI, peak_row);
+  EXPECT_NEAR(peak_alpha, 0.9 * 255.0, 1.0);
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) {
+      if (x != kPeakI || y != peak_row) {
+        EXPECT_LT(img.alpha(x, y), peak_alpha) << x << ", " << y;
+      }
+    }
+  }
+  // Premultiplied by cairo: the colour at the peak is viridis' top colour times its opacity.
+  const Rgb c = img.pixel(kPeakI, peak_row);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(c[k] * 255.0 / peak_alpha, kColormapTop[k], 3.0);
+  EXPECT_EQ(img.alpha(2, kGrid.ny - 1 - 2), 0);   // 0.5 % of the peak: negligible
+  EXPECT_GT(img.alpha(3, kGrid.ny - 1 - 2), 70);  // 2 %: shown, faintly (0.3 + 0.6 · 0.02)
+  EXPECT_EQ(img.alpha(0, 0), 0);                  // no mass
+}
+
+TEST(ProbabilityOverlay, AnIntegerScaleRepeatsEachCellAndBadScalesAreRefused) {
+  const fs::path png = fresh_dir("overlay_scaled") / "overlay.png";
+  save(png, probability_overlay_png(blob_belief(), 3));
+  const Image img(png);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img.width(), 3 * kGrid.nx);
+  EXPECT_EQ(img.height(), 3 * kGrid.ny);
+  const int row = 3 * (kGrid.ny - 1 - kPeakJ);
+  const int peak_alpha = img.alpha(3 * kPeakI, row);
+  EXPECT_NEAR(peak_alpha, 0.9 * 255.0, 1.0);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(img.alpha(3 * kPeakI + d, row + 2 - d), peak_alpha);
+  EXPECT_LT(img.alpha(3 * kPeakI + 3, row), peak_alpha);
+  EXPECT_LT(img.alpha(3 * kPeakI, row + 3), peak_alpha);
+  EXPECT_THROW((void)probability_overlay_png(blob_belief(), 0), std::invalid_argument);
+  EXPECT_THROW((void)probability_overlay_png(blob_belief(), 65), std::invalid_argument);
+  Belief short_of_masses(kGrid);
+  short_of_masses.cell_mass().resize(3);
+  EXPECT_THROW((void)probability_overlay_png(short_of_masses), std::invalid_argument);
+  // No mass on the grid: all clear.
+  save(png, probability_overlay_png(Belief(kGrid, std::vector<double>(kGrid.cell_count(), 0.0), 1.0)));
+  const Image clear(png);
+  ASSERT_TRUE(clear.ok());
+  EXPECT_EQ(clear.alpha(kPeakI, kGrid.ny - 1 - kPeakJ), 0);
+}
+
+TEST(ProbabilityOverlay, CornersAreTheGridsInLatLonQuadOrderAndRoundTrip) {
+  const geo::LocalFrame frame({61.0, 4.0});
+  const Grid grid = Grid::centered(3000.0, -2000.0, 14000.0, 10000.0, 100.0);
+  const auto corners = grid_corners(grid, frame);
+  const std::array<std::array<double, 2>, 4> local{{{grid.x_min, grid.y_min},
+                                                    {grid.x_max(), grid.y_min},
+                                                    {grid.x_max(), grid.y_max()},
+                                                    {grid.x_min, grid.y_max()}}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto back = frame.to_local(corners[k]);
+    EXPECT_NEAR(back[0], local[k][0], 1e-6);
+    EXPECT_NEAR(back[1], local[k][1], 1e-6);
+  }
+  // Lower-left, lower-right, upper-right, upper-left: west to east along the south edge, and so on.
+  EXPECT_LT(corners[0].longitude, corners[1].longitude);
+  EXPECT_LT(corners[1].latitude, corners[2].latitude);
+  EXPECT_GT(corners[2].longitude, corners[3].longitude);
+  EXPECT_GT(corners[3].latitude, corners[0].latitude);
+  const std::string text = lat_lon_quad_coordinates(corners);
+  EXPECT_EQ(std::count(text.begin(), text.end(), ' '), 3);
+  EXPECT_EQ(std::count(text.begin(), text.end(), ','), 4);
+  double lon = 0.0, lat = 0.0;
+  ASSERT_EQ(std::sscanf(text.c_str(), "%lf,%lf", &lon, &lat), 2);
+  EXPECT_NEAR(lon, corners[0].longitude, 1e-9);
+  EXPECT_NEAR(lat, corners[0].latitude, 1e-9);
 }
 
 }  // namespace
