@@ -12,6 +12,7 @@ Exit status 0 when every check passes; 1 with the failed checks listed otherwise
 """
 
 import json
+import struct
 import subprocess
 import sys
 
@@ -38,6 +39,15 @@ def main(path, expected_path):
         expected = json.load(f)
     nt, ny, nx = len(expected["frames"]), expected["ny"], expected["nx"]
     moving = expected["moving"]
+
+    # ---- the file ends where its HDF5 superblock says (the library's 64 KiB blocks are cut back)
+    with open(path, "rb") as f:
+        image = f.read()
+    check(image[:8] == b"\x89HDF\r\n\x1a\n", "HDF5 signature")
+    end_at = {0: 40, 1: 44, 2: 28, 3: 28}.get(image[8])
+    if check(end_at is not None, f"HDF5 superblock version {image[8]}"):
+        end = struct.unpack_from("<Q", image, end_at)[0]
+        check(end == len(image), f"file of {len(image)} bytes, HDF5 end of file at {end}")
 
     # ---- netCDF4: attributes, shapes, compression, values
     ds = netCDF4.Dataset(path)

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -33,6 +34,22 @@ void check(int status, const std::string& doing) {
   }
 }
 
+//! The end of the HDF5 file at the start of `image` (the superblock's end-of-file address), or the
+//! image's size when it cannot tell. The library hands the image back in blocks of 64 KiB, the rest
+//! zeros: a file on disk ends at this address.
+std::size_t hdf5_end_of_file(const std::string& image) {
+  if (image.size() < 48 || image.compare(0, 8, "\x89HDF\r\n\x1a\n") != 0) return image.size();
+  const auto version = static_cast<unsigned char>(image[8]);
+  const std::size_t offset_size = static_cast<unsigned char>(image[version <= 1 ? 13 : 9]);
+  const std::size_t at = version == 0 ? 40 : version == 1 ? 44 : version <= 3 ? 28 : 0;
+  if (at == 0 || offset_size != 8) return image.size();
+  std::uint64_t end = 0;
+  for (std::size_t k = 0; k < 8; ++k)
+    end |= std::uint64_t{static_cast<unsigned char>(image[at + k])} << (8 * k);
+  if (end > image.size() || image.find_first_not_of('\0', end) != std::string::npos) return image.size();
+  return static_cast<std::size_t>(end);
+}
+
 //! A NetCDF dataset being written in memory: closed into bytes by bytes(), aborted if left early.
 class MemoryFile {
  public:
@@ -54,6 +71,7 @@ class MemoryFile {
     check(status, "close the file in memory");
     std::string out(static_cast<const char*>(memio.memory), memio.size);
     std::free(memio.memory);
+    out.resize(hdf5_end_of_file(out));
     return out;
   }
 

@@ -50,7 +50,8 @@ struct NetcdfMapInfo {
 //!
 //! Throws std::invalid_argument when there are no frames, when a frame's belief has no valid grid or
 //! masses of another count, or when frames differ in nx, ny or cell size; std::runtime_error when the
-//! netCDF library fails.
+//! netCDF library fails. The netCDF C library is not thread-safe: call it while no other thread
+//! reads or writes NetCDF (wind and current fields are read when a scenario is prepared).
 [[nodiscard]] std::string probability_map_netcdf(std::span<const BeliefSnapshot> frames,
                                                  const geo::LocalFrame& frame,
                                                  const std::optional<geo::UtcTime>& start_time,
