@@ -556,13 +556,15 @@ void expect_lines_on_their_coordinates(const Graticule& graticule, const Grid& g
       const double spacing = parallel ? graticule.parallel_spacing : graticule.meridian_spacing;
       EXPECT_NEAR(std::remainder(line.degrees, spacing), 0.0, 1e-9) << line.label;
       if (k > 0) {
-        EXPECT_NEAR(line.degrees - lines[k - 1].degrees, spacing, 1e-9);  // in order, none missing
+        // In order, none missing (a longitude wraps at 180°).
+        EXPECT_NEAR(std::remainder(line.degrees - lines[k - 1].degrees, 360.0), spacing, 1e-9);
       }
       EXPECT_EQ(line.label, graticule_label(line.degrees, parallel, spacing));
       bool inside = false;
       for (const auto& p : line.points) {
         const geo::GeoPoint g = frame.to_geographic(p);
-        EXPECT_NEAR(parallel ? g.latitude : g.longitude, line.degrees, 1e-9) << line.label;
+        EXPECT_NEAR(std::remainder((parallel ? g.latitude : g.longitude) - line.degrees, 360.0), 0.0, 1e-9)
+            << line.label;
         inside = inside || grid.contains(p[0], p[1]);
       }
       EXPECT_TRUE(inside) << line.label << " does not cross the map";
@@ -578,7 +580,8 @@ void expect_lines_on_their_coordinates(const Graticule& graticule, const Grid& g
         EXPECT_TRUE(at[0] >= grid.x_min && at[0] <= grid.x_max());
       }
       const geo::GeoPoint g = frame.to_geographic(at);  // on the line to well under a metre
-      EXPECT_NEAR(parallel ? g.latitude : g.longitude, line.degrees, 1e-6) << line.label;
+      EXPECT_NEAR(std::remainder((parallel ? g.latitude : g.longitude) - line.degrees, 360.0), 0.0, 1e-6)
+          << line.label;
     }
   }
 }
@@ -619,6 +622,27 @@ TEST(Graticule, AMapFarFromTheOriginHasCurvedTiltedLinesStillOnTheirCoordinates)
   const auto& a = meridian.points.front();
   const auto& b = meridian.points.back();
   EXPECT_GT(std::abs(b[0] - a[0]), 0.01 * std::abs(b[1] - a[1])) << "a meridian here is not parallel to y";
+}
+
+TEST(Graticule, AcrossTheAntimeridianLongitudesWrapAndKeepTheirHemispheres) {
+  const geo::LocalFrame frame({10.0, 180.0});
+  const Grid grid = Grid::centered(0.0, 0.0, 20000.0, 20000.0, 100.0);  // ±5.5′ of longitude: every 2′
+  const Graticule graticule = graticule_lines(grid, frame);
+  expect_lines_on_their_coordinates(graticule, grid, frame);
+  std::vector<std::string> labels;
+  for (const GraticuleLine& line : graticule.meridians) labels.push_back(line.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"179°56′E", "179°58′E", "180°00′", "179°58′W", "179°56′W"}));
+  EXPECT_DOUBLE_EQ(graticule.meridians[2].degrees, 180.0);
+  EXPECT_NEAR(graticule.meridians[3].degrees, -(179.0 + 58.0 / 60.0), 1e-9);
+}
+
+TEST(Graticule, AMapHoldingAPoleHasParallelsAndNoMeridians) {
+  const geo::LocalFrame frame({89.95, 30.0});
+  const Grid grid = Grid::centered(0.0, 0.0, 30000.0, 30000.0, 100.0);
+  const Graticule graticule = graticule_lines(grid, frame);
+  EXPECT_TRUE(graticule.meridians.empty());
+  EXPECT_FALSE(graticule.parallels.empty());
+  for (const GraticuleLine& line : graticule.parallels) EXPECT_LT(line.degrees, 90.0);
 }
 
 TEST(BeliefFigure, AFrameAddsAGraticuleAlongItsMeridiansAndNothingElsewhere) {
