@@ -71,6 +71,19 @@ add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
 add_test(NAME cli.paper_run_writes_outputs
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_paper_run.cmake)
+# The geographic examples' files read back by independent readers (Debian's /usr/bin/python3 with
+# python3-gdal, python3-netcdf4, python3-xarray and python3-shapely, which `make deps` installs).
+set(CASTAWAY_PYTHON /usr/bin/python3)
+execute_process(COMMAND ${CASTAWAY_PYTHON} -c "import netCDF4, xarray, shapely.vectorized, osgeo.ogr"
+                RESULT_VARIABLE castaway_python_rc ERROR_QUIET OUTPUT_QUIET)
+if(NOT castaway_python_rc EQUAL 0)
+  message(FATAL_ERROR "${CASTAWAY_PYTHON} lacks the readers the tests check the output files with "
+                      "(apt-get install python3-gdal python3-netcdf4 python3-xarray python3-shapely)")
+endif()
+add_test(NAME cli.geographic_examples_write_files_independent_readers_accept
+         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DPYTHON=${CASTAWAY_PYTHON} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_geo
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_geo_outputs.cmake)
 add_test(NAME cli.leeway_arome_examples_run_evaluate_compare
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_leeway -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_leeway_run.cmake)

@@ -14,11 +14,13 @@ Exits 1 with a message naming the file and what is wrong.
 import json
 import math
 import os
+import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
 import netCDF4
 import numpy as np
+import xarray
 import shapely.vectorized
 import shapely.wkb
 from osgeo import ogr
@@ -153,7 +155,7 @@ def check_kml_overlays(path):
         href = o.find("k:Icon/k:href", ns).text
         if "/" in href or not os.path.isfile(os.path.join(os.path.dirname(path), href)):
             fail(path, f"the overlay image {href} is not a file beside it")
-        corners = o.find("gx:LatLonQuad/gx:coordinates", ns).text.split()
+        corners = o.find("gx:LatLonQuad/k:coordinates", ns).text.split()
         if len(corners) != 4:
             fail(path, f"a LatLonQuad needs 4 corners, got {len(corners)}")
         for c in corners:
@@ -163,13 +165,62 @@ def check_kml_overlays(path):
     return len(overlays)
 
 
+def check_netcdf(out, summary):
+    """The map through xarray: CF decoding of the time axis, the coordinates, each frame's total."""
+    path = os.path.join(out, "probability.nc")
+    ds = xarray.open_dataset(path)
+    start = summary["geography"].get("start_time")
+    seconds = netCDF4.Dataset(path)["time"][:]
+    if start is not None:
+        expected = np.datetime64(start.rstrip("Z")) + (np.asarray(seconds) * 1e9).astype("timedelta64[ns]")
+        if not np.array_equal(ds["time"].values.astype("datetime64[ns]"), expected.astype("datetime64[ns]")):
+            fail(path, f"xarray decodes the times to {ds['time'].values}, expected {expected}")
+    for name in ("lat", "lon"):
+        if name not in ds["probability"].coords:
+            fail(path, f"xarray does not see {name} as a coordinate of probability")
+    totals = ds["probability"].sum(dim=("y", "x")).values + ds["probability_outside"].values
+    if not (np.all(totals > 0) and np.all(totals <= 1 + 1e-9)):
+        fail(path, f"frame totals {totals} are not probabilities")
+    return ds.sizes["time"]
+
+
+def check_routes(out, summary):
+    """Each aircraft's .plan and .waypoints through the strict reader, against the planned track."""
+    geo = summary.get("geographic_outputs", {})
+    origin = summary["geography"]["origin"]
+    checked = 0
+    for route in geo.get("routes", []):
+        where = f"{out}: route of {route['vehicle']}"
+        if route["timed_deviation_m"] > route["tolerance_m"] + 1e-9:
+            fail(where, f"strays {route['timed_deviation_m']} m from the plan, beyond its {route['tolerance_m']} m")
+        if route.get("crosses_no_fly_zone") is not None:
+            fail(where, f"a leg crosses the no-fly zone {route['crosses_no_fly_zone']}")
+        if "files" not in route:
+            continue
+        plan, waypoints = (os.path.join(out, f) for f in route["files"])
+        result = subprocess.run(
+            [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "check_routes.py"),
+             "--plan", plan, "--waypoints", waypoints, "--trajectory", os.path.join(out, "trajectory.csv"),
+             "--vehicle", route["vehicle"], "--origin", f"{origin['latitude']},{origin['longitude']}",
+             "--tolerance", str(route["tolerance_m"] + 1e-6)], capture_output=True, text=True)
+        if result.returncode != 0:
+            fail(where, "check_routes.py: " + result.stderr.strip())
+        checked += 1
+    check = geo.get("route_check")
+    if check is not None and check["loss"] > 0.005:
+        fail(out, f"flying the routes loses {check['loss']:.5f} of P at the end, more than 0.005")
+    return checked, check
+
+
 def main():
     out = sys.argv[1]
     geojson = os.path.join(out, "search.geojson")
     kml = os.path.join(out, "search.kml")
     doc = check_geojson_structure(geojson)
     features = read_features(geojson, "GeoJSON")
-    kml_features = read_features(kml, "LIBKML")
+    # LIBKML reads the GroundOverlays as polygons without a kind: they are checked as XML below.
+    kml_all = read_features(kml, "LIBKML")
+    kml_features = [(p, g) for p, g in kml_all if p.get("kind")]
     kinds = {}
     for p, _ in features:
         kinds[p["kind"]] = kinds.get(p["kind"], 0) + 1
@@ -178,13 +229,21 @@ def main():
             fail(geojson, f"no {kind} feature")
     if len(kml_features) != len(features):
         fail(kml, f"{len(kml_features)} features read by OGR, the GeoJSON has {len(features)}")
+    with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+        summary = json.load(f)
+    frames = check_netcdf(out, summary)
+    routes, route_check = check_routes(out, summary)
     regions = check_regions(out, doc, features, kml_features)
     overlays = check_kml_overlays(kml)
+    if overlays != len(kml_all) - len(kml_features):
+        fail(kml, f"{overlays} GroundOverlays, but OGR read {len(kml_all) - len(kml_features)} features without a kind")
     if failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)
     print(f"{out}: {len(features)} features ({', '.join(f'{k} {v}' for k, v in sorted(kinds.items()))}), "
-          f"{regions} regions within 0.5 % of their level, {overlays} ground overlays: OK")
+          f"{regions} regions within 0.5 % of their level, {overlays} ground overlays, {frames} NetCDF frames, "
+          f"{routes} routes" + (f" (P {route_check['route_pod']:.5f} on the routes, {route_check['planned_pod']:.5f} "
+                                f"planned)" if route_check else "") + ": OK")
 
 
 main()

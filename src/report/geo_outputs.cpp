@@ -10,6 +10,8 @@
 #include <variant>
 
 #include "castaway/core/regions.hpp"
+#include "castaway/report/netcdf_map.hpp"
+#include "castaway/report/overlay.hpp"
 #include "castaway/report/routes.hpp"
 #include "castaway/report/report.hpp"
 
@@ -227,7 +229,7 @@ std::vector<Feature> search_features(const Scenario& scenario, const MissionResu
       Feature& f = out.emplace_back();
       f.kind = "probability_region";
       char name[64];
-      std::snprintf(name, sizeof name, "%g %% at %s", 100.0 * level, time_label(snapshot->time).c_str());
+      std::snprintf(name, sizeof name, "%g %% at %s s", 100.0 * level, time_label(snapshot->time).c_str());
       f.name = name;
       f.shape = Feature::Shape::polygons;
       f.style = "region" + std::to_string(static_cast<int>(std::lround(100.0 * level)));
@@ -490,7 +492,23 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
   if (o.geojson) folder.write(prefix + "search.geojson", search_geojson(scenario, result, lines));
   if (o.kml) {
     std::vector<MapOverlay> overlays;
+    for (const double t : scenario.report_times) {
+      const BeliefSnapshot* snapshot = snapshot_at(result, t, scenario.dt);
+      if (!snapshot) continue;
+      MapOverlay& overlay = overlays.emplace_back();
+      overlay.time = snapshot->time;
+      overlay.file = overlay_file(t, scenario.dt);
+      overlay.corners = grid_corners(snapshot->belief.grid(), frame);  // the grid's own at that time
+      folder.write(prefix + overlay.file, probability_overlay_png(snapshot->belief));
+    }
     folder.write(prefix + "search.kml", search_kml(scenario, result, lines, overlays));
+  }
+  if (o.netcdf && !result.snapshots.empty()) {
+    NetcdfMapInfo info;
+    info.scenario = scenario.name;
+    info.description = scenario.description;
+    folder.write(prefix + "probability.nc",
+                 probability_map_netcdf(result.snapshots, frame, scenario.start_time, info));
   }
   written.summary["files"] = geographic_output_files(scenario);
   return written;

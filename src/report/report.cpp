@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -410,7 +411,10 @@ std::string write_mission_outputs(OutputFolder& folder, const std::string& prefi
   if (!geographic.summary.is_null()) summary["geographic_outputs"] = geographic.summary;
   folder.write(prefix + "summary.json", json_text(summary));
   folder.write(prefix + "trajectory.csv", trajectory_csv(r));
-  const MapAreas areas{scenario.coast ? scenario.coast->land.get() : nullptr, scenario.no_fly};
+  MapAreas areas{scenario.coast ? scenario.coast->land.get() : nullptr, scenario.no_fly};
+  std::optional<geo::LocalFrame> frame;  // a graticule on the maps of a search on the Earth
+  if (scenario.origin) frame.emplace(*scenario.origin);
+  areas.frame = frame ? &*frame : nullptr;
   // The belief maps of the snapshot times (the mission keeps the geographic outputs' times too).
   for (const double t : scenario.snapshot_times)
     if (const BeliefSnapshot* snap = snapshot_at(r, t, scenario.dt))
