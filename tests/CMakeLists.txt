@@ -30,6 +30,7 @@ add_executable(castaway_tests
   test_regions.cpp
   test_routes.cpp
   test_netcdf_map.cpp
+  test_geo_outputs.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)

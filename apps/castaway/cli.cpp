@@ -373,8 +373,8 @@ int fly(const std::vector<Scenario>& scenarios, OutputFolder& folder, bool quiet
     folder.commit();
     for (std::size_t k = 0; k < results.size() && !quiet; ++k) {
       const fs::path dir = several ? folder.path() / output_name(scenarios[k].name) : folder.path();
-      std::cout << brief_report(scenarios[k], results[k]) << extra[k] << "outputs    " << printable(dir.string())
-                << "/\n";
+      std::cout << brief_report(scenarios[k], results[k]) << extra[k] << "outputs    "
+                << printable(dir.string()) << "/\n";
     }
     if (several && !quiet)
       std::cout << "comparison " << printable((folder.path() / "pod_comparison.png").string()) << "\n";

@@ -167,14 +167,14 @@ ProbabilityRegion region_of(const Belief& belief, const std::vector<std::uint32_
 std::vector<ProbabilityRegion> probability_regions(const Belief& belief, std::span<const double> levels) {
   for (const double level : levels)
     if (!(level > 0.0 && level <= 1.0))
-      throw std::invalid_argument("probability_region: level must be in (0, 1], got " + std::to_string(level));
+      throw std::invalid_argument("probability_region: level must be in (0, 1], got " +
+                                  std::to_string(level));
   const std::vector<double>& mass = belief.cell_mass();
   std::vector<std::uint32_t> order;
   for (std::size_t c = 0; c < mass.size(); ++c)
     if (mass[c] > 0.0) order.push_back(static_cast<std::uint32_t>(c));
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return mass[a] != mass[b] ? mass[a] > mass[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return mass[a] != mass[b] ? mass[a] > mass[b] : a < b; });
   std::vector<ProbabilityRegion> regions;
   for (const double level : levels) regions.push_back(region_of(belief, order, level));
   return regions;

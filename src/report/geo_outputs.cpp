@@ -12,8 +12,8 @@
 #include "castaway/core/regions.hpp"
 #include "castaway/report/netcdf_map.hpp"
 #include "castaway/report/overlay.hpp"
-#include "castaway/report/routes.hpp"
 #include "castaway/report/report.hpp"
+#include "castaway/report/routes.hpp"
 
 namespace castaway {
 namespace {
@@ -291,11 +291,21 @@ std::string xml(std::string_view text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
           char hex[8];
@@ -344,7 +354,8 @@ std::string kml_placemark(const Scenario& scenario, const Feature& f) {
   out += "<styleUrl>#" + f.style + "</styleUrl><ExtendedData>";
   out += "<Data name=\"kind\"><value>" + xml(f.kind) + "</value></Data>";
   for (const auto& [key, value] : f.properties.items())
-    if (!value.is_array()) out += "<Data name=\"" + xml(key) + "\"><value>" + xml(kml_value(value)) + "</value></Data>";
+    if (!value.is_array())
+      out += "<Data name=\"" + xml(key) + "\"><value>" + xml(kml_value(value)) + "</value></Data>";
   out += "</ExtendedData>";
   const std::string altitude_mode =
       f.altitude ? "<altitudeMode>absolute</altitudeMode>" : "<altitudeMode>clampToGround</altitudeMode>";
@@ -446,13 +457,14 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
       Route route = thin_track(result.tracks[s], scenario.dt, RouteOptions{o.route_tolerance}, problem.no_fly,
                                aircraft.altitude);
       const NoFlyZone* crossed = route_zone_crossing(route, problem.no_fly, aircraft.altitude);
-      nlohmann::json v = {{"vehicle", route.searcher},
-                          {"waypoints", route.waypoints.size()},
-                          {"planned_positions", route.planned_positions},
-                          {"tolerance_m", route.tolerance},
-                          {"deviation_m", route.deviation},
-                          {"timed_deviation_m", route.timed_deviation},
-                          {"crosses_no_fly_zone", crossed ? nlohmann::json(crossed->name) : nlohmann::json(nullptr)}};
+      nlohmann::json v = {
+          {"vehicle", route.searcher},
+          {"waypoints", route.waypoints.size()},
+          {"planned_positions", route.planned_positions},
+          {"tolerance_m", route.tolerance},
+          {"deviation_m", route.deviation},
+          {"timed_deviation_m", route.timed_deviation},
+          {"crosses_no_fly_zone", crossed ? nlohmann::json(crossed->name) : nlohmann::json(nullptr)}};
       if (route.waypoints.size() >= 2) {
         const std::string name = "route_" + output_name(route.searcher);
         folder.write(prefix + name + ".plan", qgc_plan(route, aircraft, frame, problem.no_fly));
@@ -461,9 +473,9 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
       }
       vehicles.push_back(std::move(v));
       char line[256];
-      std::snprintf(line, sizeof line, "%s%s %zu waypoints (of %zu positions, within %.1f m)", s == 0 ? "" : "; ",
-                    printable(route.searcher).c_str(), route.waypoints.size(), route.planned_positions,
-                    route.timed_deviation);
+      std::snprintf(line, sizeof line, "%s%s %zu waypoints (of %zu positions, within %.1f m)",
+                    s == 0 ? "" : "; ", printable(route.searcher).c_str(), route.waypoints.size(),
+                    route.planned_positions, route.timed_deviation);
       report += line;
       RouteLine& l = lines.emplace_back();
       l.vehicle = route.searcher;
@@ -479,9 +491,8 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
     if (!result.interrupted) {
       // What flying the routes instead of the planned tracks costs (one more pass of the filter).
       const RouteCheck check = check_routes(problem, result, routes);
-      written.summary["route_check"] = {{"planned_pod", check.planned_pod},
-                                        {"route_pod", check.route_pod},
-                                        {"loss", check.loss()}};
+      written.summary["route_check"] = {
+          {"planned_pod", check.planned_pod}, {"route_pod", check.route_pod}, {"loss", check.loss()}};
       char line[160];
       std::snprintf(line, sizeof line, "\n           P at the end %.5f on the routes, %.5f planned (%+.5f)",
                     check.route_pod, check.planned_pod, -check.loss());
@@ -528,14 +539,16 @@ std::string search_geojson(const Scenario& scenario, const MissionResult& result
     json properties = f.properties;
     properties["kind"] = f.kind;
     properties["name"] = f.name;
-    features.push_back({{"type", "Feature"}, {"geometry", geometry(f)}, {"properties", std::move(properties)}});
+    features.push_back(
+        {{"type", "Feature"}, {"geometry", geometry(f)}, {"properties", std::move(properties)}});
   }
-  json collection = {{"type", "FeatureCollection"}, {"name", scenario.name}, {"features", std::move(features)}};
+  json collection = {
+      {"type", "FeatureCollection"}, {"name", scenario.name}, {"features", std::move(features)}};
   return collection.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-std::string search_kml(const Scenario& scenario, const MissionResult& result, std::span<const RouteLine> routes,
-                       std::span<const MapOverlay> overlays) {
+std::string search_kml(const Scenario& scenario, const MissionResult& result,
+                       std::span<const RouteLine> routes, std::span<const MapOverlay> overlays) {
   const std::vector<Feature> features = search_features(scenario, result, routes);
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -553,16 +566,19 @@ std::string search_kml(const Scenario& scenario, const MissionResult& result, st
     std::string placemarks;
     for (const Feature& f : features)
       if (f.kind == kind) placemarks += kml_placemark(scenario, f);
-    if (!placemarks.empty()) out += std::string("<Folder><name>") + title + "</name>\n" + placemarks + "</Folder>\n";
+    if (!placemarks.empty())
+      out += std::string("<Folder><name>") + title + "</name>\n" + placemarks + "</Folder>\n";
   }
   if (!overlays.empty()) {
     out += "<Folder><name>Probability map</name>\n";
     for (std::size_t k = 0; k < overlays.size(); ++k) {
       const MapOverlay& o = overlays[k];
       out += "<GroundOverlay><name>probability at " + xml(time_label(o.time)) + " s</name>";
-      out += kml_time_span(scenario, o.time,
-                           k + 1 < overlays.size() ? std::optional<double>(overlays[k + 1].time) : std::nullopt);
-      out += "<color>b0ffffff</color><Icon><href>" + xml(o.file) + "</href></Icon><gx:LatLonQuad><coordinates>" +
+      out +=
+          kml_time_span(scenario, o.time,
+                        k + 1 < overlays.size() ? std::optional<double>(overlays[k + 1].time) : std::nullopt);
+      out += "<color>b0ffffff</color><Icon><href>" + xml(o.file) +
+             "</href></Icon><gx:LatLonQuad><coordinates>" +
              kml_coordinates({o.corners.begin(), o.corners.end()}, std::nullopt) +
              "</coordinates></gx:LatLonQuad></GroundOverlay>\n";
     }

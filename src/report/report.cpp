@@ -1,8 +1,5 @@
 #include "castaway/report/report.hpp"
 
-#include "castaway/core/leeway_drift.hpp"
-#include "castaway/report/geo_outputs.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +7,9 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "castaway/core/leeway_drift.hpp"
+#include "castaway/report/geo_outputs.hpp"
 
 namespace castaway {
 
@@ -286,9 +286,9 @@ std::string brief_report(const Scenario& scenario, const MissionResult& r) {
       << " of the prior lay on land and was removed (" << printable(scenario.coast->file) << ")\n"
       << std::setprecision(3);
   if (r.final_layer_shares.size() == LeewayDrift::kLayers)
-    s << "branches   at the end, of the undetected probability: right " << r.final_layer_shares[LeewayDrift::kRight]
-      << ", left " << r.final_layer_shares[LeewayDrift::kLeft] << ", stranded on the coast "
-      << r.final_layer_shares[LeewayDrift::kStranded] << "\n";
+    s << "branches   at the end, of the undetected probability: right "
+      << r.final_layer_shares[LeewayDrift::kRight] << ", left " << r.final_layer_shares[LeewayDrift::kLeft]
+      << ", stranded on the coast " << r.final_layer_shares[LeewayDrift::kStranded] << "\n";
   if (!scenario.no_fly.empty())
     s << "no-fly     " << scenario.no_fly.size() << (scenario.no_fly.size() == 1 ? " zone; " : " zones; ")
       << r.no_fly_corrections << " commands corrected by the safe-orbit rule, " << r.no_fly_trapped
@@ -418,7 +418,8 @@ std::string write_mission_outputs(OutputFolder& folder, const std::string& prefi
   // The belief maps of the snapshot times (the mission keeps the geographic outputs' times too).
   for (const double t : scenario.snapshot_times)
     if (const BeliefSnapshot* snap = snapshot_at(r, t, scenario.dt))
-      folder.write(prefix + snapshot_file(snap->time, scenario.dt), belief_figure(*snap, r, scenario.name, areas));
+      folder.write(prefix + snapshot_file(snap->time, scenario.dt),
+                   belief_figure(*snap, r, scenario.name, areas));
   folder.write(prefix + "detection.png", detection_curves_figure(r, scenario.name));
   return geographic.report;
 }

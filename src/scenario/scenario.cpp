@@ -54,8 +54,8 @@ MissionOptions mission_options(const Scenario& s) {
 
 void OutputSpec::validate() const {
   if (!(route_tolerance >= kMinRouteTolerance && route_tolerance <= kMaxRouteTolerance))
-    throw ParameterError("OutputSpec.route_tolerance", "must be in [" + format_number(kMinRouteTolerance) + ", " +
-                                                           format_number(kMaxRouteTolerance) +
+    throw ParameterError("OutputSpec.route_tolerance", "must be in [" + format_number(kMinRouteTolerance) +
+                                                           ", " + format_number(kMaxRouteTolerance) +
                                                            "] m (got " + format_number(route_tolerance) +
                                                            ")");
   if (!(map_interval >= 0.0 && std::isfinite(map_interval)))

@@ -246,8 +246,8 @@ struct OutputSpec {
   //! The NetCDF map's frames: every map_interval [s] of the mission, besides the report and
   //! snapshot times; 0: at those times only.
   double map_interval = 600.0;
-  //! Throws std::invalid_argument naming OutputSpec.route_tolerance (in [kMinRouteTolerance, kMaxRouteTolerance]) or
-  //! OutputSpec.map_interval (0 or positive and finite).
+  //! Throws std::invalid_argument naming OutputSpec.route_tolerance (in [kMinRouteTolerance,
+  //! kMaxRouteTolerance]) or OutputSpec.map_interval (0 or positive and finite).
   void validate() const;
   [[nodiscard]] bool any() const { return geojson || kml || netcdf || routes; }
 };
