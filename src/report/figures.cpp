@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "castaway/core/regions.hpp"
+#include "castaway/report/geo_outputs.hpp"
 #include "castaway/report/graticule.hpp"
 #include "castaway/report/report.hpp"
 #include "plot.hpp"
@@ -293,9 +295,9 @@ std::string final_pod(const MissionResult& result) {
 
 // ---------------------------------------------------------------- public figures
 
-//! The rings of `area` as one cairo path (even-odd fill: holes stay open), vertices clamped far
+//! The rings of `polygons` as one cairo path (even-odd fill: holes stay open), vertices clamped far
 //! outside the plot so that cairo's fixed-point coordinates cannot overflow.
-void area_path(cairo_t* cr, const Axes& ax, const Area& area) {
+void area_path(cairo_t* cr, const Axes& ax, std::span<const Polygon> polygons) {
   constexpr double kFar = 1e6;  // [px]
   const auto ring = [&](const std::vector<std::array<double, 2>>& vertices) {
     cairo_new_sub_path(cr);
@@ -303,10 +305,29 @@ void area_path(cairo_t* cr, const Axes& ax, const Area& area) {
       cairo_line_to(cr, std::clamp(ax.px(v[0]), -kFar, kFar), std::clamp(ax.py(v[1]), -kFar, kFar));
     cairo_close_path(cr);
   };
-  for (const Polygon& polygon : area.polygons()) {
+  for (const Polygon& polygon : polygons) {
     ring(polygon.outer);
     for (const auto& hole : polygon.holes) ring(hole);
   }
+}
+
+//! The outlines of the smallest regions holding 50, 90 and 95 % of the probability (kRegionLevels:
+//! red, pink dashed, cyan dotted, as search.kml draws them), inside the axes.
+void draw_regions(cairo_t* cr, const Axes& ax, const Belief& belief) {
+  static constexpr std::uint32_t kColours[] = {0xff3030, 0xff66ff, 0x66ffff};
+  static constexpr double kDashes[][2] = {{1.0, 0.0}, {6.0, 3.0}, {2.0, 2.5}};
+  const auto regions = probability_regions(belief, kRegionLevels);
+  cairo_save(cr);
+  ax.clip(cr);
+  cairo_set_line_width(cr, 1.3);
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    cairo_new_path(cr);
+    area_path(cr, ax, regions[r].polygons);
+    set_colour(cr, hex(kColours[r % 3]));
+    cairo_set_dash(cr, kDashes[r % 3], r % 3 == 0 ? 0 : 2, 0.0);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
 }
 
 //! Land filled grey, no-fly zones outlined red over a light red fill, inside the axes.
@@ -316,13 +337,13 @@ void draw_areas(cairo_t* cr, const Axes& ax, const MapAreas& areas) {
   cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
   if (areas.land != nullptr) {
     cairo_new_path(cr);
-    area_path(cr, ax, *areas.land);
+    area_path(cr, ax, areas.land->polygons());
     set_colour(cr, hex(0x8c8c8c), 0.75);  // mass stranded at the coast still shows through
     cairo_fill(cr);
   }
   for (const NoFlyZone& zone : areas.no_fly) {
     cairo_new_path(cr);
-    area_path(cr, ax, zone.area);
+    area_path(cr, ax, zone.area.polygons());
     set_colour(cr, hex(0xd62728), 0.18);
     cairo_fill_preserve(cr);
     set_colour(cr, hex(0xd62728));
@@ -417,6 +438,7 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   if (drifting) subtitle += ", path drawn relative to the drifting grid";
   if (areas.land != nullptr) subtitle += ", land grey";
   if (!areas.no_fly.empty()) subtitle += ", no-fly zones red";
+  if (areas.regions) subtitle += ", regions of 50/90/95 %: red, pink, cyan";
 
   Canvas canvas(800, 700);
   cairo_t* cr = canvas.cr();
@@ -433,6 +455,7 @@ std::string belief_figure(const BeliefSnapshot& snapshot, const MissionResult& r
   draw_heat_map(cr, ax, belief, colour_scale);
   draw_areas(cr, ax, areas);
   if (areas.frame != nullptr) draw_graticule(cr, ax, g, *areas.frame);
+  if (areas.regions) draw_regions(cr, ax, belief);
   // Each vehicle of the team in its own line, named in a legend when there are several.
   if (snapshot.step >= 0) {
     const auto last = static_cast<std::size_t>(snapshot.step);

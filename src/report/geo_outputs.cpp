@@ -397,9 +397,9 @@ std::string kml_styles() {
       "<color>400000ff</color></PolyStyle></Style>\n"
       "<Style id=\"region50\"><LineStyle><color>ff0000ff</color><width>2</width></LineStyle><PolyStyle>"
       "<fill>0</fill></PolyStyle></Style>\n"
-      "<Style id=\"region90\"><LineStyle><color>ff00a5ff</color><width>2</width></LineStyle><PolyStyle>"
+      "<Style id=\"region90\"><LineStyle><color>ffff66ff</color><width>2</width></LineStyle><PolyStyle>"
       "<fill>0</fill></PolyStyle></Style>\n"
-      "<Style id=\"region95\"><LineStyle><color>ff00ffff</color><width>2</width></LineStyle><PolyStyle>"
+      "<Style id=\"region95\"><LineStyle><color>ffffff66</color><width>2</width></LineStyle><PolyStyle>"
       "<fill>0</fill></PolyStyle></Style>\n";
   return out;
 }

@@ -415,6 +415,7 @@ std::string write_mission_outputs(OutputFolder& folder, const std::string& prefi
   std::optional<geo::LocalFrame> frame;  // a graticule on the maps of a search on the Earth
   if (scenario.origin) frame.emplace(*scenario.origin);
   areas.frame = frame ? &*frame : nullptr;
+  areas.regions = frame.has_value();  // the regions the map files hold, on the maps of a search on the Earth
   // The belief maps of the snapshot times (the mission keeps the geographic outputs' times too).
   for (const double t : scenario.snapshot_times)
     if (const BeliefSnapshot* snap = snapshot_at(r, t, scenario.dt))

@@ -38,6 +38,9 @@ struct MapAreas {
   const Area* land = nullptr;
   std::span<const NoFlyZone> no_fly{};
   const geo::LocalFrame* frame = nullptr;
+  //! Whether to outline the smallest regions holding 50, 90 and 95 % of the probability (the
+  //! regions of search.geojson: red, pink dashed and cyan dotted).
+  bool regions = false;
 };
 //! Belief heat map with the path flown up to the snapshot (like the paper's Fig. 4a–d), over the
 //! `areas` given.
