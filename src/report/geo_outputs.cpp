@@ -404,14 +404,8 @@ std::string kml_styles() {
   return out;
 }
 
-//! "overlay_t0600s.png": the scan's time, padded to four digits as the belief maps are.
-std::string overlay_file(double time, double dt) {
-  const double scan_time = static_cast<double>(scan_at_or_before(time, dt)) * dt;
-  std::string label = time_label(scan_time);
-  if (label.find_first_not_of("0123456789") == std::string::npos && label.size() < 4)
-    label.insert(0, 4 - label.size(), '0');
-  return "overlay_t" + label + "s.png";
-}
+//! "overlay_t0600s.png".
+std::string overlay_file(double time, double dt) { return scan_image_name("overlay", time, dt); }
 
 }  // namespace
 

@@ -13,6 +13,15 @@
 
 namespace castaway {
 
+std::string scan_image_name(std::string_view stem, double time, double dt) {
+  // The image of a requested time is that of its scan, the last at or before it.
+  const double scan_time = static_cast<double>(scan_at_or_before(time, dt)) * dt;
+  std::string label = time_label(scan_time);
+  if (label.find_first_not_of("0123456789") == std::string::npos && label.size() < 4)
+    label.insert(0, 4 - label.size(), '0');
+  return std::string(stem) + "_t" + label + "s.png";
+}
+
 namespace {
 
 //! The first searcher's track, or an empty one for a result without tracks.
@@ -24,15 +33,8 @@ nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-//! belief_t0025s.png: the scan's time, whole seconds padded to four digits.
-std::string snapshot_file(double time, double dt) {
-  // The snapshot of a requested time is that of its scan, the last at or before it.
-  const double scan_time = static_cast<double>(scan_at_or_before(time, dt)) * dt;
-  std::string label = time_label(scan_time);
-  if (label.find_first_not_of("0123456789") == std::string::npos && label.size() < 4)
-    label.insert(0, 4 - label.size(), '0');
-  return "belief_t" + label + "s.png";
-}
+//! belief_t0025s.png.
+std::string snapshot_file(double time, double dt) { return scan_image_name("belief", time, dt); }
 
 //! A Markdown table cell: the characters that would end the cell or start markup, escaped.
 std::string markdown_cell(std::string_view text) {

@@ -152,7 +152,13 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
   const Grid& g = s.grid;
   e.cells = static_cast<double>(g.cell_count());
   e.scans = std::max(1.0, std::round(s.duration / s.dt));
-  e.beliefs = kFixedBeliefs + static_cast<double>(s.snapshot_times.size());
+  // The snapshots kept: the snapshot times and those the geographic outputs add (run_scenario).
+  std::vector<long long> kept;
+  for (const double t : s.snapshot_times) kept.push_back(scan_at_or_before(t, s.dt));
+  for (const double t : output_times(s)) kept.push_back(scan_at_or_before(t, s.dt));
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+  e.beliefs = kFixedBeliefs + static_cast<double>(kept.size());
   const bool moving = !s.motion.is_stationary();
 
   // The filter's update, and its prediction with the kernel the prediction will use.

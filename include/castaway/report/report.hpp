@@ -29,6 +29,9 @@ namespace castaway {
 
 //! A time [s] as a label: "25" for a whole number of seconds, else the shortest decimal ("2.5").
 [[nodiscard]] std::string time_label(double seconds);
+//! The name of the image of the scan at `time` [s] (scan_at_or_before): "<stem>_t0025s.png", whole
+//! seconds padded to four digits ("belief_t0600s.png", "overlay_t5400s.png").
+[[nodiscard]] std::string scan_image_name(std::string_view stem, double time, double dt);
 
 // PNG images, as bytes.
 //! What a map shows besides the belief: the coast's land (filled grey), the no-fly zones (outlined
