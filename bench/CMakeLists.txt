@@ -7,3 +7,5 @@ target_link_libraries(castaway_prediction_bench PRIVATE castaway::castaway casta
 add_executable(castaway_fields_bench bench_fields.cpp)
 target_link_libraries(castaway_fields_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
 target_compile_definitions(castaway_fields_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(castaway_outputs_bench bench_outputs.cpp)
+target_link_libraries(castaway_outputs_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
