@@ -438,6 +438,11 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
   const OutputSpec& o = scenario.outputs;
   const geo::LocalFrame frame(*scenario.origin);
   written.summary = nlohmann::json::object();
+  std::vector<std::string> files;  // as written: an interrupted search has no map after its last scan
+  const auto write = [&](const std::string& name, const std::string& content) {
+    folder.write(prefix + name, content);
+    files.push_back(name);
+  };
   std::vector<RouteLine> lines;
   if (o.routes) {
     // The routes of the problem as flown: its searchers' altitudes and the zones that apply there.
@@ -461,8 +466,8 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
           {"crosses_no_fly_zone", crossed ? nlohmann::json(crossed->name) : nlohmann::json(nullptr)}};
       if (route.waypoints.size() >= 2) {
         const std::string name = "route_" + output_name(route.searcher);
-        folder.write(prefix + name + ".plan", qgc_plan(route, aircraft, frame, problem.no_fly));
-        folder.write(prefix + name + ".waypoints", waypoint_list(route, aircraft, frame));
+        write(name + ".plan", qgc_plan(route, aircraft, frame, problem.no_fly));
+        write(name + ".waypoints", waypoint_list(route, aircraft, frame));
         v["files"] = {name + ".plan", name + ".waypoints"};
       }
       vehicles.push_back(std::move(v));
@@ -494,7 +499,7 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
     }
     written.report += report + "\n";
   }
-  if (o.geojson) folder.write(prefix + "search.geojson", search_geojson(scenario, result, lines));
+  if (o.geojson) write("search.geojson", search_geojson(scenario, result, lines));
   if (o.kml) {
     std::vector<MapOverlay> overlays;
     for (const double t : scenario.report_times) {
@@ -504,18 +509,17 @@ GeographicOutputs write_geographic_outputs(OutputFolder& folder, const std::stri
       overlay.time = snapshot->time;
       overlay.file = overlay_file(t, scenario.dt);
       overlay.corners = grid_corners(snapshot->belief.grid(), frame);  // the grid's own at that time
-      folder.write(prefix + overlay.file, probability_overlay_png(snapshot->belief));
+      write(overlay.file, probability_overlay_png(snapshot->belief));
     }
-    folder.write(prefix + "search.kml", search_kml(scenario, result, lines, overlays));
+    write("search.kml", search_kml(scenario, result, lines, overlays));
   }
   if (o.netcdf && !result.snapshots.empty()) {
     NetcdfMapInfo info;
     info.scenario = scenario.name;
     info.description = scenario.description;
-    folder.write(prefix + "probability.nc",
-                 probability_map_netcdf(result.snapshots, frame, scenario.start_time, info));
+    write("probability.nc", probability_map_netcdf(result.snapshots, frame, scenario.start_time, info));
   }
-  written.summary["files"] = geographic_output_files(scenario);
+  written.summary["files"] = files;
   return written;
 }
 
