@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -12,6 +13,8 @@
 #include "castaway/core/field.hpp"
 #include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/mission.hpp"
+#include "castaway/core/prior.hpp"
+#include "castaway/core/sensor.hpp"
 #include "leeway_moments.hpp"
 
 using namespace castaway;
@@ -243,3 +246,45 @@ TEST(LeewayDrift, AWindowedStartKeepsTheBranchesAndTheObjectsMeans) {
 }
 
 }  // namespace leeway_drift_test
+
+namespace castaway {
+namespace {
+
+// The filter's prediction between a leeway model's intervals is the belief itself (no copy of it
+// and its layers), and filtering with predictions made for the planner gives, to the bit, what
+// predicting each step directly gives.
+TEST(LeewayDrift, TheFilterPredictsTheBeliefItselfBetweenIntervals) {
+  LeewayDriftParameters p;
+  p.leeway.object_class = "LIFE-RAFT-DB-11";
+  p.prediction_interval = 60.0;  // midpoints at 30 s, 90 s, ...
+  auto wind = std::make_shared<ConstantField>(std::array<double, 2>{6.0, 8.0});
+  auto model = std::make_shared<LeewayDrift>(p, wind, nullptr);
+  const Grid g = Grid::centered(0.0, 0.0, 6000.0, 6000.0, 100.0);
+  GaussianPrior prior;
+  prior.covariance = {600.0 * 600.0, 0.0, 600.0 * 600.0};
+  const Belief start = make_prior_belief(g, prior);
+  std::shared_ptr<const DetectionTable> table = std::make_shared<DetectionTable>(RadarSensor{});
+  SearchFilter with_predictions(start, model, table);
+  SearchFilter direct(start, model, table);
+  int identities = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const Belief& predicted = with_predictions.prediction(1.0);
+    if (&predicted == &with_predictions.belief()) ++identities;
+    with_predictions.predict(1.0);
+    direct.predict(1.0);
+    const double x = -1500.0 + 20.0 * k;
+    (void)with_predictions.observe_no_detection(x, 0.0, k);
+    (void)direct.observe_no_detection(x, 0.0, k);
+  }
+  EXPECT_EQ(identities, 98);  // every scan but those holding the midpoints at 30 s and 90 s
+  EXPECT_EQ(with_predictions.belief().cell_mass(), direct.belief().cell_mass());
+  for (int layer = 0; layer < direct.belief().layer_count(); ++layer) {
+    const auto a = with_predictions.belief().layer_shares(layer);
+    const auto b = direct.belief().layer_shares(layer);
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << layer;
+  }
+  EXPECT_EQ(with_predictions.cumulative_pod(), direct.cumulative_pod());
+}
+
+}  // namespace
+}  // namespace castaway

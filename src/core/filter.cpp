@@ -32,7 +32,7 @@ const DetectionTable& SearchFilter::detection(int searcher) const {
 void SearchFilter::predict(double dt) {
   if (!motion_->is_stationary()) {
     if (has_prediction_ && predicted_dt_ == dt) {
-      std::swap(belief_, predicted_);
+      if (!prediction_is_belief_) std::swap(belief_, predicted_);
     } else {
       workspace_.predict(*motion_, belief_, time_, dt);
     }
@@ -44,12 +44,17 @@ void SearchFilter::predict(double dt) {
 const Belief& SearchFilter::prediction(double dt) {
   if (motion_->is_stationary()) return belief_;
   if (!has_prediction_ || predicted_dt_ != dt) {
-    predicted_ = belief_;
-    workspace_.predict(*motion_, predicted_, time_, dt);
+    // A step that moves nothing (a leeway model between the midpoints of its intervals, 299 scans
+    // of 300) predicts the belief itself: no copy of it and its layers.
+    prediction_is_belief_ = workspace_.transition(*motion_, belief_.grid(), time_, dt).is_identity();
+    if (!prediction_is_belief_) {
+      predicted_ = belief_;
+      workspace_.predict(*motion_, predicted_, time_, dt);
+    }
     has_prediction_ = true;
     predicted_dt_ = dt;
   }
-  return predicted_;
+  return prediction_is_belief_ ? belief_ : predicted_;
 }
 
 void SearchFilter::resume_from(const SearchFilter& other) {

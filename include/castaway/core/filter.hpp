@@ -37,7 +37,8 @@ class SearchFilter {
   void predict(double dt);
   //! The current belief predicted dt [s] ahead, without replacing it: made once and kept until
   //! the belief changes, so a planner can score candidates on it and predict() then reuses it.
-  //! For a stationary target it is the belief itself.
+  //! For a stationary target, and for a step whose transition is the identity, it is the belief
+  //! itself.
   [[nodiscard]] const Belief& prediction(double dt);
   //! Update with the scans of one step, none of which detected anything, Eq. (2)–(5): one q_k for
   //! all of them (the product of their no-detection likelihoods), and the bookkeeping of
@@ -76,6 +77,7 @@ class SearchFilter {
   Belief belief_;
   Belief predicted_;  // belief_ predicted predicted_dt_ ahead, while has_prediction_
   bool has_prediction_ = false;
+  bool prediction_is_belief_ = false;  // the prediction made is the identity: belief_ itself
   double predicted_dt_ = 0.0;
   std::shared_ptr<const MotionModel> motion_;
   std::vector<std::shared_ptr<const DetectionTable>> detections_;
