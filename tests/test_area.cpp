@@ -3,10 +3,12 @@
 // renormalised, the safe-orbit rule, and every planner flown next to a no-fly zone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -133,22 +135,63 @@ TEST(Polygon, ValidateNamesTheRingAndWhatIsWrong) {
             std::string::npos);
 }
 
+//! A pairwise reference for first_self_crossing(): the first repeated vertex or fold, else the
+//! lowest pair of edges that meet, testing every pair.
+std::optional<SelfCrossing> pairwise_self_crossing(const std::vector<Point>& v) {
+  const auto cross = [](Point o, Point a, Point b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  const auto on = [](Point a, Point b, Point p) {
+    return std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= p[1] &&
+           p[1] <= std::max(a[1], b[1]);
+  };
+  const auto meet = [&](Point a, Point b, Point c, Point d) {
+    const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+    return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) ||
+           (d4 == 0 && on(a, b, d));
+  };
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
+    if (a == b) return SelfCrossing{i, i};
+    if (n > 2 && cross(a, b, c) == 0 && (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) > 0.0)
+      return SelfCrossing{i, (i + 1) % n};
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      if (meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n])) return SelfCrossing{i, j};
+    }
+  return std::nullopt;
+}
+
 TEST(Polygon, TheSweepFindsTheCrossingsThePairwiseCheckFinds) {
-  // Random rings, many of them not simple: the sweep (Polygon::validate) and first_self_crossing
-  // agree on whether each is simple (they may name different defects first).
+  // Random rings on a coarse lattice, many of them not simple (repeated vertices, folds, collinear
+  // touches): the sweep of first_self_crossing (Polygon::validate, PolygonPrior::validate) names the
+  // same defect as a pairwise check of every pair, and Polygon::validate says whether each is simple.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coordinate(0.0, 10.0);
-  for (int trial = 0; trial < 300; ++trial) {
+  int defective = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
     std::vector<Point> ring(4 + trial % 9);
     for (auto& p : ring) p = {std::round(coordinate(rng)), std::round(coordinate(rng))};
-    const auto pairwise = first_self_crossing(ring);
-    const std::string swept = field_of([&] { Polygon{ring, {}}.validate(); });
+    const auto pairwise = pairwise_self_crossing(ring);
+    const auto swept = first_self_crossing(ring);
+    ASSERT_EQ(pairwise.has_value(), swept.has_value()) << trial;
     if (pairwise) {
-      EXPECT_NE(swept.find("must be a simple polygon"), std::string::npos) << trial << ": " << swept;
+      ++defective;
+      EXPECT_EQ(swept->first_edge, pairwise->first_edge) << trial;
+      EXPECT_EQ(swept->second_edge, pairwise->second_edge) << trial;
+    }
+    const std::string validated = field_of([&] { Polygon{ring, {}}.validate(); });
+    if (pairwise) {
+      EXPECT_NE(validated.find("must be a simple polygon"), std::string::npos) << trial << ": " << validated;
     } else {
-      EXPECT_EQ(swept.find("simple"), std::string::npos) << trial << ": " << swept;
+      EXPECT_EQ(validated.find("simple"), std::string::npos) << trial << ": " << validated;
     }
   }
+  EXPECT_GT(defective, 1000);
 }
 
 TEST(Area, ContainsCrossesAndDistanceOfASquareWithAHole) {

@@ -77,67 +77,15 @@ void for_each_edge(const Polygon& polygon, F&& f) {
   for (const Ring& hole : polygon.holes) ring_edges(hole);
 }
 
-//! Where a ring fails to be simple, as first_self_crossing() reports it, by a sweep over the edges
-//! sorted by their west end: pairs whose boxes overlap are tested, O(n log n) for a coastline.
-std::optional<SelfCrossing> ring_crossing(const Ring& v) {
-  const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point& a = v[i];
-    const Point& b = v[(i + 1) % n];
-    if (a == b) return SelfCrossing{i, i};
-    // The next edge shares b: it may go on straight or turn, but not fold back over this one.
-    const Point& c = v[(i + 2) % n];
-    if (n > 2 && orientation(a, b, c) == 0 &&
-        (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) > 0.0)
-      return SelfCrossing{i, (i + 1) % n};
-  }
-  std::vector<std::size_t> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = k;
-  const auto west = [&](std::size_t k) { return std::min(v[k][0], v[(k + 1) % n][0]); };
-  const auto east = [&](std::size_t k) { return std::max(v[k][0], v[(k + 1) % n][0]); };
-  std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return west(p) < west(q); });
-  std::optional<SelfCrossing> first;
-  for (std::size_t oi = 0; oi < n; ++oi) {
-    const std::size_t i = order[oi];
-    const double i_east = east(i);
-    const double i_south = std::min(v[i][1], v[(i + 1) % n][1]),
-                 i_north = std::max(v[i][1], v[(i + 1) % n][1]);
-    for (std::size_t oj = oi + 1; oj < n && west(order[oj]) <= i_east; ++oj) {
-      const std::size_t j = order[oj];
-      if (std::min(v[j][1], v[(j + 1) % n][1]) > i_north || std::max(v[j][1], v[(j + 1) % n][1]) < i_south)
-        continue;
-      const std::size_t lo = std::min(i, j), hi = std::max(i, j);
-      if (hi == lo + 1 || (lo == 0 && hi == n - 1)) continue;  // neighbours share a vertex
-      if (segments_meet(v[lo], v[(lo + 1) % n], v[hi], v[(hi + 1) % n])) {
-        // The lowest pair, as the pairwise check would name it.
-        if (!first || std::pair(lo, hi) < std::pair(first->first_edge, first->second_edge))
-          first = SelfCrossing{lo, hi};
-      }
-    }
-  }
-  return first;
-}
-
-double ring_area(const Ring& ring) {
-  double a = 0.0;
-  const std::size_t n = ring.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Point& p = ring[k];
-    const Point& q = ring[(k + 1) % n];
-    a += p[0] * q[1] - q[0] * p[1];
-  }
-  return 0.5 * a;
-}
-
 void validate_ring(const Ring& ring, const std::string& field, const std::string& what) {
   if (ring.size() < 3)
     throw ParameterError(field, what + "needs at least 3 vertices (got " + std::to_string(ring.size()) + ")");
   for (std::size_t k = 0; k < ring.size(); ++k)
     if (!std::isfinite(ring[k][0]) || !std::isfinite(ring[k][1]))
       throw ParameterError(field, what + "vertex " + std::to_string(k) + " must be finite [m]");
-  if (const auto crossing = ring_crossing(ring))
+  if (const auto crossing = first_self_crossing(ring))
     throw ParameterError(field, what + "must be a simple polygon: " + crossing->describe(ring.size()));
-  if (!(std::abs(ring_area(ring)) > 0.0)) throw ParameterError(field, what + "encloses no area");
+  if (!(std::abs(polygon_area(ring)) > 0.0)) throw ParameterError(field, what + "encloses no area");
 }
 
 //! The x at which edge ab crosses the line y, for an edge that crosses it ((a.y <= y) != (b.y <= y)).

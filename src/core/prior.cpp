@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "castaway/core/parameter_error.hpp"
 #include "quadrature.hpp"
@@ -367,8 +369,11 @@ std::string SelfCrossing::describe(std::size_t n) const {
   return edge(first_edge) + " meets " + edge(second_edge);
 }
 
+// A sweep over the edges sorted by their west end: only pairs whose boxes overlap are tested,
+// O(n log n) for a coastline.
 std::optional<SelfCrossing> first_self_crossing(const std::vector<Point>& v) {
   const std::size_t n = v.size();
+  // A repeated vertex or a fold first: it makes its neighbours meet too, and is the defect to name.
   for (std::size_t i = 0; i < n; ++i) {
     const Point& a = v[i];
     const Point& b = v[(i + 1) % n];
@@ -378,12 +383,30 @@ std::optional<SelfCrossing> first_self_crossing(const std::vector<Point>& v) {
     if (n > 2 && orientation(a, b, c) == 0 &&
         (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) > 0.0)
       return SelfCrossing{i, (i + 1) % n};
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // the last edge shares vertex 0 with the first
-      if (segments_meet(a, b, v[j], v[(j + 1) % n])) return SelfCrossing{i, j};
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  const auto west = [&](std::size_t k) { return std::min(v[k][0], v[(k + 1) % n][0]); };
+  const auto east = [&](std::size_t k) { return std::max(v[k][0], v[(k + 1) % n][0]); };
+  std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return west(p) < west(q); });
+  std::optional<SelfCrossing> crossing;  // the lowest pair of edges that meet
+  for (std::size_t oi = 0; oi < n; ++oi) {
+    const std::size_t i = order[oi];
+    const double i_east = east(i);
+    const double i_south = std::min(v[i][1], v[(i + 1) % n][1]),
+                 i_north = std::max(v[i][1], v[(i + 1) % n][1]);
+    for (std::size_t oj = oi + 1; oj < n && west(order[oj]) <= i_east; ++oj) {
+      const std::size_t j = order[oj];
+      if (std::min(v[j][1], v[(j + 1) % n][1]) > i_north || std::max(v[j][1], v[(j + 1) % n][1]) < i_south)
+        continue;
+      const std::size_t lo = std::min(i, j), hi = std::max(i, j);
+      if (hi == lo + 1 || (lo == 0 && hi == n - 1)) continue;  // neighbours share a vertex
+      if (segments_meet(v[lo], v[(lo + 1) % n], v[hi], v[(hi + 1) % n]) &&
+          (!crossing || std::pair(lo, hi) < std::pair(crossing->first_edge, crossing->second_edge)))
+        crossing = SelfCrossing{lo, hi};
     }
   }
-  return std::nullopt;
+  return crossing;
 }
 
 double polygon_area(const std::vector<std::array<double, 2>>& polygon) {

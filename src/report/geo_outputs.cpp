@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "castaway/core/prior.hpp"
 #include "castaway/core/regions.hpp"
 #include "castaway/report/netcdf_map.hpp"
 #include "castaway/report/overlay.hpp"
@@ -41,20 +42,10 @@ struct Feature {
   std::string style;                 // KML style
 };
 
-double signed_area(const std::vector<Local>& ring) {
-  double twice = 0.0;
-  for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
-    const double ax = ring[k][0] - ring[0][0], ay = ring[k][1] - ring[0][1];
-    const double bx = ring[k + 1][0] - ring[0][0], by = ring[k + 1][1] - ring[0][1];
-    twice += ax * by - bx * ay;
-  }
-  return 0.5 * twice;
-}
-
 //! `ring` (vertices once) projected and closed, counter-clockwise or clockwise as asked, its edges
 //! split to at most kLongestEdge.
 Ring projected_ring(const geo::LocalFrame& frame, std::vector<Local> ring, bool counter_clockwise) {
-  if ((signed_area(ring) > 0.0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
+  if ((polygon_area(ring) > 0.0) != counter_clockwise) std::reverse(ring.begin(), ring.end());
   Ring out;
   for (std::size_t k = 0; k < ring.size(); ++k) {
     const Local& a = ring[k];

@@ -41,7 +41,7 @@ struct RectanglePrior {
 };
 
 struct PolygonPrior {
-  //! Most vertices: the simplicity check compares every pair of edges.
+  //! Most vertices: every cell the polygon covers is clipped against its edges.
   static constexpr std::size_t kMaxVertices = 10000;
   std::vector<std::array<double, 2>> vertices;  //!< simple polygon, either orientation [m]
   //! Throws ParameterError naming PolygonPrior.vertices unless there are 3 to kMaxVertices finite
@@ -96,7 +96,8 @@ using Prior = std::variant<GaussianPrior, GaussianMixturePrior, RectanglePrior, 
 //! Where a closed polygon fails to be simple: two edges that cross or touch other than at the
 //! vertex they share, an edge that folds back along the one before it, or a repeated vertex; edges
 //! are numbered by their first vertex (edge k runs from vertex k to vertex k + 1, the last back to
-//! vertex 0). Empty for a simple polygon.
+//! vertex 0). Empty for a simple polygon. first_self_crossing() names the first repeated vertex or
+//! fold if there is one (it makes its neighbours meet too), else the lowest pair of edges that meet.
 struct SelfCrossing {
   std::size_t first_edge = 0;
   std::size_t second_edge = 0;
