@@ -64,17 +64,7 @@ std::string probability_overlay_png(const Belief& belief, int pixels_per_cell) {
     }
   }
   cairo_surface_mark_dirty(img.get());
-  std::string bytes;
-  const auto append = [](void* closure, const unsigned char* chunk, unsigned int length) -> cairo_status_t {
-    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(chunk), length);
-    return CAIRO_STATUS_SUCCESS;
-  };
-  if (const cairo_status_t s = cairo_surface_write_to_png_stream(img.get(), append, &bytes);
-      s != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(std::string("cannot encode the probability overlay as PNG: ") +
-                             cairo_status_to_string(s));
-  }
-  return bytes;
+  return plot::png_bytes(img.get(), "probability overlay");
 }
 
 std::array<geo::GeoPoint, 4> grid_corners(const Grid& grid, const geo::LocalFrame& frame) {

@@ -407,6 +407,20 @@ inline void draw_title(cairo_t* cr, double width, const std::string& title, cons
 using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
 using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
+//! An image surface as PNG bytes; throws std::runtime_error naming `what` when cairo cannot encode it.
+inline std::string png_bytes(cairo_surface_t* surface, const std::string& what) {
+  std::string bytes;
+  const auto append = [](void* closure, const unsigned char* data, unsigned int length) -> cairo_status_t {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  if (const cairo_status_t s = cairo_surface_write_to_png_stream(surface, append, &bytes);
+      s != CAIRO_STATUS_SUCCESS) {
+    throw std::runtime_error("cannot encode the " + what + " as PNG: " + cairo_status_to_string(s));
+  }
+  return bytes;
+}
+
 //! A white image and its drawing context; `save` writes it as PNG.
 class Canvas {
  public:
@@ -428,16 +442,7 @@ class Canvas {
       throw std::runtime_error("cannot draw the " + what + ": " + cairo_status_to_string(s));
     }
     cairo_surface_flush(surface_.get());
-    std::string bytes;
-    const auto append = [](void* closure, const unsigned char* data, unsigned int length) -> cairo_status_t {
-      static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-      return CAIRO_STATUS_SUCCESS;
-    };
-    if (const cairo_status_t s = cairo_surface_write_to_png_stream(surface_.get(), append, &bytes);
-        s != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error("cannot encode the " + what + " as PNG: " + cairo_status_to_string(s));
-    }
-    return bytes;
+    return png_bytes(surface_.get(), what);
   }
 
  private:
