@@ -9,3 +9,6 @@ target_link_libraries(castaway_fields_bench PRIVATE castaway::castaway castaway_
 target_compile_definitions(castaway_fields_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(castaway_outputs_bench bench_outputs.cpp)
 target_link_libraries(castaway_outputs_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
+add_executable(castaway_filter_bench bench_filter.cpp)
+target_link_libraries(castaway_filter_bench PRIVATE castaway::castaway castaway_warnings benchmark::benchmark)
+target_compile_definitions(castaway_filter_bench PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

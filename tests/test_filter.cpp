@@ -26,7 +26,9 @@ TEST(SearchFilter, NoDetectionUpdateConservesMassAndStaysNonNegative) {
   for (int k = 1; k <= 150; ++k) {
     const double x = -900.0 + 12.0 * k, y = -900.0 + 9.0 * k;
     const StepRecord r = f.observe_no_detection(x, y, k);
-    ASSERT_NEAR(f.belief().total_mass(), 1.0, 1e-12) << "step " << k;
+    // Unnormalised between predictions (a stationary target has none): the total is Π q_i.
+    ASSERT_NEAR(f.belief().total_mass(), std::exp(log_q) * r.no_detection, 1e-12) << "step " << k;
+    ASSERT_NEAR(f.normalized_belief().total_mass(), 1.0, 1e-12) << "step " << k;
     for (double m : f.belief().cell_mass()) ASSERT_GE(m, 0.0);
     ASSERT_GT(r.no_detection, 0.0);
     ASSERT_LE(r.no_detection, 1.0);
@@ -64,7 +66,9 @@ TEST(SearchFilter, LogSpaceBookkeepingSurvivesPastTheSmallestDouble) {
   EXPECT_NEAR(f.log_no_detection(), 400.0 * std::log(0.1), 1e-9);
   EXPECT_FALSE(std::isnan(log.back().first_detection));
   EXPECT_EQ(log.back().cumulative_pod, 1.0);
-  EXPECT_NEAR(f.belief().total_mass(), 1.0, 1e-12);
+  // Normalised whenever the total falls below kNormaliseBelow: far from underflow.
+  EXPECT_GE(f.belief().total_mass(), 0.1 * SearchFilter::kNormaliseBelow);
+  EXPECT_NEAR(f.normalized_belief().total_mass(), 1.0, 1e-12);
   // Geometric first-detection times: MTTD = dt / (1 − q) exactly, and the tail model is exact.
   const auto m = mean_time_to_detection(log, 1.0);
   EXPECT_NEAR(m.estimate, 1.0 / 0.9, 1e-12);
@@ -176,8 +180,10 @@ TEST(SearchFilter, PredictionAheadIsWhatPredictGivesAndIsMadeOnce) {
   EXPECT_GT(ahead.cumulative_pod(), 0.01);
   // After an update the old look-ahead is stale and is made again.
   const Belief expected = [&] {
+    // The prediction normalises the (unnormalised) posterior in its pass.
     Belief b = ahead.belief();
-    motion->predict(b, 0.0, 1.0);
+    MotionWorkspace w;
+    w.predict(*motion, b, 0.0, 1.0, 1.0 / b.total_mass());
     return b;
   }();
   EXPECT_EQ(ahead.prediction(1.0).cell_mass(), expected.cell_mass());

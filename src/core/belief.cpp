@@ -117,6 +117,7 @@ void Belief::add_new_mass(const Grid& from, std::span<const double> mass,
       put(ti + 1, tj + 1, fx * fy * m);
     }
   outside_mass_ += off;
+  grid_mass_known_ = false;
   if (layers_ == 1) {
     for (std::size_t c = 0; c < n; ++c) mass_[c] += added[c];
     return;
@@ -130,14 +131,43 @@ void Belief::add_new_mass(const Grid& from, std::span<const double> mass,
   set_layers(layers_, std::move(layer));
 }
 
-double Belief::grid_mass() const { return std::accumulate(mass_.begin(), mass_.end(), 0.0); }
+double Belief::sum_cells() const {
+  // Four independent partial sums: one chain of dependent additions would wait on the adder's
+  // latency at every cell (0.6 ns, four times a pass over memory).
+  const double* m = mass_.data();
+  const std::size_t n = mass_.size();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  std::size_t c = 0;
+  for (; c + 4 <= n; c += 4) {
+    s0 += m[c];
+    s1 += m[c + 1];
+    s2 += m[c + 2];
+    s3 += m[c + 3];
+  }
+  for (; c < n; ++c) s0 += m[c];
+  return (s0 + s1) + (s2 + s3);
+}
+
+void Belief::scale(double factor) {
+  double* m = mass_.data();
+  const std::size_t n = mass_.size();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  std::size_t c = 0;
+  for (; c + 4 <= n; c += 4) {
+    s0 += m[c] *= factor;
+    s1 += m[c + 1] *= factor;
+    s2 += m[c + 2] *= factor;
+    s3 += m[c + 3] *= factor;
+  }
+  for (; c < n; ++c) s0 += m[c] *= factor;
+  outside_mass_ *= factor;
+  note_grid_mass((s0 + s1) + (s2 + s3));
+}
 
 void Belief::normalize() {
   const double total = total_mass();
   if (!(total > 0.0)) throw std::domain_error("Belief::normalize: total mass is zero");
-  const double inv = 1.0 / total;
-  for (double& m : mass_) m *= inv;
-  outside_mass_ *= inv;
+  scale(1.0 / total);
 }
 
 std::array<double, 2> Belief::grid_mean() const {

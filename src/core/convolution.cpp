@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <new>
+#include <span>
 #include <stdexcept>
 
 namespace castaway {
@@ -27,58 +29,157 @@ int fast_size(int n) {
   }
 }
 
-//! Mass that left the grid joins the outside mass (never negative: rounding).
-void settle(Belief& belief, double before) {
-  const double after = belief.grid_mass();
-  belief.set_outside_mass(belief.outside_mass() + std::max(0.0, before - after));
-}
+//! Σ values, in four partial sums (one chain of additions would run at the adder's latency).
+class Sum {
+ public:
+  void add4(const double* v) {
+    s_[0] += v[0];
+    s_[1] += v[1];
+    s_[2] += v[2];
+    s_[3] += v[3];
+  }
+  void add(double v) { s_[0] += v; }
+  [[nodiscard]] double value() const { return (s_[0] + s_[1]) + (s_[2] + s_[3]); }
 
-void convolve_direct(Belief& belief, const DisplacementKernel& k, std::vector<double>& out) {
-  const Grid& g = belief.grid();
-  const auto& in = belief.cell_mass();
-  out.assign(in.size(), 0.0);
-  for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj)
-    for (int di = -k.radius_x(); di <= k.radius_x(); ++di) {
-      const double w = k.weight(di, dj);
-      if (w == 0.0) continue;
-      // mass moves from (i, j) to (i + di, j + dj)
-      const int j0 = std::max(0, -dj), j1 = std::min(g.ny, g.ny - dj);
-      const int i0 = std::max(0, -di), i1 = std::min(g.nx, g.nx - di);
-      for (int j = j0; j < j1; ++j) {
-        const double* src = &in[g.index(0, j)];
-        double* dst = &out[g.index(0, j + dj)] + di;
-        for (int i = i0; i < i1; ++i) dst[i] += w * src[i];
+ private:
+  double s_[4] = {0.0, 0.0, 0.0, 0.0};
+};
+
+//! Four doubles: one AVX register, two SSE2 ones (the baseline x86-64), what GCC and Clang split
+//! them into elsewhere. Spelt out because the compilers vectorise the tap loop below only in part
+//! on their own.
+using Quad = double __attribute__((vector_size(32)));
+
+//! Cells written at once by the row loops: their partial sums stay in registers while every tap
+//! adds to them, so each output cell is written once instead of once per tap.
+constexpr int kQuads = 4;
+constexpr int kBlock = 4 * kQuads;
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+// Built twice, for AVX2 and for the baseline, chosen when the program loads. No FMA: a multiply and
+// an add round as on the baseline, so the results are the same bits on every machine.
+#define CASTAWAY_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CASTAWAY_ROW_CLONES
+#endif
+
+//! One output row, out[i] = Σ_t w[t] · row[t][i − di[t]] over the taps whose source cell lies on the
+//! row (0 <= i − di < nx), the taps in the order given (the order of the additions of every cell:
+//! the plain sum over the kernel's offsets, dj then di, gives the same bits). Returns Σ out.
+CASTAWAY_ROW_CLONES double convolve_row(int nx, int reach, std::span<const double* const> rows,
+                                        std::span<const int> di, std::span<const double> w, double* out) {
+  const std::size_t taps = rows.size();
+  Sum sum;
+  const auto edge = [&](int i) {
+    double a = 0.0;
+    for (std::size_t t = 0; t < taps; ++t) {
+      const int s = i - di[t];
+      if (s >= 0 && s < nx) a += w[t] * rows[t][s];
+    }
+    out[i] = a;
+    sum.add(a);
+  };
+  // The interior, where every tap's source cell is on the row.
+  const int lo = std::min(nx, reach), hi = std::max(lo, nx - reach);
+  for (int i = 0; i < lo; ++i) edge(i);
+  int i = lo;
+  Quad total{0.0, 0.0, 0.0, 0.0};
+  for (; i + kBlock <= hi; i += kBlock) {
+    Quad acc[kQuads] = {};
+    for (std::size_t t = 0; t < taps; ++t) {
+      const double* q = rows[t] + (i - di[t]);
+      const Quad wt{w[t], w[t], w[t], w[t]};
+      for (int b = 0; b < kQuads; ++b) {
+        Quad v;
+        std::memcpy(&v, q + 4 * b, sizeof v);
+        acc[b] += wt * v;
       }
     }
+    for (int b = 0; b < kQuads; ++b) {
+      std::memcpy(out + i + 4 * b, &acc[b], sizeof acc[b]);
+      total += acc[b];
+    }
+  }
+  sum.add((total[0] + total[1]) + (total[2] + total[3]));
+  for (; i < hi; ++i) {
+    double a = 0.0;
+    for (std::size_t t = 0; t < taps; ++t) a += w[t] * rows[t][i - di[t]];
+    out[i] = a;
+    sum.add(a);
+  }
+  for (i = std::max(hi, lo); i < nx; ++i) edge(i);
+  return sum.value();
 }
 
-void convolve_separable(Belief& belief, const DisplacementKernel& k, std::vector<double>& out) {
+}  // namespace
+
+//! The taps of one output row (scratch reused from row to row and call to call).
+struct Convolver::Taps {
+  std::vector<const double*> rows;
+  std::vector<int> di;
+  std::vector<double> w;
+  void clear() {
+    rows.clear();
+    di.clear();
+    w.clear();
+  }
+  void add(const double* row, int offset, double weight) {
+    rows.push_back(row);
+    di.push_back(offset);
+    w.push_back(weight);
+  }
+};
+
+namespace {
+
+//! The direct sum over the kernel's offsets, row by row: mass moves from (i, j) to (i + di, j + dj),
+//! each weight times `scale`. Returns Σ out.
+double convolve_direct(const Belief& belief, const DisplacementKernel& k, double scale,
+                       std::vector<double>& out, Convolver::Taps& taps) {
+  const Grid& g = belief.grid();
+  const auto& in = belief.cell_mass();
+  out.resize(in.size());
+  double total = 0.0;
+  for (int j = 0; j < g.ny; ++j) {
+    taps.clear();
+    for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
+      const int from = j - dj;
+      if (from < 0 || from >= g.ny) continue;
+      for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
+        if (const double w = k.weight(di, dj); w != 0.0) taps.add(&in[g.index(0, from)], di, w * scale);
+    }
+    total += convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &out[g.index(0, j)]);
+  }
+  return total;
+}
+
+//! Along x into `along`, then along y into `out`, row by row, the second pass's weights times
+//! `scale`. Returns Σ out.
+double convolve_separable(const Belief& belief, const DisplacementKernel& k, double scale,
+                          std::vector<double>& out, std::vector<double>& along, Convolver::Taps& taps) {
   const Grid& g = belief.grid();
   const auto& in = belief.cell_mass();
   const auto& fx = k.factor_x();
   const auto& fy = k.factor_y();
-  std::vector<double> tmp(in.size(), 0.0);
+  along.resize(in.size());
+  out.resize(in.size());
   for (int j = 0; j < g.ny; ++j) {
-    const double* src = &in[g.index(0, j)];
-    double* dst = &tmp[g.index(0, j)];
-    for (int di = -k.radius_x(); di <= k.radius_x(); ++di) {
-      const double w = fx[di + k.radius_x()];
-      if (w == 0.0) continue;
-      const int i0 = std::max(0, -di), i1 = std::min(g.nx, g.nx - di);
-      for (int i = i0; i < i1; ++i) dst[i + di] += w * src[i];
-    }
+    taps.clear();
+    for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
+      if (const double w = fx[di + k.radius_x()]; w != 0.0) taps.add(&in[g.index(0, j)], di, w);
+    (void)convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &along[g.index(0, j)]);
   }
-  out.assign(in.size(), 0.0);
-  for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
-    const double w = fy[dj + k.radius_y()];
-    if (w == 0.0) continue;
-    const int j0 = std::max(0, -dj), j1 = std::min(g.ny, g.ny - dj);
-    for (int j = j0; j < j1; ++j) {
-      const double* src = &tmp[g.index(0, j)];
-      double* dst = &out[g.index(0, j + dj)];
-      for (int i = 0; i < g.nx; ++i) dst[i] += w * src[i];
+  double total = 0.0;
+  for (int j = 0; j < g.ny; ++j) {
+    taps.clear();
+    for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
+      const int from = j - dj;
+      if (from < 0 || from >= g.ny) continue;
+      if (const double w = fy[dj + k.radius_y()]; w != 0.0) taps.add(&along[g.index(0, from)], 0, w * scale);
     }
+    total += convolve_row(g.nx, 0, taps.rows, taps.di, taps.w, &out[g.index(0, j)]);
   }
+  return total;
 }
 
 }  // namespace
@@ -157,7 +258,7 @@ struct Convolver::Fft {
   }
 };
 
-Convolver::Convolver() = default;
+Convolver::Convolver() : taps_(std::make_unique<Taps>()) {}
 Convolver::~Convolver() = default;
 
 ConvolutionMethod Convolver::choose(const DisplacementKernel& kernel) {
@@ -166,52 +267,64 @@ ConvolutionMethod Convolver::choose(const DisplacementKernel& kernel) {
   return ConvolutionMethod::fft;
 }
 
-void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, ConvolutionMethod method) {
+void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, ConvolutionMethod method,
+                      double scale) {
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    throw std::invalid_argument("Convolver: the scale must be a finite number > 0");
   if (method == ConvolutionMethod::automatic) method = choose(kernel);
   if (method == ConvolutionMethod::separable && !kernel.separable())
     throw std::invalid_argument("Convolver: the separable method needs a kernel that factors");
-  const Grid& g = belief.grid();
-  const double before = belief.grid_mass();
+  const Belief& in = belief;  // read only: keeps a noted grid mass
+  const Grid& g = in.grid();
+  const double before = in.grid_mass();
+  double after = 0.0;  // Σ of the new masses, summed as they are written
   switch (method) {
     case ConvolutionMethod::direct:
-      convolve_direct(belief, kernel, scratch_);
+      after = convolve_direct(in, kernel, scale, scratch_, *taps_);
       break;
     case ConvolutionMethod::separable:
-      convolve_separable(belief, kernel, scratch_);
+      after = convolve_separable(in, kernel, scale, scratch_, along_, *taps_);
       break;
     default: {
       if (!fft_) fft_ = std::make_unique<Fft>();
       Fft& f = *fft_;
-      // An offset of a whole grid or more moves mass only off the grid (where settle() counts it):
+      // An offset of a whole grid or more moves mass only off the grid (where the sums count it):
       // padding stops there, so a kernel wider than the grid costs no more memory than the grid.
       const int px = std::min(kernel.radius_x(), g.nx - 1), py = std::min(kernel.radius_y(), g.ny - 1);
       f.prepare(fast_size(g.ny + 2 * py), fast_size(g.nx + 2 * px));
       f.set_kernel(kernel, px, py);
       std::fill(f.real, f.real + static_cast<std::size_t>(f.rows) * f.cols, 0.0);
-      const auto& in = belief.cell_mass();
+      const auto& mass = in.cell_mass();
       for (int j = 0; j < g.ny; ++j)
-        std::copy_n(&in[g.index(0, j)], g.nx, f.real + static_cast<std::size_t>(j) * f.cols);
+        std::copy_n(&mass[g.index(0, j)], g.nx, f.real + static_cast<std::size_t>(j) * f.cols);
       fftw_execute_dft_r2c(f.forward, f.real, f.spectrum);
-      const double scale = 1.0 / (static_cast<double>(f.rows) * f.cols);
+      const double factor = scale / (static_cast<double>(f.rows) * f.cols);
       for (std::size_t k = 0; k < f.complex_count(); ++k) {
         const double re =
             f.spectrum[k][0] * f.kernel_spectrum[k][0] - f.spectrum[k][1] * f.kernel_spectrum[k][1];
         const double im =
             f.spectrum[k][0] * f.kernel_spectrum[k][1] + f.spectrum[k][1] * f.kernel_spectrum[k][0];
-        f.spectrum[k][0] = re * scale;
-        f.spectrum[k][1] = im * scale;
+        f.spectrum[k][0] = re * factor;
+        f.spectrum[k][1] = im * factor;
       }
       fftw_execute_dft_c2r(f.backward, f.spectrum, f.real);
-      scratch_.resize(in.size());
+      scratch_.resize(mass.size());
       // Rounding leaves values of order 1e-18 where the mass is zero; a mass is never negative.
+      Sum sum;
       for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i)
-          scratch_[g.index(i, j)] = std::max(0.0, f.real[static_cast<std::size_t>(j) * f.cols + i]);
+        for (int i = 0; i < g.nx; ++i) {
+          const double m = std::max(0.0, f.real[static_cast<std::size_t>(j) * f.cols + i]);
+          scratch_[g.index(i, j)] = m;
+          sum.add(m);
+        }
+      after = sum.value();
       break;
     }
   }
   std::swap(belief.cell_mass(), scratch_);
-  settle(belief, before);
+  // Mass that left the grid joins the outside mass (never negative: rounding).
+  belief.set_outside_mass(scale * belief.outside_mass() + std::max(0.0, scale * before - after));
+  belief.note_grid_mass(after);
 }
 
 }  // namespace castaway

@@ -7,20 +7,88 @@
 #include <string>
 #include <utility>
 
+#include "checks.hpp"
+
 namespace castaway {
 
+void FilterOptions::validate() const {
+  detail::require_in(prediction_drift, "FilterOptions.prediction_drift", 0.0, true, kMaxPredictionDrift, true,
+                     "cells");
+  detail::require_integer_in(max_scans_per_prediction, "FilterOptions.max_scans_per_prediction", 1,
+                             kMaxScansPerPrediction);
+}
+
 SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
-                           std::vector<std::shared_ptr<const DetectionTable>> sensors)
-    : belief_(std::move(prior)), motion_(std::move(motion)), detections_(std::move(sensors)) {
+                           std::vector<std::shared_ptr<const DetectionTable>> sensors, FilterOptions options)
+    : options_(options),
+      belief_(std::move(prior)),
+      motion_(std::move(motion)),
+      detections_(std::move(sensors)) {
+  options_.validate();
   if (!motion_ || detections_.empty() || std::ranges::any_of(detections_, [](const auto& d) { return !d; }))
     throw std::invalid_argument("SearchFilter: motion and detection models are required");
   belief_.normalize();
 }
 
 SearchFilter::SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
-                           std::shared_ptr<const DetectionTable> detection)
+                           std::shared_ptr<const DetectionTable> detection, FilterOptions options)
     : SearchFilter(std::move(prior), std::move(motion),
-                   std::vector<std::shared_ptr<const DetectionTable>>{std::move(detection)}) {}
+                   std::vector<std::shared_ptr<const DetectionTable>>{std::move(detection)}, options) {}
+
+int SearchFilter::scans_per_prediction(const Transition& one, double cell_size,
+                                       const FilterOptions& options) {
+  if (!one.uniform_kernel() || !(cell_size > 0.0)) return 1;
+  const auto mean = one.kernel->mean();
+  const auto [xx, xy, yy] = one.kernel->covariance();
+  // The mass's mean move in a step relative to the ground, where the sensor looks [cells].
+  const double drift =
+      std::hypot(one.frame_shift[0] / cell_size + mean[0], one.frame_shift[1] / cell_size + mean[1]);
+  // The spread's widest axis: the covariance's largest eigenvalue [cells²].
+  const double widest = std::max(0.0, 0.5 * (xx + yy) + std::hypot(0.5 * (xx - yy), xy));
+  const auto moved = [&](int n) { return n * drift + std::sqrt(n * widest); };
+  int n = 1;
+  while (n < options.max_scans_per_prediction && moved(n + 1) <= options.prediction_drift) ++n;
+  return n;
+}
+
+const Transition* SearchFilter::next_step(double dt) {
+  if (dt != block_dt_) {
+    block_dt_ = dt;
+    block_scan_ = 0;
+    block_ = 1;
+    block_step_.reset();
+    if (motion_->is_uniform()) {
+      const Grid& grid = belief_.grid();
+      const int n =
+          scans_per_prediction(workspace_.transition(*motion_, grid, time_, dt), grid.cell_size, options_);
+      if (n > 1) {
+        // A model without an n-step transition (or one too large to build) predicts every scan.
+        try {
+          block_step_ = motion_->transition_over(grid, time_, dt, n);
+        } catch (const std::invalid_argument&) {
+          block_step_.reset();
+        }
+        if (block_step_) block_ = n;
+      }
+    }
+  }
+  if (block_ == 1) {
+    const Transition& step = workspace_.transition(*motion_, belief_.grid(), time_, dt);
+    return step.is_identity() ? nullptr : &step;
+  }
+  return block_scan_ % block_ == (block_ - 1) / 2 ? &*block_step_ : nullptr;
+}
+
+double SearchFilter::normaliser() const {
+  const double total = belief_.total_mass();
+  return total > 0.0 && std::isfinite(1.0 / total) ? 1.0 / total : 1.0;
+}
+
+Belief SearchFilter::normalized_belief() const {
+  Belief b = belief_;
+  if (b.total_mass() > 0.0) b.normalize();
+  return b;
+}
 
 const DetectionTable& SearchFilter::detection(int searcher) const {
   if (searcher < 0 || static_cast<std::size_t>(searcher) >= detections_.size())
@@ -33,9 +101,10 @@ void SearchFilter::predict(double dt) {
   if (!motion_->is_stationary()) {
     if (has_prediction_ && predicted_dt_ == dt) {
       if (!prediction_is_belief_) std::swap(belief_, predicted_);
-    } else {
-      workspace_.predict(*motion_, belief_, time_, dt);
+    } else if (const Transition* step = next_step(dt)) {
+      step->apply(belief_, workspace_.convolver(), normaliser());
     }
+    ++block_scan_;
   }
   has_prediction_ = false;
   time_ += dt;
@@ -45,11 +114,13 @@ const Belief& SearchFilter::prediction(double dt) {
   if (motion_->is_stationary()) return belief_;
   if (!has_prediction_ || predicted_dt_ != dt) {
     // A step that moves nothing (a leeway model between the midpoints of its intervals, 299 scans
-    // of 300) predicts the belief itself: no copy of it and its layers.
-    prediction_is_belief_ = workspace_.transition(*motion_, belief_.grid(), time_, dt).is_identity();
+    // of 300; a scan of a prediction block away from its middle) predicts the belief itself: no
+    // copy of it and its layers.
+    const Transition* step = next_step(dt);
+    prediction_is_belief_ = step == nullptr;
     if (!prediction_is_belief_) {
       predicted_ = belief_;
-      workspace_.predict(*motion_, predicted_, time_, dt);
+      step->apply(predicted_, workspace_.convolver(), normaliser());
     }
     has_prediction_ = true;
     predicted_dt_ = dt;
@@ -63,6 +134,10 @@ void SearchFilter::resume_from(const SearchFilter& other) {
   time_ = other.time_;
   step_ = other.step_;
   log_q_ = other.log_q_;
+  block_dt_ = other.block_dt_;
+  block_ = other.block_;
+  block_scan_ = other.block_scan_;
+  block_step_ = other.block_step_;
 }
 
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
@@ -83,19 +158,22 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans, std::span<double> 
   if (shares.size() > 1)
     for (std::size_t k = 0; k < scans.size(); ++k)
       shares[k] = detections_[static_cast<std::size_t>(scans[k].searcher)]->detected_mass(
-          belief_.grid(), belief_.cell_mass(), scans[k].pose.x, scans[k].pose.y);
+          belief_.grid(), std::as_const(belief_).cell_mass(), scans[k].pose.x, scans[k].pose.y);
   has_prediction_ = false;
   ++step_;
-  auto& mass = belief_.cell_mass();
-  // The belief is normalised, so the detected mass is 1 − q_k exactly, Eq. (5); computing it
+  // The detected mass over the total before the scan is 1 − q_k exactly, Eq. (5); computing it
   // directly keeps its precision when q_k is close to one. The scans are independent given the
-  // target: applied one after another, their no-detection likelihoods multiply.
-  const double total_before = belief_.total_mass();
+  // target: applied one after another, their no-detection likelihoods multiply. The grid mass
+  // after is the one before less what the scans removed: noted, not summed over the grid.
+  const double grid_before = belief_.grid_mass();
+  const double total_before = grid_before + belief_.outside_mass();
+  auto& mass = belief_.cell_mass();
   double removed = 0.0;
   for (const Scan& s : scans)
     removed += detections_[static_cast<std::size_t>(s.searcher)]->apply_no_detection(belief_.grid(), mass,
                                                                                      s.pose.x, s.pose.y);
-  const double detected = removed / total_before;
+  belief_.note_grid_mass(std::max(0.0, grid_before - removed));
+  const double detected = total_before > 0.0 ? removed / total_before : 0.0;
   const double time = scans.empty() ? time_ : scans.front().time;
   const double q = 1.0 - detected;
   StepRecord rec;
@@ -106,7 +184,9 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans, std::span<double> 
   rec.first_detection = q_prev * detected;  // Eq. (8)
   if (q > 0.0) {
     log_q_ += std::log1p(-detected);  // Eq. (6), in log space
-    belief_.normalize();              // Eq. (2)–(3): K = 1 / q_k
+    // Eq. (2)–(3), K = 1 / q_k, is left to the next prediction's pass (the belief's total carries
+    // it), unless the total nears underflow.
+    if (belief_.total_mass() < kNormaliseBelow) belief_.normalize();
   } else {
     // Certain detection: no target can remain undetected. The conditional belief is undefined;
     // the (zero) masses are kept and Q_k becomes exactly zero.
@@ -114,7 +194,8 @@ StepRecord SearchFilter::observe(std::span<const Scan> scans, std::span<double> 
   }
   rec.log_no_detection = log_q_;
   rec.cumulative_pod = 0.0 - std::expm1(log_q_);  // Eq. (7); 0 − 0 is +0, where −expm1(0) is −0
-  rec.outside_mass = belief_.outside_mass();
+  const double total_after = belief_.total_mass();
+  rec.outside_mass = total_after > 0.0 ? belief_.outside_mass() / total_after : belief_.outside_mass();
   if (shares.size() == 1) {
     shares[0] = rec.first_detection;
   } else if (!shares.empty()) {

@@ -618,4 +618,11 @@ DisplacementKernel repeated(const DisplacementKernel& kernel, int steps, double 
   return result;
 }
 
+DisplacementKernel steps_kernel(const DisplacementKernel& kernel, int steps, std::array<double, 2> mean,
+                                std::array<double, 3> covariance, double truncation) {
+  DisplacementKernel all = repeated(kernel, steps, truncation);
+  if (steps == 1) return all;
+  return match_moments(all, mean, covariance);
+}
+
 }  // namespace castaway

@@ -556,7 +556,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     result.least_separation = std::min(result.least_separation, least_separation(poses, flying));
     result.grid_origins.push_back(origin());
     if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
-      result.snapshots.push_back({k * options.dt, k, filter.belief()});
+      result.snapshots.push_back({k * options.dt, k, filter.normalized_belief()});
     if (options.progress)
       options.progress({k, total_steps, result.steps.back().cumulative_pod,
                         std::chrono::duration<double>(clock::now() - started).count()});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <stdexcept>
 
 namespace castaway {
 namespace {
@@ -13,12 +14,20 @@ std::uint64_t next_identity() {
 
 }  // namespace
 
-void Transition::apply(Belief& belief, Convolver& convolver) const {
+void Transition::apply(Belief& belief, Convolver& convolver, double scale) const {
   belief.shift_frame(frame_shift[0], frame_shift[1]);
-  if (varying)
-    varying->apply(belief);
-  else if (kernel)
-    convolver.apply(belief, *kernel, method);
+  if (kernel && !varying) {
+    convolver.apply(belief, *kernel, method, scale);
+    return;
+  }
+  if (varying) varying->apply(belief);
+  if (scale != 1.0) belief.scale(scale);
+}
+
+std::optional<Transition> MotionModel::transition_over(const Grid& /*grid*/, double /*t*/, double /*dt*/,
+                                                       int steps) const {
+  if (steps < 1) throw std::invalid_argument("MotionModel::transition_over: steps must be >= 1");
+  return std::nullopt;
 }
 
 void MotionModel::start_target(SimulatedTarget& /*target*/, std::mt19937_64& /*rng*/) const {}
@@ -65,10 +74,13 @@ const Transition& MotionWorkspace::transition(const MotionModel& model, const Gr
   return kept_;
 }
 
-void MotionWorkspace::predict(const MotionModel& model, Belief& belief, double t, double dt) {
+void MotionWorkspace::predict(const MotionModel& model, Belief& belief, double t, double dt, double scale) {
   const Transition& step = transition(model, belief.grid(), t, dt);
-  if (step.is_identity()) return;
-  step.apply(belief, convolver());
+  if (step.is_identity()) {
+    if (scale != 1.0) belief.scale(scale);
+    return;
+  }
+  step.apply(belief, convolver(), scale);
 }
 
 Convolver& MotionWorkspace::convolver() {

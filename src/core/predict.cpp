@@ -43,6 +43,31 @@ Transition KernelMotion::transition(const Grid& grid, double /*t*/, double dt) c
   return step;
 }
 
+std::optional<Transition> KernelMotion::transition_over(const Grid& grid, double t, double dt,
+                                                        int steps) const {
+  if (steps < 1) throw std::invalid_argument("KernelMotion::transition_over: steps must be >= 1");
+  if (steps == 1) return transition(grid, t, dt);
+  const double n = static_cast<double>(steps);
+  const double c = grid.cell_size;
+  Transition over;
+  over.frame_shift = {frame_velocity_[0] * n * dt, frame_velocity_[1] * n * dt};
+  over.method = method_;
+  if (kind_ == Kind::wind_drift) {
+    // The steps' winds are independent draws (Eq. (18) draws one a step): the sum's mean and
+    // covariance are n times the step's, relative to the frame.
+    const auto m = drift_.mean_velocity();
+    const auto v = drift_.velocity_covariance();
+    const double cells2 = n * dt * dt / (c * c);
+    over.kernel = std::make_shared<const DisplacementKernel>(
+        steps_kernel(kernel(dt, c), steps,
+                     {n * (m[0] - frame_velocity_[0]) * dt / c, n * (m[1] - frame_velocity_[1]) * dt / c},
+                     {v[0] * cells2, v[1] * cells2, v[2] * cells2}, kKernelTruncation));
+  } else {
+    over.kernel = std::make_shared<const DisplacementKernel>(kernel(n * dt, c));
+  }
+  return over;
+}
+
 void KernelMotion::move_target(SimulatedTarget& target, double /*t*/, double dt, std::mt19937_64& rng) const {
   auto& position = target.position;
   if (kind_ == Kind::wind_drift) {

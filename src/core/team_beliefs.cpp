@@ -8,13 +8,16 @@ namespace castaway::detail {
 
 namespace {
 
-//! Total-variation distance between two beliefs on one grid (the outside mass included).
+//! Total-variation distance between two beliefs on one grid (the outside mass included), each
+//! normalised (a filter's belief is kept unnormalised between its predictions).
 double total_variation(const Belief& a, const Belief& b) {
   const auto& ma = a.cell_mass();
   const auto& mb = b.cell_mass();
   if (ma.size() != mb.size()) return 1.0;
-  double sum = std::abs(a.outside_mass() - b.outside_mass());
-  for (std::size_t c = 0; c < ma.size(); ++c) sum += std::abs(ma[c] - mb[c]);
+  const double ta = a.total_mass(), tb = b.total_mass();
+  const double ka = ta > 0.0 ? 1.0 / ta : 1.0, kb = tb > 0.0 ? 1.0 / tb : 1.0;
+  double sum = std::abs(ka * a.outside_mass() - kb * b.outside_mass());
+  for (std::size_t c = 0; c < ma.size(); ++c) sum += std::abs(ka * ma[c] - kb * mb[c]);
   return 0.5 * sum;
 }
 

@@ -17,7 +17,12 @@ class Belief {
 
   [[nodiscard]] const Grid& grid() const { return grid_; }
   [[nodiscard]] const std::vector<double>& cell_mass() const { return mass_; }
-  [[nodiscard]] std::vector<double>& cell_mass() { return mass_; }
+  //! The masses to change: forgets the grid mass noted (note_grid_mass), since the caller may
+  //! change any of them. Read through a const Belief (std::as_const) to keep it.
+  [[nodiscard]] std::vector<double>& cell_mass() {
+    grid_mass_known_ = false;
+    return mass_;
+  }
   [[nodiscard]] double mass(int i, int j) const { return mass_[grid_.index(i, j)]; }
 
   //! Probability that the target is outside the modelled area. It can never be detected and
@@ -32,9 +37,25 @@ class Belief {
     grid_.y_min += dy;
   }
 
-  [[nodiscard]] double grid_mass() const;  //!< Σ cell masses
+  //! Σ cell masses: the sum noted by the last whole pass or update that knew it (note_grid_mass),
+  //! else summed over the cells (four partial sums, so that it runs at the memory's speed rather
+  //! than at the latency of one chain of additions).
+  [[nodiscard]] double grid_mass() const { return grid_mass_known_ ? grid_mass_ : sum_cells(); }
   [[nodiscard]] double total_mass() const { return grid_mass() + outside_mass_; }
-  //! Scales every mass (inside and outside) so that the total is one.
+  //! Records Σ cell masses as `grid_mass`, computed by the caller that has just changed the masses
+  //! and knows their sum (a convolution that summed its output, a scan that removed a known mass
+  //! from a known total): grid_mass() and total_mass() then cost nothing until the masses are
+  //! next taken to change (the non-const cell_mass()). The caller answers for it being the sum to
+  //! rounding; a reference taken from cell_mass() before the call must not write after it.
+  void note_grid_mass(double grid_mass) {
+    grid_mass_ = grid_mass;
+    grid_mass_known_ = true;
+  }
+  //! Multiplies every mass (inside and outside) by `factor` >= 0, in one pass that also notes the
+  //! grid mass (so a belief whose sum was not noted gets it for free).
+  void scale(double factor);
+  //! Scales every mass (inside and outside) so that the total is one. Throws std::domain_error
+  //! when the total is not positive.
   void normalize();
   //! Mean target position over the grid mass only [m].
   [[nodiscard]] std::array<double, 2> grid_mean() const;
@@ -77,6 +98,9 @@ class Belief {
   Grid grid_;
   std::vector<double> mass_;
   double outside_mass_ = 0.0;
+  double grid_mass_ = 0.0;        // Σ mass_, while grid_mass_known_
+  bool grid_mass_known_ = false;  // set by note_grid_mass, cleared by any access that may write
+  [[nodiscard]] double sum_cells() const;
   int layers_ = 1;
   std::vector<double> shares_;  // layers_ × cell_count(), layer-major; empty with one layer
 };

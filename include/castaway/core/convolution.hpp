@@ -33,14 +33,21 @@ class Convolver {
   //! crossover with the FFT: about 45 cells on 256², 75 on 1024² grids; docs/performance.md).
   static constexpr int kDirectLimit = 64;
 
+  //! Replaces the belief's masses by their convolution with `kernel`, all of it (the outside mass
+  //! too) times `scale` > 0: a filter normalises in the same pass. Notes the new grid mass
+  //! (Belief::note_grid_mass), summed as the cells are written. Throws std::invalid_argument for
+  //! a scale that is not a finite number > 0 or a separable method with a kernel that does not factor.
   void apply(Belief& belief, const DisplacementKernel& kernel,
-             ConvolutionMethod method = ConvolutionMethod::automatic);
+             ConvolutionMethod method = ConvolutionMethod::automatic, double scale = 1.0);
   [[nodiscard]] static ConvolutionMethod choose(const DisplacementKernel& kernel);
+
+  struct Taps;  // the taps of one output row (convolution.cpp)
 
  private:
   struct Fft;
   std::unique_ptr<Fft> fft_;
-  std::vector<double> scratch_;
+  std::unique_ptr<Taps> taps_;
+  std::vector<double> scratch_, along_;
 };
 
 }  // namespace castaway

@@ -2,6 +2,7 @@
 //! Recursive Bayesian search filter on the grid and its detection bookkeeping, Eq. (2)–(10).
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -23,22 +24,68 @@ struct StepRecord {
   double outside_mass = 0.0;      //!< posterior mass outside the grid after the update
 };
 
+//! How often the filter predicts (SearchFilter::scans_per_prediction).
+struct FilterOptions {
+  //! Limits of validate(): a displacement of half a cell leaves the scans on a belief that lags
+  //! the target by a quarter cell at the worst; a block of 24 h of one-second scans.
+  static constexpr double kMaxPredictionDrift = 0.5;
+  static constexpr int kMaxScansPerPrediction = 86400;
+  //! The most the mass may move over the scans of one prediction, in cells: the mean drift (the
+  //! grid's move included) plus one standard deviation of the spread along its widest axis. 0:
+  //! predict every scan.
+  double prediction_drift = 0.25;
+  int max_scans_per_prediction = 3600;  //!< whatever the drift
+  //! Throws ParameterError naming the field unless 0 <= prediction_drift <= kMaxPredictionDrift
+  //! and 1 <= max_scans_per_prediction <= kMaxScansPerPrediction.
+  void validate() const;
+};
+
+//! The posterior is kept unnormalised between the predictions that move mass: a scan scales the
+//! cells its sensor sees and the filter notes the mass it removed (Belief::note_grid_mass), so that
+//! a scan costs the cells it sees, not the grid; a prediction normalises in its own pass over the
+//! grid. belief().total_mass() is the normaliser at any time (it costs nothing to read), and the
+//! published numbers are ratios to it: q_k and Eq. (5) the detected mass over the total before the
+//! scan, P_k = 1 − Π q_k, the outside mass over the total.
+//!
+//! Prediction blocks: where the target moves much less than a cell in a scan, predicting every scan
+//! spends a pass over the grid on nothing the scans can tell apart. For a uniform model with an
+//! n-step transition (MotionModel::transition_over), the filter predicts once every n scans over
+//! the n steps at once, n the largest (up to FilterOptions::max_scans_per_prediction) for which
+//! n |m| + sqrt(n λ) <= FilterOptions::prediction_drift, with m the mean displacement of a step in
+//! cells (the frame's move included) and λ the largest eigenvalue of the step kernel's covariance
+//! [cells²] (scans_per_prediction). The prediction comes at the block's middle scan (scan
+//! ⌊(n − 1)/2⌋ of 0 … n − 1): the scans before it see the belief of the block's start, it and
+//! those after that of its end, none more than about half the block away from its own time. The
+//! paper's drift (26 m/s on 25 m cells) moves a cell a scan: n = 1, a prediction every scan.
 class SearchFilter {
  public:
   //! `sensors`: the detection table of each searcher of the team, by index (Scan::searcher).
+  //! Throws ParameterError for invalid options.
   SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
-               std::vector<std::shared_ptr<const DetectionTable>> sensors);
+               std::vector<std::shared_ptr<const DetectionTable>> sensors, FilterOptions options = {});
   //! A team of one.
   SearchFilter(Belief prior, std::shared_ptr<const MotionModel> motion,
-               std::shared_ptr<const DetectionTable> detection);
+               std::shared_ptr<const DetectionTable> detection, FilterOptions options = {});
 
-  //! Prediction stage over dt [s], from time() to time() + dt, Eq. (1). Takes over the
-  //! prediction() made for this dt, if any.
+  //! Below this total (the product of the q_k since the last normalisation) the filter normalises
+  //! after a scan: a stationary target has no prediction to do it, and masses must stay far from
+  //! underflow.
+  static constexpr double kNormaliseBelow = 1e-30;
+
+  //! The rule of the prediction blocks: scans per prediction for steps whose transition is `one`
+  //! on cells of `cell_size` [m], at most `options.max_scans_per_prediction` (1 for a transition that
+  //! is not one uniform kernel).
+  [[nodiscard]] static int scans_per_prediction(const Transition& one, double cell_size,
+                                                const FilterOptions& options);
+
+  //! Prediction stage over dt [s], from time() to time() + dt, Eq. (1): in a prediction block, the
+  //! block's prediction at its middle scan and nothing at the others. Takes over the prediction()
+  //! made for this dt, if any.
   void predict(double dt);
   //! The current belief predicted dt [s] ahead, without replacing it: made once and kept until
   //! the belief changes, so a planner can score candidates on it and predict() then reuses it.
-  //! For a stationary target, and for a step whose transition is the identity, it is the belief
-  //! itself.
+  //! For a stationary target, for a step whose transition is the identity, and for a scan of a
+  //! prediction block that does not predict, it is the belief itself (unnormalised, as belief()).
   [[nodiscard]] const Belief& prediction(double dt);
   //! Update with the scans of one step, none of which detected anything, Eq. (2)–(5): one q_k for
   //! all of them (the product of their no-detection likelihoods), and the bookkeeping of
@@ -63,7 +110,15 @@ class SearchFilter {
   //! `other` would do, to the last bit.
   void resume_from(const SearchFilter& other);
 
+  //! The posterior up to a factor: its masses and outside mass sum to belief().total_mass() (one
+  //! right after a prediction, the mass not yet detected since then after the scans). Divide by it
+  //! for probabilities; planners, which compare masses, read it as it is.
   [[nodiscard]] const Belief& belief() const { return belief_; }
+  //! The posterior normalised (a copy: one pass over the grid).
+  [[nodiscard]] Belief normalized_belief() const;
+  //! Scans per prediction for the dt of the last predict() or prediction() (1 before the first).
+  [[nodiscard]] int scans_per_prediction() const { return block_; }
+  [[nodiscard]] const FilterOptions& options() const { return options_; }
   [[nodiscard]] const MotionModel& motion() const { return *motion_; }
   //! The detection table of a searcher (throws std::out_of_range for an unknown one).
   [[nodiscard]] const DetectionTable& detection(int searcher = 0) const;
@@ -74,6 +129,12 @@ class SearchFilter {
   [[nodiscard]] double cumulative_pod() const;                      //!< P_k
 
  private:
+  //! The transition the next predict(dt) applies (null: none), the block chosen for dt first.
+  const Transition* next_step(double dt);
+  //! 1 / the belief's total: the scale of a prediction, which normalises in its pass.
+  [[nodiscard]] double normaliser() const;
+
+  FilterOptions options_;
   Belief belief_;
   Belief predicted_;  // belief_ predicted predicted_dt_ ahead, while has_prediction_
   bool has_prediction_ = false;
@@ -85,6 +146,12 @@ class SearchFilter {
   double time_ = 0.0;
   int step_ = 0;
   double log_q_ = 0.0;
+  // The prediction block: chosen for block_dt_ (0: none yet), block_ scans per prediction over the
+  // block_step_ transition (when block_ > 1), block_scan_ predict() calls made since.
+  double block_dt_ = 0.0;
+  int block_ = 1;
+  long long block_scan_ = 0;
+  std::optional<Transition> block_step_;
 };
 
 //! Mean time to detection, Eq. (10), from a finite search.

@@ -133,4 +133,14 @@ void validate_diffusion(const std::array<double, 3>& diffusion);
 [[nodiscard]] DisplacementKernel repeated(const DisplacementKernel& kernel, int steps,
                                           double truncation = 0.0);
 
+//! The kernel of `steps` steps of `kernel`: repeated(kernel, steps, truncation) tilted (least
+//! relative entropy, as wind_drift_kernel tilts its own) to the steps' exact `mean` {di, dj}
+//! [cells] and `covariance` {xx, xy, yy} [cells²]. The tent interpolation adds its spread to every
+//! step's kernel and the tilt takes it back where the weights allow (the least spread about a mean
+//! m being frac(m)(1 − frac(m)) cells² per axis): about the n-step mean that bound applies once,
+//! not once a step. Throws std::invalid_argument as repeated() does.
+[[nodiscard]] DisplacementKernel steps_kernel(const DisplacementKernel& kernel, int steps,
+                                              std::array<double, 2> mean, std::array<double, 3> covariance,
+                                              double truncation = kKernelTruncation);
+
 }  // namespace castaway

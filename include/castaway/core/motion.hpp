@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -46,8 +47,9 @@ struct Transition {
   }
   //! The one kernel of every cell, when there is one: rollouts and trials then use its fast path.
   [[nodiscard]] const DisplacementKernel* uniform_kernel() const { return varying ? nullptr : kernel.get(); }
-  //! Replaces `belief` by its prediction over the step, with the caller's convolution scratch.
-  void apply(Belief& belief, Convolver& convolver) const;
+  //! Replaces `belief` by its prediction over the step, with the caller's convolution scratch, every
+  //! mass (the outside too) times `scale` > 0 in the same pass (a filter normalising its belief).
+  void apply(Belief& belief, Convolver& convolver, double scale = 1.0) const;
 };
 
 //! One target of the Monte Carlo truth: where it is and what its model drew for it once, for its
@@ -86,6 +88,13 @@ class MotionModel {
   //! displacement, not from its grid operator: the Monte Carlo truth of evaluate_mission, which
   //! then checks the discretisation instead of sharing it.
   virtual void move_target(SimulatedTarget& target, double t, double dt, std::mt19937_64& rng) const = 0;
+  //! The transition of `steps` steps of dt from t at once, for a uniform model that has it exactly:
+  //! the frame's move of the steps and the n-step displacement kernel (its mean and covariance those
+  //! of the steps' sum; the tent interpolation's spread entered once, not once a step). Empty for a
+  //! model without one (the default): callers then predict step by step. Throws
+  //! std::invalid_argument unless steps >= 1.
+  [[nodiscard]] virtual std::optional<Transition> transition_over(const Grid& grid, double t, double dt,
+                                                                  int steps) const;
   //! The belief predicted over one step from t: transition(...).apply() with scratch of its own.
   //! For one-off use; a loop holds a MotionWorkspace.
   void predict(Belief& belief, double t, double dt) const;
@@ -112,8 +121,8 @@ class MotionWorkspace {
   //! model.transition(grid, t, dt), or one kept from an earlier call when it is the same (a uniform
   //! model: the same dt and cell size; any other: the same t, dt and grid).
   [[nodiscard]] const Transition& transition(const MotionModel& model, const Grid& grid, double t, double dt);
-  //! Replaces `belief` by its prediction over the step from t to t + dt.
-  void predict(const MotionModel& model, Belief& belief, double t, double dt);
+  //! Replaces `belief` by its prediction over the step from t to t + dt, every mass times `scale`.
+  void predict(const MotionModel& model, Belief& belief, double t, double dt, double scale = 1.0);
   [[nodiscard]] Convolver& convolver();
 
  private:

@@ -26,6 +26,11 @@ class KernelMotion final : public MotionModel {
                ConvolutionMethod method = ConvolutionMethod::automatic, bool follow_drift = true);
 
   [[nodiscard]] Transition transition(const Grid& grid, double t, double dt) const override;
+  //! Wind drift: the one-step kernel composed `steps` times and tilted to the exact moments of the
+  //! steps' sum (steps × the step's mean and covariance); drift with diffusion: the Gaussian kernel
+  //! of steps × dt, exact. The frame moves steps × its step.
+  [[nodiscard]] std::optional<Transition> transition_over(const Grid& grid, double t, double dt,
+                                                          int steps) const override;
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] std::unique_ptr<MotionModel> clone() const override;
   //! Wind drift: a wind direction and a speed drawn for the step (Eq. (18)); drift with diffusion:
