@@ -439,8 +439,11 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
         planning.time = filter.time();
         planning.separation = problem.separation;
         planning.no_fly = problem.no_fly;
-        // The filter predicts this step anyway: its prediction, made now, serves the planner too.
+        // The filter predicts this step anyway: its prediction, made now, serves the planner too
+        // (and counts as the filter's time, not the planner's).
+        const auto predicting = clock::now();
         planning.predicted = &filter.prediction(options.dt);
+        result.filter_seconds += std::chrono::duration<double>(clock::now() - predicting).count();
         Plan p = planner.plan(planning);
         check_plan(p, n, planner);
         account(p);
