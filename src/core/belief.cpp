@@ -132,36 +132,18 @@ void Belief::add_new_mass(const Grid& from, std::span<const double> mass,
 }
 
 double Belief::sum_cells() const {
-  // Four independent partial sums: one chain of dependent additions would wait on the adder's
-  // latency at every cell (0.6 ns, four times a pass over memory).
-  const double* m = mass_.data();
-  const std::size_t n = mass_.size();
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  std::size_t c = 0;
-  for (; c + 4 <= n; c += 4) {
-    s0 += m[c];
-    s1 += m[c + 1];
-    s2 += m[c + 2];
-    s3 += m[c + 3];
-  }
-  for (; c < n; ++c) s0 += m[c];
-  return (s0 + s1) + (s2 + s3);
+  // In order, as std::accumulate adds: a sum the filter now rarely needs (it notes the sums it
+  // knows), and one whose bits every result that came before it still has.
+  double sum = 0.0;
+  for (const double m : mass_) sum += m;
+  return sum;
 }
 
 void Belief::scale(double factor) {
-  double* m = mass_.data();
-  const std::size_t n = mass_.size();
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  std::size_t c = 0;
-  for (; c + 4 <= n; c += 4) {
-    s0 += m[c] *= factor;
-    s1 += m[c + 1] *= factor;
-    s2 += m[c + 2] *= factor;
-    s3 += m[c + 3] *= factor;
-  }
-  for (; c < n; ++c) s0 += m[c] *= factor;
+  double sum = 0.0;
+  for (double& m : mass_) sum += m *= factor;
   outside_mass_ *= factor;
-  note_grid_mass((s0 + s1) + (s2 + s3));
+  note_grid_mass(sum);
 }
 
 void Belief::normalize() {

@@ -29,22 +29,6 @@ int fast_size(int n) {
   }
 }
 
-//! Σ values, in four partial sums (one chain of additions would run at the adder's latency).
-class Sum {
- public:
-  void add4(const double* v) {
-    s_[0] += v[0];
-    s_[1] += v[1];
-    s_[2] += v[2];
-    s_[3] += v[3];
-  }
-  void add(double v) { s_[0] += v; }
-  [[nodiscard]] double value() const { return (s_[0] + s_[1]) + (s_[2] + s_[3]); }
-
- private:
-  double s_[4] = {0.0, 0.0, 0.0, 0.0};
-};
-
 //! Four doubles: one AVX register, two SSE2 ones (the baseline x86-64), what GCC and Clang split
 //! them into elsewhere. Spelt out because the compilers vectorise the tap loop below only in part
 //! on their own.
@@ -65,11 +49,13 @@ constexpr int kBlock = 4 * kQuads;
 
 //! One output row, out[i] = Σ_t w[t] · row[t][i − di[t]] over the taps whose source cell lies on the
 //! row (0 <= i − di < nx), the taps in the order given (the order of the additions of every cell:
-//! the plain sum over the kernel's offsets, dj then di, gives the same bits). Returns Σ out.
-CASTAWAY_ROW_CLONES double convolve_row(int nx, int reach, std::span<const double* const> rows,
-                                        std::span<const int> di, std::span<const double> w, double* out) {
+//! the plain sum over the kernel's offsets, dj then di, gives the same bits). Adds the row's cells
+//! to `sum` in order: the sum of the whole output, in the order (and so with the bits) of a sum
+//! over it after; its chain of additions runs beside the taps' arithmetic, not after it.
+CASTAWAY_ROW_CLONES void convolve_row(int nx, int reach, std::span<const double* const> rows,
+                                      std::span<const int> di, std::span<const double> w, double* out,
+                                      double& sum) {
   const std::size_t taps = rows.size();
-  Sum sum;
   const auto edge = [&](int i) {
     double a = 0.0;
     for (std::size_t t = 0; t < taps; ++t) {
@@ -77,13 +63,12 @@ CASTAWAY_ROW_CLONES double convolve_row(int nx, int reach, std::span<const doubl
       if (s >= 0 && s < nx) a += w[t] * rows[t][s];
     }
     out[i] = a;
-    sum.add(a);
+    sum += a;
   };
   // The interior, where every tap's source cell is on the row.
   const int lo = std::min(nx, reach), hi = std::max(lo, nx - reach);
   for (int i = 0; i < lo; ++i) edge(i);
   int i = lo;
-  Quad total{0.0, 0.0, 0.0, 0.0};
   for (; i + kBlock <= hi; i += kBlock) {
     Quad acc[kQuads] = {};
     for (std::size_t t = 0; t < taps; ++t) {
@@ -97,18 +82,16 @@ CASTAWAY_ROW_CLONES double convolve_row(int nx, int reach, std::span<const doubl
     }
     for (int b = 0; b < kQuads; ++b) {
       std::memcpy(out + i + 4 * b, &acc[b], sizeof acc[b]);
-      total += acc[b];
+      for (int e = 0; e < 4; ++e) sum += acc[b][e];
     }
   }
-  sum.add((total[0] + total[1]) + (total[2] + total[3]));
   for (; i < hi; ++i) {
     double a = 0.0;
     for (std::size_t t = 0; t < taps; ++t) a += w[t] * rows[t][i - di[t]];
     out[i] = a;
-    sum.add(a);
+    sum += a;
   }
   for (i = std::max(hi, lo); i < nx; ++i) edge(i);
-  return sum.value();
 }
 
 }  // namespace
@@ -148,7 +131,7 @@ double convolve_direct(const Belief& belief, const DisplacementKernel& k, double
       for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
         if (const double w = k.weight(di, dj); w != 0.0) taps.add(&in[g.index(0, from)], di, w * scale);
     }
-    total += convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &out[g.index(0, j)]);
+    convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &out[g.index(0, j)], total);
   }
   return total;
 }
@@ -167,7 +150,8 @@ double convolve_separable(const Belief& belief, const DisplacementKernel& k, dou
     taps.clear();
     for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
       if (const double w = fx[di + k.radius_x()]; w != 0.0) taps.add(&in[g.index(0, j)], di, w);
-    (void)convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &along[g.index(0, j)]);
+    double unused = 0.0;
+    convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &along[g.index(0, j)], unused);
   }
   double total = 0.0;
   for (int j = 0; j < g.ny; ++j) {
@@ -177,7 +161,7 @@ double convolve_separable(const Belief& belief, const DisplacementKernel& k, dou
       if (from < 0 || from >= g.ny) continue;
       if (const double w = fy[dj + k.radius_y()]; w != 0.0) taps.add(&along[g.index(0, from)], 0, w * scale);
     }
-    total += convolve_row(g.nx, 0, taps.rows, taps.di, taps.w, &out[g.index(0, j)]);
+    convolve_row(g.nx, 0, taps.rows, taps.di, taps.w, &out[g.index(0, j)], total);
   }
   return total;
 }
@@ -310,14 +294,12 @@ void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, Convolut
       fftw_execute_dft_c2r(f.backward, f.spectrum, f.real);
       scratch_.resize(mass.size());
       // Rounding leaves values of order 1e-18 where the mass is zero; a mass is never negative.
-      Sum sum;
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) {
           const double m = std::max(0.0, f.real[static_cast<std::size_t>(j) * f.cols + i]);
           scratch_[g.index(i, j)] = m;
-          sum.add(m);
+          after += m;
         }
-      after = sum.value();
       break;
     }
   }

@@ -38,8 +38,7 @@ class Belief {
   }
 
   //! Σ cell masses: the sum noted by the last whole pass or update that knew it (note_grid_mass),
-  //! else summed over the cells (four partial sums, so that it runs at the memory's speed rather
-  //! than at the latency of one chain of additions).
+  //! else summed over the cells in order (the bits std::accumulate gives).
   [[nodiscard]] double grid_mass() const { return grid_mass_known_ ? grid_mass_ : sum_cells(); }
   [[nodiscard]] double total_mass() const { return grid_mass() + outside_mass_; }
   //! Records Σ cell masses as `grid_mass`, computed by the caller that has just changed the masses
