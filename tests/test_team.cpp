@@ -90,8 +90,10 @@ TEST(Filter, TheScansOfOneStepMultiplyTheirNoDetectionLikelihoods) {
   q += prior.outside_mass();
   EXPECT_NEAR(step.no_detection, q, 1e-14);
   EXPECT_LT(step.no_detection, 0.99);  // both sensors saw mass
+  // The filter's belief is the posterior up to its total (normalised at the next prediction).
+  const Belief posterior = filter.normalized_belief();
   for (std::size_t c = 0; c < expected.size(); c += 37)
-    EXPECT_NEAR(filter.belief().cell_mass()[c], expected[c] / q, 1e-15);
+    EXPECT_NEAR(posterior.cell_mass()[c], expected[c] / q, 1e-15);
   // Independent scans commute.
   SearchFilter swapped(prior, std::make_shared<StationaryTarget>(), {a, b});
   const Scan reversed[] = {scans[1], scans[0]};
