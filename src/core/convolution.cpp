@@ -253,12 +253,17 @@ ConvolutionMethod Convolver::choose(const DisplacementKernel& kernel) {
 
 void Convolver::apply(Belief& belief, const DisplacementKernel& kernel, ConvolutionMethod method,
                       double scale) {
+  apply(belief, belief, kernel, method, scale);
+}
+
+void Convolver::apply(const Belief& from, Belief& belief, const DisplacementKernel& kernel,
+                      ConvolutionMethod method, double scale) {
   if (!(scale > 0.0) || !std::isfinite(scale))
     throw std::invalid_argument("Convolver: the scale must be a finite number > 0");
   if (method == ConvolutionMethod::automatic) method = choose(kernel);
   if (method == ConvolutionMethod::separable && !kernel.separable())
     throw std::invalid_argument("Convolver: the separable method needs a kernel that factors");
-  const Belief& in = belief;  // read only: keeps a noted grid mass
+  const Belief& in = from;  // read only: keeps a noted grid mass (`from` may be `belief`)
   const Grid& g = in.grid();
   const double before = in.grid_mass();
   double after = 0.0;  // Σ of the new masses, summed as they are written

@@ -119,8 +119,7 @@ const Belief& SearchFilter::prediction(double dt) {
     const Transition* step = next_step(dt);
     prediction_is_belief_ = step == nullptr;
     if (!prediction_is_belief_) {
-      predicted_ = belief_;
-      step->apply(predicted_, workspace_.convolver(), normaliser());
+      step->apply(belief_, predicted_, workspace_.convolver(), normaliser());
     }
     has_prediction_ = true;
     predicted_dt_ = dt;

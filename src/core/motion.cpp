@@ -24,6 +24,17 @@ void Transition::apply(Belief& belief, Convolver& convolver, double scale) const
   if (scale != 1.0) belief.scale(scale);
 }
 
+void Transition::apply(const Belief& from, Belief& to, Convolver& convolver, double scale) const {
+  if (!kernel || varying) {
+    to = from;
+    apply(to, convolver, scale);
+    return;
+  }
+  to.take_frame_of(from);
+  to.shift_frame(frame_shift[0], frame_shift[1]);
+  convolver.apply(from, to, *kernel, method, scale);
+}
+
 std::optional<Transition> MotionModel::transition_over(const Grid& /*grid*/, double /*t*/, double /*dt*/,
                                                        int steps) const {
   if (steps < 1) throw std::invalid_argument("MotionModel::transition_over: steps must be >= 1");

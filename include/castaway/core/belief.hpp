@@ -50,6 +50,16 @@ class Belief {
     grid_mass_ = grid_mass;
     grid_mass_known_ = true;
   }
+  //! Takes `other`'s grid, outside mass and layers, and as many cells, leaving this belief's cell
+  //! masses to be written (a prediction from `other` into this belief, without copying its masses).
+  void take_frame_of(const Belief& other) {
+    grid_ = other.grid_;
+    outside_mass_ = other.outside_mass_;
+    layers_ = other.layers_;
+    shares_ = other.shares_;
+    mass_.resize(other.mass_.size());
+    grid_mass_known_ = false;
+  }
   //! Multiplies every mass (inside and outside) by `factor` >= 0, in one pass that also notes the
   //! grid mass (so a belief whose sum was not noted gets it for free).
   void scale(double factor);

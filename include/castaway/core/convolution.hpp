@@ -39,6 +39,11 @@ class Convolver {
   //! a scale that is not a finite number > 0 or a separable method with a kernel that does not factor.
   void apply(Belief& belief, const DisplacementKernel& kernel,
              ConvolutionMethod method = ConvolutionMethod::automatic, double scale = 1.0);
+  //! apply() reading the masses of `from` and writing `to`, which must already have their grid's
+  //! shape and the outside mass to scale (Belief::take_frame_of): a prediction kept beside the
+  //! belief, without a copy of it first.
+  void apply(const Belief& from, Belief& to, const DisplacementKernel& kernel,
+             ConvolutionMethod method = ConvolutionMethod::automatic, double scale = 1.0);
   [[nodiscard]] static ConvolutionMethod choose(const DisplacementKernel& kernel);
 
   struct Taps;  // the taps of one output row (convolution.cpp)

@@ -50,6 +50,9 @@ struct Transition {
   //! Replaces `belief` by its prediction over the step, with the caller's convolution scratch, every
   //! mass (the outside too) times `scale` > 0 in the same pass (a filter normalising its belief).
   void apply(Belief& belief, Convolver& convolver, double scale = 1.0) const;
+  //! `to` made the prediction of `from` over the step: a copy of `from` applied, without the copy
+  //! when the step is one kernel.
+  void apply(const Belief& from, Belief& to, Convolver& convolver, double scale = 1.0) const;
 };
 
 //! One target of the Monte Carlo truth: where it is and what its model drew for it once, for its
