@@ -8,6 +8,7 @@ add_library(castaway_core
   core/vehicle.cpp
   core/filter.cpp
   core/objective.cpp
+  core/rollout_gradient.cpp
   core/planner.cpp
   core/greedy_planner.cpp
   core/piecewise_constant_planner.cpp

@@ -124,6 +124,14 @@ class DetectionTable {
     return squared_range < radius_sq_ ? in_window(squared_range) : 0.0;
   }
 
+  //! d/d(r²) of detection_probability_sq: the slope of the interpolated segment holding r² (zero
+  //! outside the window), exact for the tabulated function between nodes [1/m²].
+  [[nodiscard]] double detection_slope_sq(double squared_range) const {
+    if (!(squared_range < radius_sq_)) return 0.0;
+    const std::size_t k = std::min(static_cast<std::size_t>(squared_range * inv_step_), last_);
+    return table_[k].slope * inv_step_;
+  }
+
   //! Σ_cells mass · P(D | cell) for a sensor at (x, y): the probability mass that one scan
   //! would detect (Eq. (5): 1 − q_k for a normalised belief).
   [[nodiscard]] double detected_mass(const Grid& grid, std::span<const double> mass, double x,

@@ -1,0 +1,168 @@
+#include "castaway/core/rollout_gradient.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace castaway {
+
+double sinc_derivative(double a) {
+  // Below 1e-2 the series' first omitted term, a⁷/45360, is below 1e-18 of the value; above it
+  // the cancellation of a cos a − sin a ≈ −a³/3 costs at most ~1e-12 of it.
+  if (std::abs(a) < 1e-2) {
+    const double a2 = a * a;
+    return -a / 3.0 * (1.0 - a2 / 10.0 * (1.0 - a2 / 28.0));
+  }
+  return (a * std::cos(a) - std::sin(a)) / (a * a);
+}
+
+AdvanceJacobian advance_jacobian(double heading, double turn_rate, double speed, double dt) {
+  // advance(): chord L = V dt sinc(u dt/2) along φ = θ + u dt/2.
+  const double half_turn = 0.5 * turn_rate * dt;
+  const double chord = speed * dt * sinc(half_turn);
+  const double dchord = speed * dt * 0.5 * dt * sinc_derivative(half_turn);
+  const double phi = heading + half_turn;
+  const double c = std::cos(phi), s = std::sin(phi);
+  AdvanceJacobian j;
+  j.dx_dheading = -chord * s;
+  j.dy_dheading = chord * c;
+  j.dx_dturn = dchord * c - chord * s * 0.5 * dt;
+  j.dy_dturn = dchord * s + chord * c * 0.5 * dt;
+  return j;
+}
+
+StaticRolloutGradient::StaticRolloutGradient(const Belief& belief, std::vector<RolloutSearcher> team,
+                                             double time, double dt)
+    : belief_(belief),
+      team_(std::move(team)),
+      time_(time),
+      dt_(dt),
+      total_(belief.total_mass()),
+      mass_(belief.cell_mass().begin(), belief.cell_mass().end()),
+      adjoint_(belief.grid().cell_count(), 0.0),
+      pose_gradient_(team_.size()) {
+  for (const auto& s : team_)
+    if (s.detection == nullptr) throw std::invalid_argument("rollout: a searcher without a detection table");
+  if (belief.grid().cell_count() > std::size_t{0xFFFFFFFF})
+    throw std::invalid_argument("rollout gradient: more than 2^32 cells");
+}
+
+RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const double>> controls,
+                                               Objective objective) {
+  if (controls.size() != team_.size())
+    throw std::invalid_argument("rollout gradient: " + std::to_string(controls.size()) +
+                                " control sequences for " + std::to_string(team_.size()) + " searchers");
+  const std::size_t steps = controls.empty() ? 0 : controls.front().size();
+  for (const auto& c : controls)
+    if (c.size() != steps)
+      throw std::invalid_argument("rollout gradient: the searchers' control sequences differ in length");
+  const Grid& g = belief_.grid();
+  const double inv_total = total_ > 0.0 ? 1.0 / total_ : 0.0;
+  cells_.clear();
+  scans_.clear();
+  RolloutOutcome out;
+  double undetected = 1.0;
+  for (std::size_t s = 0; s < team_.size(); ++s) {
+    pose_gradient_[s].assign(steps, PoseGradient{});
+    if (s == 0) out.end_pose = team_[s].start;
+  }
+  // The forward pass, scan for scan as rollout() makes them.
+  std::vector<Pose>& poses = poses_;
+  poses.clear();
+  for (const auto& s : team_) poses.push_back(s.start);
+  for (std::size_t n = 0; n < steps; ++n) {
+    out.expected_undetected_time += undetected * dt_;
+    // J_P counts every detection once; J_T = −dt Σ_{i<N} Q_i gains dt for every later step that
+    // the detection leaves undetected mass out of.
+    const double weight =
+        (objective == Objective::detection_probability ? 1.0 : dt_ * static_cast<double>(steps - 1 - n)) *
+        inv_total;
+    const double t = time_ + static_cast<double>(n) * dt_;
+    double p = 0.0;
+    for (std::size_t s = 0; s < team_.size(); ++s) {
+      if (!flies_during(team_[s].launch_time, team_[s].endurance, t, dt_)) continue;
+      const DetectionTable& table = *team_[s].detection;
+      Pose& pose = poses[s];
+      pose = advance(pose, controls[s][n], team_[s].speed, dt_);
+      const std::size_t begin = cells_.size();
+      std::size_t row = 0;
+      double dy = 0.0;
+      table.for_each_cell_in_window(
+          g, pose.x, pose.y,
+          [&](int j, int, int) {
+            row = g.index(0, j);
+            dy = g.center_y(j) - pose.y;
+          },
+          [&](std::size_t c, double pd) {
+            const double dx = g.center_x(static_cast<int>(c - row)) - pose.x;
+            // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
+            const double slope = table.detection_slope_sq(dx * dx + dy * dy);
+            const double d = mass_[c] * pd;
+            cells_.push_back({static_cast<std::uint32_t>(c), static_cast<float>(pd),
+                              static_cast<float>(mass_[c]), static_cast<float>(-2.0 * dx * slope),
+                              static_cast<float>(-2.0 * dy * slope)});
+            p += d;
+            mass_[c] -= d;
+          });
+      scans_.push_back({s, n, begin, cells_.size(), weight});
+    }
+    p *= inv_total;
+    out.detection_probability += p;
+    undetected -= p;
+  }
+  if (!poses.empty()) out.end_pose = poses.front();
+  // The reverse pass; then the mass and the adjoint are restored where the windows touched them.
+  for (auto scan = scans_.rbegin(); scan != scans_.rend(); ++scan) {
+    PoseGradient grad;
+    const double w = scan->weight;
+    for (std::size_t k = scan->begin; k < scan->end; ++k) {
+      const Cell& cell = cells_[k];
+      double& lambda = adjoint_[cell.index];
+      const double dj_dp = cell.mass * (w - lambda);
+      grad.x += dj_dp * cell.dp_dx;
+      grad.y += dj_dp * cell.dp_dy;
+      lambda += cell.detection * (w - lambda);
+    }
+    PoseGradient& pg = pose_gradient_[scan->searcher][scan->step];
+    pg.x += grad.x;
+    pg.y += grad.y;
+  }
+  // Whole copies: the windows of a plan touch each cell several times, the grid once.
+  std::copy(belief_.cell_mass().begin(), belief_.cell_mass().end(), mass_.begin());
+  std::fill(adjoint_.begin(), adjoint_.end(), 0.0);
+  return out;
+}
+
+void StaticRolloutGradient::turn_rate_gradient(std::size_t s, std::span<const double> turn_rates,
+                                               std::span<double> gradient) {
+  const RolloutSearcher& searcher = team_[s];
+  const std::span<const PoseGradient> pg = pose_gradient_[s];
+  const std::size_t steps = std::min(turn_rates.size(), pg.size());
+  // The headings before each step, forward; then the adjoint (X, Y, Θ) of the pose, backward:
+  // pose n depends on u_n directly and on every earlier turn rate through the heading.
+  double heading = searcher.start.heading;
+  double x = 0.0, y = 0.0, theta = 0.0;
+  // Stored in `gradient` on the way forward (each entry is read once, before it is overwritten).
+  for (std::size_t n = 0; n < steps; ++n) {
+    gradient[n] = heading;
+    if (flies_during(searcher.launch_time, searcher.endurance, time_ + static_cast<double>(n) * dt_, dt_))
+      heading = std::remainder(heading + turn_rates[n] * dt_, 2.0 * std::numbers::pi);
+  }
+  for (std::size_t n = steps; n-- > 0;) {
+    x += pg[n].x;
+    y += pg[n].y;
+    const double before = gradient[n];
+    if (!flies_during(searcher.launch_time, searcher.endurance, time_ + static_cast<double>(n) * dt_, dt_)) {
+      gradient[n] = 0.0;
+      continue;
+    }
+    const AdvanceJacobian jac = advance_jacobian(before, turn_rates[n], searcher.speed, dt_);
+    gradient[n] = x * jac.dx_dturn + y * jac.dy_dturn + theta * dt_;
+    theta += x * jac.dx_dheading + y * jac.dy_dheading;
+  }
+  for (std::size_t n = steps; n < gradient.size(); ++n) gradient[n] = 0.0;
+}
+
+}  // namespace castaway
