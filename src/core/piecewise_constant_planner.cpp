@@ -1,12 +1,18 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <nlopt.hpp>
+#include <numbers>
 #include <numeric>
+#include <optional>
 #include <random>
+#include <thread>
 
 #include "castaway/core/planner.hpp"
+#include "castaway/core/rollout_gradient.hpp"
 #include "castaway/core/termination.hpp"
 
 namespace castaway {
@@ -18,16 +24,17 @@ struct BudgetExhausted {};
 //! searchers' parameters one after another (n = planned × blocks). The searchers whose plans are
 //! known fly them in the rollouts; every flying searcher is kept apart from the others, a plan
 //! that brings two closer than the separation losing its shortfall (in separations, summed over
-//! the scans) from its utility.
+//! the scans) from its utility. One per thread: the rollouts and their scratch are its own, the
+//! problem is only read. Each start of the search begins() with its own evaluation budget.
 class PlanObjective {
  public:
   PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon,
-                MotionWorkspace& workspace)
+                MotionWorkspace& workspace, const Termination& done)
       : problem_(problem),
         options_(options),
         horizon_(horizon),
         blocks_((horizon + options.steps_per_parameter - 1) / options.steps_per_parameter),
-        done_(Termination::of(options.budget, problem.stop)),
+        done_(done),
         planned_(planned_of(problem)),
         engine_(problem.belief, problem.motion, rollout_team(problem), problem.time, problem.dt, horizon,
                 workspace, options.planning_kernel_threshold),
@@ -43,12 +50,29 @@ class PlanObjective {
     separate_ = problem.separation > 0.0 && problem.team.size() > 1;
     if (!problem.no_fly.empty())
       for (std::size_t s : planned_) guards_.emplace_back(s, problem.guard(s));
+    // The adjoint covers the stationary target's rollout; the penalties have none here.
+    if (options.local == LocalOptimizer::gradient && problem.motion.is_stationary() && guards_.empty() &&
+        !separate_) {
+      gradient_.emplace(problem.belief, rollout_team(problem), problem.time, problem.dt);
+      for (std::size_t q = 0; q < planned_.size(); ++q)
+        planned_rolled_.push_back(static_cast<std::size_t>(
+            std::find(rolled_.begin(), rolled_.end(), planned_[q]) - rolled_.begin()));
+    }
   }
 
   [[nodiscard]] int dimension() const { return blocks_ * static_cast<int>(planned_.size()); }
   [[nodiscard]] int blocks() const { return blocks_; }
   [[nodiscard]] std::size_t planned_count() const { return planned_.size(); }
   [[nodiscard]] const std::vector<std::size_t>& planned() const { return planned_; }
+  [[nodiscard]] bool has_gradient() const { return gradient_.has_value(); }
+
+  //! A new start with `max_evaluations` of its own (its first evaluation is always granted).
+  void begin(int max_evaluations) {
+    limit_ = max_evaluations;
+    evaluations_ = 0;
+    best_value_ = -std::numeric_limits<double>::infinity();
+    best_x_.clear();
+  }
 
   //! Expands the parameters into one command per step for the planned searcher `q` (its index
   //! among the planned).
@@ -73,20 +97,45 @@ class PlanObjective {
     if (!guards_.empty())
       j -= no_fly_penalty() *
            (options_.objective == Objective::detection_probability ? 1.0 : horizon_ * problem_.dt);
-    if (j > best_value_) {
-      best_value_ = j;
-      best_x_ = x;
-    }
+    keep(x, j);
     return j;
   }
 
-  [[nodiscard]] bool exhausted() const { return done_.reached(evaluations_); }
+  //! Utility of x and its gradient ∂J/∂x (has_gradient() only): one evaluation of the budget.
+  //! The clamp of expand() is the identity inside the bounds the optimisers keep to.
+  double operator()(const std::vector<double>& x, std::span<double> gradient) {
+    if (!best_x_.empty() && exhausted()) throw BudgetExhausted{};
+    for (std::size_t q = 0; q < planned_.size(); ++q) expand(x, q, controls_[planned_[q]]);
+    for (std::size_t v = 0; v < rolled_.size(); ++v) views_[v] = controls_[rolled_[v]];
+    ++evaluations_;
+    const double j = utility(options_.objective, gradient_->evaluate(views_, options_.objective));
+    step_gradient_.resize(horizon_);
+    std::fill(gradient.begin(), gradient.end(), 0.0);
+    for (std::size_t q = 0; q < planned_.size(); ++q) {
+      gradient_->turn_rate_gradient(planned_rolled_[q], controls_[planned_[q]], step_gradient_);
+      const double u_max = problem_.team[planned_[q]].vehicle.max_turn_rate;
+      const std::size_t base = q * static_cast<std::size_t>(blocks_);
+      for (int i = 0; i < horizon_; ++i)
+        gradient[base + static_cast<std::size_t>(i / options_.steps_per_parameter)] +=
+            step_gradient_[i] * u_max;
+    }
+    keep(x, j);
+    return j;
+  }
+
+  [[nodiscard]] bool exhausted() const { return evaluations_ >= limit_ || done_.reached(evaluations_); }
   [[nodiscard]] double elapsed() const { return done_.elapsed(); }
   [[nodiscard]] int evaluations() const { return evaluations_; }
   [[nodiscard]] double best_value() const { return best_value_; }
   [[nodiscard]] const std::vector<double>& best_x() const { return best_x_; }
 
  private:
+  void keep(const std::vector<double>& x, double j) {
+    if (j > best_value_) {
+      best_value_ = j;
+      best_x_ = x;
+    }
+  }
   static std::vector<std::size_t> planned_of(const PlanningProblem& problem) {
     std::vector<std::size_t> planned;
     for (std::size_t s = 0; s < problem.team.size(); ++s)
@@ -145,7 +194,7 @@ class PlanObjective {
   const PiecewiseConstantOptions& options_;
   int horizon_;
   int blocks_;
-  Termination done_;
+  const Termination& done_;  // the plan's clock and stop request, shared by the threads
   std::vector<std::size_t> planned_;
   std::vector<std::size_t> rolled_;  // the searchers the rollouts fly (planned and known)
   RolloutEngine engine_;
@@ -155,6 +204,10 @@ class PlanObjective {
   std::vector<bool> flying_;
   bool separate_ = false;
   std::vector<std::pair<std::size_t, NoFlyGuard>> guards_;  // of the planned searchers, with zones
+  std::optional<StaticRolloutGradient> gradient_;
+  std::vector<std::size_t> planned_rolled_;  // each planned searcher's index among the rolled
+  std::vector<double> step_gradient_;
+  int limit_ = 0;
   int evaluations_ = 0;
   double best_value_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
@@ -218,6 +271,62 @@ std::vector<std::vector<double>> greedy_commands(const PlanningProblem& problem,
   return u;
 }
 
+//! The belief's centre of mass and its RMS distance from it [m]: where an orbit goes, and how wide.
+struct MassSpread {
+  double x = 0.0, y = 0.0, radius = 0.0;
+};
+MassSpread mass_spread(const Belief& belief) {
+  const Grid& g = belief.grid();
+  const auto& mass = belief.cell_mass();
+  double total = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double w = mass[g.index(i, j)];
+      total += w;
+      sx += w * g.center_x(i);
+      sy += w * g.center_y(j);
+      sxx += w * (g.center_x(i) * g.center_x(i) + g.center_y(j) * g.center_y(j));
+    }
+  if (!(total > 0.0)) return {};
+  MassSpread m{sx / total, sy / total, 0.0};
+  m.radius = std::sqrt(std::max(0.0, sxx / total - m.x * m.x - m.y * m.y));
+  return m;
+}
+
+//! Commands that fly `searcher` across the centre of mass `c` and then orbit it at `radius` in
+//! `direction` (+1 counter-clockwise, −1 clockwise): steering at the centre until the closest
+//! approach is passed, then a vector field onto the circle (the desired heading the tangent,
+//! tilted towards the circle by atan(2 (r − R) / R)), each command within ±u_max. Crossing the
+//! mass first and then circling it at about its spread is the shape of the best long plans of a
+//! concentrated prior, and neither greedy (which stays on the mode) nor a steady turn from the
+//! start finds that basin.
+std::vector<double> orbit_commands(const SearcherState& searcher, const MassSpread& c, double radius,
+                                   double direction, int horizon, double dt) {
+  std::vector<double> u(static_cast<std::size_t>(horizon));
+  const double u_max = searcher.vehicle.max_turn_rate, speed = searcher.vehicle.speed;
+  const double gain = 0.5;  // [1/s]: a heading error of 1 rad is corrected at 0.5 rad/s
+  const auto wrap = [](double a) { return std::remainder(a, 2.0 * std::numbers::pi); };
+  Pose pose = searcher.pose;
+  bool crossed = false;
+  double closest = std::hypot(pose.x - c.x, pose.y - c.y);
+  for (int n = 0; n < horizon; ++n) {
+    const double dx = pose.x - c.x, dy = pose.y - c.y, r = std::hypot(dx, dy);
+    if (!crossed && r > closest + 1e-9) crossed = true;
+    closest = std::min(closest, r);
+    double cmd;
+    if (!crossed) {
+      cmd = gain * wrap(std::atan2(-dy, -dx) - pose.heading);
+    } else {
+      const double desired =
+          std::atan2(dy, dx) + direction * (0.5 * std::numbers::pi + std::atan(2.0 * (r - radius) / radius));
+      cmd = direction * speed / radius + gain * wrap(desired - pose.heading);
+    }
+    u[static_cast<std::size_t>(n)] = std::clamp(cmd, -u_max, u_max);
+    pose = advance(pose, u[static_cast<std::size_t>(n)], speed, dt);
+  }
+  return u;
+}
+
 //! The best steady turn (an orbit of radius V/u) among evenly spaced turn rates: circling the mass
 //! is often the right basin for a long horizon, as rushing to the mode (greedy) is for a short one.
 std::vector<double> best_steady_turn(PlanObjective& f) {
@@ -255,10 +364,21 @@ class CoarseView {
   }
   double operator()(const std::vector<double>& y) {
     const double v = fine_(refine(y));
-    if (v > best_value_) {
-      best_value_ = v;
-      best_x_ = y;
-    }
+    keep(y, v);
+    return v;
+  }
+  [[nodiscard]] bool has_gradient() const { return fine_.has_gradient(); }
+  //! With ∂J/∂y: the sum of ∂J/∂x over the fine parameters each coarse one drives.
+  double operator()(const std::vector<double>& y, std::span<double> gradient) {
+    fine_gradient_.resize(static_cast<std::size_t>(fine_.dimension()));
+    const double v = fine_(refine(y), fine_gradient_);
+    const int m = fine_.blocks();
+    std::fill(gradient.begin(), gradient.end(), 0.0);
+    for (int q = 0; q < searchers_; ++q)
+      for (int p = 0; p < m; ++p)
+        gradient[static_cast<std::size_t>(q * blocks_) + static_cast<std::size_t>(p) * blocks_ / m] +=
+            fine_gradient_[static_cast<std::size_t>(q * m + p)];
+    keep(y, v);
     return v;
   }
   //! Fine parameters averaged onto the coarse blocks.
@@ -279,9 +399,16 @@ class CoarseView {
   [[nodiscard]] const std::vector<double>& best_x() const { return best_x_; }
 
  private:
+  void keep(const std::vector<double>& y, double v) {
+    if (v > best_value_) {
+      best_value_ = v;
+      best_x_ = y;
+    }
+  }
   PlanObjective& fine_;
   int blocks_;
   int searchers_;
+  std::vector<double> fine_gradient_;
   double best_value_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
 };
@@ -335,11 +462,13 @@ void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int ma
   opt.set_xtol_abs(xtol);
   if (algorithm == nlopt::LN_BOBYQA) opt.set_initial_step(0.1);
   if (algorithm == nlopt::GN_CRS2_LM) nlopt::srand(seed);  // NLopt's generator is process-wide
+  if (algorithm == nlopt::LD_LBFGS) opt.set_ftol_rel(1e-10);
   opt.set_max_objective(
-      [](unsigned, const double* xs, double*, void* data) {
+      [](unsigned, const double* xs, double* grad, void* data) {
         auto& obj = *static_cast<F*>(data);
         std::vector<double> v(xs, xs + obj.dimension());
         try {
+          if (grad != nullptr) return obj(v, std::span<double>(grad, v.size()));
           return obj(v);
         } catch (const BudgetExhausted&) {
           throw nlopt::forced_stop();
@@ -363,6 +492,7 @@ PiecewiseConstantPlanner::PiecewiseConstantPlanner(PiecewiseConstantOptions opti
 
 void PiecewiseConstantPlanner::reset() {
   motion_workspace_ = MotionWorkspace{};
+  thread_workspaces_.clear();
   planning_tables_.clear();
   plans_made_ = 0;
 }
@@ -418,13 +548,17 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   problem.separation = full_problem.separation;
   problem.no_fly = full_problem.no_fly;
   const int horizon = std::min(options_.horizon_steps(), std::max(1, problem.steps_remaining));
-  PlanObjective f(problem, options_, horizon, motion_workspace_);
+  // The plan's clock and the caller's stop request, read by every thread; the evaluation budget
+  // is shared out below.
+  const Termination done =
+      Termination::on_request(problem.stop) || Termination::after_seconds(options_.budget.max_seconds);
+  PlanObjective f(problem, options_, horizon, motion_workspace_, done);
   const int n = f.dimension();
   const int m = f.blocks();  // parameters of one searcher
   const auto& planned = f.planned();
   double u_max = 0.0;  // the largest of the planned searchers': the tolerance holds for each
   for (std::size_t s : planned) u_max = std::max(u_max, team[s].vehicle.max_turn_rate);
-  std::mt19937_64 rng(options_.seed + 0x9E3779B97F4A7C15ULL * plans_made_++);
+  const std::uint64_t plan_index = plans_made_++;
 
   // Per-step commands of every planned searcher → parameters, searcher after searcher.
   const auto parameters_of = [&](const std::vector<std::vector<double>>& commands) {
@@ -449,57 +583,145 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   }
   seeds.push_back(parameters_of(greedy_commands(problem, horizon, motion_workspace_)));
   seeds.push_back(std::vector<double>(n, 0.0));
+  {
+    const MassSpread spread = mass_spread(problem.belief);
+    if (spread.radius > 0.0)
+      for (double scale : {1.0})
+        for (double direction : {1.0, -1.0}) {
+          std::vector<std::vector<double>> orbit(team.size());
+          for (std::size_t s : planned)
+            orbit[s] = orbit_commands(team[s], spread, scale * spread.radius, direction, horizon, problem.dt);
+          seeds.push_back(parameters_of(orbit));
+        }
+  }
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
                                                          : PiecewiseConstantOptions::kUnlimitedEvaluations;
   const double xtol = options_.local_tolerance / u_max;
-  // Coarse-to-fine continuation: each start is refined by BOBYQA on the coarsest level (at most 4
-  // blocks), then on each finer level (about twice the blocks) from the level above, down to the
-  // full `parameters`. The starts: every seed, then `restarts + 1` rounds of a global search on the
-  // coarsest level (the first around the incumbent, the others from random points). The budget is
-  // split evenly over the starts; the best plan of all is kept.
+  // Coarse-to-fine continuation: each start is refined (LocalOptimizer) on the coarsest level (at
+  // most 4 blocks), then on each finer level (about twice the blocks) from the level above, down to
+  // the full `parameters`. The starts: every seed, then `restarts + 1` rounds of a global search on
+  // the coarsest level (the first around the best seed, the others from random points). What the
+  // seeds leave of the budget is split evenly over the starts in advance, each start draws from a
+  // random stream of its own (seed, plan, start), and the best plan of all is kept (the earliest
+  // start's on a tie): the starts are independent, and the plan is the same on any thread count.
   std::vector<int> levels{m};
   while (levels.back() > 4) levels.push_back((levels.back() + 1) / 2);
   std::reverse(levels.begin(), levels.end());
-  // BOBYQA down the ladder of levels from `start` until evaluation `end`.
-  auto refine = [&](std::vector<double> start, int end) {
-    for (std::size_t l = 0; l < levels.size(); ++l) {
-      const int share = (end - f.evaluations()) / static_cast<int>(levels.size() - l);
-      CoarseView level(f, levels[l]);
+  const bool crs2 = options_.global == GlobalOptimizer::crs2;
+  // Down the ladder of levels from `start` until g's budget for this start is spent.
+  const auto refine = [&](PlanObjective& g, std::vector<double> start, int end) {
+    // With the gradient, L-BFGS on the full parameters from the start: the coarse levels cost more
+    // rollouts than they save, and their optima lead it to worse basins of the paper's problem.
+    const std::size_t first = g.has_gradient() ? levels.size() - 1 : 0;
+    for (std::size_t l = first; l < levels.size(); ++l) {
+      const int share = (end - g.evaluations()) / static_cast<int>(levels.size() - l);
+      CoarseView level(g, levels[l]);
       const auto y = level.coarsen(start);
       level(y);
-      nlopt_stage(level, nlopt::LN_BOBYQA, y, share, xtol, 0);
+      nlopt_stage(level, g.has_gradient() ? nlopt::LD_LBFGS : nlopt::LN_BOBYQA, y, share, xtol, 0);
       start = level.refine(level.best_x());
     }
   };
   const int rounds = options_.global == GlobalOptimizer::none ? 0 : options_.restarts + 1;
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  int seed_evaluations = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  std::vector<double> best_x;
+  std::vector<double> best_seed;
+  f.begin(budget);
   try {
     seeds.push_back(best_steady_turn(f));
-    const int starts = static_cast<int>(seeds.size()) + rounds;
     for (const auto& s : seeds) f(s);
-    // Every seed is refined on its own: the basins of the seeds differ (rushing to the mode,
-    // circling it) and the coarse levels alone do not always rank them as the fine level does.
-    for (std::size_t k = 0; k < seeds.size(); ++k)
-      refine(seeds[k], f.evaluations() + (budget - f.evaluations()) / (starts - static_cast<int>(k)));
-    for (int round = 0; round < rounds; ++round) {
-      const int round_end = f.evaluations() + (budget - f.evaluations()) / (rounds - round);
-      CoarseView coarse(f, levels.front());
-      std::vector<double> y(static_cast<std::size_t>(coarse.dimension()));
-      if (round == 0) {
-        y = coarse.coarsen(f.best_x());
-      } else {
-        for (double& v : y) v = uniform(rng);
-      }
-      coarse(y);
-      const int global_budget = static_cast<int>(options_.global_share * (round_end - f.evaluations()));
-      if (options_.global == GlobalOptimizer::cross_entropy)
-        cross_entropy(coarse, coarse.best_x(), options_, global_budget, rng);
-      else
-        nlopt_stage(coarse, nlopt::GN_CRS2_LM, coarse.best_x(), global_budget, xtol,
-                    options_.seed + plans_made_);
-      refine(coarse.refine(coarse.best_x()), round_end);
-    }
   } catch (const BudgetExhausted&) {
+  }
+  seed_evaluations = f.evaluations();
+  best_value = f.best_value();
+  best_x = f.best_x();
+  best_seed = f.best_x();
+  const int seed_starts = static_cast<int>(seeds.size());
+  const int starts = f.exhausted() ? 0 : seed_starts + rounds;
+  const int per_start = starts > 0 ? (budget - seed_evaluations) / starts : 0;
+  struct Outcome {
+    double value = -std::numeric_limits<double>::infinity();
+    std::vector<double> x;
+    int evaluations = 0;
+    bool exhausted = false;  // its share (or the plan's time) ran out before it converged
+  };
+  std::vector<Outcome> outcomes(per_start > 0 ? starts : 0);
+  // Start `k` on objective g: seed k refined, or global round k − seeds then refined.
+  const auto run_start = [&](PlanObjective& g, int k) {
+    g.begin(per_start);
+    try {
+      if (k < seed_starts) {
+        refine(g, seeds[k], per_start);
+      } else {
+        const int round = k - seed_starts;
+        std::seed_seq stream{options_.seed, plan_index, static_cast<std::uint64_t>(k)};
+        std::mt19937_64 rng(stream);
+        std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+        CoarseView coarse(g, levels.front());
+        std::vector<double> y(static_cast<std::size_t>(coarse.dimension()));
+        if (round == 0) {
+          y = coarse.coarsen(best_seed);
+        } else {
+          for (double& v : y) v = uniform(rng);
+        }
+        coarse(y);
+        const int global_budget = static_cast<int>(options_.global_share * (per_start - g.evaluations()));
+        if (options_.global == GlobalOptimizer::cross_entropy)
+          cross_entropy(coarse, coarse.best_x(), options_, global_budget, rng);
+        else
+          nlopt_stage(coarse, nlopt::GN_CRS2_LM, coarse.best_x(), global_budget, xtol,
+                      options_.seed + plan_index + 1 + static_cast<std::uint64_t>(round));
+        refine(g, coarse.refine(coarse.best_x()), per_start);
+      }
+    } catch (const BudgetExhausted&) {
+    }
+    outcomes[k] = {g.best_value(), g.best_x(), g.evaluations(), g.exhausted()};
+  };
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::min(static_cast<int>(outcomes.size()),
+                               crs2 ? 1 : (options_.threads > 0 ? options_.threads : hardware));
+  std::atomic<int> next{0};
+  const auto serve = [&](PlanObjective& g) {
+    for (int k = next++; k < static_cast<int>(outcomes.size()); k = next++) run_start(g, k);
+  };
+  if (threads > 1) {
+    if (thread_workspaces_.size() < static_cast<std::size_t>(threads - 1))
+      thread_workspaces_.resize(static_cast<std::size_t>(threads - 1));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    std::vector<std::thread> pool;
+    for (int w = 1; w < threads; ++w)
+      pool.emplace_back([&, w] {
+        try {
+          PlanObjective g(problem, options_, horizon, thread_workspaces_[static_cast<std::size_t>(w - 1)],
+                          done);
+          serve(g);
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+          next = static_cast<int>(outcomes.size());  // the others stop after their start
+        }
+      });
+    try {
+      serve(f);
+    } catch (...) {
+      errors[0] = std::current_exception();
+      next = static_cast<int>(outcomes.size());
+    }
+    for (auto& t : pool) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  } else {
+    serve(f);
+  }
+  int evaluations = seed_evaluations;
+  bool exhausted = starts == 0;
+  for (const Outcome& o : outcomes) {
+    evaluations += o.evaluations;
+    exhausted = exhausted || o.exhausted;
+    if (o.value > best_value) {
+      best_value = o.value;
+      best_x = o.x;
+    }
   }
 
   Plan plan;
@@ -508,11 +730,11 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     if (team[s].role != SearcherRole::planned)
       for (int i = 0; i < horizon; ++i)
         plan.controls[s].push_back(team[s].assumed_command(static_cast<std::size_t>(i)));
-  for (std::size_t q = 0; q < planned.size(); ++q) f.expand(f.best_x(), q, plan.controls[planned[q]]);
-  plan.utility = f.best_value();
-  plan.evaluations = f.evaluations();
-  plan.compute_seconds = f.elapsed();
-  plan.status = f.exhausted() ? PlanStatus::budget_exhausted : PlanStatus::converged;
+  for (std::size_t q = 0; q < planned.size(); ++q) f.expand(best_x, q, plan.controls[planned[q]]);
+  plan.utility = best_value;
+  plan.evaluations = evaluations;
+  plan.compute_seconds = done.elapsed();
+  plan.status = exhausted ? PlanStatus::budget_exhausted : PlanStatus::converged;
   return plan;
 }
 

@@ -59,6 +59,10 @@ const DetectionTable& PlanningTables::of(const DetectionTable& filter_table) {
   return *entries_.back().table;
 }
 
+std::string to_string(LocalOptimizer optimizer) {
+  return optimizer == LocalOptimizer::gradient ? "gradient" : "bobyqa";
+}
+
 void PlanningTables::clear() { entries_.clear(); }
 
 void GreedyOptions::validate() const {
@@ -100,6 +104,9 @@ void PiecewiseConstantOptions::validate() const {
   if (planning_cell_factor < 1 || planning_cell_factor > kMaxPlanningCellFactor)
     throw ParameterError("PiecewiseConstantOptions.planning_cell_factor",
                          "must be an integer in [1, " + std::to_string(kMaxPlanningCellFactor) + "]");
+  if (local != LocalOptimizer::gradient && local != LocalOptimizer::bobyqa)
+    throw ParameterError("PiecewiseConstantOptions.local", "must be gradient or bobyqa");
+  detail::require_integer_in(threads, "PiecewiseConstantOptions.threads", 0, kMaxThreads);
   budget.validate();
 }
 

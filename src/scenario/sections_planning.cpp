@@ -136,6 +136,11 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
   if (const auto* v = map.get("global_share")) o.global_share = reader.number(*v);
   if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v);
   if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v);
+  if (const auto* v = map.get("local")) {
+    o.local = reader.choice<LocalOptimizer>(
+        *v, {{"gradient", LocalOptimizer::gradient}, {"bobyqa", LocalOptimizer::bobyqa}});
+  }
+  if (const auto* v = map.get("threads")) o.threads = reader.integer(*v);
   o.planning_threshold = parse_planning_threshold(reader, map, o.planning_threshold);
   if (const auto* v = map.get("planning_cell_factor")) o.planning_cell_factor = reader.integer(*v);
   if (const auto* v = map.get("seed")) o.seed = reader.unsigned_integer(*v);

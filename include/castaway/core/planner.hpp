@@ -249,13 +249,23 @@ enum class GlobalOptimizer {
 
 [[nodiscard]] std::string to_string(GlobalOptimizer optimizer);
 
+enum class LocalOptimizer {
+  //! NLopt's LD_LBFGS on the rollout's adjoint gradient (rollout_gradient.hpp) where the rollout has
+  //! one (a stationary target, no no-fly zones); BOBYQA elsewhere.
+  gradient,
+  bobyqa,  //!< NLopt's derivative-free LN_BOBYQA everywhere
+};
+
+[[nodiscard]] std::string to_string(LocalOptimizer optimizer);
+
 //! Piecewise-constant control, Sect. 3.1: `parameters` turn rates each held `steps_per_parameter`
 //! steps, maximising J_P or J_T (Eq. (11)) within the turn-rate limits (Eq. (12)).
 //! The search: seeds (the previous plan's remainder, greedy's commands, straight, the best steady
 //! turn) are each refined coarse-to-fine by BOBYQA (at most 4 blocks first, then doubling the
 //! blocks up to `parameters`); then `restarts + 1` rounds of a global search on the coarsest
 //! level (the first around the incumbent, the others from random starts) each followed by the
-//! same refinement. The evaluation budget is split evenly over the starts. With `replan_period`
+//! same refinement. The evaluation budget is split evenly over the starts, which run in parallel
+//! (`threads`); the best plan is the best start's, the earliest on a tie. With `replan_period`
 //! smaller than the horizon this is receding-horizon planning, warm-started from the previous
 //! plan.
 struct PiecewiseConstantOptions {
@@ -296,6 +306,14 @@ struct PiecewiseConstantOptions {
   static constexpr int kMaxPlanningCellFactor = 16;
   std::uint64_t seed = 1;
   PlanningBudget budget{6000, 0.0};
+  //! The refinement of every start (a rollout with its gradient counts as one evaluation).
+  LocalOptimizer local = LocalOptimizer::gradient;
+  //! Threads the starts are refined on, each with its own rollouts (0: one per core). Every start
+  //! has its budget and random stream fixed in advance, so the plan is the same for any count. A
+  //! planner made by fresh() (a decentralised search's searcher, already on a thread of its own)
+  //! plans on one; the CRS2 global stage, whose generator is process-wide, always does.
+  int threads = 0;
+  static constexpr int kMaxThreads = 256;
   void validate() const;
   [[nodiscard]] int horizon_steps() const { return parameters * steps_per_parameter; }
 };
@@ -308,7 +326,9 @@ class PiecewiseConstantPlanner final : public Planner {
   [[nodiscard]] PlanningWork work(const PlanningShape& shape) const override;
   [[nodiscard]] int replan_period() const override;
   [[nodiscard]] std::unique_ptr<Planner> fresh() const override {
-    return std::make_unique<PiecewiseConstantPlanner>(options_);
+    PiecewiseConstantOptions one = options_;
+    one.threads = 1;  // the mission runs the searchers' plans on its threads (MissionOptions.threads)
+    return std::make_unique<PiecewiseConstantPlanner>(one);
   }
   [[nodiscard]] std::string name() const override;
   [[nodiscard]] const PiecewiseConstantOptions& options() const { return options_; }
@@ -316,6 +336,7 @@ class PiecewiseConstantPlanner final : public Planner {
  private:
   PiecewiseConstantOptions options_;
   MotionWorkspace motion_workspace_;
+  std::vector<MotionWorkspace> thread_workspaces_;  //!< of the threads beside the caller's
   PlanningTables planning_tables_;
   std::uint64_t plans_made_ = 0;
 };
