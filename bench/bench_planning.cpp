@@ -75,8 +75,10 @@ static void BM_PiecewiseConstant12x10(benchmark::State& state) {
                                     s.scenario.vehicle, s.scenario.start, s.scenario.dt, 120);
   double utility = 0.0;
   int evaluations = 0;
+  PiecewiseConstantOptions options;  // defaults: 12 parameters × 10 s, 6000 evaluations
+  options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    PiecewiseConstantPlanner planner;  // defaults: 12 parameters × 10 s, 6000 evaluations
+    PiecewiseConstantPlanner planner(options);
     const Plan plan = planner.plan(problem);
     utility = plan.utility;
     evaluations = plan.evaluations;
@@ -84,7 +86,8 @@ static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   state.counters["J_P"] = utility;
   state.counters["evaluations"] = evaluations;
 }
-BENCHMARK(BM_PiecewiseConstant12x10)->Unit(benchmark::kSecond)->Iterations(3);
+// The starts on 1 or 2 threads (the same plan): real time, the work runs on the planner's threads.
+BENCHMARK(BM_PiecewiseConstant12x10)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
 // Monte Carlo trials of the greedy 300 s mission on the paper's static scenario, one thread.
 static void BM_EvaluationTrialsGreedyStatic(benchmark::State& state) {

@@ -42,7 +42,7 @@ planner:
   steps_per_parameter: 10    # scans each turn rate is held (10 s at dt = 1 s)
   objective: detection_probability   # J_P of Eq. (11)
   replan_period: 0           # 0 = fly the whole 120-step plan without re-optimising
-  global: cross_entropy      # global stage before the BOBYQA refinement
+  global: cross_entropy      # global stage before the local (L-BFGS) refinement
   seed: 1                    # random seed: the same seed gives the same plan
   max_evaluations: 6000      # objective evaluations per plan
   # population, elite_fraction, global_share, restarts, local_tolerance, planning_threshold

@@ -583,16 +583,17 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   }
   seeds.push_back(parameters_of(greedy_commands(problem, horizon, motion_workspace_)));
   seeds.push_back(std::vector<double>(n, 0.0));
-  {
+  // The orbit starts only where L-BFGS refines them: two more starts would take BOBYQA's budget
+  // from the others (and lowered the paper's BOBYQA-planned results).
+  if (f.has_gradient()) {
     const MassSpread spread = mass_spread(problem.belief);
     if (spread.radius > 0.0)
-      for (double scale : {1.0})
-        for (double direction : {1.0, -1.0}) {
-          std::vector<std::vector<double>> orbit(team.size());
-          for (std::size_t s : planned)
-            orbit[s] = orbit_commands(team[s], spread, scale * spread.radius, direction, horizon, problem.dt);
-          seeds.push_back(parameters_of(orbit));
-        }
+      for (double direction : {1.0, -1.0}) {
+        std::vector<std::vector<double>> orbit(team.size());
+        for (std::size_t s : planned)
+          orbit[s] = orbit_commands(team[s], spread, spread.radius, direction, horizon, problem.dt);
+        seeds.push_back(parameters_of(orbit));
+      }
   }
   const int budget = options_.budget.max_evaluations > 0 ? options_.budget.max_evaluations
                                                          : PiecewiseConstantOptions::kUnlimitedEvaluations;
@@ -714,7 +715,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     serve(f);
   }
   int evaluations = seed_evaluations;
-  bool exhausted = starts == 0;
+  bool exhausted = starts == 0 || per_start <= 0;
   for (const Outcome& o : outcomes) {
     evaluations += o.evaluations;
     exhausted = exhausted || o.exhausted;
