@@ -9,6 +9,8 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include "castaway/core/planner.hpp"
@@ -480,6 +482,10 @@ void nlopt_stage(F& f, nlopt::algorithm algorithm, std::vector<double> x, int ma
     opt.optimize(x, value);
   } catch (const nlopt::forced_stop&) {
   } catch (const nlopt::roundoff_limited&) {
+  } catch (const std::runtime_error& e) {
+    // NLopt's generic failure (L-BFGS's line search giving up on the planning table's window edges,
+    // where the utility steps): the stage ends, its best point is kept. Anything else is an error.
+    if (std::string_view(e.what()) != "nlopt failure") throw;
   }
 }
 
