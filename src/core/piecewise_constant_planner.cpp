@@ -689,8 +689,11 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   const int threads = std::min(static_cast<int>(outcomes.size()),
                                crs2 ? 1 : (options_.threads > 0 ? options_.threads : hardware));
   std::atomic<int> next{0};
+  // The last starts first: the rounds of the global search cost the most, and the seeds' shorter
+  // refinements then fill the threads' ends (which thread runs a start changes nothing in it).
+  const int count = static_cast<int>(outcomes.size());
   const auto serve = [&](PlanObjective& g) {
-    for (int k = next++; k < static_cast<int>(outcomes.size()); k = next++) run_start(g, k);
+    for (int i = next++; i < count; i = next++) run_start(g, count - 1 - i);
   };
   if (threads > 1) {
     if (thread_workspaces_.size() < static_cast<std::size_t>(threads - 1))
@@ -705,14 +708,14 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
           serve(g);
         } catch (...) {
           errors[static_cast<std::size_t>(w)] = std::current_exception();
-          next = static_cast<int>(outcomes.size());  // the others stop after their start
+          next = count;  // the others stop after their start
         }
       });
     try {
       serve(f);
     } catch (...) {
       errors[0] = std::current_exception();
-      next = static_cast<int>(outcomes.size());
+      next = count;
     }
     for (auto& t : pool) t.join();
     for (const auto& e : errors)
