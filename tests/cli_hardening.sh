@@ -104,7 +104,10 @@ planted_links_are_not_followed)
   ;;
 one_writer_at_a_time)
   # The first run holds the folder for as long as it runs; a second is refused, whole.
-  "$CLI" run "$SRC/examples/raft-6h-soak.yaml" --out out --quiet &
+  # The six-hour raft searched for two days: long enough (tens of seconds) to be interrupted.
+  sed 's/^  duration: 21600 .*/  duration: 172800/' "$SRC/examples/raft-6h-soak.yaml" >raft-6h-soak.yaml
+  grep -q '^  duration: 172800' raft-6h-soak.yaml || fail "the soak example's duration line changed"
+  "$CLI" run raft-6h-soak.yaml --out out --quiet &
   first=$!
   for _ in $(seq 100); do ls -a out 2>/dev/null | grep -q castaway-staging && break; sleep 0.1; done
   run 2 "$CLI" run "$SRC/examples/paper-static-greedy.yaml" --out out --quiet --force
