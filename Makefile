@@ -65,6 +65,7 @@ tsan: deps
 bench: build
 	$(BUILD)/bench/castaway_bench
 	$(BUILD)/bench/castaway_outputs_bench
+	$(BUILD)/bench/castaway_windows_bench
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) $(TSAN_BUILD) $(FUZZ_BUILD) out

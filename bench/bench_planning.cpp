@@ -26,6 +26,21 @@ const PaperSetup& paper() {
   return setup;
 }
 
+//! The cells of `table`'s window about (x, y) on the paper's grid.
+double window_cells(const DetectionTable& table, double x, double y) {
+  double n = 0.0;
+  table.for_each_cell_in_window(paper().prepared.prior().grid(), x, y, [&](std::size_t, double) { ++n; });
+  return n;
+}
+
+//! ns per window cell as a counter, for `cells` cells an iteration; the window loops' path as the
+//! label.
+void per_cell(benchmark::State& state, double cells) {
+  state.counters["ns_per_cell"] = benchmark::Counter(
+      cells * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(to_string(window_path()));
+}
+
 SearchProblem with_options(const SearchProblem& problem, const MissionOptions& options) {
   SearchProblem copy = problem;
   copy.options = options;
@@ -41,6 +56,10 @@ static void BM_DetectedMassOneScan(benchmark::State& state) {
     benchmark::DoNotOptimize(p.detection().detected_mass(p.prior().grid(), p.prior().cell_mass(), x, 100.0));
     x = x > 500.0 ? 0.0 : x + 7.0;
   }
+  double cells = 0.0;
+  int n = 0;
+  for (double at = 0.0; at <= 504.0; at += 7.0, ++n) cells += window_cells(p.detection(), at, 100.0);
+  per_cell(state, cells / n);
 }
 BENCHMARK(BM_DetectedMassOneScan);
 
@@ -52,6 +71,10 @@ static void BM_GreedyStep(benchmark::State& state) {
   int evaluations = 0;
   for (auto _ : state) evaluations = greedy.plan(problem).evaluations;
   state.counters["evaluations"] = evaluations;
+  // Each evaluation scores one window of the planning table (about the start: the whole window
+  // lies on the grid).
+  const DetectionTable planning = s.prepared.detection().truncated(GreedyOptions{}.planning_threshold);
+  per_cell(state, evaluations * window_cells(planning, s.scenario.start.x, s.scenario.start.y));
 }
 BENCHMARK(BM_GreedyStep)->Unit(benchmark::kMicrosecond);
 
@@ -83,6 +106,11 @@ static void BM_PiecewiseConstant12x10(benchmark::State& state) {
   }
   state.counters["J_P"] = utility;
   state.counters["evaluations"] = evaluations;
+  // Each evaluation a rollout of 120 scans, each a no-detection update of one window of the
+  // planning table (counted at the grid's centre: windows at the edge have fewer cells).
+  const DetectionTable planning =
+      s.prepared.detection().truncated(PiecewiseConstantOptions{}.planning_threshold);
+  per_cell(state, evaluations * 120.0 * window_cells(planning, 0.0, 0.0));
 }
 BENCHMARK(BM_PiecewiseConstant12x10)->Unit(benchmark::kSecond)->Iterations(3);
 

@@ -31,6 +31,7 @@ add_executable(castaway_tests
   test_routes.cpp
   test_netcdf_map.cpp
   test_geo_outputs.cpp
+  test_window_paths.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)

@@ -263,18 +263,12 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
       if (!flies_during(team[s].launch_time, team[s].endurance, t, dt)) continue;
       Pose& pose = poses[s];
       pose = advance(pose, controls[s][n], team[s].speed, dt);
-      team[s].detection->for_each_cell_in_window(
-          g, pose.x, pose.y,
-          [&](int j, int i0, int i1) {
-            spread_rows[j].include(i0, i1);
-            s0 = std::min(s0, j);
-            s1 = std::max(s1, j);
-          },
-          [&](std::size_t c, double pd) {
-            const double d = pd * (am[c] - spread[c]);
-            p += d;
-            spread[c] += d;
-          });
+      p += team[s].detection->apply_no_detection_difference(g, am, spread, pose.x, pose.y,
+                                                            [&](int j, int i0, int i1) {
+                                                              spread_rows[j].include(i0, i1);
+                                                              s0 = std::min(s0, j);
+                                                              s1 = std::max(s1, j);
+                                                            });
     }
     // Outside the windows spread is K e_{n−1} unchanged: it becomes e_n.
     std::swap(removed, spread);

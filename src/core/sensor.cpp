@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "checks.hpp"
+#include "window_kernels.hpp"
 
 namespace castaway {
 
@@ -104,12 +105,12 @@ DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int 
   detail::require_integer_in(samples, "DetectionTable.samples", 16, kMaxSamples);
   radius_ = sensor.range_below(threshold);
   radius_sq_ = radius_ * radius_;
-  table_.assign(samples, Node{0.0, 0.0});
+  table_.assign(2 * static_cast<std::size_t>(samples), 0.0);
   last_ = static_cast<std::size_t>(samples - 1);
   const double step = radius_sq_ / (samples - 1);
   inv_step_ = step > 0.0 ? 1.0 / step : 0.0;
-  for (int k = 0; k < samples; ++k) table_[k].value = sensor.detection_probability(std::sqrt(k * step));
-  for (int k = 0; k + 1 < samples; ++k) table_[k].slope = table_[k + 1].value - table_[k].value;
+  for (int k = 0; k < samples; ++k) table_[2 * k] = sensor.detection_probability(std::sqrt(k * step));
+  for (int k = 0; k + 1 < samples; ++k) table_[2 * k + 1] = table_[2 * k + 2] - table_[2 * k];
   sweep_area_ = sweep_integral(sensor, 0.0, radius_);
   const double far = sensor.range_below(threshold * 1e-6);
   const double tail = sweep_integral(sensor, radius_, far);
@@ -120,18 +121,18 @@ DetectionTable DetectionTable::truncated(double threshold) const {
   DetectionTable t = *this;
   if (!(threshold > threshold_)) return t;
   std::size_t keep = 0;  // nodes [0, keep] stay
-  for (std::size_t k = 0; k < table_.size(); ++k)
-    if (table_[k].value >= threshold) keep = k;
+  for (std::size_t k = 0; k <= last_; ++k)
+    if (value(k) >= threshold) keep = k;
   const double step = inv_step_ > 0.0 ? 1.0 / inv_step_ : 0.0;
   t.threshold_ = threshold;
   t.radius_sq_ = static_cast<double>(keep) * step;
   t.radius_ = std::sqrt(t.radius_sq_);
-  t.table_.resize(keep + 1);
-  t.table_.back().slope = 0.0;
+  t.table_.resize(2 * (keep + 1));
+  t.table_.back() = 0.0;  // the last node's slope
   t.last_ = keep;
   // The sweep integral of the kept part, from the table (trapezoid in r², dA = π d(r²)).
   double kept = 0.0;
-  for (std::size_t k = 0; k < keep; ++k) kept += 0.5 * (table_[k].value + table_[k + 1].value) * step;
+  for (std::size_t k = 0; k < keep; ++k) kept += 0.5 * (value(k) + value(k + 1)) * step;
   kept *= std::numbers::pi;
   const double whole = sweep_area_ / (1.0 - neglected_fraction_);
   t.sweep_area_ = kept;
@@ -139,33 +140,76 @@ DetectionTable DetectionTable::truncated(double threshold) const {
   return t;
 }
 
+namespace {
+
+//! A window loop over the table nodes (value, slope pairs) up to index `last`.
+detail::WindowJob window_job(const std::vector<double>& nodes, double inv_step, std::size_t last, double radius,
+                             const Grid& grid, double x, double y) {
+  detail::WindowJob job;
+  job.table = detail::WindowTable{nodes.data(), inv_step, static_cast<double>(last)};
+  job.grid = &grid;
+  job.x = x;
+  job.y = y;
+  job.radius = radius;
+  return job;
+}
+
+}  // namespace
+
+// The loops themselves are window_kernels.cpp's, on the path the CPU supports.
 double DetectionTable::detected_mass(const Grid& grid, std::span<const double> mass, double x,
                                      double y) const {
-  double detected = 0.0;
-  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) { detected += mass[k] * pd; });
-  return detected;
+  detail::WindowJob job = window_job(table_, inv_step_, last_, radius_, grid, x, y);
+  job.src = mass.data();
+  return detail::run_window(detail::WindowOp::detected, job);
 }
 
 double DetectionTable::apply_no_detection(const Grid& grid, std::span<double> mass, double x,
                                           double y) const {
-  double detected = 0.0;
-  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
-    const double d = mass[k] * pd;
-    detected += d;
-    mass[k] -= d;
-  });
-  return detected;
+  detail::WindowJob job = window_job(table_, inv_step_, last_, radius_, grid, x, y);
+  job.dst = mass.data();
+  return detail::run_window(detail::WindowOp::no_detection, job);
 }
 
 double DetectionTable::apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const {
   std::vector<double> kept(mass.size(), 0.0);
-  double total = 0.0;
-  for_each_cell_in_window(grid, x, y, [&](std::size_t k, double pd) {
-    kept[k] = mass[k] * pd;
-    total += kept[k];
-  });
+  detail::WindowJob job = window_job(table_, inv_step_, last_, radius_, grid, x, y);
+  job.src = mass.data();
+  job.dst = kept.data();
+  const double total = detail::run_window(detail::WindowOp::detection, job);
   std::copy(kept.begin(), kept.end(), mass.begin());
   return total;
+}
+
+double DetectionTable::difference_window(const Grid& grid, std::span<const double> a, std::span<double> c,
+                                         double x, double y, RowVisitor row, void* context) const {
+  detail::WindowJob job = window_job(table_, inv_step_, last_, radius_, grid, x, y);
+  job.src = a.data();
+  job.dst = c.data();
+  job.row = row;
+  job.context = context;
+  return detail::run_window(detail::WindowOp::difference, job);
+}
+
+void DetectionTable::visit_window(const Grid& grid, double x, double y, RowVisitor row, CellVisitor cells,
+                                  void* context) const {
+  const detail::WindowTable table{table_.data(), inv_step_, static_cast<double>(last_)};
+  constexpr int kRun = 256;
+  double p[kRun];
+  detail::WindowRows rows(grid, x, y, radius_);
+  detail::WindowRow batch[detail::WindowRows::kBatch];
+  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+    for (int b = 0; b < n; ++b) {
+      const detail::WindowRow& r = batch[b];
+      if (row != nullptr) row(context, r.j, r.i0, r.i1);
+      const int count = r.i1 - r.i0 + 1;
+      for (int q = 0; q < count; q += kRun) {
+        const int run = std::min(kRun, count - q);
+        detail::window_likelihoods(table, grid.cell_size, r.dx0, r.dy2, q, run, p);
+        cells(context, r.first + static_cast<std::size_t>(q), run, p);
+      }
+    }
+  }
 }
 
 }  // namespace castaway

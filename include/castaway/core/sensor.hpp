@@ -6,12 +6,31 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "castaway/core/grid.hpp"
 
 namespace castaway {
+
+//! The code paths of DetectionTable's window loops (detected_mass, apply_no_detection,
+//! apply_detection, apply_no_detection_difference, for_each_cell_in_window): portable C++ and, on
+//! x86-64, AVX2 and AVX-512. Every path gives the same bits on any CPU; the best one the CPU
+//! supports is chosen at the first window loop, or the one the environment variable
+//! CASTAWAY_WINDOW_PATH names (generic, avx2, avx512) where the CPU supports it.
+enum class WindowPath { generic, avx2, avx512 };
+[[nodiscard]] std::string to_string(WindowPath path);
+//! The path the window loops take now.
+[[nodiscard]] WindowPath window_path();
+[[nodiscard]] bool window_path_supported(WindowPath path);
+//! The paths this CPU can run, generic first.
+[[nodiscard]] std::vector<WindowPath> supported_window_paths();
+//! Makes every window loop from now on take `path` (for tests and benchmarks; the loops of other
+//! threads follow it from their next window). False, and nothing changed, where the CPU cannot.
+bool set_window_path(WindowPath path);
+//! Back to the path chosen at start.
+void reset_window_path();
 
 //! A sensor whose detection likelihood depends only on the ground range to the target.
 class SensorModel {
@@ -134,8 +153,14 @@ class DetectionTable {
   //! Multiplies every cell's mass by P(D | cell) (the unnormalised detection update); cells
   //! outside the window become zero. Returns the remaining mass.
   double apply_detection(const Grid& grid, std::span<double> mass, double x, double y) const;
+  //! The scan of a rollout that carries only the mass its scans remove: for every window cell
+  //! d = P(D | cell)·(a[cell] − c[cell]) and c[cell] += d; returns Σ d. Calls row(j, i0, i1) for
+  //! each window row j (columns i0 … i1) before its cells.
+  template <class Row>
+  double apply_no_detection_difference(const Grid& grid, std::span<const double> a, std::span<double> c,
+                                       double x, double y, Row&& row) const;
   //! Calls f(cell index, P(D | cell)) for every cell whose centre lies within the window of a
-  //! sensor at (x, y), row by row.
+  //! sensor at (x, y), row by row. The likelihoods are the bits the other window loops use.
   template <class F>
   void for_each_cell_in_window(const Grid& grid, double x, double y, F&& f) const;
   //! As above, and first calls row(j, i0, i1) for each window row j, whose cells are the
@@ -149,14 +174,18 @@ class DetectionTable {
   [[nodiscard]] double in_window(double squared_range) const {
     const double t = squared_range * inv_step_;
     const std::size_t k = std::min(static_cast<std::size_t>(t), last_);
-    const Node& n = table_[k];
-    return n.value + (t - static_cast<double>(k)) * n.slope;
+    return value(k) + (t - static_cast<double>(k)) * slope(k);
   }
+  [[nodiscard]] double value(std::size_t k) const { return table_[2 * k]; }
+  [[nodiscard]] double slope(std::size_t k) const { return table_[2 * k + 1]; }
 
-  struct Node {
-    double value;  //!< P(D | r) at the node
-    double slope;  //!< difference to the next node
-  };
+  using RowVisitor = void (*)(void* context, int j, int i0, int i1);
+  using CellVisitor = void (*)(void* context, std::size_t first, int count, const double* likelihood);
+  //! The window's rows (row, if set) and their cells' likelihoods, a run of cells at a time.
+  void visit_window(const Grid& grid, double x, double y, RowVisitor row, CellVisitor cells,
+                    void* context) const;
+  double difference_window(const Grid& grid, std::span<const double> a, std::span<double> c, double x,
+                           double y, RowVisitor row, void* context) const;
   double threshold_;
   double radius_;
   double radius_sq_;
@@ -164,40 +193,46 @@ class DetectionTable {
   double neglected_fraction_ = 0.0;
   double sweep_area_ = 0.0;
   std::size_t last_ = 0;
-  std::vector<Node> table_;
+  //! Node k's P(D | r) at 2k, the difference to the next node at 2k + 1 (0 at the last): one
+  //! 16-byte load a cell in the vectorised loops.
+  std::vector<double> table_;
 };
+
+template <class Row>
+double DetectionTable::apply_no_detection_difference(const Grid& g, std::span<const double> a, std::span<double> c,
+                                                     double x, double y, Row&& row) const {
+  using R = std::remove_reference_t<Row>;
+  return difference_window(
+      g, a, c, x, y, [](void* context, int j, int i0, int i1) { (*static_cast<R*>(context))(j, i0, i1); },
+      const_cast<void*>(static_cast<const void*>(&row)));
+}
 
 template <class F>
 void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, F&& f) const {
-  for_each_cell_in_window(
-      g, x, y, [](int, int, int) {}, std::forward<F>(f));
+  using Fn = std::remove_reference_t<F>;
+  visit_window(
+      g, x, y, nullptr,
+      [](void* context, std::size_t first, int count, const double* p) {
+        Fn& fn = *static_cast<Fn*>(context);
+        for (int q = 0; q < count; ++q) fn(first + static_cast<std::size_t>(q), p[q]);
+      },
+      const_cast<void*>(static_cast<const void*>(&f)));
 }
 
 template <class Row, class F>
 void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, Row&& row_start,
                                              F&& f) const {
-  const double radius = radius_;
-  const double c = g.cell_size;
-  const double inv_c = 1.0 / c;
-  // Rows and columns are clamped to the grid in double before the conversion to int: a window
-  // wider than the grid (a huge disc) covers the whole grid instead of overflowing into nothing.
-  const int j0 = clamped_index(std::ceil((y - radius - g.y_min) * inv_c - 0.5), 0, g.ny);
-  const int j1 = clamped_index(std::floor((y + radius - g.y_min) * inv_c - 0.5), -1, g.ny - 1);
-  const double r2max = radius * radius;
-  for (int j = j0; j <= j1; ++j) {
-    const double dy = g.center_y(j) - y;
-    const double rem = r2max - dy * dy;
-    if (rem <= 0.0) continue;
-    const double half = std::sqrt(rem);
-    const int i0 = clamped_index(std::ceil((x - half - g.x_min) * inv_c - 0.5), 0, g.nx);
-    const int i1 = clamped_index(std::floor((x + half - g.x_min) * inv_c - 0.5), -1, g.nx - 1);
-    if (i1 < i0) continue;
-    row_start(j, i0, i1);
-    const std::size_t row = g.index(0, j);
-    const double dy2 = dy * dy;
-    double dx = g.center_x(i0) - x;
-    for (int i = i0; i <= i1; ++i, dx += c) f(row + i, in_window(dx * dx + dy2));
-  }
+  struct Visitor {
+    std::remove_reference_t<Row>& row;
+    std::remove_reference_t<F>& f;
+  } visitor{row_start, f};
+  visit_window(
+      g, x, y, [](void* context, int j, int i0, int i1) { static_cast<Visitor*>(context)->row(j, i0, i1); },
+      [](void* context, std::size_t first, int count, const double* p) {
+        auto& fn = static_cast<Visitor*>(context)->f;
+        for (int q = 0; q < count; ++q) fn(first + static_cast<std::size_t>(q), p[q]);
+      },
+      &visitor);
 }
 
 }  // namespace castaway

@@ -1,0 +1,497 @@
+// The sensor-window loops: a generic path in portable C++, and on x86-64 an AVX2 and an AVX-512
+// path (GCC target attributes and intrinsics), chosen once from what the CPU supports.
+//
+// Every path takes the same rows (WindowRows), computes each cell's likelihood with the same
+// operations in the same order, each rounded once (this file is compiled with -ffp-contract=off,
+// src/CMakeLists.txt, so that no multiply and add fuse on a path that has FMA):
+//   dx = dx0 + q·c, t = (dx·dx + dy²)·(1/step), k = min(trunc t, last), P = value_k + (t − k)·slope_k
+// and sums the cells into 8 partial sums by their position in the row (combine_partial_sums). So
+// the results are the same bits on every path and every CPU.
+//
+// The table lookup: indices stored to memory, each node's value and slope read by one 16-byte
+// load, and the 8 (or 4) loads put into a value and a slope vector by in-lane unpacks. Measured
+// against AVX-512 and AVX2 gathers from the same interleaved nodes and from separate value and
+// slope arrays (docs/performance.md): the gathers take 1.6–2× as long on this Zen 5.
+
+#include "window_kernels.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#include "castaway/core/sensor.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CASTAWAY_WINDOW_X86 1
+#include <immintrin.h>
+// GCC 12 warns of the self-initialised undefined vectors inside its own AVX-512 intrinsics
+// (`__m512d __Y = __Y;`) where they are inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#else
+#define CASTAWAY_WINDOW_X86 0
+#endif
+
+namespace castaway {
+namespace detail {
+
+WindowRows::WindowRows(const Grid& g, double x, double y, double radius)
+    : g_(g), x_(x), y_(y), r2max_(radius * radius), inv_c_(1.0 / g.cell_size) {
+  // Rows and columns are clamped to the grid in double before the conversion to int: a window
+  // wider than the grid (a huge disc) covers the whole grid instead of overflowing into nothing.
+  j_ = clamped_index(std::ceil((y - radius - g.y_min) * inv_c_ - 0.5), 0, g.ny);
+  j1_ = clamped_index(std::floor((y + radius - g.y_min) * inv_c_ - 0.5), -1, g.ny - 1);
+}
+
+int WindowRows::next(WindowRow* out) {
+  int n = 0;
+  for (; j_ <= j1_ && n < kBatch; ++j_) {
+    const double dy = g_.center_y(j_) - y_;
+    const double rem = r2max_ - dy * dy;
+    if (rem <= 0.0) continue;
+    const double half = std::sqrt(rem);
+    const int i0 = clamped_index(std::ceil((x_ - half - g_.x_min) * inv_c_ - 0.5), 0, g_.nx);
+    const int i1 = clamped_index(std::floor((x_ + half - g_.x_min) * inv_c_ - 0.5), -1, g_.nx - 1);
+    if (i1 < i0) continue;
+    out[n++] = WindowRow{g_.index(i0, j_), j_, i0, i1, g_.center_x(i0) - x_, dy * dy};
+  }
+  return n;
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The generic path: one cell at a time, the partial sums in an array.
+
+inline double likelihood(const WindowTable& t, double dx, double dy2) {
+  const double tt = (dx * dx + dy2) * t.inv_step;
+  // min(trunc t, last), NaN to last as the vector minimum does (no window cell has one).
+  const double kd = tt < t.last ? static_cast<double>(static_cast<std::int64_t>(tt)) : t.last;
+  const std::size_t k = static_cast<std::size_t>(kd);
+  return t.nodes[2 * k] + (tt - kd) * t.nodes[2 * k + 1];
+}
+
+template <WindowOp Op>
+double run_generic(const WindowJob& job) {
+  double sums[8] = {};
+  const WindowTable& t = job.table;
+  const double c = job.grid->cell_size;
+  const double* given = job.given;
+  WindowRows rows(*job.grid, job.x, job.y, job.radius);
+  WindowRow batch[WindowRows::kBatch];
+  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+    for (int b = 0; b < n; ++b) {
+      const WindowRow& r = batch[b];
+      if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
+      const int count = r.i1 - r.i0 + 1;
+      const double* src = job.src != nullptr ? job.src + r.first : nullptr;
+      double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
+      for (int q = 0; q < count; ++q) {
+        double& sum = sums[q & 7];
+        if constexpr (Op == WindowOp::given) {
+          const double d = dst[q] * given[q];
+          sum += d;
+          dst[q] = dst[q] - d;
+          continue;
+        } else {
+          const double p = likelihood(t, r.dx0 + static_cast<double>(q) * c, r.dy2);
+          if constexpr (Op == WindowOp::detected) {
+            sum += src[q] * p;
+          } else if constexpr (Op == WindowOp::no_detection) {
+            const double d = dst[q] * p;
+            sum += d;
+            dst[q] = dst[q] - d;
+          } else if constexpr (Op == WindowOp::detection) {
+            const double d = src[q] * p;
+            dst[q] = d;
+            sum += d;
+          } else {
+            const double d = p * (src[q] - dst[q]);
+            sum += d;
+            dst[q] = dst[q] + d;
+          }
+        }
+      }
+      if constexpr (Op == WindowOp::given) given += count;
+    }
+  }
+  return combine_partial_sums(sums);
+}
+
+void likelihoods_generic(const WindowTable& t, double c, double dx0, double dy2, int q0, int count,
+                         double* out) {
+  for (int q = 0; q < count; ++q) out[q] = likelihood(t, dx0 + static_cast<double>(q0 + q) * c, dy2);
+}
+
+#if CASTAWAY_WINDOW_X86
+
+// ---------------------------------------------------------------------------------------------
+// AVX-512 (F, DQ): 8 cells a vector, the row's last cells under a mask.
+
+//! Node k's value and slope.
+inline __m128d node128(const double* nodes, std::int32_t k) {
+  return _mm_loadu_pd(nodes + 2 * static_cast<std::ptrdiff_t>(k));
+}
+
+#define CASTAWAY_AVX512 __attribute__((target("avx512f,avx512dq"), always_inline)) inline
+
+struct Constants512 {
+  __m512d inv, last, c, eight;
+};
+
+CASTAWAY_AVX512 __m512d likelihood512(const double* nodes, const Constants512& k, __m512d dx, __m512d dy2) {
+  const __m512d t = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), dy2), k.inv);
+  // vminpd gives its second operand where the first is NaN: last, as the generic path does.
+  const __m512d kd = _mm512_min_pd(_mm512_roundscale_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), k.last);
+  const __m512d frac = _mm512_sub_pd(t, kd);
+  alignas(32) std::int32_t ix[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(ix), _mm512_cvttpd_epi32(kd));
+  // a = nodes (0, 2, 4, 6), b = nodes (1, 3, 5, 7), each (value, slope); unpacking the 128-bit
+  // lanes gives the values and the slopes in cell order.
+  __m512d a = _mm512_castpd128_pd512(node128(nodes, ix[0]));
+  a = _mm512_insertf64x2(a, node128(nodes, ix[2]), 1);
+  a = _mm512_insertf64x2(a, node128(nodes, ix[4]), 2);
+  a = _mm512_insertf64x2(a, node128(nodes, ix[6]), 3);
+  __m512d b = _mm512_castpd128_pd512(node128(nodes, ix[1]));
+  b = _mm512_insertf64x2(b, node128(nodes, ix[3]), 1);
+  b = _mm512_insertf64x2(b, node128(nodes, ix[5]), 2);
+  b = _mm512_insertf64x2(b, node128(nodes, ix[7]), 3);
+  const __m512d value = _mm512_unpacklo_pd(a, b), slope = _mm512_unpackhi_pd(a, b);
+  return _mm512_add_pd(value, _mm512_mul_pd(frac, slope));
+}
+
+//! The cells q … q + 7 of a row (those under `m`): d into the sum, dst updated.
+template <WindowOp Op>
+CASTAWAY_AVX512 __m512d cells512(__m512d p, __mmask8 m, const double* src, double* dst) {
+  if constexpr (Op == WindowOp::detected) {
+    return _mm512_mul_pd(_mm512_maskz_loadu_pd(m, src), p);
+  } else if constexpr (Op == WindowOp::no_detection || Op == WindowOp::given) {
+    const __m512d v = _mm512_maskz_loadu_pd(m, dst);
+    const __m512d d = _mm512_mul_pd(v, p);
+    _mm512_mask_storeu_pd(dst, m, _mm512_sub_pd(v, d));
+    return d;
+  } else if constexpr (Op == WindowOp::detection) {
+    const __m512d d = _mm512_mul_pd(_mm512_maskz_loadu_pd(m, src), p);
+    _mm512_mask_storeu_pd(dst, m, d);
+    return d;
+  } else {
+    const __m512d v = _mm512_maskz_loadu_pd(m, dst);
+    const __m512d d = _mm512_mul_pd(p, _mm512_sub_pd(_mm512_maskz_loadu_pd(m, src), v));
+    _mm512_mask_storeu_pd(dst, m, _mm512_add_pd(v, d));
+    return d;
+  }
+}
+
+template <WindowOp Op>
+__attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& job) {
+  const Constants512 k{_mm512_set1_pd(job.table.inv_step), _mm512_set1_pd(job.table.last),
+                       _mm512_set1_pd(job.grid->cell_size), _mm512_set1_pd(8.0)};
+  const __m512d iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+  const double* nodes = job.table.nodes;
+  const double* given = job.given;
+  // Masked-off lanes add +0 (their loads are zero, their P finite): a sum that starts at +0 never
+  // becomes −0, so that adds nothing.
+  __m512d sum = _mm512_setzero_pd();
+  WindowRows rows(*job.grid, job.x, job.y, job.radius);
+  WindowRow batch[WindowRows::kBatch];
+  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+    for (int b = 0; b < n; ++b) {
+      const WindowRow& r = batch[b];
+      if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
+      const int count = r.i1 - r.i0 + 1;
+      const double* src = job.src != nullptr ? job.src + r.first : nullptr;
+      double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
+      const __m512d dx0 = _mm512_set1_pd(r.dx0), dy2 = _mm512_set1_pd(r.dy2);
+      __m512d q = iota;
+      for (int i = 0; i < count; i += 8) {
+        const int left = count - i;
+        const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+        __m512d p;
+        if constexpr (Op == WindowOp::given)
+          p = _mm512_maskz_loadu_pd(m, given + i);
+        else
+          p = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
+        sum = _mm512_add_pd(sum, cells512<Op>(p, m, src != nullptr ? src + i : nullptr,
+                                              dst != nullptr ? dst + i : nullptr));
+        q = _mm512_add_pd(q, k.eight);
+      }
+      if constexpr (Op == WindowOp::given) given += count;
+    }
+  }
+  alignas(64) double s[8];
+  _mm512_store_pd(s, sum);
+  return combine_partial_sums(s);
+}
+
+__attribute__((target("avx512f,avx512dq"))) void likelihoods_avx512(const WindowTable& t, double c, double dx0,
+                                                                     double dy2, int q0, int count, double* out) {
+  const Constants512 k{_mm512_set1_pd(t.inv_step), _mm512_set1_pd(t.last), _mm512_set1_pd(c), _mm512_set1_pd(8.0)};
+  const __m512d x0 = _mm512_set1_pd(dx0), y2 = _mm512_set1_pd(dy2);
+  __m512d q = _mm512_add_pd(_mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_pd(static_cast<double>(q0)));
+  for (int i = 0; i < count; i += 8) {
+    const int left = count - i;
+    const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    _mm512_mask_storeu_pd(out + i, m, likelihood512(t.nodes, k, _mm512_add_pd(x0, _mm512_mul_pd(q, k.c)), y2));
+    q = _mm512_add_pd(q, k.eight);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// AVX2: 4 cells a vector, two vectors for the 8 partial sums; a row's last 1–3 cells through
+// masked loads and scalar stores (AVX2's masked store is slow on AMD's cores).
+
+#define CASTAWAY_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+struct Constants256 {
+  __m256d inv, last, c, four;
+};
+
+CASTAWAY_AVX2 __m256d likelihood256(const double* nodes, const Constants256& k, __m256d dx, __m256d dy2) {
+  const __m256d t = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), k.inv);
+  const __m256d kd = _mm256_min_pd(_mm256_round_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), k.last);
+  const __m256d frac = _mm256_sub_pd(t, kd);
+  const __m128i ix = _mm256_cvttpd_epi32(kd);
+  const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(node128(nodes, _mm_cvtsi128_si32(ix))),
+                                         node128(nodes, _mm_extract_epi32(ix, 2)), 1);
+  const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(node128(nodes, _mm_extract_epi32(ix, 1))),
+                                         node128(nodes, _mm_extract_epi32(ix, 3)), 1);
+  return _mm256_add_pd(_mm256_unpacklo_pd(a, b), _mm256_mul_pd(frac, _mm256_unpackhi_pd(a, b)));
+}
+
+template <bool Full>
+CASTAWAY_AVX2 __m256d load256(const double* at, __m256i mask) {
+  if constexpr (Full)
+    return _mm256_loadu_pd(at);
+  else
+    return _mm256_maskload_pd(at, mask);
+}
+
+template <bool Full>
+CASTAWAY_AVX2 void store256(double* at, __m256d v, int lanes) {
+  if constexpr (Full) {
+    _mm256_storeu_pd(at, v);
+  } else {
+    alignas(32) double o[4];
+    _mm256_store_pd(o, v);
+    for (int l = 0; l < lanes; ++l) at[l] = o[l];
+  }
+}
+
+//! A whole vector of cells (Full) or its first `lanes` under `mask`, their stores one by one.
+template <WindowOp Op, bool Full>
+CASTAWAY_AVX2 __m256d cells256(__m256d p, __m256i mask, int lanes, const double* src, double* dst) {
+  if constexpr (Op == WindowOp::detected) {
+    return _mm256_mul_pd(load256<Full>(src, mask), p);
+  } else if constexpr (Op == WindowOp::no_detection || Op == WindowOp::given) {
+    const __m256d v = load256<Full>(dst, mask);
+    const __m256d d = _mm256_mul_pd(v, p);
+    store256<Full>(dst, _mm256_sub_pd(v, d), lanes);
+    return d;
+  } else if constexpr (Op == WindowOp::detection) {
+    const __m256d d = _mm256_mul_pd(load256<Full>(src, mask), p);
+    store256<Full>(dst, d, lanes);
+    return d;
+  } else {
+    const __m256d v = load256<Full>(dst, mask);
+    const __m256d d = _mm256_mul_pd(p, _mm256_sub_pd(load256<Full>(src, mask), v));
+    store256<Full>(dst, _mm256_add_pd(v, d), lanes);
+    return d;
+  }
+}
+
+alignas(32) constexpr std::int64_t kLaneMasks[8] = {-1, -1, -1, -1, 0, 0, 0, 0};
+
+template <WindowOp Op>
+__attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
+  const Constants256 k{_mm256_set1_pd(job.table.inv_step), _mm256_set1_pd(job.table.last),
+                       _mm256_set1_pd(job.grid->cell_size), _mm256_set1_pd(4.0)};
+  const __m256d iota = _mm256_setr_pd(0, 1, 2, 3);
+  const __m256i none = _mm256_setzero_si256();
+  const double* nodes = job.table.nodes;
+  const double* given = job.given;
+  __m256d sums[2] = {_mm256_setzero_pd(), _mm256_setzero_pd()};  // partial sums 0–3, 4–7
+  WindowRows rows(*job.grid, job.x, job.y, job.radius);
+  WindowRow batch[WindowRows::kBatch];
+  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+    for (int b = 0; b < n; ++b) {
+      const WindowRow& r = batch[b];
+      if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
+      const int count = r.i1 - r.i0 + 1;
+      const double* src = job.src != nullptr ? job.src + r.first : nullptr;
+      double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
+      const __m256d dx0 = _mm256_set1_pd(r.dx0), dy2 = _mm256_set1_pd(r.dy2);
+      __m256d q = iota;
+      int i = 0;
+      for (; i < count; i += 4) {
+        const int left = count - i;
+        __m256d p;
+        if constexpr (Op == WindowOp::given) {
+          p = left >= 4 ? _mm256_loadu_pd(given + i)
+                        : _mm256_maskload_pd(given + i, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
+                                                            kLaneMasks + 4 - left)));
+        } else {
+          p = likelihood256(nodes, k, _mm256_add_pd(dx0, _mm256_mul_pd(q, k.c)), dy2);
+        }
+        const double* s = src != nullptr ? src + i : nullptr;
+        double* d = dst != nullptr ? dst + i : nullptr;
+        __m256d& sum = sums[(i >> 2) & 1];
+        if (left >= 4)
+          sum = _mm256_add_pd(sum, cells256<Op, true>(p, none, 4, s, d));
+        else
+          sum = _mm256_add_pd(
+              sum, cells256<Op, false>(
+                       p, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneMasks + 4 - left)), left, s, d));
+        q = _mm256_add_pd(q, k.four);
+      }
+      if constexpr (Op == WindowOp::given) given += count;
+    }
+  }
+  alignas(32) double s[8];
+  _mm256_store_pd(s, sums[0]);
+  _mm256_store_pd(s + 4, sums[1]);
+  return combine_partial_sums(s);
+}
+
+__attribute__((target("avx2"))) void likelihoods_avx2(const WindowTable& t, double c, double dx0, double dy2,
+                                                      int q0, int count, double* out) {
+  const Constants256 k{_mm256_set1_pd(t.inv_step), _mm256_set1_pd(t.last), _mm256_set1_pd(c), _mm256_set1_pd(4.0)};
+  const __m256d x0 = _mm256_set1_pd(dx0), y2 = _mm256_set1_pd(dy2);
+  __m256d q = _mm256_add_pd(_mm256_setr_pd(0, 1, 2, 3), _mm256_set1_pd(static_cast<double>(q0)));
+  int i = 0;
+  for (; i + 4 <= count; i += 4) {
+    _mm256_storeu_pd(out + i, likelihood256(t.nodes, k, _mm256_add_pd(x0, _mm256_mul_pd(q, k.c)), y2));
+    q = _mm256_add_pd(q, k.four);
+  }
+  if (i < count) {
+    alignas(32) double o[4];
+    _mm256_store_pd(o, likelihood256(t.nodes, k, _mm256_add_pd(x0, _mm256_mul_pd(q, k.c)), y2));
+    for (int l = 0; i + l < count; ++l) out[i + l] = o[l];
+  }
+}
+
+#endif  // CASTAWAY_WINDOW_X86
+
+// ---------------------------------------------------------------------------------------------
+// The choice of path.
+
+bool cpu_supports(WindowPath path) {
+  switch (path) {
+    case WindowPath::generic:
+      return true;
+#if CASTAWAY_WINDOW_X86
+    case WindowPath::avx2:
+      return __builtin_cpu_supports("avx2");
+    case WindowPath::avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+#else
+    default:
+      return false;
+#endif
+  }
+  return false;
+}
+
+WindowPath best_path() {
+  // CASTAWAY_WINDOW_PATH=generic|avx2|avx512 chooses another path this CPU supports.
+  if (const char* wanted = std::getenv("CASTAWAY_WINDOW_PATH"); wanted != nullptr)
+    for (WindowPath p : {WindowPath::generic, WindowPath::avx2, WindowPath::avx512})
+      if (to_string(p) == wanted && cpu_supports(p)) return p;
+  for (WindowPath p : {WindowPath::avx512, WindowPath::avx2})
+    if (cpu_supports(p)) return p;
+  return WindowPath::generic;
+}
+
+std::atomic<int>& path_slot() {
+  static std::atomic<int> path{static_cast<int>(best_path())};
+  return path;
+}
+
+WindowPath current() { return static_cast<WindowPath>(path_slot().load(std::memory_order_relaxed)); }
+
+template <WindowOp Op>
+double run_on(WindowPath path, const WindowJob& job) {
+  switch (path) {
+#if CASTAWAY_WINDOW_X86
+    case WindowPath::avx512:
+      return run_avx512<Op>(job);
+    case WindowPath::avx2:
+      return run_avx2<Op>(job);
+#endif
+    default:
+      return run_generic<Op>(job);
+  }
+}
+
+}  // namespace
+
+double run_window(WindowOp op, const WindowJob& job) {
+  const WindowPath path = current();
+  switch (op) {
+    case WindowOp::detected:
+      return run_on<WindowOp::detected>(path, job);
+    case WindowOp::no_detection:
+      return run_on<WindowOp::no_detection>(path, job);
+    case WindowOp::detection:
+      return run_on<WindowOp::detection>(path, job);
+    case WindowOp::difference:
+      return run_on<WindowOp::difference>(path, job);
+    case WindowOp::given:
+      return run_on<WindowOp::given>(path, job);
+  }
+  return 0.0;
+}
+
+void window_likelihoods(const WindowTable& table, double cell, double dx0, double dy2, int q0, int count,
+                        double* out) {
+  switch (current()) {
+#if CASTAWAY_WINDOW_X86
+    case WindowPath::avx512:
+      return likelihoods_avx512(table, cell, dx0, dy2, q0, count, out);
+    case WindowPath::avx2:
+      return likelihoods_avx2(table, cell, dx0, dy2, q0, count, out);
+#endif
+    default:
+      return likelihoods_generic(table, cell, dx0, dy2, q0, count, out);
+  }
+}
+
+}  // namespace detail
+
+std::string to_string(WindowPath path) {
+  switch (path) {
+    case WindowPath::generic:
+      return "generic";
+    case WindowPath::avx2:
+      return "avx2";
+    case WindowPath::avx512:
+      return "avx512";
+  }
+  return "unknown";
+}
+
+WindowPath window_path() { return detail::current(); }
+
+bool window_path_supported(WindowPath path) { return detail::cpu_supports(path); }
+
+std::vector<WindowPath> supported_window_paths() {
+  std::vector<WindowPath> paths;
+  for (WindowPath p : {WindowPath::generic, WindowPath::avx2, WindowPath::avx512})
+    if (detail::cpu_supports(p)) paths.push_back(p);
+  return paths;
+}
+
+bool set_window_path(WindowPath path) {
+  if (!detail::cpu_supports(path)) return false;
+  detail::path_slot().store(static_cast<int>(path), std::memory_order_relaxed);
+  return true;
+}
+
+void reset_window_path() {
+  detail::path_slot().store(static_cast<int>(detail::best_path()), std::memory_order_relaxed);
+}
+
+}  // namespace castaway
