@@ -10,6 +10,7 @@
 // and the table stay in L1/L2.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -74,7 +75,9 @@ void per_cell(benchmark::State& state, std::size_t cells) {
                                                          benchmark::Counter::kInvert);
 }
 
-//! One iteration: the loop `f(table, x, y, m)` at the 8 positions; the mass restored (untimed) after.
+//! One iteration: the loop `f(table, k, m)` at the 8 positions. The mass is restored every 16
+//! iterations (128 scans: the cells the windows share fall by 1e-80 at most, far from subnormal),
+//! a copy of 200 kB timed with the loops (under 2 % of their time; PauseTiming costs more).
 template <class F>
 void window_loop(benchmark::State& state, F f) {
   if (!use_path(state)) return;
@@ -82,12 +85,14 @@ void window_loop(benchmark::State& state, F f) {
   const DetectionTable& t = s.tables[static_cast<std::size_t>(state.range(1))];
   std::vector<double> m = s.mass;
   double sum = 0.0;
+  int since = 0;
   for (auto _ : state) {
     for (int k = 0; k < kPositions; ++k) sum += f(t, k, m);
     benchmark::DoNotOptimize(sum);
-    state.PauseTiming();
-    m = s.mass;
-    state.ResumeTiming();
+    if (++since == 16) {
+      std::copy(s.mass.begin(), s.mass.end(), m.begin());
+      since = 0;
+    }
   }
   per_cell(state, cells_of(t));
   reset_window_path();

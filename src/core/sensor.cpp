@@ -146,7 +146,8 @@ namespace {
 detail::WindowJob window_job(const std::vector<double>& nodes, double inv_step, std::size_t last, double radius,
                              const Grid& grid, double x, double y) {
   detail::WindowJob job;
-  job.table = detail::WindowTable{nodes.data(), inv_step, static_cast<double>(last)};
+  job.table = detail::WindowTable{nodes.data(), inv_step, static_cast<double>(last),
+                                  static_cast<std::int64_t>(last)};
   job.grid = &grid;
   job.x = x;
   job.y = y;
@@ -193,23 +194,9 @@ double DetectionTable::difference_window(const Grid& grid, std::span<const doubl
 
 void DetectionTable::visit_window(const Grid& grid, double x, double y, RowVisitor row, CellVisitor cells,
                                   void* context) const {
-  const detail::WindowTable table{table_.data(), inv_step_, static_cast<double>(last_)};
-  constexpr int kRun = 256;
-  double p[kRun];
-  detail::WindowRows rows(grid, x, y, radius_);
-  detail::WindowRow batch[detail::WindowRows::kBatch];
-  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
-    for (int b = 0; b < n; ++b) {
-      const detail::WindowRow& r = batch[b];
-      if (row != nullptr) row(context, r.j, r.i0, r.i1);
-      const int count = r.i1 - r.i0 + 1;
-      for (int q = 0; q < count; q += kRun) {
-        const int run = std::min(kRun, count - q);
-        detail::window_likelihoods(table, grid.cell_size, r.dx0, r.dy2, q, run, p);
-        cells(context, r.first + static_cast<std::size_t>(q), run, p);
-      }
-    }
-  }
+  detail::visit_window(detail::WindowTable{table_.data(), inv_step_, static_cast<double>(last_),
+                                           static_cast<std::int64_t>(last_)},
+                       grid, x, y, radius_, row, cells, context);
 }
 
 }  // namespace castaway

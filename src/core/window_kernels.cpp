@@ -47,7 +47,7 @@ WindowRows::WindowRows(const Grid& g, double x, double y, double radius)
   j1_ = clamped_index(std::floor((y + radius - g.y_min) * inv_c_ - 0.5), -1, g.ny - 1);
 }
 
-int WindowRows::next(WindowRow* out) {
+__attribute__((always_inline)) inline int WindowRows::next(WindowRow* out) {
   int n = 0;
   for (; j_ <= j1_ && n < kBatch; ++j_) {
     const double dy = g_.center_y(j_) - y_;
@@ -69,16 +69,44 @@ namespace {
 
 inline double likelihood(const WindowTable& t, double dx, double dy2) {
   const double tt = (dx * dx + dy2) * t.inv_step;
-  // min(trunc t, last), NaN to last as the vector minimum does (no window cell has one).
-  const double kd = tt < t.last ? static_cast<double>(static_cast<std::int64_t>(tt)) : t.last;
-  const std::size_t k = static_cast<std::size_t>(kd);
-  return t.nodes[2 * k] + (tt - kd) * t.nodes[2 * k + 1];
+  // k = min(trunc t, last), NaN to last as the vector minimum does (no window cell has one).
+  const std::int64_t k = tt < t.last ? static_cast<std::int64_t>(tt) : t.last_index;
+  return t.nodes[2 * k] + (tt - static_cast<double>(k)) * t.nodes[2 * k + 1];
+}
+
+//! Cell q of a row on the generic path: its likelihood p (or given[q]), d into `sum`.
+template <WindowOp Op>
+inline void cell_generic(const WindowTable& t, double dx, double dy2, const double* src, double* dst,
+                         const double* given, int q, double& sum) {
+  if constexpr (Op == WindowOp::given) {
+    const double d = dst[q] * given[q];
+    sum += d;
+    dst[q] = dst[q] - d;
+  } else {
+    const double p = likelihood(t, dx, dy2);
+    if constexpr (Op == WindowOp::detected) {
+      sum += src[q] * p;
+    } else if constexpr (Op == WindowOp::no_detection) {
+      const double d = dst[q] * p;
+      sum += d;
+      dst[q] = dst[q] - d;
+    } else if constexpr (Op == WindowOp::detection) {
+      const double d = src[q] * p;
+      dst[q] = d;
+      sum += d;
+    } else {
+      const double d = p * (src[q] - dst[q]);
+      sum += d;
+      dst[q] = dst[q] + d;
+    }
+  }
 }
 
 template <WindowOp Op>
 double run_generic(const WindowJob& job) {
-  double sums[8] = {};
-  const WindowTable& t = job.table;
+  // Eight sums held in registers: the blocks of 8 cells unrolled, the last block's cells tested.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, s6 = 0.0, s7 = 0.0;
+  const WindowTable t = job.table;  // a copy: the stores to dst cannot change it
   const double c = job.grid->cell_size;
   const double* given = job.given;
   WindowRows rows(*job.grid, job.x, job.y, job.radius);
@@ -90,35 +118,32 @@ double run_generic(const WindowJob& job) {
       const int count = r.i1 - r.i0 + 1;
       const double* src = job.src != nullptr ? job.src + r.first : nullptr;
       double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
-      for (int q = 0; q < count; ++q) {
-        double& sum = sums[q & 7];
-        if constexpr (Op == WindowOp::given) {
-          const double d = dst[q] * given[q];
-          sum += d;
-          dst[q] = dst[q] - d;
-          continue;
-        } else {
-          const double p = likelihood(t, r.dx0 + static_cast<double>(q) * c, r.dy2);
-          if constexpr (Op == WindowOp::detected) {
-            sum += src[q] * p;
-          } else if constexpr (Op == WindowOp::no_detection) {
-            const double d = dst[q] * p;
-            sum += d;
-            dst[q] = dst[q] - d;
-          } else if constexpr (Op == WindowOp::detection) {
-            const double d = src[q] * p;
-            dst[q] = d;
-            sum += d;
-          } else {
-            const double d = p * (src[q] - dst[q]);
-            sum += d;
-            dst[q] = dst[q] + d;
-          }
-        }
+      const double dx0 = r.dx0, dy2 = r.dy2;
+      double qd = 0.0;  // q as a double, exact
+      const auto at = [&](double k) { return dx0 + (qd + k) * c; };
+      int q = 0;
+      for (; q + 8 <= count; q += 8, qd += 8.0) {
+        cell_generic<Op>(t, at(0.0), dy2, src, dst, given, q, s0);
+        cell_generic<Op>(t, at(1.0), dy2, src, dst, given, q + 1, s1);
+        cell_generic<Op>(t, at(2.0), dy2, src, dst, given, q + 2, s2);
+        cell_generic<Op>(t, at(3.0), dy2, src, dst, given, q + 3, s3);
+        cell_generic<Op>(t, at(4.0), dy2, src, dst, given, q + 4, s4);
+        cell_generic<Op>(t, at(5.0), dy2, src, dst, given, q + 5, s5);
+        cell_generic<Op>(t, at(6.0), dy2, src, dst, given, q + 6, s6);
+        cell_generic<Op>(t, at(7.0), dy2, src, dst, given, q + 7, s7);
       }
+      const int left = count - q;
+      if (left > 0) cell_generic<Op>(t, at(0.0), dy2, src, dst, given, q, s0);
+      if (left > 1) cell_generic<Op>(t, at(1.0), dy2, src, dst, given, q + 1, s1);
+      if (left > 2) cell_generic<Op>(t, at(2.0), dy2, src, dst, given, q + 2, s2);
+      if (left > 3) cell_generic<Op>(t, at(3.0), dy2, src, dst, given, q + 3, s3);
+      if (left > 4) cell_generic<Op>(t, at(4.0), dy2, src, dst, given, q + 4, s4);
+      if (left > 5) cell_generic<Op>(t, at(5.0), dy2, src, dst, given, q + 5, s5);
+      if (left > 6) cell_generic<Op>(t, at(6.0), dy2, src, dst, given, q + 6, s6);
       if constexpr (Op == WindowOp::given) given += count;
     }
   }
+  const double sums[8] = {s0, s1, s2, s3, s4, s5, s6, s7};
   return combine_partial_sums(sums);
 }
 
@@ -207,7 +232,27 @@ __attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& j
       double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
       const __m512d dx0 = _mm512_set1_pd(r.dx0), dy2 = _mm512_set1_pd(r.dy2);
       __m512d q = iota;
-      for (int i = 0; i < count; i += 8) {
+      int i = 0;
+      // Two whole vectors an iteration (more independent lookups in flight), then the rest under
+      // masks; each partial sum still takes its cells in row order.
+      for (; i + 16 <= count; i += 16) {
+        __m512d p0, p1;
+        if constexpr (Op == WindowOp::given) {
+          p0 = _mm512_loadu_pd(given + i);
+          p1 = _mm512_loadu_pd(given + i + 8);
+        } else {
+          p0 = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
+          q = _mm512_add_pd(q, k.eight);
+          p1 = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
+          q = _mm512_add_pd(q, k.eight);
+        }
+        const __m512d d0 = cells512<Op>(p0, __mmask8(0xff), src != nullptr ? src + i : nullptr,
+                                        dst != nullptr ? dst + i : nullptr);
+        const __m512d d1 = cells512<Op>(p1, __mmask8(0xff), src != nullptr ? src + i + 8 : nullptr,
+                                        dst != nullptr ? dst + i + 8 : nullptr);
+        sum = _mm512_add_pd(_mm512_add_pd(sum, d0), d1);
+      }
+      for (; i < count; i += 8) {
         const int left = count - i;
         const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
         __m512d p;
@@ -305,6 +350,25 @@ CASTAWAY_AVX2 __m256d cells256(__m256d p, __m256i mask, int lanes, const double*
 
 alignas(32) constexpr std::int64_t kLaneMasks[8] = {-1, -1, -1, -1, 0, 0, 0, 0};
 
+//! The first min(n, 4) lanes.
+CASTAWAY_AVX2 __m256i lanes256(int n) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneMasks + 4 - std::min(n, 4)));
+}
+
+//! The likelihoods of a row's cells i … i + 3, whose q is `q` (moved on to the next four), or
+//! given[i …] (those up to `count`).
+template <WindowOp Op>
+CASTAWAY_AVX2 __m256d likelihoods256(const double* nodes, const Constants256& k, __m256d dx0, __m256d dy2,
+                                     __m256d& q, const double* given, int i, int count) {
+  if constexpr (Op == WindowOp::given) {
+    return count - i >= 4 ? _mm256_loadu_pd(given + i) : _mm256_maskload_pd(given + i, lanes256(count - i));
+  } else {
+    const __m256d p = likelihood256(nodes, k, _mm256_add_pd(dx0, _mm256_mul_pd(q, k.c)), dy2);
+    q = _mm256_add_pd(q, k.four);
+    return p;
+  }
+}
+
 template <WindowOp Op>
 __attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
   const Constants256 k{_mm256_set1_pd(job.table.inv_step), _mm256_set1_pd(job.table.last),
@@ -313,7 +377,7 @@ __attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
   const __m256i none = _mm256_setzero_si256();
   const double* nodes = job.table.nodes;
   const double* given = job.given;
-  __m256d sums[2] = {_mm256_setzero_pd(), _mm256_setzero_pd()};  // partial sums 0–3, 4–7
+  __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();  // partial sums 0–3, 4–7
   WindowRows rows(*job.grid, job.x, job.y, job.radius);
   WindowRow batch[WindowRows::kBatch];
   for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
@@ -325,34 +389,33 @@ __attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
       double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
       const __m256d dx0 = _mm256_set1_pd(r.dx0), dy2 = _mm256_set1_pd(r.dy2);
       __m256d q = iota;
+#define p_at(i) likelihoods256<Op>(nodes, k, dx0, dy2, q, given, (i), count)
+      const auto s_at = [&](int i) { return src != nullptr ? src + i : nullptr; };
+      const auto d_at = [&](int i) { return dst != nullptr ? dst + i : nullptr; };
       int i = 0;
-      for (; i < count; i += 4) {
-        const int left = count - i;
-        __m256d p;
-        if constexpr (Op == WindowOp::given) {
-          p = left >= 4 ? _mm256_loadu_pd(given + i)
-                        : _mm256_maskload_pd(given + i, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
-                                                            kLaneMasks + 4 - left)));
-        } else {
-          p = likelihood256(nodes, k, _mm256_add_pd(dx0, _mm256_mul_pd(q, k.c)), dy2);
-        }
-        const double* s = src != nullptr ? src + i : nullptr;
-        double* d = dst != nullptr ? dst + i : nullptr;
-        __m256d& sum = sums[(i >> 2) & 1];
-        if (left >= 4)
-          sum = _mm256_add_pd(sum, cells256<Op, true>(p, none, 4, s, d));
-        else
-          sum = _mm256_add_pd(
-              sum, cells256<Op, false>(
-                       p, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneMasks + 4 - left)), left, s, d));
-        q = _mm256_add_pd(q, k.four);
+      for (; i + 8 <= count; i += 8) {
+        const __m256d p0 = p_at(i), p1 = p_at(i + 4);
+        lo = _mm256_add_pd(lo, cells256<Op, true>(p0, none, 4, s_at(i), d_at(i)));
+        hi = _mm256_add_pd(hi, cells256<Op, true>(p1, none, 4, s_at(i + 4), d_at(i + 4)));
       }
+      // The last 0–7 cells: a whole vector into the low sums, a part of one into the next.
+      __m256d* next = &lo;
+      if (i + 4 <= count) {
+        lo = _mm256_add_pd(lo, cells256<Op, true>(p_at(i), none, 4, s_at(i), d_at(i)));
+        i += 4;
+        next = &hi;
+      }
+      if (i < count) {
+        const int left = count - i;
+        *next = _mm256_add_pd(*next, cells256<Op, false>(p_at(i), lanes256(left), left, s_at(i), d_at(i)));
+      }
+#undef p_at
       if constexpr (Op == WindowOp::given) given += count;
     }
   }
   alignas(32) double s[8];
-  _mm256_store_pd(s, sums[0]);
-  _mm256_store_pd(s + 4, sums[1]);
+  _mm256_store_pd(s, lo);
+  _mm256_store_pd(s + 4, hi);
   return combine_partial_sums(s);
 }
 
@@ -456,6 +519,27 @@ void window_likelihoods(const WindowTable& table, double cell, double dx0, doubl
 #endif
     default:
       return likelihoods_generic(table, cell, dx0, dy2, q0, count, out);
+  }
+}
+
+void visit_window(const WindowTable& table, const Grid& grid, double x, double y, double radius,
+                  void (*row)(void*, int, int, int), void (*cells)(void*, std::size_t, int, const double*),
+                  void* context) {
+  constexpr int kRun = 256;
+  double p[kRun];
+  WindowRows rows(grid, x, y, radius);
+  WindowRow batch[WindowRows::kBatch];
+  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+    for (int b = 0; b < n; ++b) {
+      const WindowRow& r = batch[b];
+      if (row != nullptr) row(context, r.j, r.i0, r.i1);
+      const int count = r.i1 - r.i0 + 1;
+      for (int q = 0; q < count; q += kRun) {
+        const int run = std::min(kRun, count - q);
+        window_likelihoods(table, grid.cell_size, r.dx0, r.dy2, q, run, p);
+        cells(context, r.first + static_cast<std::size_t>(q), run, p);
+      }
+    }
   }
 }
 

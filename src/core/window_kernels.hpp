@@ -4,6 +4,7 @@
 //! rounded operations and sums in one fixed order (WindowSum), so every path gives the same bits.
 
 #include <cstddef>
+#include <cstdint>
 
 #include "castaway/core/grid.hpp"
 
@@ -23,8 +24,10 @@ class WindowRows {
  public:
   static constexpr int kBatch = 64;
   WindowRows(const Grid& g, double x, double y, double radius);
-  //! Up to kBatch more rows into `out`; how many (0 once the window is done).
-  int next(WindowRow* out);
+  //! Up to kBatch more rows into `out`; how many (0 once the window is done). Inlined into each
+  //! path's loop (window_kernels.cpp), so that the vector paths round with their own instructions:
+  //! the same exact ceil, floor and sqrt, so the same rows.
+  inline int next(WindowRow* out);
 
  private:
   const Grid& g_;
@@ -38,6 +41,7 @@ struct WindowTable {
   const double* nodes = nullptr;
   double inv_step = 0.0;
   double last = 0.0;  //!< the last node's index, as a double
+  std::int64_t last_index = 0;
 };
 
 //! What a window loop does with each cell's likelihood P and returns summed (d over the cells):
@@ -62,6 +66,12 @@ struct WindowJob {
 
 //! The window loop `op` on the path in use; Σ d over the window's cells, summed as WindowSum.
 double run_window(WindowOp op, const WindowJob& job);
+
+//! Calls row(context, j, i0, i1) for each window row (if set), then cells(context, first cell,
+//! count, P) for its cells, up to 256 at a time, P on the path in use.
+void visit_window(const WindowTable& table, const Grid& grid, double x, double y, double radius,
+                  void (*row)(void*, int, int, int), void (*cells)(void*, std::size_t, int, const double*),
+                  void* context);
 
 //! P for the cells q0 … q0 + count − 1 of a row (dx = dx0 + q·cell), into out[0 … count − 1].
 void window_likelihoods(const WindowTable& table, double cell, double dx0, double dy2, int q0, int count,
