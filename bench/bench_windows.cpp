@@ -179,6 +179,38 @@ static void BM_WindowBound(benchmark::State& state) {
 }
 BENCHMARK(BM_WindowBound)->Apply(window_args);
 
+//! The same bound without the rows: as many cells as the window of range(1)'s table, as one row
+//! (a grid of one row under a disc wider than it), the same loop. What BM_WindowBound adds to it
+//! is the cost of the window's rows (their extents, ends and masks).
+static void BM_WindowBoundOneRow(benchmark::State& state) {
+  if (!use_path(state)) return;
+  const auto& s = setup();
+  const auto cells = static_cast<int>(cells_of(s.tables[static_cast<std::size_t>(state.range(1))]) / kPositions);
+  const Grid row{0.0, 0.0, 1.0, cells, 1};
+  const DetectionTable disc{DiscSensor(DiscParameters{0.9, 2.0 * cells, 1.0})};
+  std::vector<double> given(static_cast<std::size_t>(cells), 0.5), m(given.size(), 1.0);
+  detail::WindowJob job;
+  job.grid = &row;
+  job.x = 0.5 * cells;
+  job.y = 0.5;
+  job.radius = disc.window_radius();
+  job.dst = m.data();
+  job.given = given.data();
+  double sum = 0.0;
+  int since = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < kPositions; ++k) sum += detail::run_window(detail::WindowOp::given, job);
+    benchmark::DoNotOptimize(sum);
+    if (++since == 16) {
+      std::fill(m.begin(), m.end(), 1.0);
+      since = 0;
+    }
+  }
+  per_cell(state, static_cast<std::size_t>(cells) * kPositions);
+  reset_window_path();
+}
+BENCHMARK(BM_WindowBoundOneRow)->Apply(window_args);
+
 // ---------------------------------------------------------------------------------------------
 // The window loops.
 

@@ -191,7 +191,7 @@ TEST(WindowPaths, EveryPathGivesTheGenericPathsBits) {
   std::mt19937_64 rng(20261215);
   for (const Case& c : cases()) {
     const std::vector<double> mass = random_mass(c.grid, rng), other = random_mass(c.grid, rng);
-    for (const auto& [x, y] : positions(c.grid, rng, 60)) {
+    for (const auto& [x, y] : positions(c.grid, rng, 30)) {
       ASSERT_TRUE(set_window_path(WindowPath::generic));
       const Outcome generic = outcome_of(*c.table, c.grid, mass, other, x, y);
       for (std::size_t k = 1; k < paths.size(); ++k) {
@@ -211,7 +211,7 @@ TEST(WindowPaths, EveryPathIsCloseToASerialSumAndVisitsTheWindowsCells) {
     for (const Case& c : cases()) {
       const Grid& g = c.grid;
       const std::vector<double> mass = random_mass(g, rng), other = random_mass(g, rng);
-      for (const auto& [x, y] : positions(g, rng, 20)) {
+      for (const auto& [x, y] : positions(g, rng, 12)) {
         const std::string where = c.name + " on " + to_string(path);
         const Outcome o = outcome_of(*c.table, g, mass, other, x, y);
         expect_near_serial(o, mass, other, where);

@@ -399,15 +399,19 @@ __attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
         hi = _mm256_add_pd(hi, cells256<Op, true>(p1, none, 4, s_at(i + 4), d_at(i + 4)));
       }
       // The last 0–7 cells: a whole vector into the low sums, a part of one into the next.
-      __m256d* next = &lo;
+      bool into_hi = false;  // (no pointer to the sums: they stay in registers)
       if (i + 4 <= count) {
         lo = _mm256_add_pd(lo, cells256<Op, true>(p_at(i), none, 4, s_at(i), d_at(i)));
         i += 4;
-        next = &hi;
+        into_hi = true;
       }
       if (i < count) {
         const int left = count - i;
-        *next = _mm256_add_pd(*next, cells256<Op, false>(p_at(i), lanes256(left), left, s_at(i), d_at(i)));
+        const __m256d d = cells256<Op, false>(p_at(i), lanes256(left), left, s_at(i), d_at(i));
+        if (into_hi)
+          hi = _mm256_add_pd(hi, d);
+        else
+          lo = _mm256_add_pd(lo, d);
       }
 #undef p_at
       if constexpr (Op == WindowOp::given) given += count;
