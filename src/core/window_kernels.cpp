@@ -11,7 +11,8 @@
 // The table lookup: indices stored to memory, each node's value and slope read by one 16-byte
 // load, and the 8 (or 4) loads put into a value and a slope vector by in-lane unpacks. Measured
 // against AVX-512 and AVX2 gathers from the same interleaved nodes and from separate value and
-// slope arrays (docs/performance.md): the gathers take 1.6–2× as long on this Zen 5.
+// slope arrays (bench/bench_window_layouts.cpp, docs/performance.md): the gathers take 1.3–2× as
+// long on this Zen 5.
 
 #include "window_kernels.hpp"
 
