@@ -32,6 +32,7 @@ add_executable(castaway_tests
   test_netcdf_map.cpp
   test_geo_outputs.cpp
   test_filter_blocks.cpp
+  test_window_paths.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)
