@@ -148,7 +148,7 @@ class DetectionTable {
   [[nodiscard]] double detection_slope_sq(double squared_range) const {
     if (!(squared_range < radius_sq_)) return 0.0;
     const std::size_t k = std::min(static_cast<std::size_t>(squared_range * inv_step_), last_);
-    return table_[k].slope * inv_step_;
+    return slope(k) * inv_step_;
   }
 
   //! Σ_cells mass · P(D | cell) for a sensor at (x, y): the probability mass that one scan
