@@ -108,7 +108,8 @@ LAYOUT_AVX512 double avx512(const Table& t, double* m) {
       const __m512d dx = _mm512_add_pd(dx0, _mm512_mul_pd(q, c));
       q = _mm512_add_pd(q, _mm512_set1_pd(8.0));
       const __m512d tt = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), dy2), inv);
-      const __m512d kd = _mm512_min_pd(_mm512_roundscale_pd(tt, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), last);
+      const __m512d kd =
+          _mm512_min_pd(_mm512_roundscale_pd(tt, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), last);
       const __m256i idx = _mm512_cvttpd_epi32(kd);
       __m512d v, s;
       if constexpr (L == separate_gather) {
@@ -182,10 +183,12 @@ LAYOUT_AVX2 double avx2(const Table& t, double* m) {
         v = _mm256_i32gather_pd(n, i2, 8);
         s = _mm256_i32gather_pd(n + 1, i2, 8);
       } else {
-        const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(n + 2 * _mm_cvtsi128_si32(idx))),
-                                               _mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 2)), 1);
-        const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 1))),
-                                               _mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 3)), 1);
+        const __m256d a =
+            _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(n + 2 * _mm_cvtsi128_si32(idx))),
+                                 _mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 2)), 1);
+        const __m256d b =
+            _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 1))),
+                                 _mm_loadu_pd(n + 2 * _mm_extract_epi32(idx, 3)), 1);
         v = _mm256_unpacklo_pd(a, b);
         s = _mm256_unpackhi_pd(a, b);
       }
@@ -223,9 +226,9 @@ void layout(benchmark::State& state, bool supported, F f) {
     std::copy(w.mass0.begin(), w.mass0.end(), m.begin());
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["ns_per_cell"] = benchmark::Counter(static_cast<double>(w.cells) * 8 * 1e-9,
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_cell"] =
+      benchmark::Counter(static_cast<double>(w.cells) * 8 * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 bool has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"); }
@@ -234,18 +237,24 @@ bool has_avx2() { return __builtin_cpu_supports("avx2"); }
 }  // namespace
 
 static void BM_LayoutScalar(benchmark::State& s) { layout(s, true, scalar); }
-static void BM_LayoutAvx512SeparateGather(benchmark::State& s) { layout(s, has_avx512(), avx512<separate_gather>); }
+static void BM_LayoutAvx512SeparateGather(benchmark::State& s) {
+  layout(s, has_avx512(), avx512<separate_gather>);
+}
 static void BM_LayoutAvx512PairGather(benchmark::State& s) { layout(s, has_avx512(), avx512<pair_gather>); }
 static void BM_LayoutAvx512PairLoadsPermute(benchmark::State& s) {
   layout(s, has_avx512(), avx512<pair_loads_permute>);
 }
-static void BM_LayoutAvx512PairLoadsUnpack(benchmark::State& s) { layout(s, has_avx512(), avx512<pair_loads_unpack>); }
+static void BM_LayoutAvx512PairLoadsUnpack(benchmark::State& s) {
+  layout(s, has_avx512(), avx512<pair_loads_unpack>);
+}
 static void BM_LayoutAvx512PairLoadsExtract(benchmark::State& s) {
   layout(s, has_avx512(), avx512<pair_loads_extract>);
 }
 static void BM_LayoutAvx2SeparateGather(benchmark::State& s) { layout(s, has_avx2(), avx2<separate_gather>); }
 static void BM_LayoutAvx2PairGather(benchmark::State& s) { layout(s, has_avx2(), avx2<pair_gather>); }
-static void BM_LayoutAvx2PairLoadsUnpack(benchmark::State& s) { layout(s, has_avx2(), avx2<pair_loads_unpack>); }
+static void BM_LayoutAvx2PairLoadsUnpack(benchmark::State& s) {
+  layout(s, has_avx2(), avx2<pair_loads_unpack>);
+}
 BENCHMARK(BM_LayoutScalar);
 BENCHMARK(BM_LayoutAvx512SeparateGather);
 BENCHMARK(BM_LayoutAvx512PairGather);

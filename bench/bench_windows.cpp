@@ -70,9 +70,9 @@ std::size_t cells_of(const DetectionTable& t) {
 
 void per_cell(benchmark::State& state, std::size_t cells) {
   state.counters["cells"] = static_cast<double>(cells) / kPositions;
-  state.counters["ns_per_cell"] = benchmark::Counter(static_cast<double>(cells) * 1e-9,
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_cell"] =
+      benchmark::Counter(static_cast<double>(cells) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 //! One iteration: the loop `f(table, k, m)` at the 8 positions. The mass is restored every 16
@@ -124,9 +124,9 @@ static void BM_LimitTriad(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(n) * 24);
   // The mass update streams 16 bytes a cell (read and write back) where its data is not cached.
-  state.counters["ns_per_16B"] = benchmark::Counter(static_cast<double>(n) * 24.0 / 16.0 * 1e-9,
-                                                    benchmark::Counter::kIsIterationInvariantRate |
-                                                        benchmark::Counter::kInvert);
+  state.counters["ns_per_16B"] =
+      benchmark::Counter(static_cast<double>(n) * 24.0 / 16.0 * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_LimitTriad)->Unit(benchmark::kMillisecond);
 
@@ -185,7 +185,8 @@ BENCHMARK(BM_WindowBound)->Apply(window_args);
 static void BM_WindowBoundOneRow(benchmark::State& state) {
   if (!use_path(state)) return;
   const auto& s = setup();
-  const auto cells = static_cast<int>(cells_of(s.tables[static_cast<std::size_t>(state.range(1))]) / kPositions);
+  const auto cells =
+      static_cast<int>(cells_of(s.tables[static_cast<std::size_t>(state.range(1))]) / kPositions);
   const Grid row{0.0, 0.0, 1.0, cells, 1};
   const DetectionTable disc{DiscSensor(DiscParameters{0.9, 2.0 * cells, 1.0})};
   std::vector<double> given(static_cast<std::size_t>(cells), 0.5), m(given.size(), 1.0);

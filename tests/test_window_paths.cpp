@@ -35,7 +35,7 @@ struct Outcome {
   std::vector<double> after_no_detection, after_detection, after_difference;
   std::vector<std::size_t> cells;
   std::vector<double> likelihoods;
-  std::vector<int> rows;  // j, i0, i1 of each row, from the difference loop
+  std::vector<int> rows;          // j, i0, i1 of each row, from the difference loop
   std::vector<int> rows_visited;  // the same from for_each_cell_in_window
 };
 
@@ -48,11 +48,15 @@ Outcome outcome_of(const DetectionTable& table, const Grid& g, const std::vector
   o.after_detection = mass;
   o.kept = table.apply_detection(g, o.after_detection, x, y);
   o.after_difference = other;
-  o.difference = table.apply_no_detection_difference(g, mass, o.after_difference, x, y, [&](int j, int i0, int i1) {
-    o.rows.insert(o.rows.end(), {j, i0, i1});
-  });
+  o.difference =
+      table.apply_no_detection_difference(g, mass, o.after_difference, x, y, [&](int j, int i0, int i1) {
+        o.rows.insert(o.rows.end(), {j, i0, i1});
+      });
   table.for_each_cell_in_window(
-      g, x, y, [&](int j, int i0, int i1) { o.rows_visited.insert(o.rows_visited.end(), {j, i0, i1}); },
+      g, x, y,
+      [&](int j, int i0, int i1) {
+        o.rows_visited.insert(o.rows_visited.end(), {j, i0, i1});
+      },
       [&](std::size_t c, double p) {
         o.cells.push_back(c);
         o.likelihoods.push_back(p);
@@ -101,7 +105,8 @@ void expect_near_serial(const Outcome& o, const std::vector<double>& mass, const
   EXPECT_NEAR(o.detected, detected, tolerance) << where;
   EXPECT_NEAR(o.removed, detected, tolerance) << where;
   EXPECT_NEAR(o.kept, detected, tolerance) << where;
-  EXPECT_NEAR(o.difference, difference, 1e-13 * difference_scale + std::numeric_limits<double>::min()) << where;
+  EXPECT_NEAR(o.difference, difference, 1e-13 * difference_scale + std::numeric_limits<double>::min())
+      << where;
   // The cells themselves are updated exactly as the serial loop does, with the likelihoods that
   // for_each_cell_in_window gives (the greedy team's rebuild divides them out again).
   expect_same_bits(o.after_no_detection, after, where + " cells after no detection");
@@ -129,10 +134,12 @@ std::vector<Case> cases() {
   Grid column{-12.5, -1000.0, 25.0, 1, 80};
   Grid tiny{-10.0, -10.0, 20.0, 1, 1};
   Grid fine{-300.0, -300.0, 3.0, 200, 200};
-  return {{"paper/full", paper, full},       {"paper/planning", paper, planning}, {"odd/full", odd, full},
-          {"odd/definite", odd, definite},   {"narrow/full", narrow, full},       {"column/planning", column, planning},
-          {"tiny/full", tiny, full},         {"paper/huge", paper, huge},         {"odd/huge", odd, huge},
-          {"fine/coarse", fine, coarse},     {"fine/definite", fine, definite}};
+  return {{"paper/full", paper, full},      {"paper/planning", paper, planning},
+          {"odd/full", odd, full},          {"odd/definite", odd, definite},
+          {"narrow/full", narrow, full},    {"column/planning", column, planning},
+          {"tiny/full", tiny, full},        {"paper/huge", paper, huge},
+          {"odd/huge", odd, huge},          {"fine/coarse", fine, coarse},
+          {"fine/definite", fine, definite}};
 }
 
 //! Sensor positions: uniformly over and around the grid, at its corners and edges, at cell centres
@@ -196,8 +203,9 @@ TEST(WindowPaths, EveryPathGivesTheGenericPathsBits) {
       const Outcome generic = outcome_of(*c.table, c.grid, mass, other, x, y);
       for (std::size_t k = 1; k < paths.size(); ++k) {
         ASSERT_TRUE(set_window_path(paths[k]));
-        expect_same(outcome_of(*c.table, c.grid, mass, other, x, y), generic,
-                    c.name + " at (" + std::to_string(x) + ", " + std::to_string(y) + ") on " + to_string(paths[k]));
+        expect_same(
+            outcome_of(*c.table, c.grid, mass, other, x, y), generic,
+            c.name + " at (" + std::to_string(x) + ", " + std::to_string(y) + ") on " + to_string(paths[k]));
       }
     }
   }
@@ -253,8 +261,11 @@ TEST(WindowPaths, EmptyWindowsAndNonFinitePositionsTouchNothing) {
   const std::vector<double> mass(g.cell_count(), 1.0);
   for (WindowPath path : supported_window_paths()) {
     ASSERT_TRUE(set_window_path(path));
-    for (const auto& [x, y] : std::vector<std::pair<double, double>>{
-             {1e5, 1e5}, {std::nan(""), 0.0}, {0.0, std::nan("")}, {std::numeric_limits<double>::infinity(), 0.0}}) {
+    for (const auto& [x, y] :
+         std::vector<std::pair<double, double>>{{1e5, 1e5},
+                                                {std::nan(""), 0.0},
+                                                {0.0, std::nan("")},
+                                                {std::numeric_limits<double>::infinity(), 0.0}}) {
       std::vector<double> m = mass;
       EXPECT_EQ(table.detected_mass(g, m, x, y), 0.0) << to_string(path);
       EXPECT_EQ(table.apply_no_detection(g, m, x, y), 0.0) << to_string(path);

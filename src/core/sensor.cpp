@@ -143,11 +143,11 @@ DetectionTable DetectionTable::truncated(double threshold) const {
 namespace {
 
 //! A window loop over the table nodes (value, slope pairs) up to index `last`.
-detail::WindowJob window_job(const std::vector<double>& nodes, double inv_step, std::size_t last, double radius,
-                             const Grid& grid, double x, double y) {
+detail::WindowJob window_job(const std::vector<double>& nodes, double inv_step, std::size_t last,
+                             double radius, const Grid& grid, double x, double y) {
   detail::WindowJob job;
-  job.table = detail::WindowTable{nodes.data(), inv_step, static_cast<double>(last),
-                                  static_cast<std::int64_t>(last)};
+  job.table =
+      detail::WindowTable{nodes.data(), inv_step, static_cast<double>(last), static_cast<std::int64_t>(last)};
   job.grid = &grid;
   job.x = x;
   job.y = y;

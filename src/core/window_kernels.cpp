@@ -261,8 +261,8 @@ __attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& j
           p = _mm512_maskz_loadu_pd(m, given + i);
         else
           p = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
-        sum = _mm512_add_pd(sum, cells512<Op>(p, m, src != nullptr ? src + i : nullptr,
-                                              dst != nullptr ? dst + i : nullptr));
+        sum = _mm512_add_pd(
+            sum, cells512<Op>(p, m, src != nullptr ? src + i : nullptr, dst != nullptr ? dst + i : nullptr));
         q = _mm512_add_pd(q, k.eight);
       }
       if constexpr (Op == WindowOp::given) given += count;
@@ -273,15 +273,18 @@ __attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& j
   return combine_partial_sums(s);
 }
 
-__attribute__((target("avx512f,avx512dq"))) void likelihoods_avx512(const WindowTable& t, double c, double dx0,
-                                                                     double dy2, int q0, int count, double* out) {
-  const Constants512 k{_mm512_set1_pd(t.inv_step), _mm512_set1_pd(t.last), _mm512_set1_pd(c), _mm512_set1_pd(8.0)};
+__attribute__((target("avx512f,avx512dq"))) void likelihoods_avx512(const WindowTable& t, double c,
+                                                                    double dx0, double dy2, int q0, int count,
+                                                                    double* out) {
+  const Constants512 k{_mm512_set1_pd(t.inv_step), _mm512_set1_pd(t.last), _mm512_set1_pd(c),
+                       _mm512_set1_pd(8.0)};
   const __m512d x0 = _mm512_set1_pd(dx0), y2 = _mm512_set1_pd(dy2);
   __m512d q = _mm512_add_pd(_mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_pd(static_cast<double>(q0)));
   for (int i = 0; i < count; i += 8) {
     const int left = count - i;
     const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-    _mm512_mask_storeu_pd(out + i, m, likelihood512(t.nodes, k, _mm512_add_pd(x0, _mm512_mul_pd(q, k.c)), y2));
+    _mm512_mask_storeu_pd(out + i, m,
+                          likelihood512(t.nodes, k, _mm512_add_pd(x0, _mm512_mul_pd(q, k.c)), y2));
     q = _mm512_add_pd(q, k.eight);
   }
 }
@@ -426,7 +429,8 @@ __attribute__((target("avx2"))) double run_avx2(const WindowJob& job) {
 
 __attribute__((target("avx2"))) void likelihoods_avx2(const WindowTable& t, double c, double dx0, double dy2,
                                                       int q0, int count, double* out) {
-  const Constants256 k{_mm256_set1_pd(t.inv_step), _mm256_set1_pd(t.last), _mm256_set1_pd(c), _mm256_set1_pd(4.0)};
+  const Constants256 k{_mm256_set1_pd(t.inv_step), _mm256_set1_pd(t.last), _mm256_set1_pd(c),
+                       _mm256_set1_pd(4.0)};
   const __m256d x0 = _mm256_set1_pd(dx0), y2 = _mm256_set1_pd(dy2);
   __m256d q = _mm256_add_pd(_mm256_setr_pd(0, 1, 2, 3), _mm256_set1_pd(static_cast<double>(q0)));
   int i = 0;

@@ -207,8 +207,9 @@ class DetectionTable {
 };
 
 template <class Row>
-double DetectionTable::apply_no_detection_difference(const Grid& g, std::span<const double> a, std::span<double> c,
-                                                     double x, double y, Row&& row) const {
+double DetectionTable::apply_no_detection_difference(const Grid& g, std::span<const double> a,
+                                                     std::span<double> c, double x, double y,
+                                                     Row&& row) const {
   using R = std::remove_reference_t<Row>;
   return difference_window(
       g, a, c, x, y, [](void* context, int j, int i0, int i1) { (*static_cast<R*>(context))(j, i0, i1); },
