@@ -39,8 +39,10 @@ using Quad = double __attribute__((vector_size(32)));
 constexpr int kQuads = 4;
 constexpr int kBlock = 4 * kQuads;
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-// Built twice, for AVX2 and for the baseline, chosen when the program loads. No FMA: a multiply and
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+// Built twice, for AVX2 and for the baseline, chosen when the program loads (an ifunc: not under the
+// sanitizers, whose runtimes are not ready when the resolvers run). No FMA: a multiply and
 // an add round as on the baseline, so the results are the same bits on every machine.
 #define CASTAWAY_ROW_CLONES __attribute__((target_clones("avx2", "default")))
 #else
