@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <numeric>
 #include <string>
@@ -226,4 +228,41 @@ TEST(PredictionBlocks, PaperDriftPredictsEveryScan) {
   SearchFilter f(aged_prior(p.problem), p.problem.motion, sensors);
   f.predict(p.problem.options.dt);
   EXPECT_EQ(f.scans_per_prediction(), 1);
+}
+
+TEST(PredictionBlocks, ScenarioKeysReachTheMissionsFilters) {
+  const std::string path = std::string(CASTAWAY_SOURCE_DIR) + "/examples/raft-2h-greedy.yaml";
+  const PreparedScenario p = prepare(load_scenario_file(path));
+  const MissionResult flown = run_mission(p.problem, *p.planner);
+  // The same file with blocks of at most 7 scans, and with prediction every scan.
+  std::ifstream in(path);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto with_mission_keys = [&](const std::string& keys) {
+    const std::size_t at = text.find("\nmission:\n");
+    EXPECT_NE(at, std::string::npos);
+    std::string edited = text;
+    edited.insert(at + 10, keys);
+    return prepare(parse_scenario(edited, "raft.yaml"));
+  };
+  const PreparedScenario seven = with_mission_keys("  max_scans_per_prediction: 7\n");
+  const PreparedScenario every = with_mission_keys("  prediction_drift: 0\n");
+  EXPECT_EQ(seven.problem.options.filter.max_scans_per_prediction, 7);
+  EXPECT_EQ(every.problem.options.filter.prediction_drift, 0.0);
+  int n7 = 0, n1 = 0;
+  const auto by_seven = refilter(p.problem, flown, FilterOptions{0.25, 7}, &n7);
+  const auto by_every = refilter(p.problem, flown, FilterOptions{0.0, 3600}, &n1);
+  EXPECT_EQ(n7, 7);
+  EXPECT_EQ(n1, 1);
+  // filter_tracks and the mission's own filter take the options of the scenario.
+  const auto seven_tracks = filter_tracks(seven.problem, flown.tracks);
+  const auto every_tracks = filter_tracks(every.problem, flown.tracks);
+  ASSERT_EQ(seven_tracks.size(), by_seven.size());
+  for (std::size_t k = 0; k < by_seven.size(); ++k) {
+    ASSERT_EQ(seven_tracks[k].cumulative_pod, by_seven[k].cumulative_pod) << k;
+    ASSERT_EQ(every_tracks[k].cumulative_pod, by_every[k].cumulative_pod) << k;
+  }
+  EXPECT_NE(by_seven.back().cumulative_pod, by_every.back().cumulative_pod);
+  // The mission's own filter takes them: the search flies differently once it predicts every scan.
+  EXPECT_NE(run_mission(every.problem, *every.planner).steps.back().cumulative_pod,
+            flown.steps.back().cumulative_pod);
 }

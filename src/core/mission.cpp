@@ -38,6 +38,7 @@ void MissionOptions::validate() const {
     if (!(t > 0.0) || !(t <= duration))
       throw ParameterError("MissionOptions.snapshot_times", "each must lie in (0, duration]");
   detail::require_integer_in(threads, "MissionOptions.threads", 0, kMaxThreads);
+  filter.validate();
 }
 
 int MissionOptions::scans() const {
@@ -338,10 +339,11 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::vector<std::shared_ptr<const DetectionTable>> sensors;
   for (const auto& s : team) sensors.push_back(s.detection);
   const Belief start = aged_prior(problem);
-  SearchFilter filter(start, problem.motion, sensors);
+  SearchFilter filter(start, problem.motion, sensors, options.filter);
   // A decentralised search: each searcher's own belief, from its scans and those it receives.
   std::optional<detail::TeamBeliefs> own;
-  if (problem.communication) own.emplace(start, problem.motion, sensors, *problem.communication);
+  if (problem.communication)
+    own.emplace(start, problem.motion, sensors, *problem.communication, options.filter);
   planner.reset();
   // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
   // copied, shares this one), and keeps its own last plan for the team.
@@ -593,7 +595,7 @@ std::vector<StepRecord> filter_tracks(const SearchProblem& problem, std::span<co
                                   std::to_string(total_steps + 1) + " and " + std::to_string(total_steps));
   std::vector<std::shared_ptr<const DetectionTable>> sensors;
   for (const auto& s : problem.searchers) sensors.push_back(s.detection);
-  SearchFilter filter(aged_prior(problem), problem.motion, sensors);
+  SearchFilter filter(aged_prior(problem), problem.motion, sensors, problem.options.filter);
   std::vector<StepRecord> steps;
   steps.reserve(total_steps);
   std::vector<Scan> scans;

@@ -31,16 +31,16 @@ void insert_in_order(std::vector<Scan>& scans, const Scan& scan) {
 
 TeamBeliefs::TeamBeliefs(const Belief& prior, const std::shared_ptr<const MotionModel>& motion,
                          const std::vector<std::shared_ptr<const DetectionTable>>& sensors,
-                         const Communication& links)
+                         const Communication& links, const FilterOptions& filter)
     : links_(links), rng_(links.seed) {
   links_.validate();
   const std::size_t n = sensors.size();
   own_.reserve(n);
   for (std::size_t s = 0; s < n; ++s)
-    own_.push_back(Own{SearchFilter(prior, motion, sensors),
+    own_.push_back(Own{SearchFilter(prior, motion, sensors, filter),
                        0,
                        {},
-                       SearchFilter(prior, motion, sensors),
+                       SearchFilter(prior, motion, sensors, filter),
                        std::vector<Message>(n)});
   record_.max_divergence.assign(n, 0.0);
   record_.final_divergence.assign(n, 0.0);

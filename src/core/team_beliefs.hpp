@@ -26,7 +26,8 @@ struct Message {
 class TeamBeliefs {
  public:
   TeamBeliefs(const Belief& prior, const std::shared_ptr<const MotionModel>& motion,
-              const std::vector<std::shared_ptr<const DetectionTable>>& sensors, const Communication& links);
+              const std::vector<std::shared_ptr<const DetectionTable>>& sensors, const Communication& links,
+              const FilterOptions& filter = {});
 
   //! After the scans of step k (all of the team's, in searcher order; `poses` where each searcher
   //! is now, `plans` what each holds from step k + 1 on): sends the messages, delivers those due,

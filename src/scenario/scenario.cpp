@@ -49,6 +49,7 @@ MissionOptions mission_options(const Scenario& s) {
   options.duration = s.duration;
   options.dt = s.dt;
   options.snapshot_times = s.snapshot_times;
+  options.filter = s.filter;
   return options;
 }
 

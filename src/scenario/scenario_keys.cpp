@@ -261,6 +261,10 @@ const std::vector<ScenarioKey> kCommonKeys{
     {"mission.report_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s"},
     {"mission.snapshot_times", "", K::times, open_closed(0, MissionOptions::kMaxDuration), "s",
      "MissionOptions.snapshot_times"},
+    {"mission.prediction_drift", "", K::number, closed(0, FilterOptions::kMaxPredictionDrift), "cells",
+     "FilterOptions.prediction_drift"},
+    {"mission.max_scans_per_prediction", "", K::integer, closed(1, FilterOptions::kMaxScansPerPrediction), "",
+     "FilterOptions.max_scans_per_prediction"},
     // outputs: the geographic files
     {"outputs.geojson", "", K::boolean},
     {"outputs.kml", "", K::boolean},

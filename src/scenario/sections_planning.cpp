@@ -240,6 +240,9 @@ void parse_mission(const Reader& reader, const Located& at, Scenario& s) {
   } else {
     s.snapshot_times = clip_times(s.snapshot_times, s.duration, s.dt);
   }
+  if (const auto* v = map.get("prediction_drift")) s.filter.prediction_drift = reader.number(*v);
+  if (const auto* v = map.get("max_scans_per_prediction"))
+    s.filter.max_scans_per_prediction = reader.integer(*v);
   reader.backstop(
       at.key_line, at.key, [&] { mission_options(s).validate(); }, &map);
 }

@@ -49,6 +49,9 @@ struct MissionOptions {
   //! same for any count. A centralised search plans on one thread.
   int threads = 0;
   static constexpr int kMaxThreads = 256;
+  //! How often the filters predict (prediction blocks): the mission's filter, a decentralised
+  //! team's beliefs and filter_tracks() all use these.
+  FilterOptions filter;
   //! Throws std::invalid_argument naming the field unless duration and dt are within their limits
   //! and give between 1 and kMaxScans scans.
   void validate() const;

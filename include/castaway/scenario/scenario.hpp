@@ -272,6 +272,8 @@ struct Scenario {
   double dt = 1.0;                                          //!< scan period [s]
   std::vector<double> report_times{25, 60, 120, 180, 300};  //!< P_t printed and plotted [s]
   std::vector<double> snapshot_times{25, 60, 180, 300};     //!< belief maps drawn [s]
+  //! mission.prediction_drift [cells] and mission.max_scans_per_prediction: the prediction blocks.
+  FilterOptions filter;
   //! The origin of the local metric frame (x east, y north [m]) that geographic positions were
   //! converted into: geography.origin, else the prior's geographic mean or datum position; empty
   //! when the file gives no geographic position and no origin.
