@@ -13,6 +13,7 @@
 #include "castaway/core/mission.hpp"
 #include "castaway/core/predict.hpp"
 #include "castaway/core/prior.hpp"
+#include "castaway/scenario/resources.hpp"
 #include "castaway/scenario/scenario.hpp"
 
 using namespace castaway;
@@ -265,4 +266,17 @@ TEST(PredictionBlocks, ScenarioKeysReachTheMissionsFilters) {
   // The mission's own filter takes them: the search flies differently once it predicts every scan.
   EXPECT_NE(run_mission(every.problem, *every.planner).steps.back().cumulative_pod,
             flown.steps.back().cumulative_pod);
+}
+
+TEST(PredictionBlocks, TheWorkEstimateCountsOnePredictionABlock) {
+  Scenario s = load_scenario_file(std::string(CASTAWAY_SOURCE_DIR) + "/examples/raft-2h-greedy.yaml");
+  const WorkEstimate blocks = estimate_work(s);
+  s.filter.prediction_drift = 0.0;
+  const WorkEstimate every = estimate_work(s);
+  // The two-hour raft predicts once every 44 scans: the estimate's filter share falls by as much,
+  // the windows' share (the scans and the greedy planner's candidates) stays.
+  std::printf("raft-2h estimate: %.3f s with blocks, %.3f s predicting every scan\n", blocks.mission_seconds,
+              every.mission_seconds);
+  EXPECT_LT(blocks.mission_seconds, 0.5 * every.mission_seconds);
+  EXPECT_GT(blocks.mission_seconds, 0.0);
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <vector>
 
+#include "castaway/core/filter.hpp"
 #include "castaway/core/leeway_drift.hpp"
 #include "castaway/core/patterns.hpp"
 #include "castaway/core/planner.hpp"
@@ -25,9 +26,12 @@ namespace {
 constexpr double kFilterSecondsPerCell = 8e-9;      //!< one drifting filter step, per grid cell
 constexpr double kDirectSecondsPerWeight = 0.5e-9;  //!< direct convolution, per cell and kernel weight
 constexpr double kFftSecondsPerCell = 40e-9;        //!< FFT convolution, per padded cell
-constexpr double kWindowSecondsPerCell = 2.5e-9;    //!< scoring or updating one cell of a sensor window
-constexpr double kTrialSecondsPerScan = 15e-9;      //!< one Monte Carlo trial, per scan
-constexpr double kLogBytesPerScan = 1500.0;         //!< the per-scan log, and its JSON summary
+//! Scoring or updating one cell of a sensor window: on the vectorised paths (AVX2, AVX-512), and on
+//! the generic one (a CPU without AVX2, or CASTAWAY_WINDOW_PATH=generic).
+constexpr double kVectorWindowSecondsPerCell = 1.5e-9;
+constexpr double kGenericWindowSecondsPerCell = 3.5e-9;
+constexpr double kTrialSecondsPerScan = 15e-9;  //!< one Monte Carlo trial, per scan
+constexpr double kLogBytesPerScan = 1500.0;     //!< the per-scan log, and its JSON summary
 //! Each vehicle's track in the log and its JSON (`vehicles`: pose, command, flag, share): measured
 //! 1.2 KB a scan on the 6-hour raft search.
 constexpr double kLogBytesPerVehicleScan = 1500.0;
@@ -148,6 +152,8 @@ std::string WorkEstimate::describe_time() const {
 }
 
 WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
+  const double window_seconds_per_cell =  // [s]
+      window_path() == WindowPath::generic ? kGenericWindowSecondsPerCell : kVectorWindowSecondsPerCell;
   WorkEstimate e;
   const Grid& g = s.grid;
   e.cells = static_cast<double>(g.cell_count());
@@ -173,14 +179,14 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
     max_turn_rate = std::max(max_turn_rate, v.vehicle.max_turn_rate);
   }
   const double window = windows / vehicles;
-  double filter_seconds = windows * kWindowSecondsPerCell;
+  double filter_seconds = windows * window_seconds_per_cell;
   // A decentralised team keeps a belief per vehicle, each filtered again over the links' latency.
   const double own_filters =
       s.team.planning == TeamPlanning::centralised
           ? 0.0
           : vehicles * (1.0 + (s.team.planning == TeamPlanning::decentralised ? s.team.comms.latency : 0));
   e.beliefs += 2.0 * (s.team.planning == TeamPlanning::centralised ? 0.0 : vehicles);
-  double predict_seconds = 0.0;  // the prediction's share of a scan
+  double predict_seconds = 0.0;  // one step's prediction (the prior's age is predicted a step at a time)
   const auto* leeway = std::get_if<LeewaySpec>(&s.motion.model);
   if (leeway) {
     // Not one kernel (Transition::uniform_kernel() is null): the grid is moved once per prediction
@@ -192,25 +198,27 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
     predict_seconds = e.cells * kLeewaySecondsPerCellInterval * s.dt / leeway->prediction_interval;
     filter_seconds += predict_seconds;
   } else if (moving) {
-    const double before = filter_seconds;
     const auto motion = make_motion(s);
     const Transition step = motion->transition(g, 0.0, s.dt);
     if (const DisplacementKernel* kernel = step.uniform_kernel()) {
       const double weights = static_cast<double>(kernel->weights().size());
       const double padded = (g.nx + 2.0 * kernel->radius_x()) * (g.ny + 2.0 * kernel->radius_y());
-      filter_seconds += e.cells * kFilterSecondsPerCell;
+      double prediction = e.cells * kFilterSecondsPerCell;
       const ConvolutionMethod method = s.motion.convolution == ConvolutionMethod::automatic
                                            ? Convolver::choose(*kernel)
                                            : s.motion.convolution;
       if (method == ConvolutionMethod::direct)
-        filter_seconds += e.cells * weights * kDirectSecondsPerWeight;
+        prediction += e.cells * weights * kDirectSecondsPerWeight;
       else if (method == ConvolutionMethod::separable)
-        filter_seconds += e.cells * (kernel->width() + kernel->height()) * kDirectSecondsPerWeight;
+        prediction += e.cells * (kernel->width() + kernel->height()) * kDirectSecondsPerWeight;
       else
-        filter_seconds += padded * kFftSecondsPerCell;
+        prediction += padded * kFftSecondsPerCell;
+      // One prediction a block (the n-step kernel costs about what the step's does: the rule keeps
+      // its move under half a cell); the prior's age is predicted a step at a time.
+      filter_seconds += prediction / SearchFilter::scans_per_prediction(step, g.cell_size, s.filter);
+      predict_seconds = prediction;
       e.kernel_bytes = 8.0 * weights * 4.0 + (method == ConvolutionMethod::fft ? 3.0 * 16.0 * padded : 0.0);
     }
-    predict_seconds = filter_seconds - before;
   }
 
   // Planning: the planner's own estimate of the windows it scores and the beliefs it keeps.
@@ -222,7 +230,7 @@ WorkEstimate estimate_work(const Scenario& s, int trials, int threads) {
                                                                                                    : 1.0;
   double planning_seconds =
       plans_per_scan * vehicles *
-      std::min(work.window_cells_per_scan * kWindowSecondsPerCell, work.max_seconds_per_scan);
+      std::min(work.window_cells_per_scan * window_seconds_per_cell, work.max_seconds_per_scan);
   // A motion that is not one kernel has no incremental rollout: each of a plan's rollouts copies
   // and predicts the whole planning grid at every step of its horizon.
   if (const auto* pc = std::get_if<PiecewiseConstantOptions>(&s.planner.options); pc && leeway) {
