@@ -34,8 +34,9 @@ add_library(castaway::core ALIAS castaway_core)
 # The window loops' AVX2 and AVX-512 functions (GCC target attributes): no multiply and add may fuse
 # into an FMA there, so that every path rounds each cell's arithmetic as the generic one does; a
 # file of its own, outside the unity batches, so that the option reaches it alone.
-set_source_files_properties(core/window_kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off"
-                            SKIP_UNITY_BUILD_INCLUSION ON)
+# The same for the convolution's rows (convolution.cpp).
+set_source_files_properties(core/window_kernels.cpp core/convolution.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off" SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(castaway_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

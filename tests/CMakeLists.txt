@@ -33,6 +33,7 @@ add_executable(castaway_tests
   test_geo_outputs.cpp
   test_filter_blocks.cpp
   test_window_paths.cpp
+  test_convolution_paths.cpp
 )
 target_link_libraries(castaway_tests PRIVATE castaway::castaway castaway_warnings GTest::gtest_main PkgConfig::CAIRO
                       yaml-cpp)

@@ -3,7 +3,9 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <new>
@@ -29,117 +31,353 @@ int fast_size(int n) {
   }
 }
 
-//! Four doubles: one AVX register, two SSE2 ones (the baseline x86-64), what GCC and Clang split
-//! them into elsewhere. Spelt out because the compilers vectorise the tap loop below only in part
-//! on their own.
-using Quad = double __attribute__((vector_size(32)));
-
-//! Cells written at once by the row loops: their partial sums stay in registers while every tap
-//! adds to them, so each output cell is written once instead of once per tap.
-constexpr int kQuads = 4;
-constexpr int kBlock = 4 * kQuads;
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-// Built twice, for AVX2 and for the baseline, chosen when the program loads (an ifunc: not under the
-// sanitizers, whose runtimes are not ready when the resolvers run). No FMA: a multiply and
-// an add round as on the baseline, so the results are the same bits on every machine.
-#define CASTAWAY_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CASTAWAY_CONVOLUTION_X86 1
 #else
-#define CASTAWAY_ROW_CLONES
+#define CASTAWAY_CONVOLUTION_X86 0
 #endif
 
-//! One output row, out[i] = Σ_t w[t] · row[t][i − di[t]] over the taps whose source cell lies on the
-//! row (0 <= i − di < nx), the taps in the order given (the order of the additions of every cell:
-//! the plain sum over the kernel's offsets, dj then di, gives the same bits). Adds the row's cells
-//! to `sum` in order: the sum of the whole output, in the order (and so with the bits) of a sum
-//! over it after; its chain of additions runs beside the taps' arithmetic, not after it.
-CASTAWAY_ROW_CLONES void convolve_row(int nx, int reach, std::span<const double* const> rows,
-                                      std::span<const int> di, std::span<const double> w, double* out,
-                                      double& sum) {
-  const std::size_t taps = rows.size();
-  const auto edge = [&](int i) {
-    double a = 0.0;
-    for (std::size_t t = 0; t < taps; ++t) {
-      const int s = i - di[t];
-      if (s >= 0 && s < nx) a += w[t] * rows[t][s];
+//! Partial sums of the output, so that its sum is no chain of dependent additions (one per cell,
+//! slower than all the taps' arithmetic): the cells of a row add to lane i mod kSumLanes, each lane
+//! in the order of i, the row's sum is ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)) and the
+//! rows' sums add in the order of the rows. Every path sums so: the same bits on every path.
+constexpr int kSumLanes = 8;
+
+//! The most output rows a path computes at once (below).
+constexpr int kMaxGroupRows = 4;
+
+//! A direct convolution on a grid of nx × ny cells: out(i, j) = Σ_t w[t] · in(i − di[t], j − dj[t]),
+//! each product added in the order of the taps (dj, then di) to a sum that starts at zero: the bits
+//! of the plain sum over the kernel's offsets. A source cell off the grid holds no mass: its product
+//! is +0, which leaves a sum's bits as they are, so every cell takes every tap (the rows are read
+//! from a ring of copies padded with zeros) and the vector loops need no edge cases.
+//!
+//! A path computes R output rows j ... j + R − 1 at once, so that a vector loaded from a source row
+//! serves every output row it reaches (each load of a 5 × 5 kernel's source cells then feeds up to
+//! five rows' taps instead of one: the loads, not the arithmetic, bounded the row-by-row loop).
+//! Source row j + q, q from R − 1 + reach_y down to −reach_y (dj = r − q rising for output row r),
+//! each of its offsets di rising: one `Reach` each, with the weights of the R rows it reaches.
+struct Reach {
+  int q = 0, di = 0;
+  unsigned rows = 0;             // bit r: output row j + r takes a tap (its weight is not 0)
+  double w[kMaxGroupRows] = {};  // the taps' weights, times the scale
+};
+
+struct ConvolutionJob {
+  int nx = 0, ny = 0;
+  const double* in = nullptr;
+  double* out = nullptr;
+  std::span<const Reach> reaches;  // for the path's R
+  int reach_x = 0, reach_y = 0;    // the largest |di|, |dj|
+  //! Scratch: 2 reach_y + R padded rows (ring_row_cells() each), a pointer per reach and per padded
+  //! row, spare_cells() (a padded row for the rows beyond ny, a block a row for partial blocks).
+  double* ring = nullptr;
+  const double** sources = nullptr;
+  const double** slots = nullptr;
+  double* spare = nullptr;
+};
+
+//! The cells of a block: every path's rows are padded to a multiple of it (at most
+//! kMaxBlockCells), and what a partial block computes beyond nx is never written out.
+constexpr int kMaxBlockCells = 64;
+int padded_width(int nx) { return (nx + kMaxBlockCells - 1) / kMaxBlockCells * kMaxBlockCells; }
+std::size_t ring_row_cells(int nx, int reach_x) {
+  return static_cast<std::size_t>(padded_width(nx) + 2 * reach_x);
+}
+std::size_t spare_cells(int nx, int reach_x) {
+  return ring_row_cells(nx, reach_x) + std::size_t{kMaxGroupRows} * kMaxBlockCells;
+}
+
+//! W doubles: what the baseline x86-64 splits into SSE2 pairs, one AVX or one AVX-512 register.
+//! Spelt out (a vector_size that depends on a template parameter is lost in an alias template).
+typedef double Vec2 __attribute__((vector_size(16)));
+typedef double Vec4 __attribute__((vector_size(32)));
+typedef double Vec8 __attribute__((vector_size(64)));
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<2> {
+  using type = Vec2;
+};
+template <>
+struct VecOf<4> {
+  using type = Vec4;
+};
+template <>
+struct VecOf<8> {
+  using type = Vec8;
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
+
+//! Every lane of `v` set to x (through memory: a lane of a vector whose size depends on a template
+//! parameter cannot be named; by reference: a vector returned by value changes the ABI with the
+//! target).
+template <int W>
+[[gnu::always_inline]] inline void broadcast(double x, Vec<W>& v) {
+  double lanes[W];
+  std::fill_n(lanes, W, x);
+  std::memcpy(&v, lanes, sizeof v);
+}
+
+//! V vectors of W cells from cell i of R output rows into at[r]: their partial sums stay in
+//! registers while every tap adds to them, so each output cell is written once instead of once per
+//! tap. Vector b of row r adds to the row's partial sums sums[r][b mod (kSumLanes / W)].
+template <int W, int V, int R>
+[[gnu::always_inline]] inline void convolve_block(const ConvolutionJob& job, int i, double* const* at,
+                                                  Vec<W> (*sums)[kSumLanes / W]) {
+  Vec<W> acc[R][V] = {};
+  for (std::size_t e = 0; e < job.reaches.size(); ++e) {
+    const Reach& reach = job.reaches[e];
+    const double* q = job.sources[e] + i;
+    Vec<W> v[V];
+    for (int b = 0; b < V; ++b) std::memcpy(&v[b], q + W * b, sizeof v[b]);
+    for (int r = 0; r < R; ++r) {
+      if (!(reach.rows & (1u << r))) continue;
+      Vec<W> wt;
+      broadcast<W>(reach.w[r], wt);
+      for (int b = 0; b < V; ++b) acc[r][b] += wt * v[b];
     }
-    out[i] = a;
-    sum += a;
+  }
+  for (int r = 0; r < R; ++r)
+    for (int b = 0; b < V; ++b) {
+      std::memcpy(at[r] + W * b, &acc[r][b], sizeof acc[r][b]);
+      sums[r][b % (kSumLanes / W)] += acc[r][b];
+    }
+}
+
+//! The whole convolution with blocks of V vectors of W doubles, R rows at once. GCC and Clang
+//! vector types, built for the baseline and, inlined into the functions below, for AVX2 and AVX-512;
+//! this file is compiled with -ffp-contract=off, so that no multiply and add fuse into an FMA on one
+//! path and not on another. Returns Σ out.
+template <int W, int V, int R>
+[[gnu::always_inline]] inline double convolve_rows(const ConvolutionJob& job) {
+  constexpr int kBlock = W * V;
+  constexpr int kSumVecs = kSumLanes / W;
+  static_assert(kSumLanes % W == 0 && kBlock % kSumLanes == 0 && kMaxBlockCells % kBlock == 0 &&
+                R <= kMaxGroupRows);
+  const int nx = job.nx, ny = job.ny, rx = job.reach_x, ry = job.reach_y, height = 2 * ry + R;
+  const std::size_t row_cells = ring_row_cells(nx, rx);
+  // Source row s sits in slot s mod height, its cell i at rx + i; the rest of the slot stays zero.
+  std::fill_n(job.ring, row_cells * static_cast<std::size_t>(height), 0.0);
+  const auto load = [&](int s) {
+    double* to = job.ring + static_cast<std::size_t>((s % height + height) % height) * row_cells + rx;
+    if (s >= 0 && s < ny)
+      std::memcpy(to, job.in + static_cast<std::size_t>(s) * nx, sizeof(double) * nx);
+    else
+      std::fill_n(to, nx, 0.0);
   };
-  // The interior, where every tap's source cell is on the row.
-  const int lo = std::min(nx, reach), hi = std::max(lo, nx - reach);
-  for (int i = 0; i < lo; ++i) edge(i);
-  int i = lo;
-  for (; i + kBlock <= hi; i += kBlock) {
-    Quad acc[kQuads] = {};
-    for (std::size_t t = 0; t < taps; ++t) {
-      const double* q = rows[t] + (i - di[t]);
-      const Quad wt{w[t], w[t], w[t], w[t]};
-      for (int b = 0; b < kQuads; ++b) {
-        Quad v;
-        std::memcpy(&v, q + 4 * b, sizeof v);
-        acc[b] += wt * v;
+  int next = -ry;  // the next source row to load
+  double total = 0.0;
+  for (int j = 0; j < ny; j += R) {
+    while (next <= j + R - 1 + ry) load(next++);
+    // Source rows j − ry ... j + R − 1 + ry: their slots, one remainder per group.
+    for (int k = 0, at = ((j - ry) % height + height) % height; k < height;
+         ++k, at = at + 1 == height ? 0 : at + 1)
+      job.slots[k] = job.ring + static_cast<std::size_t>(at) * row_cells;
+    for (std::size_t e = 0; e < job.reaches.size(); ++e)
+      job.sources[e] = job.slots[job.reaches[e].q + ry] + (rx - job.reaches[e].di);
+    // Rows beyond the grid (the last group's) are computed into the spare row, never summed.
+    double* to[R];
+    for (int r = 0; r < R; ++r)
+      to[r] = j + r < ny ? job.out + static_cast<std::size_t>(j + r) * nx : job.spare;
+    Vec<W> sums[R][kSumVecs] = {};
+    int i = 0;
+    for (; i + kBlock <= nx; i += kBlock) {
+      double* at[R];
+      for (int r = 0; r < R; ++r) at[r] = to[r] + i;
+      convolve_block<W, V, R>(job, i, at, sums);
+    }
+    if (i < nx) {  // the last block, partial: its cells beyond nx are neither written nor summed
+      double* part[R];
+      for (int r = 0; r < R; ++r) part[r] = job.spare + row_cells + static_cast<std::size_t>(r) * kBlock;
+      Vec<W> unused[R][kSumVecs] = {};
+      convolve_block<W, V, R>(job, i, part, unused);
+      for (int r = 0; r < R; ++r) {
+        double* b = part[r];
+        std::fill(b + (nx - i), b + kBlock, 0.0);
+        if (j + r < ny) std::memcpy(to[r] + i, b, sizeof(double) * (nx - i));
+        for (int c = 0; c < kBlock; c += W) {
+          Vec<W> v;
+          std::memcpy(&v, b + c, sizeof v);
+          sums[r][(c / W) % kSumVecs] += v;
+        }
       }
     }
-    for (int b = 0; b < kQuads; ++b) {
-      std::memcpy(out + i + 4 * b, &acc[b], sizeof acc[b]);
-      for (int e = 0; e < 4; ++e) sum += acc[b][e];
+    for (int r = 0; r < R && j + r < ny; ++r) {
+      double lanes[kSumLanes];
+      std::memcpy(lanes, sums[r], sizeof lanes);
+      total +=
+          ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
     }
   }
-  for (; i < hi; ++i) {
-    double a = 0.0;
-    for (std::size_t t = 0; t < taps; ++t) a += w[t] * rows[t][i - di[t]];
-    out[i] = a;
-    sum += a;
+  return total;
+}
+
+//! The rows each path computes at once: as many as its registers hold the sums of (16 of AVX-512's
+//! 32, 8 of the 16 of AVX2 and SSE2).
+constexpr int kGenericRows = 2, kAvx2Rows = 2, kAvx512Rows = 4;
+
+double convolve_generic(const ConvolutionJob& job) { return convolve_rows<2, 4, kGenericRows>(job); }
+
+#if CASTAWAY_CONVOLUTION_X86
+__attribute__((target("avx2"))) double convolve_avx2(const ConvolutionJob& job) {
+  return convolve_rows<4, 4, kAvx2Rows>(job);
+}
+__attribute__((target("avx512f"))) double convolve_avx512(const ConvolutionJob& job) {
+  return convolve_rows<8, 4, kAvx512Rows>(job);
+}
+#endif
+
+// ---------------------------------------------------------------------------------------------
+// The choice of path (as the window loops choose theirs, sensor.hpp).
+
+bool cpu_supports(ConvolutionPath path) {
+  switch (path) {
+    case ConvolutionPath::generic:
+      return true;
+#if CASTAWAY_CONVOLUTION_X86
+    case ConvolutionPath::avx2:
+      return __builtin_cpu_supports("avx2");
+    case ConvolutionPath::avx512:
+      return __builtin_cpu_supports("avx512f");
+#else
+    default:
+      return false;
+#endif
   }
-  for (i = std::max(hi, lo); i < nx; ++i) edge(i);
+  return false;
+}
+
+ConvolutionPath best_path() {
+  // CASTAWAY_CONVOLUTION_PATH=generic|avx2|avx512 chooses another path this CPU supports.
+  if (const char* wanted = std::getenv("CASTAWAY_CONVOLUTION_PATH"); wanted != nullptr)
+    for (ConvolutionPath p : {ConvolutionPath::generic, ConvolutionPath::avx2, ConvolutionPath::avx512})
+      if (to_string(p) == wanted && cpu_supports(p)) return p;
+  for (ConvolutionPath p : {ConvolutionPath::avx512, ConvolutionPath::avx2})
+    if (cpu_supports(p)) return p;
+  return ConvolutionPath::generic;
+}
+
+std::atomic<int>& path_slot() {
+  static std::atomic<int> path{static_cast<int>(best_path())};
+  return path;
+}
+
+ConvolutionPath current_path() {
+  return static_cast<ConvolutionPath>(path_slot().load(std::memory_order_relaxed));
+}
+
+int group_rows(ConvolutionPath path) {
+  switch (path) {
+    case ConvolutionPath::avx512:
+      return kAvx512Rows;
+    case ConvolutionPath::avx2:
+      return kAvx2Rows;
+    default:
+      return kGenericRows;
+  }
+}
+
+double convolve_on(ConvolutionPath path, const ConvolutionJob& job) {
+  switch (path) {
+#if CASTAWAY_CONVOLUTION_X86
+    case ConvolutionPath::avx512:
+      return convolve_avx512(job);
+    case ConvolutionPath::avx2:
+      return convolve_avx2(job);
+#endif
+    default:
+      return convolve_generic(job);
+  }
 }
 
 }  // namespace
 
-//! The taps of one output row (scratch reused from row to row and call to call).
+//! The taps of a convolution and its scratch (reused from call to call).
 struct Convolver::Taps {
-  std::vector<const double*> rows;
-  std::vector<int> di;
+  std::vector<int> di, dj;
   std::vector<double> w;
+  int reach_x = 0, reach_y = 0;
+  std::vector<Reach> reaches;
+  std::vector<double> box, ring, spare;
+  std::vector<const double*> sources, slots;
   void clear() {
-    rows.clear();
     di.clear();
+    dj.clear();
     w.clear();
+    reach_x = reach_y = 0;
   }
-  void add(const double* row, int offset, double weight) {
-    rows.push_back(row);
-    di.push_back(offset);
+  //! A tap that reaches no cell of an nx × ny grid (an offset of the whole grid or more) moves
+  //! mass only off it: left out, so that the scratch is no larger than the grid's.
+  void add(int offset_x, int offset_y, double weight, int nx, int ny) {
+    if (weight == 0.0 || std::abs(offset_x) >= nx || std::abs(offset_y) >= ny) return;
+    di.push_back(offset_x);
+    dj.push_back(offset_y);
     w.push_back(weight);
+    reach_x = std::max(reach_x, std::abs(offset_x));
+    reach_y = std::max(reach_y, std::abs(offset_y));
+  }
+  //! Convolves `in` (nx × ny cells) with the taps into `out`, on the path in use. Returns Σ out.
+  double convolve(const double* in, double* out, int nx, int ny) {
+    const ConvolutionPath path = current_path();
+    const int rows = group_rows(path);
+    // The taps in a box of offsets, then the reaches of the source rows of `rows` output rows.
+    const int width = 2 * reach_x + 1;
+    box.assign(static_cast<std::size_t>(width) * (2 * reach_y + 1), 0.0);
+    for (std::size_t t = 0; t < w.size(); ++t)
+      box[static_cast<std::size_t>(dj[t] + reach_y) * width + (di[t] + reach_x)] = w[t];
+    reaches.clear();
+    for (int q = rows - 1 + reach_y; q >= -reach_y; --q)
+      for (int x = -reach_x; x <= reach_x; ++x) {
+        Reach r;
+        r.q = q;
+        r.di = x;
+        for (int k = 0; k < rows; ++k)
+          if (const int y = k - q; std::abs(y) <= reach_y) {
+            r.w[k] = box[static_cast<std::size_t>(y + reach_y) * width + (x + reach_x)];
+            if (r.w[k] != 0.0) r.rows |= 1u << k;
+          }
+        if (r.rows != 0) reaches.push_back(r);
+      }
+    ring.resize(ring_row_cells(nx, reach_x) * static_cast<std::size_t>(2 * reach_y + rows));
+    spare.resize(spare_cells(nx, reach_x));
+    sources.resize(reaches.size());
+    slots.resize(static_cast<std::size_t>(2 * reach_y + rows));
+    ConvolutionJob job;
+    job.nx = nx;
+    job.ny = ny;
+    job.in = in;
+    job.out = out;
+    job.reaches = reaches;
+    job.reach_x = reach_x;
+    job.reach_y = reach_y;
+    job.ring = ring.data();
+    job.sources = sources.data();
+    job.slots = slots.data();
+    job.spare = spare.data();
+    return convolve_on(path, job);
   }
 };
 
 namespace {
 
-//! The direct sum over the kernel's offsets, row by row: mass moves from (i, j) to (i + di, j + dj),
-//! each weight times `scale`. Returns Σ out.
+//! The direct sum over the kernel's offsets: mass moves from (i, j) to (i + di, j + dj), each
+//! weight times `scale`. Returns Σ out.
 double convolve_direct(const Belief& belief, const DisplacementKernel& k, double scale,
                        std::vector<double>& out, Convolver::Taps& taps) {
   const Grid& g = belief.grid();
   const auto& in = belief.cell_mass();
   out.resize(in.size());
-  double total = 0.0;
-  for (int j = 0; j < g.ny; ++j) {
-    taps.clear();
-    for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
-      const int from = j - dj;
-      if (from < 0 || from >= g.ny) continue;
-      for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
-        if (const double w = k.weight(di, dj); w != 0.0) taps.add(&in[g.index(0, from)], di, w * scale);
-    }
-    convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &out[g.index(0, j)], total);
-  }
-  return total;
+  taps.clear();
+  for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj)
+    for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
+      taps.add(di, dj, k.weight(di, dj) * scale, g.nx, g.ny);
+  return taps.convolve(in.data(), out.data(), g.nx, g.ny);
 }
 
-//! Along x into `along`, then along y into `out`, row by row, the second pass's weights times
-//! `scale`. Returns Σ out.
+//! Along x into `along`, then along y into `out`, the second pass's weights times `scale`.
+//! Returns Σ out.
 double convolve_separable(const Belief& belief, const DisplacementKernel& k, double scale,
                           std::vector<double>& out, std::vector<double>& along, Convolver::Taps& taps) {
   const Grid& g = belief.grid();
@@ -148,24 +386,13 @@ double convolve_separable(const Belief& belief, const DisplacementKernel& k, dou
   const auto& fy = k.factor_y();
   along.resize(in.size());
   out.resize(in.size());
-  for (int j = 0; j < g.ny; ++j) {
-    taps.clear();
-    for (int di = -k.radius_x(); di <= k.radius_x(); ++di)
-      if (const double w = fx[di + k.radius_x()]; w != 0.0) taps.add(&in[g.index(0, j)], di, w);
-    double unused = 0.0;
-    convolve_row(g.nx, k.radius_x(), taps.rows, taps.di, taps.w, &along[g.index(0, j)], unused);
-  }
-  double total = 0.0;
-  for (int j = 0; j < g.ny; ++j) {
-    taps.clear();
-    for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj) {
-      const int from = j - dj;
-      if (from < 0 || from >= g.ny) continue;
-      if (const double w = fy[dj + k.radius_y()]; w != 0.0) taps.add(&along[g.index(0, from)], 0, w * scale);
-    }
-    convolve_row(g.nx, 0, taps.rows, taps.di, taps.w, &out[g.index(0, j)], total);
-  }
-  return total;
+  taps.clear();
+  for (int di = -k.radius_x(); di <= k.radius_x(); ++di) taps.add(di, 0, fx[di + k.radius_x()], g.nx, g.ny);
+  (void)taps.convolve(in.data(), along.data(), g.nx, g.ny);
+  taps.clear();
+  for (int dj = -k.radius_y(); dj <= k.radius_y(); ++dj)
+    taps.add(0, dj, fy[dj + k.radius_y()] * scale, g.nx, g.ny);
+  return taps.convolve(along.data(), out.data(), g.nx, g.ny);
 }
 
 }  // namespace
@@ -315,5 +542,36 @@ void Convolver::apply(const Belief& from, Belief& belief, const DisplacementKern
   belief.set_outside_mass(scale * belief.outside_mass() + std::max(0.0, scale * before - after));
   belief.note_grid_mass(after);
 }
+
+std::string to_string(ConvolutionPath path) {
+  switch (path) {
+    case ConvolutionPath::generic:
+      return "generic";
+    case ConvolutionPath::avx2:
+      return "avx2";
+    case ConvolutionPath::avx512:
+      return "avx512";
+  }
+  return "unknown";
+}
+
+ConvolutionPath convolution_path() { return current_path(); }
+
+bool convolution_path_supported(ConvolutionPath path) { return cpu_supports(path); }
+
+std::vector<ConvolutionPath> supported_convolution_paths() {
+  std::vector<ConvolutionPath> paths;
+  for (ConvolutionPath p : {ConvolutionPath::generic, ConvolutionPath::avx2, ConvolutionPath::avx512})
+    if (cpu_supports(p)) paths.push_back(p);
+  return paths;
+}
+
+bool set_convolution_path(ConvolutionPath path) {
+  if (!cpu_supports(path)) return false;
+  path_slot().store(static_cast<int>(path), std::memory_order_relaxed);
+  return true;
+}
+
+void reset_convolution_path() { path_slot().store(static_cast<int>(best_path()), std::memory_order_relaxed); }
 
 }  // namespace castaway

@@ -19,6 +19,24 @@ enum class ConvolutionMethod {
 
 [[nodiscard]] std::string to_string(ConvolutionMethod method);
 
+//! The code paths of the direct (and separable) convolution's rows: portable C++ and, on x86-64,
+//! AVX2 and AVX-512, each multiply and add rounded alike (no FMA) and the output summed in the same
+//! eight partial sums: the same bits on every path and CPU. The best path the CPU supports is
+//! chosen at the first convolution, or the one the environment variable CASTAWAY_CONVOLUTION_PATH
+//! names (generic, avx2, avx512) where the CPU supports it.
+enum class ConvolutionPath { generic, avx2, avx512 };
+[[nodiscard]] std::string to_string(ConvolutionPath path);
+//! The path the convolutions take now.
+[[nodiscard]] ConvolutionPath convolution_path();
+[[nodiscard]] bool convolution_path_supported(ConvolutionPath path);
+//! The paths this CPU can run, generic first.
+[[nodiscard]] std::vector<ConvolutionPath> supported_convolution_paths();
+//! Makes every convolution from now on take `path` (for tests and benchmarks; other threads follow
+//! it from their next row). False, and nothing changed, where the CPU cannot.
+bool set_convolution_path(ConvolutionPath path);
+//! Back to the path chosen at start.
+void reset_convolution_path();
+
 //! Convolves beliefs with kernels. Mass carried off the grid joins the belief's outside mass: it
 //! is still probability, only no longer detectable. Holds FFTW plans and work buffers, reused while
 //! the sizes stay the same; one Convolver is for one thread at a time.
