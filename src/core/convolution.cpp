@@ -49,8 +49,10 @@ constexpr int kMaxGroupRows = 4;
 //! A direct convolution on a grid of nx × ny cells: out(i, j) = Σ_t w[t] · in(i − di[t], j − dj[t]),
 //! each product added in the order of the taps (dj, then di) to a sum that starts at zero: the bits
 //! of the plain sum over the kernel's offsets. A source cell off the grid holds no mass: its product
-//! is +0, which leaves a sum's bits as they are, so every cell takes every tap (the rows are read
-//! from a ring of copies padded with zeros) and the vector loops need no edge cases.
+//! is +0, which leaves a sum's bits as they are, so every cell takes every tap and the vector loops
+//! need no edge cases: a block whose sources all lie on the grid's rows reads them where they are
+//! (rows off the grid from a row of zeros), the others (the blocks at the ends of a row) from a
+//! ring of copies of the rows' ends, padded with zeros.
 //!
 //! A path computes R output rows j ... j + R − 1 at once, so that a vector loaded from a source row
 //! serves every output row it reaches (each load of a 5 × 5 kernel's source cells then feeds up to
@@ -72,9 +74,11 @@ struct ConvolutionJob {
   //! Scratch: 2 reach_y + R padded rows (ring_row_cells() each), a pointer per reach and per padded
   //! row, spare_cells() (a padded row for the rows beyond ny, a block a row for partial blocks).
   double* ring = nullptr;
-  const double** sources = nullptr;
+  const double** sources = nullptr;  // per reach, in the ring: cell i of a block at + i
+  const double** direct = nullptr;   // per reach, on the grid: cell i of a block at + i − reach_x
   const double** slots = nullptr;
   double* spare = nullptr;
+  const double* zeros = nullptr;  // ring_row_cells()
 };
 
 //! The cells of a block: every path's rows are padded to a multiple of it (at most
@@ -124,12 +128,13 @@ template <int W>
 //! registers while every tap adds to them, so each output cell is written once instead of once per
 //! tap. Vector b of row r adds to the row's partial sums sums[r][b mod (kSumLanes / W)].
 template <int W, int V, int R>
-[[gnu::always_inline]] inline void convolve_block(const ConvolutionJob& job, int i, double* const* at,
+[[gnu::always_inline]] inline void convolve_block(const ConvolutionJob& job, const double* const* sources,
+                                                  int from, double* const* at,
                                                   Vec<W> (*sums)[kSumLanes / W]) {
   Vec<W> acc[R][V] = {};
   for (std::size_t e = 0; e < job.reaches.size(); ++e) {
     const Reach& reach = job.reaches[e];
-    const double* q = job.sources[e] + i;
+    const double* q = sources[e] + from;
     Vec<W> v[V];
     for (int b = 0; b < V; ++b) std::memcpy(&v[b], q + W * b, sizeof v[b]);
     for (int r = 0; r < R; ++r) {
@@ -158,14 +163,25 @@ template <int W, int V, int R>
                 R <= kMaxGroupRows);
   const int nx = job.nx, ny = job.ny, rx = job.reach_x, ry = job.reach_y, height = 2 * ry + R;
   const std::size_t row_cells = ring_row_cells(nx, rx);
-  // Source row s sits in slot s mod height, its cell i at rx + i; the rest of the slot stays zero.
+  // The blocks [inner_lo, inner_hi) read every source where it is on its row.
+  const int inner_lo = (rx + kBlock - 1) / kBlock * kBlock;
+  const int inner_hi = std::max(inner_lo, (nx - rx) / kBlock * kBlock);
+  // The ring: source row s in slot s mod height, its cell i at rx + i, the rest of the slot zero.
+  // The blocks at the row's ends read its cells [0, inner_lo + rx) and [inner_hi − rx, nx): only
+  // they are copied.
+  const bool inner = inner_hi > inner_lo;
+  const int head = inner ? inner_lo + rx : nx, tail = inner ? std::max(head, inner_hi - rx) : nx;
   std::fill_n(job.ring, row_cells * static_cast<std::size_t>(height), 0.0);
   const auto load = [&](int s) {
     double* to = job.ring + static_cast<std::size_t>((s % height + height) % height) * row_cells + rx;
-    if (s >= 0 && s < ny)
-      std::memcpy(to, job.in + static_cast<std::size_t>(s) * nx, sizeof(double) * nx);
-    else
-      std::fill_n(to, nx, 0.0);
+    if (s >= 0 && s < ny) {
+      const double* row = job.in + static_cast<std::size_t>(s) * nx;
+      std::memcpy(to, row, sizeof(double) * head);
+      std::memcpy(to + tail, row + tail, sizeof(double) * (nx - tail));
+    } else {
+      std::fill_n(to, head, 0.0);
+      std::fill_n(to + tail, nx - tail, 0.0);
+    }
   };
   int next = -ry;  // the next source row to load
   double total = 0.0;
@@ -175,8 +191,13 @@ template <int W, int V, int R>
     for (int k = 0, at = ((j - ry) % height + height) % height; k < height;
          ++k, at = at + 1 == height ? 0 : at + 1)
       job.slots[k] = job.ring + static_cast<std::size_t>(at) * row_cells;
-    for (std::size_t e = 0; e < job.reaches.size(); ++e)
-      job.sources[e] = job.slots[job.reaches[e].q + ry] + (rx - job.reaches[e].di);
+    for (std::size_t e = 0; e < job.reaches.size(); ++e) {
+      const Reach& reach = job.reaches[e];
+      job.sources[e] = job.slots[reach.q + ry] + (rx - reach.di);
+      const int s = j + reach.q;
+      job.direct[e] =
+          (s >= 0 && s < ny ? job.in + static_cast<std::size_t>(s) * nx : job.zeros) + (rx - reach.di);
+    }
     // Rows beyond the grid (the last group's) are computed into the spare row, never summed.
     double* to[R];
     for (int r = 0; r < R; ++r)
@@ -186,13 +207,16 @@ template <int W, int V, int R>
     for (; i + kBlock <= nx; i += kBlock) {
       double* at[R];
       for (int r = 0; r < R; ++r) at[r] = to[r] + i;
-      convolve_block<W, V, R>(job, i, at, sums);
+      if (i >= inner_lo && i < inner_hi)
+        convolve_block<W, V, R>(job, job.direct, i - rx, at, sums);
+      else
+        convolve_block<W, V, R>(job, job.sources, i, at, sums);
     }
     if (i < nx) {  // the last block, partial: its cells beyond nx are neither written nor summed
       double* part[R];
       for (int r = 0; r < R; ++r) part[r] = job.spare + row_cells + static_cast<std::size_t>(r) * kBlock;
       Vec<W> unused[R][kSumVecs] = {};
-      convolve_block<W, V, R>(job, i, part, unused);
+      convolve_block<W, V, R>(job, job.sources, i, part, unused);
       for (int r = 0; r < R; ++r) {
         double* b = part[r];
         std::fill(b + (nx - i), b + kBlock, 0.0);
@@ -300,8 +324,8 @@ struct Convolver::Taps {
   std::vector<double> w;
   int reach_x = 0, reach_y = 0;
   std::vector<Reach> reaches;
-  std::vector<double> box, ring, spare;
-  std::vector<const double*> sources, slots;
+  std::vector<double> box, ring, spare, zeros;
+  std::vector<const double*> sources, direct, slots;
   void clear() {
     di.clear();
     dj.clear();
@@ -343,6 +367,8 @@ struct Convolver::Taps {
     ring.resize(ring_row_cells(nx, reach_x) * static_cast<std::size_t>(2 * reach_y + rows));
     spare.resize(spare_cells(nx, reach_x));
     sources.resize(reaches.size());
+    direct.resize(reaches.size());
+    zeros.assign(ring_row_cells(nx, reach_x), 0.0);
     slots.resize(static_cast<std::size_t>(2 * reach_y + rows));
     ConvolutionJob job;
     job.nx = nx;
@@ -354,6 +380,8 @@ struct Convolver::Taps {
     job.reach_y = reach_y;
     job.ring = ring.data();
     job.sources = sources.data();
+    job.direct = direct.data();
+    job.zeros = zeros.data();
     job.slots = slots.data();
     job.spare = spare.data();
     return convolve_on(path, job);
