@@ -1,6 +1,6 @@
 // The direct and separable convolutions on each code path this CPU supports (generic, AVX2,
 // AVX-512): every cell the bits of the plain sum over the kernel's offsets, the noted grid mass the
-// bits of its eight partial sums, the same on every path.
+// bits of the plain sum over the cells, the same on every path.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -58,15 +58,11 @@ std::vector<double> plain_sum(const Belief& b, const DisplacementKernel& k, doub
   return out;
 }
 
-//! The grid mass as every path sums it: a row's cell i to lane i mod 8, the lanes in pairs, the
-//! rows in order.
-double lane_sum(const Grid& g, const std::vector<double>& m) {
+//! The grid mass as every path sums it: cell after cell in the grid's order (std::accumulate's
+//! bits, which the convolution noted before its paths).
+double serial_sum(const std::vector<double>& m) {
   double total = 0.0;
-  for (int j = 0; j < g.ny; ++j) {
-    double s[8] = {};
-    for (int i = 0; i < g.nx; ++i) s[i % 8] += m[g.index(i, j)];
-    total += ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
-  }
+  for (double v : m) total += v;
   return total;
 }
 
@@ -132,7 +128,7 @@ TEST(ConvolutionPaths, EveryPathGivesThePlainSumsBits) {
                                   std::to_string(nx) + " x " + std::to_string(ny);
         for (std::size_t i = 0; i < plain.size(); ++i)
           ASSERT_EQ(bits_of(b.cell_mass()[i]), bits_of(plain[i])) << where << " cell " << i;
-        ASSERT_EQ(bits_of(b.grid_mass()), bits_of(lane_sum(b.grid(), plain))) << where;
+        ASSERT_EQ(bits_of(b.grid_mass()), bits_of(serial_sum(plain))) << where;
         // The mass that left the grid is counted outside: nothing lost, nothing made.
         EXPECT_NEAR(b.total_mass(), scale * start.total_mass(), 1e-14 * scale * start.total_mass()) << where;
         if (first.empty()) {
@@ -165,9 +161,7 @@ TEST(ConvolutionPaths, SeparablePassesGiveTheSameBitsOnEveryPath) {
     ASSERT_EQ(bits_of(b.grid_mass()), bits_of(first_grid)) << to_string(p);
     for (std::size_t i = 0; i < first.size(); ++i)
       ASSERT_EQ(bits_of(b.cell_mass()[i]), bits_of(first[i])) << to_string(p) << " cell " << i;
-    // The noted mass is the cells' sum, to rounding.
-    double sum = 0.0;
-    for (double m : b.cell_mass()) sum += m;
-    EXPECT_NEAR(b.grid_mass(), sum, 1e-15 * sum);
+    // The noted mass is the cells' plain sum.
+    ASSERT_EQ(bits_of(b.grid_mass()), bits_of(serial_sum(b.cell_mass()))) << to_string(p);
   }
 }

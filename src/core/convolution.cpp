@@ -37,11 +37,22 @@ int fast_size(int n) {
 #define CASTAWAY_CONVOLUTION_X86 0
 #endif
 
-//! Partial sums of the output, so that its sum is no chain of dependent additions (one per cell,
-//! slower than all the taps' arithmetic): the cells of a row add to lane i mod kSumLanes, each lane
-//! in the order of i, the row's sum is ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)) and the
-//! rows' sums add in the order of the rows. Every path sums so: the same bits on every path.
-constexpr int kSumLanes = 8;
+//! The sum of the output is the plain one, cell after cell in the order of the grid (the bits of
+//! std::accumulate over it, and of the row-by-row loop before): one chain of dependent additions,
+//! as long as the taps' arithmetic when it runs alone. It runs beside it instead: while a group of
+//! rows is convolved, its blocks add the cells of the group before, kChainPerReach with each
+//! reach, so that the chain's latency hides behind the taps' work.
+constexpr int kChainPerReach = 4;
+
+//! The cells of the output still to add to its sum, in order, and the sum so far.
+struct Chain {
+  const double* cells = nullptr;
+  std::size_t next = 0, end = 0;
+  double sum = 0.0;
+  void add_upto(std::size_t upto) {
+    for (upto = std::min(upto, end); next < upto; ++next) sum += cells[next];
+  }
+};
 
 //! The most output rows a path computes at once (below).
 constexpr int kMaxGroupRows = 4;
@@ -126,13 +137,15 @@ template <int W>
 
 //! V vectors of W cells from cell i of R output rows into at[r]: their partial sums stay in
 //! registers while every tap adds to them, so each output cell is written once instead of once per
-//! tap. Vector b of row r adds to the row's partial sums sums[r][b mod (kSumLanes / W)].
+//! tap. Adds up to `chained` cells to the chain on the way.
 template <int W, int V, int R>
 [[gnu::always_inline]] inline void convolve_block(const ConvolutionJob& job, const double* const* sources,
-                                                  int from, double* const* at,
-                                                  Vec<W> (*sums)[kSumLanes / W]) {
+                                                  int from, double* const* at, Chain& chain,
+                                                  std::size_t chained) {
   Vec<W> acc[R][V] = {};
+  const std::size_t chain_end = std::min(chain.end, chain.next + chained);
   for (std::size_t e = 0; e < job.reaches.size(); ++e) {
+    chain.add_upto(std::min(chain_end, chain.next + kChainPerReach));
     const Reach& reach = job.reaches[e];
     const double* q = sources[e] + from;
     Vec<W> v[V];
@@ -144,11 +157,9 @@ template <int W, int V, int R>
       for (int b = 0; b < V; ++b) acc[r][b] += wt * v[b];
     }
   }
+  chain.add_upto(chain_end);
   for (int r = 0; r < R; ++r)
-    for (int b = 0; b < V; ++b) {
-      std::memcpy(at[r] + W * b, &acc[r][b], sizeof acc[r][b]);
-      sums[r][b % (kSumLanes / W)] += acc[r][b];
-    }
+    for (int b = 0; b < V; ++b) std::memcpy(at[r] + W * b, &acc[r][b], sizeof acc[r][b]);
 }
 
 //! The whole convolution with blocks of V vectors of W doubles, R rows at once. GCC and Clang
@@ -158,9 +169,7 @@ template <int W, int V, int R>
 template <int W, int V, int R>
 [[gnu::always_inline]] inline double convolve_rows(const ConvolutionJob& job) {
   constexpr int kBlock = W * V;
-  constexpr int kSumVecs = kSumLanes / W;
-  static_assert(kSumLanes % W == 0 && kBlock % kSumLanes == 0 && kMaxBlockCells % kBlock == 0 &&
-                R <= kMaxGroupRows);
+  static_assert(kMaxBlockCells % kBlock == 0 && R <= kMaxGroupRows);
   const int nx = job.nx, ny = job.ny, rx = job.reach_x, ry = job.reach_y, height = 2 * ry + R;
   const std::size_t row_cells = ring_row_cells(nx, rx);
   // The blocks [inner_lo, inner_hi) read every source where it is on its row.
@@ -184,8 +193,13 @@ template <int W, int V, int R>
     }
   };
   int next = -ry;  // the next source row to load
-  double total = 0.0;
+  const int blocks = (nx + kBlock - 1) / kBlock;
+  Chain chain;
+  chain.cells = job.out;
   for (int j = 0; j < ny; j += R) {
+    // The chain's share of each block: the cells of the group before (written by now).
+    chain.end = static_cast<std::size_t>(j) * nx;
+    const std::size_t chained = (chain.end - chain.next + blocks - 1) / blocks;
     while (next <= j + R - 1 + ry) load(next++);
     // Source rows j − ry ... j + R − 1 + ry: their slots, one remainder per group.
     for (int k = 0, at = ((j - ry) % height + height) % height; k < height;
@@ -202,40 +216,26 @@ template <int W, int V, int R>
     double* to[R];
     for (int r = 0; r < R; ++r)
       to[r] = j + r < ny ? job.out + static_cast<std::size_t>(j + r) * nx : job.spare;
-    Vec<W> sums[R][kSumVecs] = {};
     int i = 0;
     for (; i + kBlock <= nx; i += kBlock) {
       double* at[R];
       for (int r = 0; r < R; ++r) at[r] = to[r] + i;
       if (i >= inner_lo && i < inner_hi)
-        convolve_block<W, V, R>(job, job.direct, i - rx, at, sums);
+        convolve_block<W, V, R>(job, job.direct, i - rx, at, chain, chained);
       else
-        convolve_block<W, V, R>(job, job.sources, i, at, sums);
+        convolve_block<W, V, R>(job, job.sources, i, at, chain, chained);
     }
     if (i < nx) {  // the last block, partial: its cells beyond nx are neither written nor summed
       double* part[R];
       for (int r = 0; r < R; ++r) part[r] = job.spare + row_cells + static_cast<std::size_t>(r) * kBlock;
-      Vec<W> unused[R][kSumVecs] = {};
-      convolve_block<W, V, R>(job, job.sources, i, part, unused);
-      for (int r = 0; r < R; ++r) {
-        double* b = part[r];
-        std::fill(b + (nx - i), b + kBlock, 0.0);
-        if (j + r < ny) std::memcpy(to[r] + i, b, sizeof(double) * (nx - i));
-        for (int c = 0; c < kBlock; c += W) {
-          Vec<W> v;
-          std::memcpy(&v, b + c, sizeof v);
-          sums[r][(c / W) % kSumVecs] += v;
-        }
-      }
+      convolve_block<W, V, R>(job, job.sources, i, part, chain, chained);
+      for (int r = 0; r < R && j + r < ny; ++r) std::memcpy(to[r] + i, part[r], sizeof(double) * (nx - i));
     }
-    for (int r = 0; r < R && j + r < ny; ++r) {
-      double lanes[kSumLanes];
-      std::memcpy(lanes, sums[r], sizeof lanes);
-      total +=
-          ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
-    }
+    chain.add_upto(chain.end);
   }
-  return total;
+  chain.end = static_cast<std::size_t>(ny) * nx;
+  chain.add_upto(chain.end);
+  return chain.sum;
 }
 
 //! The rows each path computes at once: as many as its registers hold the sums of (16 of AVX-512's

@@ -20,10 +20,10 @@ enum class ConvolutionMethod {
 [[nodiscard]] std::string to_string(ConvolutionMethod method);
 
 //! The code paths of the direct (and separable) convolution's rows: portable C++ and, on x86-64,
-//! AVX2 and AVX-512, each multiply and add rounded alike (no FMA) and the output summed in the same
-//! eight partial sums: the same bits on every path and CPU. The best path the CPU supports is
-//! chosen at the first convolution, or the one the environment variable CASTAWAY_CONVOLUTION_PATH
-//! names (generic, avx2, avx512) where the CPU supports it.
+//! AVX2 and AVX-512, each multiply and add rounded alike (no FMA), each cell's taps and the output's
+//! sum in the order of the plain loops: the same bits on every path and CPU. The best path the CPU supports
+//! is chosen at the first convolution, or the one the environment variable CASTAWAY_CONVOLUTION_PATH names
+//! (generic, avx2, avx512) where the CPU supports it.
 enum class ConvolutionPath { generic, avx2, avx512 };
 [[nodiscard]] std::string to_string(ConvolutionPath path);
 //! The path the convolutions take now.
