@@ -49,7 +49,7 @@ struct Chain {
   const double* cells = nullptr;
   std::size_t next = 0, end = 0;
   double sum = 0.0;
-  void add_upto(std::size_t upto) {
+  [[gnu::always_inline]] void add_upto(std::size_t upto) {
     for (upto = std::min(upto, end); next < upto; ++next) sum += cells[next];
   }
 };
@@ -238,15 +238,16 @@ template <int W, int V, int R>
   return chain.sum;
 }
 
-//! The rows each path computes at once: as many as its registers hold the sums of (16 of AVX-512's
-//! 32, 8 of the 16 of AVX2 and SSE2).
+//! The rows and vectors each path computes at once, the fastest measured on the paper's drift
+//! (docs/performance.md): AVX-512 4 rows of 4 vectors (16 of its 32 registers hold sums), AVX2 2 of
+//! 2 (more leave GCC 12 keeping the sums on the stack), SSE2 2 of 4.
 constexpr int kGenericRows = 2, kAvx2Rows = 2, kAvx512Rows = 4;
 
 double convolve_generic(const ConvolutionJob& job) { return convolve_rows<2, 4, kGenericRows>(job); }
 
 #if CASTAWAY_CONVOLUTION_X86
 __attribute__((target("avx2"))) double convolve_avx2(const ConvolutionJob& job) {
-  return convolve_rows<4, 4, kAvx2Rows>(job);
+  return convolve_rows<4, 2, kAvx2Rows>(job);
 }
 __attribute__((target("avx512f"))) double convolve_avx512(const ConvolutionJob& job) {
   return convolve_rows<8, 4, kAvx512Rows>(job);
