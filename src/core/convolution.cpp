@@ -239,7 +239,7 @@ template <int W, int V, int R>
 }
 
 //! The rows and vectors each path computes at once, the fastest measured on the paper's drift
-//! (docs/performance.md): AVX-512 4 rows of 4 vectors (16 of its 32 registers hold sums), AVX2 2 of
+//! (castaway_filter_bench): AVX-512 4 rows of 4 vectors (16 of its 32 registers hold sums), AVX2 2 of
 //! 2 (more leave GCC 12 keeping the sums on the stack), SSE2 2 of 4.
 constexpr int kGenericRows = 2, kAvx2Rows = 2, kAvx512Rows = 4;
 
