@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -274,25 +275,16 @@ std::vector<std::vector<double>> greedy_commands(const PlanningProblem& problem,
 }
 
 //! The belief's centre of mass and its RMS distance from it [m]: where an orbit goes, and how wide.
+//! The radius from the central second moments (the trace of the covariance), which keep their
+//! digits far from the grid's origin where E[r²] − |mean|² would cancel.
 struct MassSpread {
   double x = 0.0, y = 0.0, radius = 0.0;
 };
+//! Radius 0 (no orbit) without mass on the grid.
 MassSpread mass_spread(const Belief& belief) {
-  const Grid& g = belief.grid();
-  const auto& mass = belief.cell_mass();
-  double total = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const double w = mass[g.index(i, j)];
-      total += w;
-      sx += w * g.center_x(i);
-      sy += w * g.center_y(j);
-      sxx += w * (g.center_x(i) * g.center_x(i) + g.center_y(j) * g.center_y(j));
-    }
-  if (!(total > 0.0)) return {};
-  MassSpread m{sx / total, sy / total, 0.0};
-  m.radius = std::sqrt(std::max(0.0, sxx / total - m.x * m.x - m.y * m.y));
-  return m;
+  const auto [x, y] = belief.grid_mean();
+  const std::array<double, 3> c = belief.grid_covariance();  // c_xx, c_xy, c_yy [m²]
+  return {x, y, std::sqrt(std::max(0.0, c[0] + c[2]))};
 }
 
 //! Commands that fly `searcher` across the centre of mass `c` and then orbit it at `radius` in
