@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "castaway/core/planner.hpp"
@@ -55,6 +56,34 @@ TEST(RolloutGradient, AdvanceJacobianMatchesFiniteDifferences) {
       EXPECT_NEAR(j.dx_dheading, (hp.x - hm.x) / (2 * h), 1e-6) << u << " " << heading;
       EXPECT_NEAR(j.dy_dheading, (hp.y - hm.y) / (2 * h), 1e-6) << u << " " << heading;
     }
+}
+
+// The forward pass reads the window a run of cells at a time and the slopes a run at a time: the
+// same cells, likelihoods and slopes, bit for bit, as the cell-by-cell loops (inside, at and beyond
+// the window's edge, and for a window cut by the grid's edge).
+TEST(RolloutGradient, RunsAndSlopesGiveTheCellLoopsBits) {
+  const StaticSearch s;
+  for (const DetectionTable& table : {s.table, s.table.truncated(1e-3)}) {
+    for (const auto& [x, y] : {std::pair{10.0, -37.0}, std::pair{-1990.0, 1500.0}}) {
+      std::vector<std::pair<std::size_t, double>> cells, runs;
+      table.for_each_cell_in_window(s.grid, x, y, [&](std::size_t c, double p) { cells.emplace_back(c, p); });
+      table.for_each_run_in_window(
+          s.grid, x, y, [](int, int, int) {},
+          [&](std::size_t first, int count, const double* p) {
+            for (int q = 0; q < count; ++q) runs.emplace_back(first + static_cast<std::size_t>(q), p[q]);
+          });
+      ASSERT_FALSE(cells.empty());
+      EXPECT_EQ(cells, runs) << x << " " << y;
+    }
+    const double r = table.window_radius();
+    std::vector<double> r2;
+    for (double f : {0.0, 0.1, 0.5, 0.999, 1.0, 1.001, 2.0}) r2.push_back(f * f * r * r);
+    r2.push_back(std::nextafter(r * r, 0.0));
+    std::vector<double> slopes(r2.size(), -1.0);
+    table.detection_slopes_sq(r2.data(), static_cast<int>(r2.size()), slopes.data());
+    for (std::size_t q = 0; q < r2.size(); ++q)
+      EXPECT_EQ(slopes[q], table.detection_slope_sq(r2[q])) << r2[q];
+  }
 }
 
 //! Central differences of the utility in each turn rate against the adjoint, for several random

@@ -60,7 +60,8 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
       throw std::invalid_argument("rollout gradient: the searchers' control sequences differ in length");
   const Grid& g = belief_.grid();
   const double inv_total = total_ > 0.0 ? 1.0 / total_ : 0.0;
-  cells_.clear();
+  cell_count_ = 0;
+  runs_.clear();
   scans_.clear();
   RolloutOutcome out;
   double undetected = 1.0;
@@ -86,27 +87,53 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
       const DetectionTable& table = *team_[s].detection;
       Pose& pose = poses[s];
       pose = advance(pose, controls[s][n], team_[s].speed, dt_);
-      const std::size_t begin = cells_.size();
+      const std::size_t begin = cell_count_, first_run = runs_.size();
       std::size_t row = 0;
       double dy = 0.0;
-      table.for_each_cell_in_window(
+      table.for_each_run_in_window(
           g, pose.x, pose.y,
           [&](int j, int, int) {
             row = g.index(0, j);
             dy = g.center_y(j) - pose.y;
           },
-          [&](std::size_t c, double pd) {
-            const double dx = g.center_x(static_cast<int>(c - row)) - pose.x;
+          [&](std::size_t first, int count, const double* pd) {
+            const std::size_t at = cell_count_;
+            reserve_cells(at + static_cast<std::size_t>(count));
+            if (scratch_.size() < 3 * static_cast<std::size_t>(count))
+              scratch_.resize(3 * static_cast<std::size_t>(count));
+            double* const dxs = scratch_.data();
+            double* const slopes = dxs + count;
+            double* const removed = slopes + count;
+            const int i0 = static_cast<int>(first - row);
             // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
-            const double slope = table.detection_slope_sq(dx * dx + dy * dy);
-            const double d = mass_[c] * pd;
-            cells_.push_back({static_cast<std::uint32_t>(c), static_cast<float>(pd),
-                              static_cast<float>(mass_[c]), static_cast<float>(-2.0 * dx * slope),
-                              static_cast<float>(-2.0 * dy * slope)});
-            p += d;
-            mass_[c] -= d;
+            for (int q = 0; q < count; ++q) {
+              const double dx = g.center_x(i0 + q) - pose.x;
+              dxs[q] = dx;
+              removed[q] = dx * dx + dy * dy;
+            }
+            table.detection_slopes_sq(removed, count, slopes);
+            runs_.push_back({static_cast<std::uint32_t>(first), count});
+            float* const detection = cell_detection_.data() + at;
+            float* const before = cell_mass_.data() + at;
+            float* const dp_dx = cell_dp_dx_.data() + at;
+            float* const dp_dy = cell_dp_dy_.data() + at;
+            double* const mass = mass_.data() + first;
+            // Record the cells and remove their detected mass; the sum of what they removed
+            // follows in the cells' order (the bits of a cell-by-cell loop).
+            for (int q = 0; q < count; ++q) {
+              const double m = mass[q];
+              const double d = m * pd[q];
+              detection[q] = static_cast<float>(pd[q]);
+              before[q] = static_cast<float>(m);
+              dp_dx[q] = static_cast<float>(-2.0 * dxs[q] * slopes[q]);
+              dp_dy[q] = static_cast<float>(-2.0 * dy * slopes[q]);
+              removed[q] = d;
+              mass[q] = m - d;
+            }
+            for (int q = 0; q < count; ++q) p += removed[q];
+            cell_count_ = at + static_cast<std::size_t>(count);
           });
-      scans_.push_back({s, n, begin, cells_.size(), weight});
+      scans_.push_back({s, n, begin, first_run, runs_.size(), weight});
     }
     p *= inv_total;
     out.detection_probability += p;
@@ -117,13 +144,16 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
   for (auto scan = scans_.rbegin(); scan != scans_.rend(); ++scan) {
     PoseGradient grad;
     const double w = scan->weight;
-    for (std::size_t k = scan->begin; k < scan->end; ++k) {
-      const Cell& cell = cells_[k];
-      double& lambda = adjoint_[cell.index];
-      const double dj_dp = cell.mass * (w - lambda);
-      grad.x += dj_dp * cell.dp_dx;
-      grad.y += dj_dp * cell.dp_dy;
-      lambda += cell.detection * (w - lambda);
+    std::size_t k = scan->begin;
+    for (std::size_t r = scan->first_run; r < scan->end_run; ++r) {
+      double* const adjoint = adjoint_.data() + runs_[r].first;
+      for (int q = 0; q < runs_[r].count; ++q, ++k) {
+        double& lambda = adjoint[q];
+        const double dj_dp = cell_mass_[k] * (w - lambda);
+        grad.x += dj_dp * cell_dp_dx_[k];
+        grad.y += dj_dp * cell_dp_dy_[k];
+        lambda += cell_detection_[k] * (w - lambda);
+      }
     }
     PoseGradient& pg = pose_gradient_[scan->searcher][scan->step];
     pg.x += grad.x;
@@ -133,6 +163,16 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
   std::copy(belief_.cell_mass().begin(), belief_.cell_mass().end(), mass_.begin());
   std::fill(adjoint_.begin(), adjoint_.end(), 0.0);
   return out;
+}
+
+void StaticRolloutGradient::reserve_cells(std::size_t count) {
+  if (count <= cell_detection_.size()) return;
+  // Grown geometrically and never shrunk: after the first plans, a rollout writes into place.
+  const std::size_t size = std::max(count, 2 * cell_detection_.size());
+  cell_detection_.resize(size);
+  cell_mass_.resize(size);
+  cell_dp_dx_.resize(size);
+  cell_dp_dy_.resize(size);
 }
 
 void StaticRolloutGradient::turn_rate_gradient(std::size_t s, std::span<const double> turn_rates,

@@ -60,17 +60,12 @@ class StaticRolloutGradient {
   void turn_rate_gradient(std::size_t s, std::span<const double> turn_rates, std::span<double> gradient);
 
  private:
-  //! In single precision but the index: the gradient needs far fewer digits than the utility
-  //! (computed in double on the way forward), and the reverse pass reads half the bytes.
-  struct Cell {
-    std::uint32_t index;
-    float detection;     // P(D | cell)
-    float mass;          // undetected mass before the scan
-    float dp_dx, dp_dy;  // ∂P/∂(sensor x, y) [1/m]
-  };
+  //! Makes room for `count` recorded cells.
+  void reserve_cells(std::size_t count);
   struct Scan {
     std::size_t searcher, step;
-    std::size_t begin, end;  // its cells
+    std::size_t begin;               // its first cell
+    std::size_t first_run, end_run;  // its runs of cells
     double weight;
   };
   const Belief& belief_;
@@ -79,7 +74,19 @@ class StaticRolloutGradient {
   double total_;
   std::vector<double> mass_;     // the undetected mass, the belief's outside the last windows
   std::vector<double> adjoint_;  // λ, zero outside the cells a reverse pass touched
-  std::vector<Cell> cells_;
+  // Each scan's window cells as runs of consecutive grid cells, their fields one array each, in
+  // single precision: the gradient needs far fewer digits than the utility (computed in double on
+  // the way forward), and the reverse pass reads 16 bytes a cell.
+  struct Run {
+    std::uint32_t first;  // the grid index of its first cell
+    int count;            // consecutive cells
+  };
+  std::vector<Run> runs_;
+  std::vector<float> cell_detection_;           // P(D | cell)
+  std::vector<float> cell_mass_;                // undetected mass before the scan
+  std::vector<float> cell_dp_dx_, cell_dp_dy_;  // ∂P/∂(sensor x, y) [1/m]
+  std::size_t cell_count_ = 0;                  // cells recorded by the last evaluate()
+  std::vector<double> scratch_;                 // one run of cells: dx [m], slopes, removed mass
   std::vector<Scan> scans_;
   std::vector<Pose> poses_;
   std::vector<std::vector<PoseGradient>> pose_gradient_;

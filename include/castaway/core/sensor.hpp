@@ -151,6 +151,20 @@ class DetectionTable {
     return slope(k) * inv_step_;
   }
 
+  //! detection_slope_sq of `count` squared ranges at once (the same bits), into `slope`.
+  void detection_slopes_sq(const double* squared_range, int count, double* slope) const {
+    // The table's fields in registers: `slope` could alias them.
+    const double radius_sq = radius_sq_, inv_step = inv_step_;
+    const std::size_t last = last_;
+    const double* const nodes = table_.data();
+    for (int q = 0; q < count; ++q) {
+      const double r2 = squared_range[q];
+      slope[q] = r2 < radius_sq
+                     ? nodes[2 * std::min(static_cast<std::size_t>(r2 * inv_step), last) + 1] * inv_step
+                     : 0.0;
+    }
+  }
+
   //! Σ_cells mass · P(D | cell) for a sensor at (x, y): the probability mass that one scan
   //! would detect (Eq. (5): 1 − q_k for a normalised belief).
   [[nodiscard]] double detected_mass(const Grid& grid, std::span<const double> mass, double x,
@@ -175,6 +189,11 @@ class DetectionTable {
   //! columns i0 … i1.
   template <class Row, class F>
   void for_each_cell_in_window(const Grid& grid, double x, double y, Row&& row, F&& f) const;
+  //! As above, a run of consecutive cells at a time: row(j, i0, i1) for each window row, then
+  //! run(first, count, likelihood) for each run of it, cells first … first + count − 1 with
+  //! likelihood[0 … count − 1] (the same cells, order and bits): for loops that vectorise.
+  template <class Row, class Run>
+  void for_each_run_in_window(const Grid& grid, double x, double y, Row&& row, Run&& run) const;
 
  private:
   //! Linear interpolation in the table, for r² ≤ window_radius()² (a rounding overshoot of the
@@ -240,6 +259,21 @@ void DetectionTable::for_each_cell_in_window(const Grid& g, double x, double y, 
       [](void* context, std::size_t first, int count, const double* p) {
         auto& fn = static_cast<Visitor*>(context)->f;
         for (int q = 0; q < count; ++q) fn(first + static_cast<std::size_t>(q), p[q]);
+      },
+      &visitor);
+}
+
+template <class Row, class Run>
+void DetectionTable::for_each_run_in_window(const Grid& g, double x, double y, Row&& row_start,
+                                            Run&& run) const {
+  struct Visitor {
+    std::remove_reference_t<Row>& row;
+    std::remove_reference_t<Run>& run;
+  } visitor{row_start, run};
+  visit_window(
+      g, x, y, [](void* context, int j, int i0, int i1) { static_cast<Visitor*>(context)->row(j, i0, i1); },
+      [](void* context, std::size_t first, int count, const double* p) {
+        static_cast<Visitor*>(context)->run(first, count, p);
       },
       &visitor);
 }
