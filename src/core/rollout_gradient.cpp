@@ -8,6 +8,66 @@
 
 namespace castaway {
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+// Built twice, for AVX2 and for the baseline, chosen when the program loads (an ifunc: not under the
+// sanitizers, whose runtimes are not ready when the resolvers run), as convolution.cpp's rows. No
+// FMA: each multiply and add rounds as on the baseline, so the gradient has the same bits on every
+// machine.
+#define CASTAWAY_RUN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CASTAWAY_RUN_CLONES
+#endif
+
+//! Where one run of cells is recorded: its cells' fields, one array each.
+struct RunFields {
+  float* detection;
+  float* before;
+  float* dp_dx;
+  float* dp_dy;
+};
+
+//! The forward pass over one run of `count` cells of a window row (columns i0 …, their
+//! likelihoods `pd`, their undetected masses `mass`, the row dy = cell − sensor [m]): records each
+//! cell's P, mass before the scan and ∂P/∂(sensor x, y), removes its detected mass, and returns
+//! `detected` plus that mass, added cell after cell (the bits of a cell-by-cell loop). `scratch`
+//! holds 3 × count doubles.
+CASTAWAY_RUN_CLONES double record_run(const Grid& g, const DetectionTable& table, int i0, int count,
+                                      double sensor_x, double dy, const double* __restrict pd,
+                                      double* __restrict mass, double* __restrict scratch, RunFields out,
+                                      double detected) {
+  double* __restrict const dxs = scratch;
+  double* __restrict const slopes = scratch + count;
+  double* __restrict const removed = scratch + 2 * count;
+  // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
+  for (int q = 0; q < count; ++q) {
+    const double dx = g.center_x(i0 + q) - sensor_x;
+    dxs[q] = dx;
+    removed[q] = dx * dx + dy * dy;
+  }
+  table.detection_slopes_sq(removed, count, slopes);
+  float* __restrict const detection = out.detection;
+  float* __restrict const before = out.before;
+  float* __restrict const dp_dx = out.dp_dx;
+  float* __restrict const dp_dy = out.dp_dy;
+  for (int q = 0; q < count; ++q) {
+    const double m = mass[q];
+    const double d = m * pd[q];
+    detection[q] = static_cast<float>(pd[q]);
+    before[q] = static_cast<float>(m);
+    dp_dx[q] = static_cast<float>(-2.0 * dxs[q] * slopes[q]);
+    dp_dy[q] = static_cast<float>(-2.0 * dy * slopes[q]);
+    removed[q] = d;
+    mass[q] = m - d;
+  }
+  for (int q = 0; q < count; ++q) detected += removed[q];
+  return detected;
+}
+
+}  // namespace
+
 double sinc_derivative(double a) {
   // Below 1e-2 the series' first omitted term, a⁷/45360, is below 1e-18 of the value; above it
   // the cancellation of a cos a − sin a ≈ −a³/3 costs at most ~1e-12 of it.
@@ -101,36 +161,12 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
             reserve_cells(at + static_cast<std::size_t>(count));
             if (scratch_.size() < 3 * static_cast<std::size_t>(count))
               scratch_.resize(3 * static_cast<std::size_t>(count));
-            double* const dxs = scratch_.data();
-            double* const slopes = dxs + count;
-            double* const removed = slopes + count;
-            const int i0 = static_cast<int>(first - row);
-            // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
-            for (int q = 0; q < count; ++q) {
-              const double dx = g.center_x(i0 + q) - pose.x;
-              dxs[q] = dx;
-              removed[q] = dx * dx + dy * dy;
-            }
-            table.detection_slopes_sq(removed, count, slopes);
             runs_.push_back({static_cast<std::uint32_t>(first), count});
-            float* const detection = cell_detection_.data() + at;
-            float* const before = cell_mass_.data() + at;
-            float* const dp_dx = cell_dp_dx_.data() + at;
-            float* const dp_dy = cell_dp_dy_.data() + at;
-            double* const mass = mass_.data() + first;
-            // Record the cells and remove their detected mass; the sum of what they removed
-            // follows in the cells' order (the bits of a cell-by-cell loop).
-            for (int q = 0; q < count; ++q) {
-              const double m = mass[q];
-              const double d = m * pd[q];
-              detection[q] = static_cast<float>(pd[q]);
-              before[q] = static_cast<float>(m);
-              dp_dx[q] = static_cast<float>(-2.0 * dxs[q] * slopes[q]);
-              dp_dy[q] = static_cast<float>(-2.0 * dy * slopes[q]);
-              removed[q] = d;
-              mass[q] = m - d;
-            }
-            for (int q = 0; q < count; ++q) p += removed[q];
+            p = record_run(g, table, static_cast<int>(first - row), count, pose.x, dy, pd,
+                           mass_.data() + first, scratch_.data(),
+                           {cell_detection_.data() + at, cell_mass_.data() + at, cell_dp_dx_.data() + at,
+                            cell_dp_dy_.data() + at},
+                           p);
             cell_count_ = at + static_cast<std::size_t>(count);
           });
       scans_.push_back({s, n, begin, first_run, runs_.size(), weight});
