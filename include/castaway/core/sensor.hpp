@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -158,10 +159,12 @@ class DetectionTable {
     const std::size_t last = last_;
     const double* const nodes = table_.data();
     for (int q = 0; q < count; ++q) {
+      // Branch-free (the loop vectorises): the node of r² clamped into the window, then 0 outside.
       const double r2 = squared_range[q];
-      slope[q] = r2 < radius_sq
-                     ? nodes[2 * std::min(static_cast<std::size_t>(r2 * inv_step), last) + 1] * inv_step
-                     : 0.0;
+      const double inside = r2 < radius_sq ? r2 : 0.0;
+      const auto k = std::min(static_cast<std::int64_t>(inside * inv_step), static_cast<std::int64_t>(last));
+      const double s = nodes[2 * k + 1] * inv_step;
+      slope[q] = r2 < radius_sq ? s : 0.0;
     }
   }
 
