@@ -8,6 +8,66 @@
 
 namespace castaway {
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+// Built twice, for AVX2 and for the baseline, chosen when the program loads (an ifunc: not under the
+// sanitizers, whose runtimes are not ready when the resolvers run), as convolution.cpp's rows. No
+// FMA: each multiply and add rounds as on the baseline, so the gradient has the same bits on every
+// machine.
+#define CASTAWAY_RUN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CASTAWAY_RUN_CLONES
+#endif
+
+//! Where one run of cells is recorded: its cells' fields, one array each.
+struct RunFields {
+  float* detection;
+  float* before;
+  float* dp_dx;
+  float* dp_dy;
+};
+
+//! The forward pass over one run of `count` cells of a window row (columns i0 …, their
+//! likelihoods `pd`, their undetected masses `mass`, the row dy = cell − sensor [m]): records each
+//! cell's P, mass before the scan and ∂P/∂(sensor x, y), removes its detected mass, and returns
+//! `detected` plus that mass, added cell after cell (the bits of a cell-by-cell loop). `scratch`
+//! holds 3 × count doubles.
+CASTAWAY_RUN_CLONES double record_run(const Grid& g, const DetectionTable& table, int i0, int count,
+                                      double sensor_x, double dy, const double* __restrict pd,
+                                      double* __restrict mass, double* __restrict scratch, RunFields out,
+                                      double detected) {
+  double* __restrict const dxs = scratch;
+  double* __restrict const slopes = scratch + count;
+  double* __restrict const removed = scratch + 2 * count;
+  // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
+  for (int q = 0; q < count; ++q) {
+    const double dx = g.center_x(i0 + q) - sensor_x;
+    dxs[q] = dx;
+    removed[q] = dx * dx + dy * dy;
+  }
+  table.detection_slopes_sq(removed, count, slopes);
+  float* __restrict const detection = out.detection;
+  float* __restrict const before = out.before;
+  float* __restrict const dp_dx = out.dp_dx;
+  float* __restrict const dp_dy = out.dp_dy;
+  for (int q = 0; q < count; ++q) {
+    const double m = mass[q];
+    const double d = m * pd[q];
+    detection[q] = static_cast<float>(pd[q]);
+    before[q] = static_cast<float>(m);
+    dp_dx[q] = static_cast<float>(-2.0 * dxs[q] * slopes[q]);
+    dp_dy[q] = static_cast<float>(-2.0 * dy * slopes[q]);
+    removed[q] = d;
+    mass[q] = m - d;
+  }
+  for (int q = 0; q < count; ++q) detected += removed[q];
+  return detected;
+}
+
+}  // namespace
+
 double sinc_derivative(double a) {
   // Below 1e-2 the series' first omitted term, a⁷/45360, is below 1e-18 of the value; above it
   // the cancellation of a cos a − sin a ≈ −a³/3 costs at most ~1e-12 of it.
@@ -60,7 +120,8 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
       throw std::invalid_argument("rollout gradient: the searchers' control sequences differ in length");
   const Grid& g = belief_.grid();
   const double inv_total = total_ > 0.0 ? 1.0 / total_ : 0.0;
-  cells_.clear();
+  cell_count_ = 0;
+  runs_.clear();
   scans_.clear();
   RolloutOutcome out;
   double undetected = 1.0;
@@ -86,27 +147,29 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
       const DetectionTable& table = *team_[s].detection;
       Pose& pose = poses[s];
       pose = advance(pose, controls[s][n], team_[s].speed, dt_);
-      const std::size_t begin = cells_.size();
+      const std::size_t begin = cell_count_, first_run = runs_.size();
       std::size_t row = 0;
       double dy = 0.0;
-      table.for_each_cell_in_window(
+      table.for_each_run_in_window(
           g, pose.x, pose.y,
           [&](int j, int, int) {
             row = g.index(0, j);
             dy = g.center_y(j) - pose.y;
           },
-          [&](std::size_t c, double pd) {
-            const double dx = g.center_x(static_cast<int>(c - row)) - pose.x;
-            // P(r²) with r² = dx² + dy², dx = cell − sensor: ∂r²/∂x_sensor = −2 dx.
-            const double slope = table.detection_slope_sq(dx * dx + dy * dy);
-            const double d = mass_[c] * pd;
-            cells_.push_back({static_cast<std::uint32_t>(c), static_cast<float>(pd),
-                              static_cast<float>(mass_[c]), static_cast<float>(-2.0 * dx * slope),
-                              static_cast<float>(-2.0 * dy * slope)});
-            p += d;
-            mass_[c] -= d;
+          [&](std::size_t first, int count, const double* pd) {
+            const std::size_t at = cell_count_;
+            reserve_cells(at + static_cast<std::size_t>(count));
+            if (scratch_.size() < 3 * static_cast<std::size_t>(count))
+              scratch_.resize(3 * static_cast<std::size_t>(count));
+            runs_.push_back({static_cast<std::uint32_t>(first), count});
+            p = record_run(g, table, static_cast<int>(first - row), count, pose.x, dy, pd,
+                           mass_.data() + first, scratch_.data(),
+                           {cell_detection_.data() + at, cell_mass_.data() + at, cell_dp_dx_.data() + at,
+                            cell_dp_dy_.data() + at},
+                           p);
+            cell_count_ = at + static_cast<std::size_t>(count);
           });
-      scans_.push_back({s, n, begin, cells_.size(), weight});
+      scans_.push_back({s, n, begin, first_run, runs_.size(), weight});
     }
     p *= inv_total;
     out.detection_probability += p;
@@ -117,13 +180,16 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
   for (auto scan = scans_.rbegin(); scan != scans_.rend(); ++scan) {
     PoseGradient grad;
     const double w = scan->weight;
-    for (std::size_t k = scan->begin; k < scan->end; ++k) {
-      const Cell& cell = cells_[k];
-      double& lambda = adjoint_[cell.index];
-      const double dj_dp = cell.mass * (w - lambda);
-      grad.x += dj_dp * cell.dp_dx;
-      grad.y += dj_dp * cell.dp_dy;
-      lambda += cell.detection * (w - lambda);
+    std::size_t k = scan->begin;
+    for (std::size_t r = scan->first_run; r < scan->end_run; ++r) {
+      double* const adjoint = adjoint_.data() + runs_[r].first;
+      for (int q = 0; q < runs_[r].count; ++q, ++k) {
+        double& lambda = adjoint[q];
+        const double dj_dp = cell_mass_[k] * (w - lambda);
+        grad.x += dj_dp * cell_dp_dx_[k];
+        grad.y += dj_dp * cell_dp_dy_[k];
+        lambda += cell_detection_[k] * (w - lambda);
+      }
     }
     PoseGradient& pg = pose_gradient_[scan->searcher][scan->step];
     pg.x += grad.x;
@@ -133,6 +199,16 @@ RolloutOutcome StaticRolloutGradient::evaluate(std::span<const std::span<const d
   std::copy(belief_.cell_mass().begin(), belief_.cell_mass().end(), mass_.begin());
   std::fill(adjoint_.begin(), adjoint_.end(), 0.0);
   return out;
+}
+
+void StaticRolloutGradient::reserve_cells(std::size_t count) {
+  if (count <= cell_detection_.size()) return;
+  // Grown geometrically and never shrunk: after the first plans, a rollout writes into place.
+  const std::size_t size = std::max(count, 2 * cell_detection_.size());
+  cell_detection_.resize(size);
+  cell_mass_.resize(size);
+  cell_dp_dx_.resize(size);
+  cell_dp_dy_.resize(size);
 }
 
 void StaticRolloutGradient::turn_rate_gradient(std::size_t s, std::span<const double> turn_rates,
