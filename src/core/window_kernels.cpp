@@ -163,31 +163,50 @@ inline __m128d node128(const double* nodes, std::int32_t k) {
   return _mm_loadu_pd(nodes + 2 * static_cast<std::ptrdiff_t>(k));
 }
 
+//! The node at offset 2k (in doubles).
+inline __m128d node128_at(const double* nodes, std::int32_t twice_k) { return _mm_loadu_pd(nodes + twice_k); }
+
 #define CASTAWAY_AVX512 __attribute__((target("avx512f,avx512dq"), always_inline)) inline
 
 struct Constants512 {
   __m512d inv, last, c, eight;
 };
 
-CASTAWAY_AVX512 __m512d likelihood512(const double* nodes, const Constants512& k, __m512d dx, __m512d dy2) {
+//! Where cells fall in the table: the nodes' offsets 2k (in doubles) into `offsets`, t − k returned.
+CASTAWAY_AVX512 __m512d place512(const Constants512& k, __m512d dx, __m512d dy2, std::int32_t* offsets) {
   const __m512d t = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), dy2), k.inv);
   // vminpd gives its second operand where the first is NaN: last, as the generic path does.
   const __m512d kd = _mm512_min_pd(_mm512_roundscale_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), k.last);
-  const __m512d frac = _mm512_sub_pd(t, kd);
-  alignas(32) std::int32_t ix[8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(ix), _mm512_cvttpd_epi32(kd));
-  // a = nodes (0, 2, 4, 6), b = nodes (1, 3, 5, 7), each (value, slope); unpacking the 128-bit
-  // lanes gives the values and the slopes in cell order.
-  __m512d a = _mm512_castpd128_pd512(node128(nodes, ix[0]));
-  a = _mm512_insertf64x2(a, node128(nodes, ix[2]), 1);
-  a = _mm512_insertf64x2(a, node128(nodes, ix[4]), 2);
-  a = _mm512_insertf64x2(a, node128(nodes, ix[6]), 3);
-  __m512d b = _mm512_castpd128_pd512(node128(nodes, ix[1]));
-  b = _mm512_insertf64x2(b, node128(nodes, ix[3]), 1);
-  b = _mm512_insertf64x2(b, node128(nodes, ix[5]), 2);
-  b = _mm512_insertf64x2(b, node128(nodes, ix[7]), 3);
+  const __m256i k32 = _mm512_cvttpd_epi32(kd);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(offsets), _mm256_add_epi32(k32, k32));
+  return _mm512_sub_pd(t, kd);
+}
+
+//! The nodes at offsets l and h (in doubles), each (value, slope).
+CASTAWAY_AVX512 __m256d pair256(const double* nodes, std::int32_t l, std::int32_t h) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(node128_at(nodes, l)), node128_at(nodes, h), 1);
+}
+
+//! P = value_k + (t − k)·slope_k of 8 cells placed by place512.
+CASTAWAY_AVX512 __m512d read512(const double* nodes, const std::int32_t* ix, __m512d frac) {
+  // a = nodes (0, 2, 4, 6), b = nodes (1, 3, 5, 7), each (value, slope), one 16-byte load each
+  // (broadcast into its lane under a mask); unpacking the 128-bit lanes gives the values and the
+  // slopes in cell order.
+  const __m512d a = _mm512_insertf64x4(_mm512_castpd256_pd512(pair256(nodes, ix[0], ix[2])),
+                                       pair256(nodes, ix[4], ix[6]), 1);
+  const __m512d b = _mm512_insertf64x4(_mm512_castpd256_pd512(pair256(nodes, ix[1], ix[3])),
+                                       pair256(nodes, ix[5], ix[7]), 1);
   const __m512d value = _mm512_unpacklo_pd(a, b), slope = _mm512_unpackhi_pd(a, b);
   return _mm512_add_pd(value, _mm512_mul_pd(frac, slope));
+}
+
+CASTAWAY_AVX512 __m512d likelihood512(const double* nodes, const Constants512& k, __m512d dx, __m512d dy2) {
+  alignas(32) std::int32_t ix[8];
+  const __m512d frac = place512(k, dx, dy2, ix);
+  // Through memory: 8 scalar loads (load ports) instead of the 8 extractions GCC makes of a store
+  // it can see through (FP pipes, then a sign extension and a shift each).
+  __asm__("" : "+m"(ix));
+  return read512(nodes, ix, frac);
 }
 
 //! The cells q … q + 7 of a row (those under `m`): d into the sum, dst updated.
@@ -212,8 +231,89 @@ CASTAWAY_AVX512 __m512d cells512(__m512d p, __mmask8 m, const double* src, doubl
   }
 }
 
+//! Where the likelihoods of a row's cells come from: given (p[q], the bound) or placed in the
+//! table (the offsets and fractions of place512, read from the nodes).
+struct Placed512 {
+  const double* p = nullptr;
+  const std::int32_t* offsets = nullptr;
+  const double* fractions = nullptr;
+  const double* nodes = nullptr;
+};
+
 template <WindowOp Op>
-__attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& job) {
+CASTAWAY_AVX512 __m512d p512(const Placed512& from, int i, __mmask8 m) {
+  if constexpr (Op == WindowOp::given)
+    return _mm512_maskz_loadu_pd(m, from.p + i);
+  else
+    return read512(from.nodes, from.offsets + i, _mm512_loadu_pd(from.fractions + i));
+}
+
+//! The cells 0 … count − 1 of a row: d into `sum`.
+template <WindowOp Op>
+CASTAWAY_AVX512 __m512d update_row512(const Placed512& from, int count, const double* src, double* dst,
+                                      __m512d sum) {
+  int i = 0;
+  // Two whole vectors an iteration, then the rest under masks; each partial sum still takes its
+  // cells in row order.
+  for (; i + 16 <= count; i += 16) {
+    const __m512d d0 = cells512<Op>(p512<Op>(from, i, 0xff), __mmask8(0xff),
+                                    src != nullptr ? src + i : nullptr, dst != nullptr ? dst + i : nullptr);
+    const __m512d d1 =
+        cells512<Op>(p512<Op>(from, i + 8, 0xff), __mmask8(0xff), src != nullptr ? src + i + 8 : nullptr,
+                     dst != nullptr ? dst + i + 8 : nullptr);
+    sum = _mm512_add_pd(_mm512_add_pd(sum, d0), d1);
+  }
+  for (; i < count; i += 8) {
+    const int left = count - i;
+    const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    sum = _mm512_add_pd(sum, cells512<Op>(p512<Op>(from, i, m), m, src != nullptr ? src + i : nullptr,
+                                          dst != nullptr ? dst + i : nullptr));
+  }
+  return sum;
+}
+
+inline const double* src_at(const WindowJob& job, const WindowRow& r, int q) {
+  return job.src != nullptr ? job.src + r.first + q : nullptr;
+}
+inline double* dst_at(const WindowJob& job, const WindowRow& r, int q) {
+  return job.dst != nullptr ? job.dst + r.first + q : nullptr;
+}
+
+//! The update of `n` rows placed one after the other from `from` (their row calls made).
+template <WindowOp Op>
+CASTAWAY_AVX512 __m512d update_rows512(const WindowJob& job, const WindowRow* rows, int n, Placed512 from,
+                                       __m512d sum) {
+  for (int b = 0; b < n; ++b) {
+    const WindowRow& r = rows[b];
+    const int count = r.i1 - r.i0 + 1;
+    sum = update_row512<Op>(from, count, src_at(job, r, 0), dst_at(job, r, 0), sum);
+    from.p += count;
+    from.offsets += count;
+    from.fractions += count;
+  }
+  return sum;
+}
+
+//! Places the cells q0 … q0 + count − 1 of a row: offsets and fractions from [0], whole vectors (up
+//! to 7 lanes past count written).
+CASTAWAY_AVX512 void place_row512(const Constants512& k, const WindowRow& r, int q0, int count,
+                                  std::int32_t* offsets, double* fractions) {
+  const __m512d dx0 = _mm512_set1_pd(r.dx0), dy2 = _mm512_set1_pd(r.dy2);
+  __m512d q = _mm512_add_pd(_mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7), _mm512_set1_pd(static_cast<double>(q0)));
+  for (int i = 0; i < count; i += 8) {
+    _mm512_storeu_pd(fractions + i, place512(k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2, offsets + i));
+    q = _mm512_add_pd(q, k.eight);
+  }
+}
+
+//! The most cells placed at a time (of several rows).
+constexpr int kPlaced512 = 1024;
+
+//! The rollout's scan (`difference`) in one pass, the likelihood looked up where it is used: the
+//! two passes of run_avx512, measured, made it 2–7 % slower (it reads two arrays a cell), where they
+//! make the other loops 2–9 % faster.
+template <WindowOp Op>
+__attribute__((target("avx512f,avx512dq"))) double run_one_pass512(const WindowJob& job) {
   const Constants512 k{_mm512_set1_pd(job.table.inv_step), _mm512_set1_pd(job.table.last),
                        _mm512_set1_pd(job.grid->cell_size), _mm512_set1_pd(8.0)};
   const __m512d iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
@@ -266,6 +366,74 @@ __attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& j
         q = _mm512_add_pd(q, k.eight);
       }
       if constexpr (Op == WindowOp::given) given += count;
+    }
+  }
+  alignas(64) double s[8];
+  _mm512_store_pd(s, sum);
+  return combine_partial_sums(s);
+}
+
+template <WindowOp Op>
+__attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& job) {
+  if constexpr (Op == WindowOp::difference) return run_one_pass512<Op>(job);
+  const Constants512 k{_mm512_set1_pd(job.table.inv_step), _mm512_set1_pd(job.table.last),
+                       _mm512_set1_pd(job.grid->cell_size), _mm512_set1_pd(8.0)};
+  // Masked-off lanes add +0 (their loads are zero, their P finite): a sum that starts at +0 never
+  // becomes −0, so that adds nothing.
+  __m512d sum = _mm512_setzero_pd();
+  WindowRows rows(*job.grid, job.x, job.y, job.radius);
+  WindowRow batch[WindowRows::kBatch];
+  if constexpr (Op == WindowOp::given) {
+    // The bound: the update of each row with its likelihoods read.
+    Placed512 from;
+    from.p = job.given;
+    for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+      for (int b = 0; b < n; ++b) {
+        const WindowRow& r = batch[b];
+        if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
+        const int count = r.i1 - r.i0 + 1;
+        sum = update_row512<Op>(from, count, nullptr, job.dst + r.first, sum);
+        from.p += count;
+      }
+    }
+  } else {
+    // Two passes: where several rows' cells fall in the table (offsets and fractions), then those
+    // rows' lookups and update (the bound's loop). In one pass each cell's node loads wait at the
+    // end of a long chain (t, its index, the store and load of the index), and what is queued
+    // behind them fills the scheduler (about 0.2 ns a cell of 0.8 here).
+    alignas(64) std::int32_t offsets[kPlaced512 + 8];
+    alignas(64) double fractions[kPlaced512 + 8];
+    const Placed512 placed{nullptr, offsets, fractions, job.table.nodes};
+    for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
+      int b0 = 0, used = 0;  // rows b0 … b − 1 are placed in [0, used)
+      for (int b = 0; b < n; ++b) {
+        const WindowRow& r = batch[b];
+        const int count = r.i1 - r.i0 + 1;
+        // The row call here, before its cells as promised, with few registers live (a call
+        // spills every vector register).
+        if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
+        if (used + count > kPlaced512) {
+          __asm__("" : "+m"(offsets), "+m"(fractions));
+          sum = update_rows512<Op>(job, batch + b0, b - b0, placed, sum);
+          b0 = b;
+          used = 0;
+        }
+        if (count > kPlaced512) {
+          // A row longer than the buffers, in runs of whole vectors.
+          for (int q0 = 0; q0 < count; q0 += kPlaced512) {
+            const int run = std::min(kPlaced512, count - q0);
+            place_row512(k, r, q0, run, offsets, fractions);
+            __asm__("" : "+m"(offsets), "+m"(fractions));
+            sum = update_row512<Op>(placed, run, src_at(job, r, q0), dst_at(job, r, q0), sum);
+          }
+          b0 = b + 1;
+          continue;
+        }
+        place_row512(k, r, 0, count, offsets + used, fractions + used);
+        used += count;
+      }
+      __asm__("" : "+m"(offsets), "+m"(fractions));
+      sum = update_rows512<Op>(job, batch + b0, n - b0, placed, sum);
     }
   }
   alignas(64) double s[8];
