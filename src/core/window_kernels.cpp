@@ -307,75 +307,10 @@ CASTAWAY_AVX512 void place_row512(const Constants512& k, const WindowRow& r, int
 }
 
 //! The most cells placed at a time (of several rows).
-constexpr int kPlaced512 = 1024;
-
-//! The rollout's scan (`difference`) in one pass, the likelihood looked up where it is used: the
-//! two passes of run_avx512, measured, made it 2–7 % slower (it reads two arrays a cell), where they
-//! make the other loops 2–9 % faster.
-template <WindowOp Op>
-__attribute__((target("avx512f,avx512dq"))) double run_one_pass512(const WindowJob& job) {
-  const Constants512 k{_mm512_set1_pd(job.table.inv_step), _mm512_set1_pd(job.table.last),
-                       _mm512_set1_pd(job.grid->cell_size), _mm512_set1_pd(8.0)};
-  const __m512d iota = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
-  const double* nodes = job.table.nodes;
-  const double* given = job.given;
-  // Masked-off lanes add +0 (their loads are zero, their P finite): a sum that starts at +0 never
-  // becomes −0, so that adds nothing.
-  __m512d sum = _mm512_setzero_pd();
-  WindowRows rows(*job.grid, job.x, job.y, job.radius);
-  WindowRow batch[WindowRows::kBatch];
-  for (int n = rows.next(batch); n > 0; n = rows.next(batch)) {
-    for (int b = 0; b < n; ++b) {
-      const WindowRow& r = batch[b];
-      if (job.row != nullptr) job.row(job.context, r.j, r.i0, r.i1);
-      const int count = r.i1 - r.i0 + 1;
-      const double* src = job.src != nullptr ? job.src + r.first : nullptr;
-      double* dst = job.dst != nullptr ? job.dst + r.first : nullptr;
-      const __m512d dx0 = _mm512_set1_pd(r.dx0), dy2 = _mm512_set1_pd(r.dy2);
-      __m512d q = iota;
-      int i = 0;
-      // Two whole vectors an iteration (more independent lookups in flight), then the rest under
-      // masks; each partial sum still takes its cells in row order.
-      for (; i + 16 <= count; i += 16) {
-        __m512d p0, p1;
-        if constexpr (Op == WindowOp::given) {
-          p0 = _mm512_loadu_pd(given + i);
-          p1 = _mm512_loadu_pd(given + i + 8);
-        } else {
-          p0 = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
-          q = _mm512_add_pd(q, k.eight);
-          p1 = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
-          q = _mm512_add_pd(q, k.eight);
-        }
-        const __m512d d0 = cells512<Op>(p0, __mmask8(0xff), src != nullptr ? src + i : nullptr,
-                                        dst != nullptr ? dst + i : nullptr);
-        const __m512d d1 = cells512<Op>(p1, __mmask8(0xff), src != nullptr ? src + i + 8 : nullptr,
-                                        dst != nullptr ? dst + i + 8 : nullptr);
-        sum = _mm512_add_pd(_mm512_add_pd(sum, d0), d1);
-      }
-      for (; i < count; i += 8) {
-        const int left = count - i;
-        const __mmask8 m = left >= 8 ? __mmask8(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-        __m512d p;
-        if constexpr (Op == WindowOp::given)
-          p = _mm512_maskz_loadu_pd(m, given + i);
-        else
-          p = likelihood512(nodes, k, _mm512_add_pd(dx0, _mm512_mul_pd(q, k.c)), dy2);
-        sum = _mm512_add_pd(
-            sum, cells512<Op>(p, m, src != nullptr ? src + i : nullptr, dst != nullptr ? dst + i : nullptr));
-        q = _mm512_add_pd(q, k.eight);
-      }
-      if constexpr (Op == WindowOp::given) given += count;
-    }
-  }
-  alignas(64) double s[8];
-  _mm512_store_pd(s, sum);
-  return combine_partial_sums(s);
-}
+constexpr int kPlaced512 = 128;
 
 template <WindowOp Op>
 __attribute__((target("avx512f,avx512dq"))) double run_avx512(const WindowJob& job) {
-  if constexpr (Op == WindowOp::difference) return run_one_pass512<Op>(job);
   const Constants512 k{_mm512_set1_pd(job.table.inv_step), _mm512_set1_pd(job.table.last),
                        _mm512_set1_pd(job.grid->cell_size), _mm512_set1_pd(8.0)};
   // Masked-off lanes add +0 (their loads are zero, their P finite): a sum that starts at +0 never
