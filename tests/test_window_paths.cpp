@@ -134,12 +134,14 @@ std::vector<Case> cases() {
   Grid column{-12.5, -1000.0, 25.0, 1, 80};
   Grid tiny{-10.0, -10.0, 20.0, 1, 1};
   Grid fine{-300.0, -300.0, 3.0, 200, 200};
-  return {{"paper/full", paper, full},      {"paper/planning", paper, planning},
-          {"odd/full", odd, full},          {"odd/definite", odd, definite},
-          {"narrow/full", narrow, full},    {"column/planning", column, planning},
-          {"tiny/full", tiny, full},        {"paper/huge", paper, huge},
-          {"odd/huge", odd, huge},          {"fine/coarse", fine, coarse},
-          {"fine/definite", fine, definite}};
+  // Rows of 300 cells under the huge disc: longer than the AVX-512 path's runs of 128 placed cells.
+  Grid wide{-3000.0, -30.0, 20.0, 300, 3};
+  return {{"paper/full", paper, full},       {"paper/planning", paper, planning},
+          {"odd/full", odd, full},           {"odd/definite", odd, definite},
+          {"narrow/full", narrow, full},     {"column/planning", column, planning},
+          {"tiny/full", tiny, full},         {"paper/huge", paper, huge},
+          {"odd/huge", odd, huge},           {"fine/coarse", fine, coarse},
+          {"fine/definite", fine, definite}, {"wide/huge", wide, huge}};
 }
 
 //! Sensor positions: uniformly over and around the grid, at its corners and edges, at cell centres

@@ -12,7 +12,10 @@
 // load, and the 8 (or 4) loads put into a value and a slope vector by in-lane unpacks. Measured
 // against AVX-512 and AVX2 gathers from the same interleaved nodes and from separate value and
 // slope arrays (bench/bench_window_layouts.cpp, docs/performance.md): the gathers take 1.3–2× as
-// long on this Zen 5.
+// long on this Zen 5. The AVX-512 path looks up in two passes over runs of up to 128 cells (of
+// one or more rows): first where each cell falls in the table (node offsets and fractions, to
+// memory), then the node loads and the update. In one pass the node loads wait at the end of a long
+// chain (t, the index, its store and load) and the work queued behind them fills the scheduler.
 
 #include "window_kernels.hpp"
 
@@ -190,8 +193,8 @@ CASTAWAY_AVX512 __m256d pair256(const double* nodes, std::int32_t l, std::int32_
 //! P = value_k + (t − k)·slope_k of 8 cells placed by place512.
 CASTAWAY_AVX512 __m512d read512(const double* nodes, const std::int32_t* ix, __m512d frac) {
   // a = nodes (0, 2, 4, 6), b = nodes (1, 3, 5, 7), each (value, slope), one 16-byte load each
-  // (broadcast into its lane under a mask); unpacking the 128-bit lanes gives the values and the
-  // slopes in cell order.
+  // (put together in 256-bit halves, as fast as inserting into 512 bits or merging broadcasts);
+  // unpacking the 128-bit lanes gives the values and the slopes in cell order.
   const __m512d a = _mm512_insertf64x4(_mm512_castpd256_pd512(pair256(nodes, ix[0], ix[2])),
                                        pair256(nodes, ix[4], ix[6]), 1);
   const __m512d b = _mm512_insertf64x4(_mm512_castpd256_pd512(pair256(nodes, ix[1], ix[3])),
