@@ -409,11 +409,15 @@ CASTAWAY_AVX2 __m256d likelihood256(const double* nodes, const Constants256& k, 
   const __m256d t = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), dy2), k.inv);
   const __m256d kd = _mm256_min_pd(_mm256_round_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), k.last);
   const __m256d frac = _mm256_sub_pd(t, kd);
-  const __m128i ix = _mm256_cvttpd_epi32(kd);
-  const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(node128(nodes, _mm_cvtsi128_si32(ix))),
-                                         node128(nodes, _mm_extract_epi32(ix, 2)), 1);
-  const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(node128(nodes, _mm_extract_epi32(ix, 1))),
-                                         node128(nodes, _mm_extract_epi32(ix, 3)), 1);
+  // The nodes' offsets 2k through memory, as on the AVX-512 path.
+  alignas(16) std::int32_t ix[4];
+  const __m128i k32 = _mm256_cvttpd_epi32(kd);
+  _mm_store_si128(reinterpret_cast<__m128i*>(ix), _mm_add_epi32(k32, k32));
+  __asm__("" : "+m"(ix));
+  const __m256d a =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(node128_at(nodes, ix[0])), node128_at(nodes, ix[2]), 1);
+  const __m256d b =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(node128_at(nodes, ix[1])), node128_at(nodes, ix[3]), 1);
   return _mm256_add_pd(_mm256_unpacklo_pd(a, b), _mm256_mul_pd(frac, _mm256_unpackhi_pd(a, b)));
 }
 
