@@ -161,12 +161,7 @@ void likelihoods_generic(const WindowTable& t, double c, double dx0, double dy2,
 // ---------------------------------------------------------------------------------------------
 // AVX-512 (F, DQ): 8 cells a vector, the row's last cells under a mask.
 
-//! Node k's value and slope.
-inline __m128d node128(const double* nodes, std::int32_t k) {
-  return _mm_loadu_pd(nodes + 2 * static_cast<std::ptrdiff_t>(k));
-}
-
-//! The node at offset 2k (in doubles).
+//! The value and slope of the node at offset 2k (in doubles).
 inline __m128d node128_at(const double* nodes, std::int32_t twice_k) { return _mm_loadu_pd(nodes + twice_k); }
 
 #define CASTAWAY_AVX512 __attribute__((target("avx512f,avx512dq"), always_inline)) inline
