@@ -263,6 +263,52 @@ TEST(RolloutEngine, ThreeWideKernelRolloutsEqualTheFullComputationAtTheGridEdges
   }
 }
 
+TEST(RolloutEngine, PathsThatComeBackOverTheirOwnBandEqualTheFullComputation) {
+  // The engine spreads the removed mass only where a later window reads it: paths that turn back
+  // into the band they swept, orbit inside it, or leave the grid and return must still score what
+  // predicting and updating a full copy does. The paper's drift on 50 m cells (its 3 x 3 planning
+  // kernel when truncated, the whole kernel otherwise), a team of two, one of them launched late.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 50.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  WindDrift drift;
+  drift.direction_mean = 0.0;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  const std::vector<RolloutSearcher> team{
+      {&table, vehicle.speed, Pose{-900.0, -900.0, 0.0}},
+      {&table, vehicle.speed, Pose{1900.0, 300.0, 0.0}, 12.0}};  // starts east, leaves, comes back at 12 s
+  std::vector<std::vector<double>> cases{
+      std::vector<double>(30, vehicle.max_turn_rate),  // an orbit of 43 m inside its own window
+      std::vector<double>(30, 0.0), std::vector<double>(30, 0.0)};
+  for (int n = 8; n < 30; ++n) cases[1][static_cast<std::size_t>(n)] = n < 12 ? 0.8 : 0.05;  // back west
+  for (int n = 0; n < 30; ++n) cases[2][static_cast<std::size_t>(n)] = 0.3 * std::sin(0.4 * n);
+  std::vector<double> back(30, 0.0);
+  for (int n = 0; n < 30; ++n) back[static_cast<std::size_t>(n)] = n < 15 ? 0.0 : 0.25;
+  for (double kernel_threshold : {0.0, 1e-4}) {
+    if (kernel_threshold > 0.0) {
+      ASSERT_EQ(motion.kernel(1.0, g.cell_size).truncated(kernel_threshold).radius_x(), 1);
+    }
+    MotionWorkspace workspace;
+    RolloutEngine engine(prior, motion, team, 0.0, 1.0, 30, workspace, kernel_threshold);
+    // The same candidates through a fresh engine with the whole kernel, one step at a time.
+    for (const auto& u : cases) {
+      const std::span<const double> both[] = {u, back};
+      const RolloutOutcome fast = engine.evaluate(both);
+      if (kernel_threshold == 0.0) {
+        RolloutWorkspace scratch;
+        const RolloutOutcome full = rollout(prior, motion, team, both, 0.0, 1.0, scratch);
+        EXPECT_NEAR(fast.detection_probability, full.detection_probability, 1e-12);
+        EXPECT_NEAR(fast.expected_undetected_time, full.expected_undetected_time, 1e-10);
+        EXPECT_GT(full.detection_probability, 0.005);  // each path finds something
+      }
+      // Evaluated again after other candidates, the same bits (the buffers are left clean).
+      EXPECT_EQ(engine.evaluate(both).detection_probability, fast.detection_probability);
+    }
+  }
+}
+
 TEST(RolloutEngine, CoarsePlanningGridAgreesWithTheFineGridAndRanksPathsAlike) {
   // planning_cell_factor: rollouts on 50 m cells summed from 25 m ones score a drifting target's
   // candidate paths within a few per cent of the fine grid, and in the same order.

@@ -1,6 +1,7 @@
 #include "castaway/core/objective.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -111,6 +112,11 @@ struct RolloutEngine::State {
   std::vector<RowSpan> removed_rows, spread_rows;
   std::vector<std::span<const double>> first_steps;  // the controls cut to the horizon
   RolloutWorkspace scratch;
+  // Of the candidate being evaluated: each step's poses (flown[n·team + s]: whether searcher s
+  // scans at step n), and needed[n·ny + j], the columns of row j where K e_{n−1} must be right.
+  std::vector<Pose> track;
+  std::vector<char> flown;
+  std::vector<RowSpan> needed;
 
   State(const Belief& b, const MotionModel& m, std::vector<RolloutSearcher> t, double time0, double step,
         int steps, MotionWorkspace* given)
@@ -124,6 +130,7 @@ struct RolloutEngine::State {
         workspace(given != nullptr ? *given : own_workspace) {}
 
   void prepare(double kernel_threshold);
+  void plan_needed_cells(std::span<const std::span<const double>> controls, std::size_t steps);
   RolloutOutcome evaluate_kernel(std::span<const std::span<const double>> controls, std::size_t steps);
 };
 
@@ -194,6 +201,68 @@ RolloutOutcome RolloutEngine::evaluate(std::span<const std::span<const double>> 
   return rollout(s.belief, s.motion, s.team, s.first_steps, s.time, s.dt, s.scratch);
 }
 
+void RolloutEngine::State::plan_needed_cells(std::span<const std::span<const double>> controls,
+                                             std::size_t steps) {
+  // The candidate's poses are known before its first scan, so are the cells its scans will read:
+  // a_n − K e_{n−1} in the windows of step n, and K e_{n−1} (which becomes e_n outside them) only
+  // where a later window reads it through the kernel. Backwards from the last step: K e_{n−1} is
+  // needed on W_n ∪ E_n, where E_n, the cells of e_n read later, is empty at the last step and
+  // E_{n−1} = (W_n ∪ E_n) grown by the kernel's radii. The removed mass behind the searchers
+  // (most of the band their paths sweep) then spreads no further: p_n is the same sum of the same
+  // terms, only the cells no later scan reads are left out.
+  const Grid& g0 = belief.grid();
+  const int nx = g0.nx, ny = g0.ny, rx = kernel->radius_x(), ry = kernel->radius_y();
+  const std::size_t m = team.size();
+  track.resize(steps * m);
+  flown.resize(steps * m);
+  std::vector<Pose>& poses = scratch.poses;
+  poses.clear();
+  for (const auto& searcher : team) poses.push_back(searcher.start);
+  for (std::size_t n = 0; n < steps; ++n) {
+    const double t = time + static_cast<double>(n) * dt;
+    for (std::size_t s = 0; s < m; ++s) {
+      const bool flies = flies_during(team[s].launch_time, team[s].endurance, t, dt);
+      if (flies) poses[s] = advance(poses[s], controls[s][n], team[s].speed, dt);
+      track[n * m + s] = poses[s];
+      flown[n * m + s] = flies ? 1 : 0;
+    }
+  }
+  needed.assign(steps * static_cast<std::size_t>(ny), RowSpan{});
+  for (std::size_t n = steps; n-- > 0;) {
+    RowSpan* need = &needed[n * static_cast<std::size_t>(ny)];
+    if (n + 1 < steps) {  // E_n: what step n + 1 needs, grown by the kernel
+      const RowSpan* later = &needed[(n + 1) * static_cast<std::size_t>(ny)];
+      for (int j = 0; j < ny; ++j) {
+        if (later[j].empty()) continue;
+        const int i0 = std::max(0, later[j].i0 - rx), i1 = std::min(nx - 1, later[j].i1 + rx);
+        for (int jt = std::max(0, j - ry); jt <= std::min(ny - 1, j + ry); ++jt) need[jt].include(i0, i1);
+      }
+    }
+    // W_n: the rows and columns of each window (DetectionTable: the cells whose centres lie within
+    // its radius), one cell wider on every side than the window loops' own rounding can reach.
+    const Grid& g = predicted[n].grid();
+    for (std::size_t s = 0; s < m; ++s) {
+      if (flown[n * m + s] == 0) continue;
+      const Pose& pose = track[n * m + s];
+      const double radius = team[s].detection->window_radius(), inv_c = 1.0 / g.cell_size;
+      const double row0 = std::ceil((pose.y - radius - g.y_min) * inv_c - 0.5) - 1.0;
+      const double row1 = std::floor((pose.y + radius - g.y_min) * inv_c - 0.5) + 1.0;
+      const double col0 = (pose.x - g.x_min) * inv_c - 0.5;
+      if (!(row0 <= ny - 1) || !(row1 >= 0) || !std::isfinite(col0)) continue;
+      for (int j = static_cast<int>(std::max(0.0, row0));
+           j <= static_cast<int>(std::min<double>(ny - 1, row1)); ++j) {
+        const double dy = std::max(0.0, std::abs(g.center_y(j) - pose.y) - g.cell_size);
+        const double rem = radius * radius - dy * dy;
+        if (rem <= 0.0) continue;
+        const double half = std::sqrt(rem) * inv_c + 1.0;
+        const double c0 = std::ceil(col0 - half), c1 = std::floor(col0 + half);
+        if (c1 < 0.0 || c0 > nx - 1) continue;
+        need[j].include(static_cast<int>(std::max(0.0, c0)), static_cast<int>(std::min<double>(nx - 1, c1)));
+      }
+    }
+  }
+}
+
 RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<const double>> controls,
                                                      std::size_t steps) {
   const Grid& g0 = belief.grid();
@@ -202,9 +271,8 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
   const double inv_total = total > 0.0 ? 1.0 / total : 0.0;
   RolloutOutcome out;
   double undetected = 1.0;
-  std::vector<Pose>& poses = scratch.poses;
-  poses.clear();
-  for (const auto& searcher : team) poses.push_back(searcher.start);
+  plan_needed_cells(controls, steps);
+  const std::size_t m = team.size();
   // removed (e_{n−1}) may be non-zero only within removed_rows[j] for rows j0 … j1; every row
   // span of spread is empty at the start of a step.
   int j0 = ny, j1 = -1;
@@ -220,15 +288,19 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
     const Belief& a = predicted[n];
     const Grid& g = a.grid();
     // spread = K e_{n−1}, clipped to the grid as the shared prediction is.
+    // Only on the cells a scan reads, now or later (plan_needed_cells): elsewhere spread stays zero.
+    const RowSpan* need = &needed[n * static_cast<std::size_t>(ny)];
     int s0 = ny, s1 = -1;
     for (int j = j0; j <= j1; ++j) {
       RowSpan& src_span = removed_rows[j];
       if (src_span.empty()) continue;
       const double* src = &removed[g0.index(0, j)];
-      const int grown0 = std::max(0, src_span.i0 - rx), grown1 = std::min(nx - 1, src_span.i1 + rx);
       for (int dj = -ry; dj <= ry; ++dj) {
         const int jt = j + dj;
-        if (jt < 0 || jt >= ny) continue;
+        if (jt < 0 || jt >= ny || need[jt].empty()) continue;
+        const int grown0 = std::max({0, src_span.i0 - rx, need[jt].i0});
+        const int grown1 = std::min({nx - 1, src_span.i1 + rx, need[jt].i1});
+        if (grown1 < grown0) continue;
         spread_rows[jt].include(grown0, grown1);
         s0 = std::min(s0, jt);
         s1 = std::max(s1, jt);
@@ -247,7 +319,9 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
         for (int di = -rx; di <= rx; ++di) {
           const double w = k.weight(di, dj);
           if (w == 0.0) continue;
-          const int it0 = std::max(src_span.i0, -di), it1 = std::min(src_span.i1, nx - 1 - di);
+          // Destination columns grown0 … grown1 from source columns i = destination − di.
+          const int it0 = std::max({src_span.i0, -di, grown0 - di});
+          const int it1 = std::min({src_span.i1, nx - 1 - di, grown1 - di});
           double* d = dst + di;
           for (int i = it0; i <= it1; ++i) d[i] += w * src[i];
         }
@@ -258,11 +332,9 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
     // c = K e_{n−1}; what is left in c is e_n.
     double p = 0.0;
     const auto& am = a.cell_mass();
-    const double t = time + static_cast<double>(n) * dt;
-    for (std::size_t s = 0; s < team.size(); ++s) {
-      if (!flies_during(team[s].launch_time, team[s].endurance, t, dt)) continue;
-      Pose& pose = poses[s];
-      pose = advance(pose, controls[s][n], team[s].speed, dt);
+    for (std::size_t s = 0; s < m; ++s) {
+      if (flown[n * m + s] == 0) continue;
+      const Pose& pose = track[n * m + s];
       p += team[s].detection->apply_no_detection_difference(g, am, spread, pose.x, pose.y,
                                                             [&](int j, int i0, int i1) {
                                                               spread_rows[j].include(i0, i1);
@@ -280,7 +352,7 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
     undetected -= p;
   }
   for (int j = j0; j <= j1; ++j) clear_removed_row(j);
-  if (!poses.empty()) out.end_pose = poses.front();
+  if (!scratch.poses.empty()) out.end_pose = scratch.poses.front();
   return out;
 }
 
