@@ -117,6 +117,7 @@ struct RolloutEngine::State {
   std::vector<Pose> track;
   std::vector<char> flown;
   std::vector<RowSpan> needed;
+  std::vector<double> zero_row;  // a row of zeros: the neighbour of a row without removed mass
 
   State(const Belief& b, const MotionModel& m, std::vector<RolloutSearcher> t, double time0, double step,
         int steps, MotionWorkspace* given)
@@ -131,6 +132,7 @@ struct RolloutEngine::State {
 
   void prepare(double kernel_threshold);
   void plan_needed_cells(std::span<const std::span<const double>> controls, std::size_t steps);
+  void spread_three_by_three(const RowSpan* need, int j0, int j1, int& s0, int& s1);
   RolloutOutcome evaluate_kernel(std::span<const std::span<const double>> controls, std::size_t steps);
 };
 
@@ -263,6 +265,62 @@ void RolloutEngine::State::plan_needed_cells(std::span<const std::span<const dou
   }
 }
 
+void RolloutEngine::State::spread_three_by_three(const RowSpan* need, int j0, int j1, int& s0, int& s1) {
+  // spread = K e_{n−1} for the usual 3 × 3 planning kernel, one destination row at a time, each
+  // cell written once: ((t_{j−1} + t_j) + t_{j+1}), t_r = w_e src_r[i + 1] + w_h src_r[i] +
+  // w_w src_r[i − 1] with row r's weights. These are the bits of adding the source rows' terms one
+  // row after another to a zero buffer: a source row is zero outside its span (it adds +0.0).
+  const Grid& g0 = belief.grid();
+  const DisplacementKernel& k = *kernel;
+  const int nx = g0.nx, ny = g0.ny;
+  zero_row.assign(static_cast<std::size_t>(nx), 0.0);
+  // Row dj of the kernel moves mass from source row jt − dj to destination row jt.
+  double w[3][3];
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) w[dj + 1][di + 1] = k.weight(di, dj);
+  for (int jt = std::max(0, j0 - 1); jt <= std::min(ny - 1, j1 + 1); ++jt) {
+    if (need[jt].empty()) continue;
+    // The source rows jt − 1, jt, jt + 1, in the order the row-by-row spread adds them.
+    const double* src[3];
+    const double* wt[3];
+    int lo = nx, hi = -1;
+    for (int r = 0; r < 3; ++r) {
+      const int j = jt - 1 + r;
+      src[r] = zero_row.data();
+      wt[r] = w[2 - r];
+      if (j < 0 || j >= ny || j < j0 || j > j1 || removed_rows[j].empty()) continue;
+      src[r] = &removed[g0.index(0, j)];
+      lo = std::min(lo, removed_rows[j].i0 - 1);
+      hi = std::max(hi, removed_rows[j].i1 + 1);
+    }
+    lo = std::max({0, lo, need[jt].i0});
+    hi = std::min({nx - 1, hi, need[jt].i1});
+    if (hi < lo) continue;
+    spread_rows[jt].include(lo, hi);
+    s0 = std::min(s0, jt);
+    s1 = std::max(s1, jt);
+    double* dst = &spread[g0.index(0, jt)];
+    // wt[r] = {w_w, w_h, w_e}: weight(−1, ·) from the east neighbour, weight(1, ·) from the west.
+    const auto term = [&](int r, int i) {
+      const double* a = src[r];
+      const double* c = wt[r];
+      const double east = i + 1 < nx ? c[0] * a[i + 1] : 0.0;
+      const double west = i > 0 ? c[2] * a[i - 1] : 0.0;
+      if (i + 1 >= nx) return i > 0 ? c[1] * a[i] + west : c[1] * a[i];
+      return i > 0 ? east + c[1] * a[i] + west : east + c[1] * a[i];
+    };
+    const int inner0 = std::max(1, lo), inner1 = std::min(nx - 2, hi);
+    if (lo == 0) dst[0] = (term(0, 0) + term(1, 0)) + term(2, 0);
+    const double *a0 = src[0], *a1 = src[1], *a2 = src[2];
+    const double *c0 = wt[0], *c1 = wt[1], *c2 = wt[2];
+    for (int i = inner0; i <= inner1; ++i)
+      dst[i] = ((c0[0] * a0[i + 1] + c0[1] * a0[i] + c0[2] * a0[i - 1]) +
+                (c1[0] * a1[i + 1] + c1[1] * a1[i] + c1[2] * a1[i - 1])) +
+               (c2[0] * a2[i + 1] + c2[1] * a2[i] + c2[2] * a2[i - 1]);
+    if (hi == nx - 1 && nx > 1) dst[nx - 1] = (term(0, nx - 1) + term(1, nx - 1)) + term(2, nx - 1);
+  }
+}
+
 RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<const double>> controls,
                                                      std::size_t steps) {
   const Grid& g0 = belief.grid();
@@ -291,7 +349,11 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
     // Only on the cells a scan reads, now or later (plan_needed_cells): elsewhere spread stays zero.
     const RowSpan* need = &needed[n * static_cast<std::size_t>(ny)];
     int s0 = ny, s1 = -1;
-    for (int j = j0; j <= j1; ++j) {
+    if (rx == 1 && ry == 1 && j1 >= j0) {
+      spread_three_by_three(need, j0, j1, s0, s1);
+      for (int j = j0; j <= j1; ++j) clear_removed_row(j);  // e_{n−1} is consumed
+    }
+    for (int j = (rx == 1 && ry == 1) ? ny : j0; j <= j1; ++j) {
       RowSpan& src_span = removed_rows[j];
       if (src_span.empty()) continue;
       const double* src = &removed[g0.index(0, j)];
