@@ -37,6 +37,30 @@ using rollout_rows::RowSpan;
 
 namespace {
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+// Built for AVX2 and for the baseline, chosen when the program loads (an ifunc: not under the
+// sanitizers, whose runtimes are not ready when the resolvers run). No FMA: the same bits on
+// every machine.
+#define CASTAWAY_SPREAD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CASTAWAY_SPREAD_CLONES
+#endif
+
+//! dst[i] = ((t_0 + t_1) + t_2) for i = i0 … i1 (inner cells: i − 1 and i + 1 in the row), t_r =
+//! w_r[0] src_r[i + 1] + w_r[1] src_r[i] + w_r[2] src_r[i − 1].
+CASTAWAY_SPREAD_CLONES void spread_row_three_by_three(double* __restrict dst, const double* const src[3],
+                                                      const double* const w[3], int i0, int i1) {
+  const double *a0 = src[0], *a1 = src[1], *a2 = src[2];
+  const double e0 = w[0][0], h0 = w[0][1], v0 = w[0][2];
+  const double e1 = w[1][0], h1 = w[1][1], v1 = w[1][2];
+  const double e2 = w[2][0], h2 = w[2][1], v2 = w[2][2];
+  for (int i = i0; i <= i1; ++i)
+    dst[i] =
+        ((e0 * a0[i + 1] + h0 * a0[i] + v0 * a0[i - 1]) + (e1 * a1[i + 1] + h1 * a1[i] + v1 * a1[i - 1])) +
+        (e2 * a2[i + 1] + h2 * a2[i] + v2 * a2[i - 1]);
+}
+
 //! The number of steps every sequence of `controls` has; throws unless there is one per searcher
 //! and they are of one length.
 std::size_t common_length(std::span<const std::span<const double>> controls, std::size_t team) {
@@ -118,6 +142,10 @@ struct RolloutEngine::State {
   std::vector<char> flown;
   std::vector<RowSpan> needed;
   std::vector<double> zero_row;  // a row of zeros: the neighbour of a row without removed mass
+  //! Per searcher: for the rows k = 0, 1, … away from the row nearest the sensor, the largest half
+  //! width of its window there [cells], with a cell to spare (its centre is within half a cell
+  //! of that row's, the window loops round on their own).
+  std::vector<std::vector<double>> window_halves;
 
   State(const Belief& b, const MotionModel& m, std::vector<RolloutSearcher> t, double time0, double step,
         int steps, MotionWorkspace* given)
@@ -160,6 +188,14 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
   for (int n = 0; n < horizon; ++n) {
     workspace.predict(motion, a, time + n * dt, dt);
     predicted.push_back(a);
+  }
+  for (const auto& s : team) {
+    const double r = s.detection->window_radius() / belief.grid().cell_size;
+    std::vector<double>& halves = window_halves.emplace_back();
+    for (int k = 0; k <= static_cast<int>(std::ceil(r + 0.5)) + 1; ++k) {
+      const double dy = std::max(0.0, k - 1.5);
+      halves.push_back(std::sqrt(std::max(0.0, r * r - dy * dy)));
+    }
   }
   removed.assign(belief.grid().cell_count(), 0.0);
   spread.assign(belief.grid().cell_count(), 0.0);
@@ -230,38 +266,46 @@ void RolloutEngine::State::plan_needed_cells(std::span<const std::span<const dou
     }
   }
   needed.assign(steps * static_cast<std::size_t>(ny), RowSpan{});
+  int later0 = ny, later1 = -1;  // the rows of step n + 1's needed cells
   for (std::size_t n = steps; n-- > 0;) {
     RowSpan* need = &needed[n * static_cast<std::size_t>(ny)];
+    int need0 = ny, need1 = -1;
+    const auto include = [&](int j, int i0, int i1) {
+      need[j].include(i0, i1);
+      need0 = std::min(need0, j);
+      need1 = std::max(need1, j);
+    };
     if (n + 1 < steps) {  // E_n: what step n + 1 needs, grown by the kernel
       const RowSpan* later = &needed[(n + 1) * static_cast<std::size_t>(ny)];
-      for (int j = 0; j < ny; ++j) {
+      for (int j = later0; j <= later1; ++j) {
         if (later[j].empty()) continue;
         const int i0 = std::max(0, later[j].i0 - rx), i1 = std::min(nx - 1, later[j].i1 + rx);
-        for (int jt = std::max(0, j - ry); jt <= std::min(ny - 1, j + ry); ++jt) need[jt].include(i0, i1);
+        for (int jt = std::max(0, j - ry); jt <= std::min(ny - 1, j + ry); ++jt) include(jt, i0, i1);
       }
     }
-    // W_n: the rows and columns of each window (DetectionTable: the cells whose centres lie within
-    // its radius), one cell wider on every side than the window loops' own rounding can reach.
+    // W_n: each window's cells (DetectionTable: those whose centres lie within its radius), from
+    // the searcher's window profile (prepare), a superset of what the window loops visit.
     const Grid& g = predicted[n].grid();
+    const double inv_c = 1.0 / g.cell_size;
     for (std::size_t s = 0; s < m; ++s) {
       if (flown[n * m + s] == 0) continue;
       const Pose& pose = track[n * m + s];
-      const double radius = team[s].detection->window_radius(), inv_c = 1.0 / g.cell_size;
-      const double row0 = std::ceil((pose.y - radius - g.y_min) * inv_c - 0.5) - 1.0;
-      const double row1 = std::floor((pose.y + radius - g.y_min) * inv_c - 0.5) + 1.0;
-      const double col0 = (pose.x - g.x_min) * inv_c - 0.5;
-      if (!(row0 <= ny - 1) || !(row1 >= 0) || !std::isfinite(col0)) continue;
-      for (int j = static_cast<int>(std::max(0.0, row0));
-           j <= static_cast<int>(std::min<double>(ny - 1, row1)); ++j) {
-        const double dy = std::max(0.0, std::abs(g.center_y(j) - pose.y) - g.cell_size);
-        const double rem = radius * radius - dy * dy;
-        if (rem <= 0.0) continue;
-        const double half = std::sqrt(rem) * inv_c + 1.0;
-        const double c0 = std::ceil(col0 - half), c1 = std::floor(col0 + half);
-        if (c1 < 0.0 || c0 > nx - 1) continue;
-        need[j].include(static_cast<int>(std::max(0.0, c0)), static_cast<int>(std::min<double>(nx - 1, c1)));
+      const double row = (pose.y - g.y_min) * inv_c - 0.5, col = (pose.x - g.x_min) * inv_c - 0.5;
+      const std::vector<double>& halves = window_halves[s];
+      const double reach = static_cast<double>(halves.size());
+      if (!(row > -reach && row < ny - 1 + reach) || !(col > -2.0 * reach && col < nx - 1 + 2.0 * reach))
+        continue;  // not finite, or no cell of the window on the grid
+      const int centre = static_cast<int>(std::lround(row)), last = static_cast<int>(halves.size()) - 1;
+      for (int j = std::max(0, centre - last); j <= std::min(ny - 1, centre + last); ++j) {
+        const double half = halves[static_cast<std::size_t>(std::abs(j - centre))];
+        const int c0 = static_cast<int>(std::ceil(col - half)) - 1,
+                  c1 = static_cast<int>(std::floor(col + half)) + 1;
+        if (c1 < 0 || c0 > nx - 1) continue;
+        include(j, std::max(0, c0), std::min(nx - 1, c1));
       }
     }
+    later0 = need0;
+    later1 = need1;
   }
 }
 
@@ -309,14 +353,8 @@ void RolloutEngine::State::spread_three_by_three(const RowSpan* need, int j0, in
       if (i + 1 >= nx) return i > 0 ? c[1] * a[i] + west : c[1] * a[i];
       return i > 0 ? east + c[1] * a[i] + west : east + c[1] * a[i];
     };
-    const int inner0 = std::max(1, lo), inner1 = std::min(nx - 2, hi);
     if (lo == 0) dst[0] = (term(0, 0) + term(1, 0)) + term(2, 0);
-    const double *a0 = src[0], *a1 = src[1], *a2 = src[2];
-    const double *c0 = wt[0], *c1 = wt[1], *c2 = wt[2];
-    for (int i = inner0; i <= inner1; ++i)
-      dst[i] = ((c0[0] * a0[i + 1] + c0[1] * a0[i] + c0[2] * a0[i - 1]) +
-                (c1[0] * a1[i + 1] + c1[1] * a1[i] + c1[2] * a1[i - 1])) +
-               (c2[0] * a2[i + 1] + c2[1] * a2[i] + c2[2] * a2[i - 1]);
+    spread_row_three_by_three(dst, src, wt, std::max(1, lo), std::min(nx - 2, hi));
     if (hi == nx - 1 && nx > 1) dst[nx - 1] = (term(0, nx - 1) + term(1, nx - 1)) + term(2, nx - 1);
   }
 }
