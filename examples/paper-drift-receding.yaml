@@ -52,11 +52,15 @@ planner:
   steps_per_parameter: 10    # scans each turn rate is held: a 30 s horizon at dt = 1 s
   replan_period: 10          # re-optimise every 10 scans, warm-started (receding horizon)
   seed: 1                    # random seed: the same seed gives the same plan
-  max_evaluations: 300       # objective evaluations per plan
+  max_evaluations: 150       # objective evaluations per plan (most plans stop sooner, at local_tolerance)
+  local_tolerance: 0.03      # [rad/s] BOBYQA stops when a step changes a turn rate by less
+  restarts: 1                # one round of global search from a random start besides the seeds'
+  greedy_seed_on_replan: false  # replans start from the previous plan; greedy seeds the first only
   planning_cell_factor: 2    # rollouts on 50 m cells (2 x 2 of the grid's): 3x cheaper, same P_300
-  # objective, global, population, elite_fraction, global_share, restarts, local_tolerance,
-  # planning_threshold and max_seconds keep their defaults (docs/scenario.md). The flown path is
-  # scored on the 25 m grid.
+  # objective, global, population, elite_fraction, global_share, planning_threshold and
+  # max_seconds keep their defaults (docs/scenario.md). The flown path is scored on the 25 m grid.
+  # Until issue 14's receding-horizon round: 300 evaluations, local_tolerance 1e-4, restarts 2 and
+  # a greedy seed on every plan, P_300 = 0.89659 with 8582 evaluations (now 0.89665 with 2828).
 
 mission:
   duration: 300        # [s]

@@ -166,6 +166,46 @@ TEST(PiecewiseConstantPlanner, RecedingHorizonReplansOnSchedule) {
     }
 }
 
+TEST(PiecewiseConstantPlanner, WithoutTheGreedySeedOnReplansTheFirstPlanIsUnchanged) {
+  // greedy_seed_on_replan = false drops the greedy rollout only where a previous plan seeds the
+  // search: the first plan is the same bits, and a warm-started plan is never worse than its warm
+  // start. The paper's drift on 50 m cells, as the receding example plans it.
+  Paper p;
+  WindDrift drift;
+  drift.direction_mean = 0.0;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  PiecewiseConstantOptions o;
+  o.parameters = 3;
+  o.steps_per_parameter = 10;
+  o.replan_period = 10;
+  o.budget.max_evaluations = 80;
+  o.planning_cell_factor = 2;
+  o.threads = 1;
+  PiecewiseConstantOptions without = o;
+  without.greedy_seed_on_replan = false;
+  const auto plan_of = [&](const PiecewiseConstantOptions& options, std::vector<double> previous) {
+    PiecewiseConstantPlanner planner(options);
+    const SoloPlanningProblem problem(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 300,
+                                      std::move(previous));
+    return planner.plan(problem);
+  };
+  const Plan first = plan_of(o, {}), first_without = plan_of(without, {});
+  EXPECT_EQ(first_without.controls, first.controls);
+  EXPECT_EQ(first_without.utility, first.utility);
+  EXPECT_EQ(first_without.evaluations, first.evaluations);
+  // A warm start that turns away from the mass: the search still improves on it.
+  const std::vector<double> away(30, -0.5);
+  const Plan warm = plan_of(without, away);
+  const Belief coarse = p.prior.coarsened(2);
+  const DetectionTable planning = p.table->truncated(o.planning_threshold);
+  RolloutEngine engine(coarse, motion, planning, p.vehicle, p.start, 1.0, 30, o.planning_kernel_threshold);
+  const double warm_start = engine.evaluate(away).detection_probability;
+  EXPECT_GE(warm.utility, warm_start);
+  EXPECT_NEAR(engine.evaluate(warm.controls[0]).detection_probability, warm.utility, 1e-12);
+  EXPECT_GT(warm.utility, warm_start + 0.01);
+}
+
 TEST(PiecewiseConstantPlanner, TimeBudgetStopsTheSearch) {
   const Paper p;
   PiecewiseConstantOptions o;

@@ -1428,7 +1428,11 @@ TEST(ScenarioExamples, PaperDriftingTarget) {
   EXPECT_EQ(o.steps_per_parameter, 10);
   EXPECT_EQ(o.horizon_steps(), 30);
   EXPECT_EQ(o.replan_period, 10);
-  EXPECT_EQ(o.budget.max_evaluations, 300);
+  EXPECT_EQ(o.budget.max_evaluations, 150);
+  EXPECT_EQ(o.local_tolerance, 0.03);
+  EXPECT_EQ(o.restarts, 1);
+  EXPECT_FALSE(o.greedy_seed_on_replan);  // replans start from the previous plan
+  EXPECT_TRUE(PiecewiseConstantOptions{}.greedy_seed_on_replan);
   EXPECT_EQ(o.planning_cell_factor, 2);  // rollouts on 50 m cells
   EXPECT_EQ(o.seed, 1u);
 }

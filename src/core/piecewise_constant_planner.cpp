@@ -577,7 +577,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
     return x;
   };
-  // Seeds: the previous plan's remaining commands (receding horizon), the greedy commands, straight.
+  // Seeds: the previous plan's remaining commands (receding horizon), the greedy commands (unless
+  // warm-started and told not to), straight.
   std::vector<std::vector<double>> seeds;
   if (std::ranges::any_of(planned, [&](std::size_t s) { return !team[s].previous_plan.empty(); })) {
     std::vector<std::vector<double>> warm(team.size());
@@ -587,7 +588,8 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
     seeds.push_back(parameters_of(warm));
   }
-  seeds.push_back(parameters_of(greedy_commands(problem, horizon, motion_workspace_)));
+  if (seeds.empty() || options_.greedy_seed_on_replan)
+    seeds.push_back(parameters_of(greedy_commands(problem, horizon, motion_workspace_)));
   seeds.push_back(std::vector<double>(n, 0.0));
   // The orbit starts only where L-BFGS refines them: two more starts would take BOBYQA's budget
   // from the others (and lowered the paper's BOBYQA-planned results).

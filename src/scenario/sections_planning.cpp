@@ -135,6 +135,7 @@ PlannerSpec parse_planner(const Reader& reader, const Located& at, PatternKeys& 
   if (const auto* v = map.get("elite_fraction")) o.elite_fraction = reader.number(*v);
   if (const auto* v = map.get("global_share")) o.global_share = reader.number(*v);
   if (const auto* v = map.get("restarts")) o.restarts = reader.integer(*v);
+  if (const auto* v = map.get("greedy_seed_on_replan")) o.greedy_seed_on_replan = reader.boolean(*v);
   if (const auto* v = map.get("local_tolerance")) o.local_tolerance = reader.number(*v);
   if (const auto* v = map.get("local")) {
     o.local = reader.choice<LocalOptimizer>(

@@ -293,6 +293,10 @@ struct PiecewiseConstantOptions {
   double global_share = 0.5;      //!< share of each round's evaluations given to the global stage
   int restarts = 2;               //!< extra rounds of global search + refinement from random starts
   double local_tolerance = 1e-4;  //!< BOBYQA stops when a step changes u by less [rad/s]
+  //! Whether a warm-started replan (receding horizon) also rolls greedy out over the horizon as a
+  //! seed: false seeds it from the previous plan instead (the greedy rollout, a prediction and a
+  //! greedy choice per step, costs as much as about 30 rollouts of a drifting target's plan).
+  bool greedy_seed_on_replan = true;
   //! Rollouts neglect the likelihood below this (a smaller window than the filter's; the flown
   //! plan is still scored by the filter's full model). 0 = use the filter's table.
   double planning_threshold = 1e-3;
