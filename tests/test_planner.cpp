@@ -166,6 +166,46 @@ TEST(PiecewiseConstantPlanner, RecedingHorizonReplansOnSchedule) {
     }
 }
 
+TEST(PiecewiseConstantPlanner, WithoutTheGreedySeedOnReplansTheFirstPlanIsUnchanged) {
+  // greedy_seed_on_replan = false drops the greedy rollout only where a previous plan seeds the
+  // search: the first plan is the same bits, and a warm-started plan is never worse than its warm
+  // start. The paper's drift on 50 m cells, as the receding example plans it.
+  Paper p;
+  WindDrift drift;
+  drift.direction_mean = 0.0;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  PiecewiseConstantOptions o;
+  o.parameters = 3;
+  o.steps_per_parameter = 10;
+  o.replan_period = 10;
+  o.budget.max_evaluations = 80;
+  o.planning_cell_factor = 2;
+  o.threads = 1;
+  PiecewiseConstantOptions without = o;
+  without.greedy_seed_on_replan = false;
+  const auto plan_of = [&](const PiecewiseConstantOptions& options, std::vector<double> previous) {
+    PiecewiseConstantPlanner planner(options);
+    const SoloPlanningProblem problem(p.prior, motion, *p.table, p.vehicle, p.start, 1.0, 300,
+                                      std::move(previous));
+    return planner.plan(problem);
+  };
+  const Plan first = plan_of(o, {}), first_without = plan_of(without, {});
+  EXPECT_EQ(first_without.controls, first.controls);
+  EXPECT_EQ(first_without.utility, first.utility);
+  EXPECT_EQ(first_without.evaluations, first.evaluations);
+  // A warm start that turns away from the mass: the search still improves on it.
+  const std::vector<double> away(30, -0.5);
+  const Plan warm = plan_of(without, away);
+  const Belief coarse = p.prior.coarsened(2);
+  const DetectionTable planning = p.table->truncated(o.planning_threshold);
+  RolloutEngine engine(coarse, motion, planning, p.vehicle, p.start, 1.0, 30, o.planning_kernel_threshold);
+  const double warm_start = engine.evaluate(away).detection_probability;
+  EXPECT_GE(warm.utility, warm_start);
+  EXPECT_NEAR(engine.evaluate(warm.controls[0]).detection_probability, warm.utility, 1e-12);
+  EXPECT_GT(warm.utility, warm_start + 0.01);
+}
+
 TEST(PiecewiseConstantPlanner, TimeBudgetStopsTheSearch) {
   const Paper p;
   PiecewiseConstantOptions o;
@@ -259,6 +299,52 @@ TEST(RolloutEngine, ThreeWideKernelRolloutsEqualTheFullComputationAtTheGridEdges
             << "side " << side << ", follow " << follow;
       }
       EXPECT_GT(detected, 0.01);
+    }
+  }
+}
+
+TEST(RolloutEngine, PathsThatComeBackOverTheirOwnBandEqualTheFullComputation) {
+  // The engine spreads the removed mass only where a later window reads it: paths that turn back
+  // into the band they swept, orbit inside it, or leave the grid and return must still score what
+  // predicting and updating a full copy does. The paper's drift on 50 m cells (its 3 x 3 planning
+  // kernel when truncated, the whole kernel otherwise), a team of two, one of them launched late.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 50.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  WindDrift drift;
+  drift.direction_mean = 0.0;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  const std::vector<RolloutSearcher> team{
+      {&table, vehicle.speed, Pose{-900.0, -900.0, 0.0}},
+      {&table, vehicle.speed, Pose{1900.0, 300.0, 0.0}, 12.0}};  // starts east, leaves, comes back at 12 s
+  std::vector<std::vector<double>> cases{
+      std::vector<double>(30, vehicle.max_turn_rate),  // an orbit of 43 m inside its own window
+      std::vector<double>(30, 0.0), std::vector<double>(30, 0.0)};
+  for (int n = 8; n < 30; ++n) cases[1][static_cast<std::size_t>(n)] = n < 12 ? 0.8 : 0.05;  // back west
+  for (int n = 0; n < 30; ++n) cases[2][static_cast<std::size_t>(n)] = 0.3 * std::sin(0.4 * n);
+  std::vector<double> back(30, 0.0);
+  for (int n = 0; n < 30; ++n) back[static_cast<std::size_t>(n)] = n < 15 ? 0.0 : 0.25;
+  for (double kernel_threshold : {0.0, 1e-4}) {
+    if (kernel_threshold > 0.0) {
+      ASSERT_EQ(motion.kernel(1.0, g.cell_size).truncated(kernel_threshold).radius_x(), 1);
+    }
+    MotionWorkspace workspace;
+    RolloutEngine engine(prior, motion, team, 0.0, 1.0, 30, workspace, kernel_threshold);
+    // The same candidates through a fresh engine with the whole kernel, one step at a time.
+    for (const auto& u : cases) {
+      const std::span<const double> both[] = {u, back};
+      const RolloutOutcome fast = engine.evaluate(both);
+      if (kernel_threshold == 0.0) {
+        RolloutWorkspace scratch;
+        const RolloutOutcome full = rollout(prior, motion, team, both, 0.0, 1.0, scratch);
+        EXPECT_NEAR(fast.detection_probability, full.detection_probability, 1e-12);
+        EXPECT_NEAR(fast.expected_undetected_time, full.expected_undetected_time, 1e-10);
+        EXPECT_GT(full.detection_probability, 0.005);  // each path finds something
+      }
+      // Evaluated again after other candidates, the same bits (the buffers are left clean).
+      EXPECT_EQ(engine.evaluate(both).detection_probability, fast.detection_probability);
     }
   }
 }
