@@ -56,7 +56,7 @@ planner:
   local_tolerance: 0.03      # [rad/s] BOBYQA stops when a step changes a turn rate by less
   restarts: 1                # one round of global search from a random start besides the seeds'
   greedy_seed_on_replan: false  # replans start from the previous plan; greedy seeds the first only
-  planning_cell_factor: 2    # rollouts on 50 m cells (2 x 2 of the grid's): 3x cheaper, same P_300
+  planning_cell_factor: 2    # rollouts on 50 m cells: 3x cheaper (P_300 0.897; 0.885 on 25 m cells)
   # objective, global, population, elite_fraction, global_share, planning_threshold and
   # max_seconds keep their defaults (docs/scenario.md). The flown path is scored on the 25 m grid.
   # Until issue 14's receding-horizon round: 300 evaluations, local_tolerance 1e-4, restarts 2 and
