@@ -285,9 +285,13 @@ CASTAWAY_AVX512 __m512d update_rows512(const WindowJob& job, const WindowRow* ro
     const WindowRow& r = rows[b];
     const int count = r.i1 - r.i0 + 1;
     sum = update_row512<Op>(from, count, src_at(job, r, 0), dst_at(job, r, 0), sum);
-    from.p += count;
-    from.offsets += count;
-    from.fractions += count;
+    // Only the source in use moves: the others are null, and null + n is undefined.
+    if constexpr (Op == WindowOp::given) {
+      from.p += count;
+    } else {
+      from.offsets += count;
+      from.fractions += count;
+    }
   }
   return sum;
 }
