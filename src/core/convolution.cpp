@@ -3,7 +3,6 @@
 #include <fftw3.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +10,8 @@
 #include <new>
 #include <span>
 #include <stdexcept>
+
+#include "code_paths.hpp"
 
 namespace castaway {
 namespace {
@@ -274,24 +275,13 @@ bool cpu_supports(ConvolutionPath path) {
   return false;
 }
 
-ConvolutionPath best_path() {
+detail::CodePathChoice<ConvolutionPath>& path_choice() {
   // CASTAWAY_CONVOLUTION_PATH=generic|avx2|avx512 chooses another path this CPU supports.
-  if (const char* wanted = std::getenv("CASTAWAY_CONVOLUTION_PATH"); wanted != nullptr)
-    for (ConvolutionPath p : {ConvolutionPath::generic, ConvolutionPath::avx2, ConvolutionPath::avx512})
-      if (to_string(p) == wanted && cpu_supports(p)) return p;
-  for (ConvolutionPath p : {ConvolutionPath::avx512, ConvolutionPath::avx2})
-    if (cpu_supports(p)) return p;
-  return ConvolutionPath::generic;
+  static detail::CodePathChoice<ConvolutionPath> choice("CASTAWAY_CONVOLUTION_PATH", cpu_supports);
+  return choice;
 }
 
-std::atomic<int>& path_slot() {
-  static std::atomic<int> path{static_cast<int>(best_path())};
-  return path;
-}
-
-ConvolutionPath current_path() {
-  return static_cast<ConvolutionPath>(path_slot().load(std::memory_order_relaxed));
-}
+ConvolutionPath current_path() { return path_choice().current(); }
 
 int group_rows(ConvolutionPath path) {
   switch (path) {
@@ -586,21 +576,12 @@ std::string to_string(ConvolutionPath path) {
 
 ConvolutionPath convolution_path() { return current_path(); }
 
-bool convolution_path_supported(ConvolutionPath path) { return cpu_supports(path); }
+bool convolution_path_supported(ConvolutionPath path) { return path_choice().supported(path); }
 
-std::vector<ConvolutionPath> supported_convolution_paths() {
-  std::vector<ConvolutionPath> paths;
-  for (ConvolutionPath p : {ConvolutionPath::generic, ConvolutionPath::avx2, ConvolutionPath::avx512})
-    if (cpu_supports(p)) paths.push_back(p);
-  return paths;
-}
+std::vector<ConvolutionPath> supported_convolution_paths() { return path_choice().supported_paths(); }
 
-bool set_convolution_path(ConvolutionPath path) {
-  if (!cpu_supports(path)) return false;
-  path_slot().store(static_cast<int>(path), std::memory_order_relaxed);
-  return true;
-}
+bool set_convolution_path(ConvolutionPath path) { return path_choice().set(path); }
 
-void reset_convolution_path() { path_slot().store(static_cast<int>(best_path()), std::memory_order_relaxed); }
+void reset_convolution_path() { path_choice().reset(); }
 
 }  // namespace castaway

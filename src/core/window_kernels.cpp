@@ -20,13 +20,13 @@
 #include "window_kernels.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
 #include "castaway/core/sensor.hpp"
+#include "code_paths.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CASTAWAY_WINDOW_X86 1
@@ -576,22 +576,13 @@ bool cpu_supports(WindowPath path) {
   return false;
 }
 
-WindowPath best_path() {
+CodePathChoice<WindowPath>& path_choice() {
   // CASTAWAY_WINDOW_PATH=generic|avx2|avx512 chooses another path this CPU supports.
-  if (const char* wanted = std::getenv("CASTAWAY_WINDOW_PATH"); wanted != nullptr)
-    for (WindowPath p : {WindowPath::generic, WindowPath::avx2, WindowPath::avx512})
-      if (to_string(p) == wanted && cpu_supports(p)) return p;
-  for (WindowPath p : {WindowPath::avx512, WindowPath::avx2})
-    if (cpu_supports(p)) return p;
-  return WindowPath::generic;
+  static CodePathChoice<WindowPath> choice("CASTAWAY_WINDOW_PATH", cpu_supports);
+  return choice;
 }
 
-std::atomic<int>& path_slot() {
-  static std::atomic<int> path{static_cast<int>(best_path())};
-  return path;
-}
-
-WindowPath current() { return static_cast<WindowPath>(path_slot().load(std::memory_order_relaxed)); }
+WindowPath current() { return path_choice().current(); }
 
 template <WindowOp Op>
 double run_on(WindowPath path, const WindowJob& job) {
@@ -677,23 +668,12 @@ std::string to_string(WindowPath path) {
 
 WindowPath window_path() { return detail::current(); }
 
-bool window_path_supported(WindowPath path) { return detail::cpu_supports(path); }
+bool window_path_supported(WindowPath path) { return detail::path_choice().supported(path); }
 
-std::vector<WindowPath> supported_window_paths() {
-  std::vector<WindowPath> paths;
-  for (WindowPath p : {WindowPath::generic, WindowPath::avx2, WindowPath::avx512})
-    if (detail::cpu_supports(p)) paths.push_back(p);
-  return paths;
-}
+std::vector<WindowPath> supported_window_paths() { return detail::path_choice().supported_paths(); }
 
-bool set_window_path(WindowPath path) {
-  if (!detail::cpu_supports(path)) return false;
-  detail::path_slot().store(static_cast<int>(path), std::memory_order_relaxed);
-  return true;
-}
+bool set_window_path(WindowPath path) { return detail::path_choice().set(path); }
 
-void reset_window_path() {
-  detail::path_slot().store(static_cast<int>(detail::best_path()), std::memory_order_relaxed);
-}
+void reset_window_path() { detail::path_choice().reset(); }
 
 }  // namespace castaway
