@@ -26,7 +26,10 @@ sensor:
   altitude: 250        # [m]
   alpha: 0.004         # [1/m]
   alpha_std: 0.004     # [1/m]
-  threshold: 1.0e-5
+  # The filter reads the likelihood down to 1e-9, so that P_120 is the plan's worth in the full
+  # model: the 1e-5 window of the other examples leaves out 2.9e-5 of P_120, more than the best
+  # plans differ by (docs/results.md, Fig. 5). The planner's rollouts keep their own window.
+  threshold: 1.0e-9
 
 target:
   motion: static

@@ -47,3 +47,17 @@ TEST(Paper, StaticTarget120sPiecewiseConstantBeatsGreedy) {
   // The optimised plan keeps circling the mode instead of scattering: it ends within 1 km of it.
   EXPECT_LT(std::hypot(pwc.track().poses.back().x, pwc.track().poses.back().y), 1000.0);
 }
+
+// Issue 14: a plan worth P_120 = 0.79060 exists (it crosses the mode, then orbits it
+// counter-clockwise); the optimiser finds it from every seed. The example's filter reads the
+// likelihood down to 1e-9: with the 1e-5 window the same basin reports 0.790576.
+TEST(Paper, StaticTarget120sPiecewiseConstantReachesTheOrbitPlanFromEverySeed) {
+  Scenario s = load_scenario_file(example("paper-static-120s-piecewise.yaml"));
+  auto& options = std::get<PiecewiseConstantOptions>(s.planner.options);
+  options.threads = 2;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    options.seed = seed;
+    const MissionResult r = run_scenario(s);
+    EXPECT_GE(r.cumulative_pod_at(120), 0.7906) << "seed " << seed;
+  }
+}
