@@ -106,6 +106,99 @@ namespace {
 //! Two missions that share one motion model and one detection table, flown at the same time on two
 //! threads, give what they give flown one after the other: models are safe to share. The tsan
 //! target of the Makefile runs this under ThreadSanitizer.
+TEST(CoreOnly, AnEngineMadeFromAnotherSharesItsPredictionsAndGivesItsBits) {
+  // The planner's threads each score candidates on an engine made from the first one: the same
+  // predictions, read by both at once (ThreadSanitizer runs this), the same bits, and the copy
+  // outlives the engine it was made from.
+  const Grid g = Grid::centered(0.0, 0.0, 4000.0, 4000.0, 50.0);
+  const Belief prior = make_prior_belief(g, GaussianPrior{});
+  WindDrift drift;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  const DetectionTable table(RadarSensor{}, 1e-3);
+  const VehicleParameters vehicle;
+  const std::vector<RolloutSearcher> team{{&table, vehicle.speed, Pose{-900.0, -900.0, 0.0}}};
+  std::vector<std::vector<double>> cases;
+  for (int c = 0; c < 6; ++c) {
+    std::vector<double> u(30);
+    for (int n = 0; n < 30; ++n) u[static_cast<std::size_t>(n)] = 0.1 * (c - 2) + 0.2 * std::sin(0.3 * n * c);
+    cases.push_back(u);
+  }
+  for (double kernel_threshold : {0.0, 1e-4}) {
+    MotionWorkspace first_workspace, second_workspace;
+    auto first =
+        std::make_unique<RolloutEngine>(prior, motion, team, 0.0, 1.0, 30, first_workspace, kernel_threshold);
+    RolloutEngine second(*first, second_workspace);
+    std::vector<double> expected, on_first(cases.size()), on_second(cases.size());
+    for (const auto& u : cases) {
+      const std::span<const double> one[] = {u};
+      expected.push_back(first->evaluate(one).detection_probability);
+    }
+    std::thread other([&] {
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        const std::span<const double> one[] = {cases[c]};
+        on_second[c] = second.evaluate(one).detection_probability;
+      }
+    });
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      const std::span<const double> one[] = {cases[c]};
+      on_first[c] = first->evaluate(one).detection_probability;
+    }
+    other.join();
+    first.reset();
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      EXPECT_EQ(on_first[c], expected[c]);
+      EXPECT_EQ(on_second[c], expected[c]);
+      const std::span<const double> one[] = {cases[c]};
+      EXPECT_EQ(second.evaluate(one).detection_probability, expected[c]);  // after the first is gone
+      EXPECT_GT(expected[c], 0.005);
+    }
+  }
+}
+
+//! The starts' budgets and random streams are fixed in advance, the seed stage's evaluations are
+//! counted in the order one thread makes them, and the planner's threads share the first
+//! objective's predictions: on a drifting target (the receding horizon's case, warm-started from a
+//! previous plan) 1, 2 and 3 threads give the same plan bit for bit, also when the budget runs out
+//! in the seed stage (8 and 27 evaluations: fewer than the 25 steady turns and the seeds).
+TEST(CoreOnly, ADriftingTargetsPlanIsTheSameOnAnyNumberOfThreads) {
+  const Grid grid;
+  const Belief prior = make_prior_belief(grid, GaussianPrior{});
+  WindDrift drift;
+  drift.direction_sd = 10.0 * std::numbers::pi / 180.0;
+  const KernelMotion motion(drift, ConvolutionMethod::automatic, true);
+  const DetectionTable table{RadarSensor{}};
+  const VehicleParameters vehicle;
+  const std::vector<double> previous(30, 0.2);
+  for (int budget : {8, 27, 150}) {
+    std::vector<Plan> plans;
+    for (int threads : {1, 2, 3}) {
+      PiecewiseConstantOptions o;
+      o.parameters = 3;
+      o.steps_per_parameter = 10;
+      o.replan_period = 10;
+      o.planning_cell_factor = 2;
+      o.budget.max_evaluations = budget;
+      o.threads = threads;
+      PiecewiseConstantPlanner planner(o);
+      const SoloPlanningProblem problem(prior, motion, table, vehicle, {-900.0, -900.0, 0.0}, 1.0, 300,
+                                        previous);
+      plans.push_back(planner.plan(problem));
+    }
+    for (std::size_t t = 1; t < plans.size(); ++t) {
+      EXPECT_EQ(plans[t].controls, plans[0].controls) << budget << " evaluations, " << t + 1 << " threads";
+      EXPECT_EQ(plans[t].utility, plans[0].utility) << budget;
+      EXPECT_EQ(plans[t].evaluations, plans[0].evaluations) << budget;
+      EXPECT_EQ(plans[t].status, plans[0].status) << budget;
+    }
+    EXPECT_GT(plans[0].utility, 0.0);
+    EXPECT_LE(plans[0].evaluations, budget);
+    if (budget < 150) {
+      EXPECT_EQ(plans[0].status, PlanStatus::budget_exhausted) << budget;
+    }
+  }
+}
+
 TEST(CoreOnly, TwoMissionsSharingModelsOnTwoThreadsGiveWhatTheyGiveInTurn) {
   WindDrift drift;
   drift.direction_sd = 10.0 * std::numbers::pi / 180.0;

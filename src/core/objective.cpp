@@ -131,7 +131,8 @@ struct RolloutEngine::State {
   MotionWorkspace own_workspace;  // when the caller gave none
   MotionWorkspace& workspace;
   std::shared_ptr<const DisplacementKernel> kernel;  // the uniform kernel; null: no fast path
-  std::vector<Belief> predicted;                     // a_1 … a_N, each on its (moving) frame
+  // a_1 … a_N, each on its (moving) frame; read only, shared by the engines made from this one.
+  std::shared_ptr<const std::vector<Belief>> predicted;
   std::vector<double> removed, spread;  // e_{n−1} and K e_{n−1}, zero outside their row spans
   std::vector<RowSpan> removed_rows, spread_rows;
   std::vector<std::span<const double>> first_steps;  // the controls cut to the horizon
@@ -159,6 +160,7 @@ struct RolloutEngine::State {
         workspace(given != nullptr ? *given : own_workspace) {}
 
   void prepare(double kernel_threshold);
+  void size_buffers();
   void plan_needed_cells(std::span<const std::span<const double>> controls, std::size_t steps);
   void spread_three_by_three(const RowSpan* need, int j0, int j1, int& s0, int& s1);
   RolloutOutcome evaluate_kernel(std::span<const std::span<const double>> controls, std::size_t steps);
@@ -183,12 +185,14 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
             " predicted cells, more than " + std::to_string(kMaxPredictedCells) +
             ": shorten the horizon (parameters × steps_per_parameter) or coarsen the planning grid "
             "(planning_cell_factor)");
-  predicted.reserve(horizon);
+  auto beliefs = std::make_shared<std::vector<Belief>>();
+  beliefs->reserve(horizon);
   Belief a = belief;
   for (int n = 0; n < horizon; ++n) {
     workspace.predict(motion, a, time + n * dt, dt);
-    predicted.push_back(a);
+    beliefs->push_back(a);
   }
+  predicted = std::move(beliefs);
   for (const auto& s : team) {
     const double r = s.detection->window_radius() / belief.grid().cell_size;
     std::vector<double>& halves = window_halves.emplace_back();
@@ -197,6 +201,10 @@ void RolloutEngine::State::prepare(double kernel_threshold) {
       halves.push_back(std::sqrt(std::max(0.0, r * r - dy * dy)));
     }
   }
+  size_buffers();
+}
+
+void RolloutEngine::State::size_buffers() {
   removed.assign(belief.grid().cell_count(), 0.0);
   spread.assign(belief.grid().cell_count(), 0.0);
   removed_rows.assign(belief.grid().ny, RowSpan{});
@@ -217,6 +225,17 @@ RolloutEngine::RolloutEngine(const Belief& belief, const MotionModel& motion, co
                                      std::vector{RolloutSearcher{&detection, vehicle.speed, start}}, 0.0, dt,
                                      horizon, nullptr)) {
   state_->prepare(kernel_threshold);
+}
+
+RolloutEngine::RolloutEngine(const RolloutEngine& prepared, MotionWorkspace& workspace) {
+  const State& p = *prepared.state_;
+  state_ = std::make_unique<State>(p.belief, p.motion, p.team, p.time, p.dt, p.horizon, &workspace);
+  State& s = *state_;
+  s.kernel = p.kernel;
+  if (!s.kernel) return;
+  s.predicted = p.predicted;
+  s.window_halves = p.window_halves;
+  s.size_buffers();
 }
 
 RolloutEngine::~RolloutEngine() = default;
@@ -265,27 +284,37 @@ void RolloutEngine::State::plan_needed_cells(std::span<const std::span<const dou
       flown[n * m + s] = flies ? 1 : 0;
     }
   }
-  needed.assign(steps * static_cast<std::size_t>(ny), RowSpan{});
-  int later0 = ny, later1 = -1;  // the rows of step n + 1's needed cells
+  // Empty spans as [kFar, −kFar]: the union of spans is then a min and a max, without branches.
+  constexpr int kFar = 1 << 29;
+  needed.resize(steps * static_cast<std::size_t>(ny));
   for (std::size_t n = steps; n-- > 0;) {
     RowSpan* need = &needed[n * static_cast<std::size_t>(ny)];
-    int need0 = ny, need1 = -1;
-    const auto include = [&](int j, int i0, int i1) {
-      need[j].include(i0, i1);
-      need0 = std::min(need0, j);
-      need1 = std::max(need1, j);
-    };
     if (n + 1 < steps) {  // E_n: what step n + 1 needs, grown by the kernel
       const RowSpan* later = &needed[(n + 1) * static_cast<std::size_t>(ny)];
-      for (int j = later0; j <= later1; ++j) {
-        if (later[j].empty()) continue;
-        const int i0 = std::max(0, later[j].i0 - rx), i1 = std::min(nx - 1, later[j].i1 + rx);
-        for (int jt = std::max(0, j - ry); jt <= std::min(ny - 1, j + ry); ++jt) include(jt, i0, i1);
+      // Row jt needs what rows jt − ry … jt + ry need later, widened by rx (loops over whole rows,
+      // which vectorise).
+      std::copy_n(later, ny, need);
+      for (int dj = 1; dj <= std::min(ry, ny - 1); ++dj) {
+        for (int jt = 0; jt + dj < ny; ++jt) {
+          need[jt].i0 = std::min(need[jt].i0, later[jt + dj].i0);
+          need[jt].i1 = std::max(need[jt].i1, later[jt + dj].i1);
+        }
+        for (int jt = dj; jt < ny; ++jt) {
+          need[jt].i0 = std::min(need[jt].i0, later[jt - dj].i0);
+          need[jt].i1 = std::max(need[jt].i1, later[jt - dj].i1);
+        }
       }
+      for (int jt = 0; jt < ny; ++jt) {
+        const bool empty = need[jt].empty();
+        const int i0 = std::max(0, need[jt].i0 - rx), i1 = std::min(nx - 1, need[jt].i1 + rx);
+        need[jt] = {empty ? kFar : i0, empty ? -kFar : i1};
+      }
+    } else {
+      std::fill_n(need, ny, RowSpan{kFar, -kFar});
     }
     // W_n: each window's cells (DetectionTable: those whose centres lie within its radius), from
     // the searcher's window profile (prepare), a superset of what the window loops visit.
-    const Grid& g = predicted[n].grid();
+    const Grid& g = (*predicted)[n].grid();
     const double inv_c = 1.0 / g.cell_size;
     for (std::size_t s = 0; s < m; ++s) {
       if (flown[n * m + s] == 0) continue;
@@ -301,11 +330,10 @@ void RolloutEngine::State::plan_needed_cells(std::span<const std::span<const dou
         const int c0 = static_cast<int>(std::ceil(col - half)) - 1,
                   c1 = static_cast<int>(std::floor(col + half)) + 1;
         if (c1 < 0 || c0 > nx - 1) continue;
-        include(j, std::max(0, c0), std::min(nx - 1, c1));
+        need[j].i0 = std::min(need[j].i0, std::max(0, c0));
+        need[j].i1 = std::max(need[j].i1, std::min(nx - 1, c1));
       }
     }
-    later0 = need0;
-    later1 = need1;
   }
 }
 
@@ -381,7 +409,7 @@ RolloutOutcome RolloutEngine::State::evaluate_kernel(std::span<const std::span<c
   };
   for (std::size_t n = 0; n < steps; ++n) {
     out.expected_undetected_time += undetected * dt;
-    const Belief& a = predicted[n];
+    const Belief& a = (*predicted)[n];
     const Grid& g = a.grid();
     // spread = K e_{n−1}, clipped to the grid as the shared prediction is.
     // Only on the cells a scan reads, now or later (plan_needed_cells): elsewhere spread stays zero.

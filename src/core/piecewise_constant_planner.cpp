@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <nlopt.hpp>
 #include <numbers>
 #include <numeric>
@@ -31,16 +33,20 @@ struct BudgetExhausted {};
 //! problem is only read. Each start of the search begins() with its own evaluation budget.
 class PlanObjective {
  public:
+  //! With `prepared` (an objective of the same problem, options and horizon), the rollouts share
+  //! its predictions instead of making their own.
   PlanObjective(const PlanningProblem& problem, const PiecewiseConstantOptions& options, int horizon,
-                MotionWorkspace& workspace, const Termination& done)
+                MotionWorkspace& workspace, const Termination& done, const PlanObjective* prepared = nullptr)
       : problem_(problem),
         options_(options),
         horizon_(horizon),
         blocks_((horizon + options.steps_per_parameter - 1) / options.steps_per_parameter),
         done_(done),
         planned_(planned_of(problem)),
-        engine_(problem.belief, problem.motion, rollout_team(problem), problem.time, problem.dt, horizon,
-                workspace, options.planning_kernel_threshold),
+        engine_(prepared != nullptr
+                    ? RolloutEngine(prepared->engine_, workspace)
+                    : RolloutEngine(problem.belief, problem.motion, rollout_team(problem), problem.time,
+                                    problem.dt, horizon, workspace, options.planning_kernel_threshold)),
         controls_(problem.team.size(), std::vector<double>(horizon)) {
     for (std::size_t s = 0; s < problem.team.size(); ++s) {
       const SearcherState& st = problem.team[s];
@@ -124,6 +130,14 @@ class PlanObjective {
     }
     keep(x, j);
     return j;
+  }
+
+  //! Counts an evaluation of x made elsewhere (by an objective of the same problem), worth j: as
+  //! if this one had made it. Throws BudgetExhausted where operator() would have.
+  void record(const std::vector<double>& x, double j) {
+    if (!best_x_.empty() && exhausted()) throw BudgetExhausted{};
+    ++evaluations_;
+    keep(x, j);
   }
 
   [[nodiscard]] bool exhausted() const { return evaluations_ >= limit_ || done_.reached(evaluations_); }
@@ -321,21 +335,14 @@ std::vector<double> orbit_commands(const SearcherState& searcher, const MassSpre
   return u;
 }
 
-//! The best steady turn (an orbit of radius V/u) among evenly spaced turn rates: circling the mass
-//! is often the right basin for a long horizon, as rushing to the mode (greedy) is for a short one.
-std::vector<double> best_steady_turn(PlanObjective& f) {
+//! The steady turns (orbits of radius V/u) the seed stage tries, evenly spaced from full left to
+//! full right, every block the same; the best of them seeds a start: circling the mass is often the
+//! right basin for a long horizon, as rushing to the mode (greedy) is for a short one.
+std::vector<std::vector<double>> steady_turns(int dimension) {
   constexpr int kTurns = 24;
-  double best = -std::numeric_limits<double>::infinity();
-  std::vector<double> best_x;
-  for (int k = 0; k <= kTurns; ++k) {
-    std::vector<double> x(f.dimension(), -1.0 + 2.0 * k / kTurns);
-    const double v = f(x);
-    if (v > best) {
-      best = v;
-      best_x = x;
-    }
-  }
-  return best_x;
+  std::vector<std::vector<double>> turns;
+  for (int k = 0; k <= kTurns; ++k) turns.emplace_back(dimension, -1.0 + 2.0 * k / kTurns);
+  return turns;
 }
 
 //! The objective seen through fewer, longer blocks: for each planned searcher, coarse parameter c
@@ -624,14 +631,87 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
   };
   const int rounds = options_.global == GlobalOptimizer::none ? 0 : options_.restarts + 1;
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int wanted = options_.threads > 0 ? options_.threads : hardware;
+  // Tasks 0 … count − 1 on up to `threads` threads: f, and one objective more per extra thread
+  // (made when first needed, sharing f's predictions). Which thread runs a task changes nothing in
+  // it: each task's result depends on its index alone.
+  std::vector<std::unique_ptr<PlanObjective>> helpers;
+  const auto in_parallel = [&](int count, int threads, const std::function<void(PlanObjective&, int)>& task) {
+    threads = std::min(threads, count);
+    if (threads <= 1) {
+      for (int i = 0; i < count; ++i) task(f, i);
+      return;
+    }
+    if (thread_workspaces_.size() < static_cast<std::size_t>(threads - 1))
+      thread_workspaces_.resize(static_cast<std::size_t>(threads - 1));
+    while (helpers.size() < static_cast<std::size_t>(threads - 1))
+      helpers.push_back(std::make_unique<PlanObjective>(problem, options_, horizon,
+                                                        thread_workspaces_[helpers.size()], done, &f));
+    std::atomic<int> next{0};
+    const auto serve = [&](PlanObjective& g) {
+      for (int i = next++; i < count; i = next++) task(g, i);
+    };
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    std::vector<std::thread> pool;
+    for (int w = 1; w < threads; ++w)
+      pool.emplace_back([&, w] {
+        try {
+          serve(*helpers[static_cast<std::size_t>(w - 1)]);
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+          next = count;  // the others stop after their task
+        }
+      });
+    try {
+      serve(f);
+    } catch (...) {
+      errors[0] = std::current_exception();
+      next = count;
+    }
+    for (auto& t : pool) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  };
+
+  // The seed stage: the steady turns and the seeds, evaluated on every thread, then counted in
+  // f in the order one thread would have made them (the steady turns, the seeds, the best steady
+  // turn last): the same budget, the same best plan on ties.
+  const std::vector<std::vector<double>> turns = steady_turns(n);
+  const int seed_points = static_cast<int>(turns.size() + seeds.size());
+  std::vector<double> values(static_cast<std::size_t>(seed_points));
+  std::vector<char> evaluated(static_cast<std::size_t>(seed_points), 0);
+  const auto point = [&](int i) -> const std::vector<double>& {
+    const auto t = static_cast<std::size_t>(i);
+    return t < turns.size() ? turns[t] : seeds[t - turns.size()];
+  };
+  // No more than the budget allows: a plan stopped by its budget in the seed stage is made of the
+  // points one thread would have evaluated.
+  in_parallel(std::min(seed_points, std::max(1, budget)), wanted, [&](PlanObjective& g, int i) {
+    if (i > 0 && done.reached(0)) return;  // stopped or out of time (the first is always made)
+    g.begin(std::numeric_limits<int>::max());
+    values[static_cast<std::size_t>(i)] = g(point(i));
+    evaluated[static_cast<std::size_t>(i)] = 1;
+  });
   int seed_evaluations = 0;
   double best_value = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
   std::vector<double> best_seed;
   f.begin(budget);
   try {
-    seeds.push_back(best_steady_turn(f));
-    for (const auto& s : seeds) f(s);
+    const auto count = [&](int i, const std::vector<double>& x) {
+      if (evaluated[static_cast<std::size_t>(i)] == 0) throw BudgetExhausted{};
+      f.record(x, values[static_cast<std::size_t>(i)]);
+    };
+    int steady = 0;
+    for (int k = 0; k < static_cast<int>(turns.size()); ++k) {
+      count(k, turns[static_cast<std::size_t>(k)]);
+      if (values[static_cast<std::size_t>(k)] > values[static_cast<std::size_t>(steady)]) steady = k;
+    }
+    for (int j = 0; j < static_cast<int>(seeds.size()); ++j)
+      count(static_cast<int>(turns.size()) + j, seeds[static_cast<std::size_t>(j)]);
+    seeds.push_back(turns[static_cast<std::size_t>(steady)]);
+    count(steady, seeds.back());
   } catch (const BudgetExhausted&) {
   }
   seed_evaluations = f.evaluations();
@@ -679,44 +759,10 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
     outcomes[k] = {g.best_value(), g.best_x(), g.evaluations(), g.exhausted()};
   };
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::min(static_cast<int>(outcomes.size()),
-                               crs2 ? 1 : (options_.threads > 0 ? options_.threads : hardware));
-  std::atomic<int> next{0};
   // The last starts first: the rounds of the global search cost the most, and the seeds' shorter
-  // refinements then fill the threads' ends (which thread runs a start changes nothing in it).
+  // refinements then fill the threads' ends.
   const int count = static_cast<int>(outcomes.size());
-  const auto serve = [&](PlanObjective& g) {
-    for (int i = next++; i < count; i = next++) run_start(g, count - 1 - i);
-  };
-  if (threads > 1) {
-    if (thread_workspaces_.size() < static_cast<std::size_t>(threads - 1))
-      thread_workspaces_.resize(static_cast<std::size_t>(threads - 1));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    std::vector<std::thread> pool;
-    for (int w = 1; w < threads; ++w)
-      pool.emplace_back([&, w] {
-        try {
-          PlanObjective g(problem, options_, horizon, thread_workspaces_[static_cast<std::size_t>(w - 1)],
-                          done);
-          serve(g);
-        } catch (...) {
-          errors[static_cast<std::size_t>(w)] = std::current_exception();
-          next = count;  // the others stop after their start
-        }
-      });
-    try {
-      serve(f);
-    } catch (...) {
-      errors[0] = std::current_exception();
-      next = count;
-    }
-    for (auto& t : pool) t.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  } else {
-    serve(f);
-  }
+  in_parallel(count, crs2 ? 1 : wanted, [&](PlanObjective& g, int i) { run_start(g, count - 1 - i); });
   int evaluations = seed_evaluations;
   bool exhausted = starts == 0 || per_start <= 0;
   for (const Outcome& o : outcomes) {

@@ -83,6 +83,11 @@ class RolloutEngine {
   RolloutEngine(const Belief& belief, const MotionModel& motion, const DetectionTable& detection,
                 const VehicleParameters& vehicle, const Pose& start, double dt, int horizon,
                 double kernel_threshold = 0.0);
+  //! Another engine for `prepared`'s belief, motion, team, time and horizon, with its own scratch
+  //! and `workspace`, sharing `prepared`'s predictions (read only: engines on other threads may
+  //! share them, and they live as long as the last engine holding them). Its rollouts give
+  //! `prepared`'s bits. The belief and motion model `prepared` was made from must outlive it.
+  RolloutEngine(const RolloutEngine& prepared, MotionWorkspace& workspace);
   ~RolloutEngine();
   RolloutEngine(RolloutEngine&&) noexcept;
   RolloutEngine& operator=(RolloutEngine&&) noexcept;
