@@ -119,9 +119,21 @@ struct Ranks {
   [[nodiscard]] bool leader() const { return index == 0; }
 };
 
+//! Whether this process takes part in MPI (main() initialised it: started by a launcher).
+bool under_mpi() {
+#ifdef CASTAWAY_WITH_MPI
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  return initialised != 0;
+#else
+  return false;
+#endif
+}
+
 Ranks mpi_ranks() {
   Ranks r;
 #ifdef CASTAWAY_WITH_MPI
+  if (!under_mpi()) return r;
   MPI_Comm_rank(MPI_COMM_WORLD, &r.index);
   MPI_Comm_size(MPI_COMM_WORLD, &r.count);
 #endif
@@ -132,6 +144,7 @@ Ranks mpi_ranks() {
 //! says why it stops.
 int agree(int status) {
 #ifdef CASTAWAY_WITH_MPI
+  if (!under_mpi()) return status;
   int worst = status;
   MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   if (worst != kSuccess && status == kSuccess) {
@@ -149,6 +162,7 @@ int agree(int status) {
 //! scenario texts, else their trials would not merge into one result.
 int agree_on_work(const std::string& work) {
 #ifdef CASTAWAY_WITH_MPI
+  if (!under_mpi()) return kSuccess;
   const std::uint64_t mine = std::hash<std::string>{}(work);
   std::uint64_t lowest = mine, highest = mine;
   MPI_Allreduce(&mine, &lowest, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
@@ -170,6 +184,10 @@ int agree_on_work(const std::string& work) {
 //! below every real value, so the maximum merges the shares).
 void merge_trials(Evaluation& e, const MissionResult& mission, double dt, double confidence) {
 #ifdef CASTAWAY_WITH_MPI
+  if (!under_mpi()) {
+    summarize(e, mission, dt, confidence);
+    return;
+  }
   MPI_Allreduce(MPI_IN_PLACE, e.detection_time.data(), static_cast<int>(e.detection_time.size()), MPI_DOUBLE,
                 MPI_MAX, MPI_COMM_WORLD);
   double slowest = e.seconds;
@@ -181,9 +199,13 @@ void merge_trials(Evaluation& e, const MissionResult& mission, double dt, double
 
 //! A castaway built without MPI but started by mpirun would run K copies of the whole command, all
 //! writing the same files: the launchers' environment gives it away.
+//! The variables MPI launchers give their processes: the size of the job.
+constexpr const char* kLauncherSizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
+                                          "MV2_COMM_WORLD_SIZE"};
+
 int refuse_mpi_launch_without_mpi() {
 #ifndef CASTAWAY_WITH_MPI
-  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MV2_COMM_WORLD_SIZE"}) {
+  for (const char* variable : kLauncherSizes) {
     const char* value = std::getenv(variable);
     if (value == nullptr) continue;
     const long size = std::strtol(value, nullptr, 10);
@@ -583,5 +605,10 @@ int run_commands(int argc, char** argv) {
 }  // namespace
 
 int run(int argc, char** argv) { return check_standard_output(run_commands(argc, argv)); }
+
+bool started_by_mpi_launcher() {
+  return std::ranges::any_of(kLauncherSizes,
+                             [](const char* variable) { return std::getenv(variable) != nullptr; });
+}
 
 }  // namespace castaway::cli

@@ -20,4 +20,9 @@ inline constexpr int kInterrupted = 130;
 //! one rank ends every rank.
 int run(int argc, char** argv);
 
+//! Whether an MPI launcher (mpirun, mpiexec, srun) started this process: its environment says so
+//! (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE or MV2_COMM_WORLD_SIZE). Only then does main()
+//! initialise MPI; without it the collective steps are those of a single rank.
+bool started_by_mpi_launcher();
+
 }  // namespace castaway::cli

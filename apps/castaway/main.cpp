@@ -7,6 +7,10 @@
 
 int main(int argc, char** argv) {
 #ifdef CASTAWAY_WITH_MPI
+  // MPI only when an MPI launcher started this process: alone, castaway is one rank anyway, and
+  // MPI_Init would start OpenMPI's daemon (half a second, and a core's worth of work beside the
+  // mission's first plans).
+  if (!castaway::cli::started_by_mpi_launcher()) return castaway::cli::run(argc, argv);
   MPI_Init(&argc, &argv);
   const int status = castaway::cli::run(argc, argv);
   int worst = status;
