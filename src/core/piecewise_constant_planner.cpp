@@ -674,9 +674,9 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
       if (e) std::rethrow_exception(e);
   };
 
-  // The seed stage: the steady turns and the seeds, evaluated on every thread, then counted in
-  // f in the order one thread would have made them (the steady turns, the seeds, the best steady
-  // turn last): the same budget, the same best plan on ties.
+  // The seed stage: the steady turns and the seeds, evaluated on every thread, then counted in the
+  // order one thread would have made them (the steady turns, the seeds, the best steady turn
+  // again): the same budget, the same best plan on ties.
   const std::vector<std::vector<double>> turns = steady_turns(n);
   const int seed_points = static_cast<int>(turns.size() + seeds.size());
   std::vector<double> values(static_cast<std::size_t>(seed_points));
@@ -685,42 +685,13 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     const auto t = static_cast<std::size_t>(i);
     return t < turns.size() ? turns[t] : seeds[t - turns.size()];
   };
-  // No more than the budget allows: a plan stopped by its budget in the seed stage is made of the
-  // points one thread would have evaluated.
-  in_parallel(std::min(seed_points, std::max(1, budget)), wanted, [&](PlanObjective& g, int i) {
-    if (i > 0 && done.reached(0)) return;  // stopped or out of time (the first is always made)
-    g.begin(std::numeric_limits<int>::max());
-    values[static_cast<std::size_t>(i)] = g(point(i));
-    evaluated[static_cast<std::size_t>(i)] = 1;
-  });
-  int seed_evaluations = 0;
-  double best_value = -std::numeric_limits<double>::infinity();
-  std::vector<double> best_x;
-  std::vector<double> best_seed;
-  f.begin(budget);
-  try {
-    const auto count = [&](int i, const std::vector<double>& x) {
-      if (evaluated[static_cast<std::size_t>(i)] == 0) throw BudgetExhausted{};
-      f.record(x, values[static_cast<std::size_t>(i)]);
-    };
-    int steady = 0;
-    for (int k = 0; k < static_cast<int>(turns.size()); ++k) {
-      count(k, turns[static_cast<std::size_t>(k)]);
-      if (values[static_cast<std::size_t>(k)] > values[static_cast<std::size_t>(steady)]) steady = k;
-    }
-    for (int j = 0; j < static_cast<int>(seeds.size()); ++j)
-      count(static_cast<int>(turns.size()) + j, seeds[static_cast<std::size_t>(j)]);
-    seeds.push_back(turns[static_cast<std::size_t>(steady)]);
-    count(steady, seeds.back());
-  } catch (const BudgetExhausted&) {
-  }
-  seed_evaluations = f.evaluations();
-  best_value = f.best_value();
-  best_x = f.best_x();
-  best_seed = f.best_x();
-  const int seed_starts = static_cast<int>(seeds.size());
-  const int starts = f.exhausted() ? 0 : seed_starts + rounds;
-  const int per_start = starts > 0 ? (budget - seed_evaluations) / starts : 0;
+  // The starts: every seed (the best steady turn last), then the rounds of the global search. The
+  // seed stage makes seed_points + 1 evaluations (the best steady turn's again) unless the budget
+  // or the clock ends it, and then no start runs; the budget left is shared out evenly.
+  const int seed_starts = static_cast<int>(seeds.size()) + 1;
+  const int steady_start = seed_starts - 1, first_round = seed_starts;
+  const int starts = budget > seed_points + 1 ? seed_starts + rounds : 0;
+  const int per_start = starts > 0 ? (budget - seed_points - 1) / starts : 0;
   struct Outcome {
     double value = -std::numeric_limits<double>::infinity();
     std::vector<double> x;
@@ -728,12 +699,15 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     bool exhausted = false;  // its share (or the plan's time) ran out before it converged
   };
   std::vector<Outcome> outcomes(per_start > 0 ? starts : 0);
-  // Start `k` on objective g: seed k refined, or global round k − seeds then refined.
+  // Made when the seed stage ends: the best steady turn (a seed), the best point (the first round's
+  // start).
+  std::vector<double> steady_seed, best_seed;
+  // Start `k` on objective g: seed k refined, or global round k − seed_starts then refined.
   const auto run_start = [&](PlanObjective& g, int k) {
     g.begin(per_start);
     try {
       if (k < seed_starts) {
-        refine(g, seeds[k], per_start);
+        refine(g, k == steady_start ? steady_seed : seeds[k], per_start);
       } else {
         const int round = k - seed_starts;
         std::seed_seq stream{options_.seed, plan_index, static_cast<std::uint64_t>(k)};
@@ -759,12 +733,100 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
     outcomes[k] = {g.best_value(), g.best_x(), g.evaluations(), g.exhausted()};
   };
-  // The last starts first: the rounds of the global search cost the most, and the seeds' shorter
-  // refinements then fill the threads' ends.
-  const int count = static_cast<int>(outcomes.size());
-  in_parallel(count, crs2 ? 1 : wanted, [&](PlanObjective& g, int i) { run_start(g, count - 1 - i); });
+  // The plan's tasks, taken in this order by its threads: the random rounds of the global search
+  // (the longest, independent of the seed stage), the seed stage's points, then the first round and
+  // the seeds' refinements. The last point made counts them all (as f would, from the first); the
+  // first round and the steady turn's refinement wait for that, the others need nothing of it.
+  // CRS2's rounds share NLopt's generator: with it the starts run one at a time, after the points.
+  const int points = std::min(seed_points, std::max(1, budget));  // no more than one thread would make
+  struct Task {
+    bool start;  // a start (outcomes[index]) or a point of the seed stage
+    int index;
+  };
+  std::vector<Task> tasks, after;
+  const int start_count = static_cast<int>(outcomes.size());
+  std::vector<Task>& starts_list = crs2 ? after : tasks;
+  for (int k = start_count - 1; k > first_round; --k) starts_list.push_back({true, k});
+  for (int i = 0; i < points; ++i) tasks.push_back({false, i});
+  if (start_count > first_round) starts_list.push_back({true, first_round});
+  for (int k = std::min(steady_start, start_count - 1); k >= 0; --k) starts_list.push_back({true, k});
+  int seed_evaluations = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  std::vector<double> best_x;
+  bool stopped = false;  // out of time, or asked to stop, in the seed stage: the later starts do not run
+  // The points, in the order one thread makes them (the steady turns, the seeds, the best steady
+  // turn again), against the budget: what f would count.
+  const auto count_points = [&] {
+    const auto out = [&] { return seed_evaluations >= budget || done.reached(seed_evaluations); };
+    const auto count = [&](int i, const std::vector<double>& x) {
+      if (evaluated[static_cast<std::size_t>(i)] == 0 || (!best_x.empty() && out())) return false;
+      ++seed_evaluations;
+      if (values[static_cast<std::size_t>(i)] > best_value) {
+        best_value = values[static_cast<std::size_t>(i)];
+        best_x = x;
+      }
+      return true;
+    };
+    const auto all = [&] {
+      int steady = 0;
+      for (int k = 0; k < static_cast<int>(turns.size()); ++k) {
+        if (!count(k, turns[static_cast<std::size_t>(k)])) return false;
+        if (values[static_cast<std::size_t>(k)] > values[static_cast<std::size_t>(steady)]) steady = k;
+      }
+      for (int j = 0; j < static_cast<int>(seeds.size()); ++j)
+        if (!count(static_cast<int>(turns.size()) + j, seeds[static_cast<std::size_t>(j)])) return false;
+      steady_seed = turns[static_cast<std::size_t>(steady)];
+      return count(steady, steady_seed);
+    };
+    stopped = !all() || out();
+    best_seed = best_x;
+  };
+  std::atomic<int> points_left{points};
+  // 0 while the points are being made, then kCounted, or kFailed when one of them threw.
+  constexpr int kCounted = 1, kFailed = 2;
+  std::atomic<int> seed_stage{0};
+  in_parallel(static_cast<int>(tasks.size()), wanted, [&](PlanObjective& g, int t) {
+    const Task task = tasks[static_cast<std::size_t>(t)];
+    if (task.start) {
+      if (task.index == first_round || task.index == steady_start) {
+        seed_stage.wait(0, std::memory_order_acquire);  // the last points are being made
+        if (seed_stage.load(std::memory_order_acquire) == kFailed || stopped) return;
+      }
+      if (done.reached(0)) {  // stopped or out of time before this start began
+        outcomes[static_cast<std::size_t>(task.index)].exhausted = true;
+        return;
+      }
+      run_start(g, task.index);
+      return;
+    }
+    const int i = task.index;
+    if (i == 0 || !done.reached(0)) {  // stopped or out of time: not made (the first always is)
+      try {
+        g.begin(std::numeric_limits<int>::max());
+        values[static_cast<std::size_t>(i)] = g(point(i));
+      } catch (...) {
+        seed_stage.store(kFailed, std::memory_order_release);
+        seed_stage.notify_all();
+        throw;
+      }
+      evaluated[static_cast<std::size_t>(i)] = 1;
+    }
+    if (--points_left == 0) {
+      count_points();
+      seed_stage.store(kCounted, std::memory_order_release);
+      seed_stage.notify_all();
+    }
+  });
+  if (!stopped)
+    for (const Task& task : after) {
+      if (done.reached(0)) {
+        outcomes[static_cast<std::size_t>(task.index)].exhausted = true;
+        continue;
+      }
+      run_start(f, task.index);
+    }
   int evaluations = seed_evaluations;
-  bool exhausted = starts == 0 || per_start <= 0;
+  bool exhausted = outcomes.empty() || stopped;
   for (const Outcome& o : outcomes) {
     evaluations += o.evaluations;
     exhausted = exhausted || o.exhausted;
