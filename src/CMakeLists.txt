@@ -40,7 +40,7 @@ set_source_files_properties(core/window_kernels.cpp core/convolution.cpp PROPERT
 target_include_directories(castaway_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(castaway_core PRIVATE castaway_warnings NLopt::nlopt PkgConfig::FFTW Threads::Threads)
+target_link_libraries(castaway_core PRIVATE $<BUILD_INTERFACE:castaway_warnings> NLopt::nlopt PkgConfig::FFTW Threads::Threads)
 # The leeway table (data/leeway-classes.csv), embedded in the library and parsed on first use
 # (leeway_classes()). The raw string's delimiter must not occur in the file.
 file(READ ${PROJECT_SOURCE_DIR}/data/leeway-classes.csv CASTAWAY_LEEWAY_CLASSES)
@@ -64,7 +64,7 @@ add_library(castaway_geo
 )
 add_library(castaway::geo ALIAS castaway_geo)
 target_link_libraries(castaway_geo PUBLIC castaway_core
-                      PRIVATE castaway_warnings PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF
+                      PRIVATE $<BUILD_INTERFACE:castaway_warnings> PkgConfig::GEOGRAPHICLIB PkgConfig::NETCDF
                               nlohmann_json::nlohmann_json)
 
 # castaway::scenario: the scenario format (docs/scenario.md), its table of keys, the estimates of
@@ -82,7 +82,7 @@ add_library(castaway_scenario
   scenario/compare.cpp
 )
 add_library(castaway::scenario ALIAS castaway_scenario)
-target_link_libraries(castaway_scenario PUBLIC castaway_core castaway_geo PRIVATE castaway_warnings yaml-cpp)
+target_link_libraries(castaway_scenario PUBLIC castaway_core castaway_geo PRIVATE $<BUILD_INTERFACE:castaway_warnings> yaml-cpp)
 # The paper's scenario, embedded in the library (paper_scenario_text()).
 file(READ ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in
@@ -106,7 +106,7 @@ add_library(castaway_report
 add_library(castaway::report ALIAS castaway_report)
 target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(castaway_report PUBLIC castaway_scenario nlohmann_json::nlohmann_json
-                      PRIVATE castaway_warnings PkgConfig::CAIRO PkgConfig::NETCDF)
+                      PRIVATE $<BUILD_INTERFACE:castaway_warnings> PkgConfig::CAIRO PkgConfig::NETCDF)
 
 add_library(castaway INTERFACE)
 add_library(castaway::castaway ALIAS castaway)

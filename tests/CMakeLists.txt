@@ -67,6 +67,14 @@ target_compile_definitions(castaway_geo_tests PRIVATE CASTAWAY_SOURCE_DIR="${PRO
                            CASTAWAY_GEO_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/geo_test_files")
 gtest_discover_tests(castaway_geo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# cmake --install into a scratch prefix and an outside project built against it, with the CMake
+# package and with pkg-config (not in the sanitizer builds: the outside project has no sanitizer).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME package.install_and_build_an_outside_project
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_package -P ${CMAKE_CURRENT_SOURCE_DIR}/install_package.cmake)
+endif()
+
 # The command line, end to end: exit status and the files it writes (or must not write).
 add_test(NAME cli.bad_scenario_exits_2_and_writes_nothing
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:castaway_cli> -DSRC=${PROJECT_SOURCE_DIR}

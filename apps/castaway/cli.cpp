@@ -428,6 +428,8 @@ int run_commands(int argc, char** argv) {
       "castaway: Bayesian search planning for a lost target (Bourgault, Furukawa & Durrant-Whyte 2003).\n"
       "Exit status: 0 success, 1 failure while running, 2 refused (bad command line, scenario or output "
       "folder), 130 interrupted (partial results written)"};
+  app.set_version_flag("--version", std::string("castaway ") + CASTAWAY_VERSION,
+                       "Print the version and exit");
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "Fly search missions and write their results");
