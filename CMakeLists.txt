@@ -56,6 +56,7 @@ if(CASTAWAY_WITH_MPI)
 endif()
 
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@
 #   make demo    install what is missing, build, run the paper's scenario (outputs in out/)
 #   make test    install what is missing, build, run the whole test suite (also under ASan/UBSan)
 #   make bench   install what is missing, build, run the Google Benchmark programs
+#   make deb     install what is missing, build, package it as build/castaway_<version>_<arch>.deb
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
 # castaway evaluate over MPI ranks (OpenMPI); `make MPI=OFF test` builds without it
@@ -17,7 +18,7 @@ PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev 
             gdal-bin python3-gdal python3-netcdf4 python3-xarray python3-shapely
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench clean
+.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench deb clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -35,6 +36,11 @@ build: configure
 
 demo: build
 	$(BUILD)/castaway run --force --out out/paper-static-greedy
+
+# One Debian package of what `cmake --install` puts under /usr (cmake/package.cmake): install it
+# with `apt-get install ./build/castaway_*.deb`.
+deb: build
+	cd $(BUILD) && cpack -G DEB
 
 # The whole suite: the Release build, again under AddressSanitizer and UndefinedBehaviorSanitizer,
 # and a bounded libFuzzer run of the scenario parser.

@@ -73,6 +73,10 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME package.install_and_build_an_outside_project
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_package -P ${CMAKE_CURRENT_SOURCE_DIR}/install_package.cmake)
+  # make deb's package (CPack), installed with dpkg into a scratch root and used from there.
+  add_test(NAME package.deb_installs_into_a_scratch_root_and_runs
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/deb_package -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.cmake)
 endif()
 
 # The command line, end to end: exit status and the files it writes (or must not write).
