@@ -15,6 +15,11 @@ option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs (make turns them on)" OFF)
 option(CASTAWAY_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CASTAWAY_WITH_MPI "castaway evaluate splits its trials over MPI ranks (OpenMPI)" OFF)
+option(CASTAWAY_BUILD_PYTHON "Build the Python module (pybind11, for /usr/bin/python3)" ON)
+# The sanitizer and fuzzing builds leave it out: Python itself is not built with their runtimes.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(CASTAWAY_BUILD_PYTHON OFF)
+endif()
 
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -61,6 +66,15 @@ include(cmake/package.cmake)
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(CASTAWAY_BUILD_PYTHON)
+  # Debian's own interpreter, which has NumPy: not another python3 that comes first on PATH.
+  set(Python3_EXECUTABLE /usr/bin/python3)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
 endif()
 
 if(CASTAWAY_BUILD_BENCHMARKS)

@@ -1,5 +1,6 @@
 # make deb: one Debian package, castaway_<version>_<arch>.deb, of what cmake --install puts in
-# place under /usr (the command, the libraries, their headers, the CMake package, castaway.pc).
+# place under /usr (the command, the libraries, their headers, the CMake package, castaway.pc, the
+# Python module).
 # Its dependencies: the shared libraries the castaway command loads (dpkg-shlibdeps), the font
 # its figures are drawn with, and the development packages a program linking the static
 # libraries needs.
@@ -15,7 +16,8 @@ string(JOIN "\n" CPACK_DEBIAN_PACKAGE_DESCRIPTION
        "Furukawa and Durrant-Whyte (2003), and beyond it."
        "."
        "The package holds the castaway command, the C++20 libraries (static) with"
-       "their headers, a CMake package (find_package(castaway)) and castaway.pc.")
+       "their headers, a CMake package (find_package(castaway)), castaway.pc and"
+       "the Python module (import castaway).")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
@@ -24,6 +26,6 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "castaway developers <castaway@example.inval
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "nlohmann-json3-dev, libyaml-cpp-dev, libnlopt-dev, libnlopt-cxx-dev, libfftw3-dev, libcairo2-dev, "
-    "libgeographiclib-dev, libnetcdf-dev, pkg-config, fonts-dejavu-core")
+    "libgeographiclib-dev, libnetcdf-dev, pkg-config, fonts-dejavu-core, python3, python3-numpy")
 string(REPLACE ";" "" CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}")
 include(CPack)

@@ -1,7 +1,7 @@
 # make deb's package, built by CPack from this build tree, installed with dpkg into a scratch root
 # (its own dpkg database), and used from there: the castaway command flies the paper's scenario,
-# and the outside project (tests/install_consumer) builds against its /usr with the CMake
-# package. apt-get checks, without installing, that Debian 12 can satisfy its dependencies.
+# the Python module imports from it, and the outside project (tests/install_consumer) builds
+# against its /usr with the CMake package. apt-get checks, without installing, that Debian 12 can satisfy its dependencies.
 # -DBUILD=<castaway build tree> -DSRC=<castaway source tree> -DWORK=<scratch folder>
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND cpack --config ${BUILD}/CPackConfig.cmake -B ${WORK}/deb
@@ -39,7 +39,8 @@ if(NOT rc EQUAL 0)
 endif()
 execute_process(COMMAND dpkg --root=${root} --listfiles castaway OUTPUT_VARIABLE files RESULT_VARIABLE rc)
 foreach(path /usr/bin/castaway /usr/include/castaway/core/mission.hpp /usr/lib/libcastaway_core.a
-             /usr/lib/cmake/castaway/castawayConfig.cmake /usr/lib/pkgconfig/castaway.pc)
+             /usr/lib/cmake/castaway/castawayConfig.cmake /usr/lib/pkgconfig/castaway.pc
+             /usr/lib/python3/dist-packages/castaway/__init__.py)
   if(NOT rc EQUAL 0 OR NOT files MATCHES "${path}\n" OR NOT EXISTS ${root}${path})
     message(FATAL_ERROR "dpkg did not install ${path} into ${root}")
   endif()
@@ -55,6 +56,14 @@ file(READ ${WORK}/out/summary.json summary)
 string(JSON pod GET "${summary}" result final_cumulative_pod)
 if(pod LESS 0.92 OR pod GREATER 0.93)
   message(FATAL_ERROR "the installed castaway gave P_300 = ${pod}, not the paper's reproduction 0.925")
+endif()
+
+# The Python module from the scratch root, with Debian's python3.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${root}/usr/lib/python3/dist-packages
+                        /usr/bin/python3 -c "import castaway; print(castaway.__file__); print(float(castaway.run(castaway.paper_scenario()).cumulative_pod[-1]))"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^${root}/usr/lib/python3/dist-packages/castaway/__init__.py\n0\\.92")
+  message(FATAL_ERROR "python3 -c 'import castaway' from ${root} failed (${rc}): ${out} ${err}")
 endif()
 
 # The outside project against the package's /usr.

@@ -1,0 +1,22 @@
+# The Python module: the castaway package (python/castaway/) and its C++ part _castaway (pybind11
+# from Debian), built for Debian's /usr/bin/python3, which has NumPy.
+pybind11_add_module(_castaway MODULE castaway_module.cpp)
+target_link_libraries(_castaway PRIVATE castaway::castaway $<BUILD_INTERFACE:castaway_warnings>)
+# The package is put together in the build tree (PYTHONPATH=build/python), the module beside its
+# __init__.py.
+set(castaway_python_dir ${PROJECT_BINARY_DIR}/python/castaway)
+set_target_properties(_castaway PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${castaway_python_dir})
+configure_file(castaway/__init__.py ${castaway_python_dir}/__init__.py COPYONLY)
+
+# Installed where Debian's python3 finds it (CPack's /usr: /usr/lib/python3/dist-packages).
+set(CASTAWAY_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where `cmake --install` puts the castaway Python package, relative to the prefix")
+install(TARGETS _castaway LIBRARY DESTINATION ${CASTAWAY_PYTHON_INSTALL_DIR}/castaway)
+install(FILES castaway/__init__.py DESTINATION ${CASTAWAY_PYTHON_INSTALL_DIR}/castaway)
+
+if(CASTAWAY_BUILD_TESTS)
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CASTAWAY_CLI=$<TARGET_FILE:castaway_cli>;CASTAWAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
