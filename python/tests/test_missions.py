@@ -32,7 +32,16 @@ def test_the_per_scan_records_hold_together(paper_result):
     np.testing.assert_array_equal(paper_result.times, np.arange(1.0, 301.0))
 
 
-@pytest.mark.parametrize("example", ["paper-static-greedy.yaml", "paper-drift-receding.yaml"])
+@pytest.mark.parametrize(
+    "example",
+    [
+        "paper-static-greedy.yaml",
+        "paper-drift-receding.yaml",
+        "paper-static-120s-piecewise.yaml",
+        "paper-static-team-behind.yaml",
+        "raft-2h-greedy.yaml",
+    ],
+)
 def test_python_and_the_command_line_give_the_same_bits(cli, tmp_path, example):
     scenario = castaway.load_scenario(str(EXAMPLES / example))
     result = castaway.run(scenario)
@@ -164,3 +173,57 @@ def test_help_says_what_run_does_and_in_what_units():
     assert "castaway run" in doc and "seconds" in doc and "metres" in doc
     assert "KeyboardInterrupt" in doc
     assert castaway.__doc__ and "Units" in castaway.__doc__
+
+
+def test_the_same_scenario_flies_the_same_bits_twice(paper, paper_result):
+    again = castaway.run(paper)
+    np.testing.assert_array_equal(again.cumulative_pod, paper_result.cumulative_pod)
+    np.testing.assert_array_equal(again.positions(0), paper_result.positions(0))
+
+
+def test_a_team_has_a_track_and_a_name_per_aircraft():
+    scenario = castaway.load_scenario(str(EXAMPLES / "paper-static-team-behind.yaml"))
+    result = castaway.run(scenario)
+    assert len(result.searchers) == 2
+    assert len(set(result.searchers)) == 2
+    first, second = result.positions(0), result.positions(1)
+    assert first.shape == second.shape == (len(result.times) + 1, 3)
+    assert not np.array_equal(first, second)
+
+
+def test_the_arrays_are_float64_and_index_the_scans(paper_result):
+    for a in (paper_result.times, paper_result.cumulative_pod, paper_result.first_detection, paper_result.no_detection):
+        assert a.dtype == np.float64
+        assert a.shape == (300,)
+    assert np.all((paper_result.no_detection > 0.0) & (paper_result.no_detection <= 1.0))
+
+
+def test_the_summary_names_its_scenario_and_counts_its_work(paper, paper_result):
+    s = castaway.summary(paper, paper_result)
+    assert s["scenario"]["name"] == "paper-static-greedy"
+    assert s["result"]["cumulative_pod_at"]["300"] == float(paper_result.cumulative_pod[-1])
+    assert paper_result.plans == 300
+    assert paper_result.evaluations > 300
+    assert 0.0 < paper_result.planning_seconds <= paper_result.wall_seconds
+
+
+def test_the_interrupted_result_is_a_mission_result():
+    scenario = long_search()
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as caught:
+        castaway.run(scenario)
+    timer.join()
+    assert isinstance(caught.value.result, castaway.MissionResult)
+    # A Ctrl-C outside a run is Python's again.
+    timer = threading.Timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        time.sleep(2.0)
+    timer.join()
+
+
+def test_the_package_says_what_it_holds():
+    assert set(castaway.__all__) >= {"run", "load_scenario", "parse_scenario", "paper_scenario", "summary"}
+    for name in castaway.__all__:
+        assert getattr(castaway, name).__doc__, name

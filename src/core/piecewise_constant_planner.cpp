@@ -132,14 +132,6 @@ class PlanObjective {
     return j;
   }
 
-  //! Counts an evaluation of x made elsewhere (by an objective of the same problem), worth j: as
-  //! if this one had made it. Throws BudgetExhausted where operator() would have.
-  void record(const std::vector<double>& x, double j) {
-    if (!best_x_.empty() && exhausted()) throw BudgetExhausted{};
-    ++evaluations_;
-    keep(x, j);
-  }
-
   [[nodiscard]] bool exhausted() const { return evaluations_ >= limit_ || done_.reached(evaluations_); }
   [[nodiscard]] double elapsed() const { return done_.elapsed(); }
   [[nodiscard]] int evaluations() const { return evaluations_; }
