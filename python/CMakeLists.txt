@@ -6,13 +6,17 @@ target_link_libraries(_castaway PRIVATE castaway::castaway $<BUILD_INTERFACE:cas
 # __init__.py.
 set(castaway_python_dir ${PROJECT_BINARY_DIR}/python/castaway)
 set_target_properties(_castaway PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${castaway_python_dir})
-configure_file(castaway/__init__.py ${castaway_python_dir}/__init__.py COPYONLY)
+set(castaway_python_files __init__.py datasets.py _castaway.pyi py.typed)
+foreach(file IN LISTS castaway_python_files)
+  configure_file(castaway/${file} ${castaway_python_dir}/${file} COPYONLY)
+endforeach()
 
 # Installed where Debian's python3 finds it (CPack's /usr: /usr/lib/python3/dist-packages).
 set(CASTAWAY_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where `cmake --install` puts the castaway Python package, relative to the prefix")
 install(TARGETS _castaway LIBRARY DESTINATION ${CASTAWAY_PYTHON_INSTALL_DIR}/castaway)
-install(FILES castaway/__init__.py DESTINATION ${CASTAWAY_PYTHON_INSTALL_DIR}/castaway)
+list(TRANSFORM castaway_python_files PREPEND castaway/)
+install(FILES ${castaway_python_files} DESTINATION ${CASTAWAY_PYTHON_INSTALL_DIR}/castaway)
 
 if(CASTAWAY_BUILD_TESTS)
   add_test(NAME python.pytest

@@ -224,6 +224,21 @@ PYBIND11_MODULE(_castaway, m) {
           py::arg("index"),
           "The normalised posterior of snapshot `index` (see snapshot_times), rows south to north, the\n"
           "probability per cell.")
+      .def(
+          "belief_grid",
+          [](const MissionResult& r, std::size_t index) {
+            const Grid& g = r.snapshots.at(index).belief.grid();
+            py::dict grid;
+            grid["x_min"] = g.x_min;
+            grid["y_min"] = g.y_min;
+            grid["cell_size"] = g.cell_size;
+            grid["columns"] = g.nx;
+            grid["rows"] = g.ny;
+            return grid;
+          },
+          py::arg("index"),
+          "The grid of snapshot `index`: its west and south edges x_min, y_min [m], cell_size [m],\n"
+          "columns and rows (it moves with the drift when the scenario's grid follows it).")
       .def_property_readonly(
           "snapshot_times",
           [](const MissionResult& r) {

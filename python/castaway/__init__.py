@@ -18,6 +18,7 @@ from ._castaway import (  # noqa: F401
     run,
     summary,
 )
+from .datasets import to_dataset  # noqa: F401
 
 __all__ = [
     "MissionResult",
@@ -28,4 +29,5 @@ __all__ = [
     "parse_scenario",
     "run",
     "summary",
+    "to_dataset",
 ]
