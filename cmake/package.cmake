@@ -28,4 +28,6 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "nlohmann-json3-dev, libyaml-cpp-dev, libnlopt-dev, libnlopt-cxx-dev, libfftw3-dev, libcairo2-dev, "
     "libgeographiclib-dev, libnetcdf-dev, pkg-config, fonts-dejavu-core, python3, python3-numpy")
 string(REPLACE ";" "" CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}")
+# castaway.plot and castaway.to_dataset import these when called.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-xarray")
 include(CPack)

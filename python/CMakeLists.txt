@@ -6,7 +6,7 @@ target_link_libraries(_castaway PRIVATE castaway::castaway $<BUILD_INTERFACE:cas
 # __init__.py.
 set(castaway_python_dir ${PROJECT_BINARY_DIR}/python/castaway)
 set_target_properties(_castaway PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${castaway_python_dir})
-set(castaway_python_files __init__.py datasets.py _castaway.pyi py.typed)
+set(castaway_python_files __init__.py datasets.py plot.py _castaway.pyi py.typed)
 foreach(file IN LISTS castaway_python_files)
   configure_file(castaway/${file} ${castaway_python_dir}/${file} COPYONLY)
 endforeach()

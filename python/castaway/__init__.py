@@ -18,6 +18,7 @@ from ._castaway import (  # noqa: F401
     run,
     summary,
 )
+from . import plot  # noqa: F401  (matplotlib is imported when a picture is drawn)
 from .datasets import to_dataset  # noqa: F401
 
 __all__ = [
