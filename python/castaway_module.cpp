@@ -42,6 +42,12 @@ py::array_t<double> step_field(const py::object& self, double StepRecord::*field
                       &(r.steps.front().*field), self);
 }
 
+//! A request to stop a mission, from any thread: the mission and its planners read it between
+//! scans and evaluations.
+struct StopRequest {
+  std::atomic<bool> requested{false};
+};
+
 //! The stop flag of the mission that owns SIGINT (one at a time: the first run on the main thread).
 std::atomic<std::atomic<bool>*> sigint_stop{nullptr};
 std::atomic<bool> sigint_seen{false};
@@ -85,9 +91,12 @@ class SigintGuard {
 //! Runs the scenario's mission without the GIL, calling `progress` (if given) with the GIL after
 //! every scan. Ctrl-C stops the mission, which returns what it flew so far, and raises
 //! KeyboardInterrupt with that partial result as its `result` attribute; an exception raised by
-//! `progress` stops it too, and propagates.
-Result run(const Scenario& scenario, const std::function<void(int, int, double)>& progress) {
-  std::atomic<bool> stop{false};
+//! `progress` stops it too, and propagates; `request`, set from another thread, stops it and the
+//! partial result is returned.
+Result run(const Scenario& scenario, const std::function<void(int, int, double)>& progress,
+           const std::shared_ptr<StopRequest>& request) {
+  std::atomic<bool> own{false};
+  std::atomic<bool>& stop = request ? request->requested : own;
   std::unique_ptr<py::error_already_set> failure;
   const auto hook = [&](const MissionProgress& p) {
     if (!progress || stop) return;
@@ -250,11 +259,22 @@ PYBIND11_MODULE(_castaway, m) {
       .def("cumulative_pod_at", &MissionResult::cumulative_pod_at, py::arg("time"),
            "P at the scan at or before `time` [s].");
 
-  m.def("run", &run, py::arg("scenario"), py::arg("progress") = nullptr,
+  py::class_<StopRequest, std::shared_ptr<StopRequest>>(
+      m, "Stop", "A request to stop a mission, to set from any thread (castaway.run's `stop`).")
+      .def(py::init<>())
+      .def(
+          "set", [](StopRequest& r) { r.requested = true; },
+          "Asks the mission to stop: it ends within a scan or a planner evaluation.")
+      .def(
+          "is_set", [](const StopRequest& r) { return r.requested.load(); }, "Whether a stop was asked for.");
+
+  m.def("run", &run, py::arg("scenario"), py::arg("progress") = nullptr, py::arg("stop") = nullptr,
         "Flies the scenario's mission, as `castaway run` does (the same P_k, bit for bit), and returns\n"
         "its MissionResult. Times are in seconds, positions in metres. `progress(step, steps, P)`,\n"
-        "if given, is called after every scan. The GIL is released while the mission flies; Ctrl-C\n"
-        "stops it within a scan and raises KeyboardInterrupt whose `result` is the partial result.");
+        "if given, is called after every scan. The GIL is released while the mission flies. Ctrl-C\n"
+        "(on the main thread) stops it within a scan or a planner evaluation and raises\n"
+        "KeyboardInterrupt whose `result` is the partial result; `stop`, a castaway.Stop set from\n"
+        "another thread, stops it as soon, and the partial result (interrupted) is returned.");
   m.def(
       "summary",
       [](const Scenario& scenario, const MissionResult& result) {

@@ -227,3 +227,21 @@ def test_the_package_says_what_it_holds():
     assert set(castaway.__all__) >= {"run", "load_scenario", "parse_scenario", "paper_scenario", "summary"}
     for name in castaway.__all__:
         assert getattr(castaway, name).__doc__, name
+
+
+def test_a_stop_from_another_thread_ends_a_run_with_its_partial_result():
+    scenario = long_search()
+    stop = castaway.Stop()
+    results = []
+    flight = threading.Thread(target=lambda: results.append(castaway.run(scenario, stop=stop)))
+    started = time.monotonic()
+    flight.start()
+    time.sleep(0.2)
+    assert not stop.is_set()
+    stop.set()
+    flight.join(timeout=5.0)
+    assert not flight.is_alive()
+    assert time.monotonic() - started < 0.2 + 1.0
+    assert stop.is_set()
+    assert results[0].interrupted
+    assert len(results[0].cumulative_pod) < 120
