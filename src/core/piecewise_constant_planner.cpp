@@ -691,11 +691,19 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     bool exhausted = false;  // its share (or the plan's time) ran out before it converged
   };
   std::vector<Outcome> outcomes(per_start > 0 ? starts : 0);
-  // Made when the seed stage ends: the best steady turn (a seed), the best point (the first round's
-  // start).
-  std::vector<double> steady_seed, best_seed;
+  // What the seed stage counted (count_points below): its evaluations, its best point (the first
+  // round's start, until the starts' outcomes are weighed after the last of them), the best steady
+  // turn (a seed), and whether the budget or the clock ended it.
+  int seed_evaluations = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  std::vector<double> best_x, steady_seed;
+  bool stopped = false;  // out of time, or asked to stop, in the seed stage: the later starts do not run
   // Start `k` on objective g: seed k refined, or global round k − seed_starts then refined.
   const auto run_start = [&](PlanObjective& g, int k) {
+    if (done.reached(0)) {  // stopped or out of time before this start began
+      outcomes[static_cast<std::size_t>(k)].exhausted = true;
+      return;
+    }
     g.begin(per_start);
     try {
       if (k < seed_starts) {
@@ -708,7 +716,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
         CoarseView coarse(g, levels.front());
         std::vector<double> y(static_cast<std::size_t>(coarse.dimension()));
         if (round == 0) {
-          y = coarse.coarsen(best_seed);
+          y = coarse.coarsen(best_x);
         } else {
           for (double& v : y) v = uniform(rng);
         }
@@ -742,10 +750,6 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
   for (int i = 0; i < points; ++i) tasks.push_back({false, i});
   if (start_count > first_round) starts_list.push_back({true, first_round});
   for (int k = std::min(steady_start, start_count - 1); k >= 0; --k) starts_list.push_back({true, k});
-  int seed_evaluations = 0;
-  double best_value = -std::numeric_limits<double>::infinity();
-  std::vector<double> best_x;
-  bool stopped = false;  // out of time, or asked to stop, in the seed stage: the later starts do not run
   // The points, in the order one thread makes them (the steady turns, the seeds, the best steady
   // turn again), against the budget: what f would count.
   const auto count_points = [&] {
@@ -771,7 +775,6 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
       return count(steady, steady_seed);
     };
     stopped = !all() || out();
-    best_seed = best_x;
   };
   std::atomic<int> points_left{points};
   // 0 while the points are being made, then kCounted, or kFailed when one of them threw.
@@ -783,10 +786,6 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
       if (task.index == first_round || task.index == steady_start) {
         seed_stage.wait(0, std::memory_order_acquire);  // the last points are being made
         if (seed_stage.load(std::memory_order_acquire) == kFailed || stopped) return;
-      }
-      if (done.reached(0)) {  // stopped or out of time before this start began
-        outcomes[static_cast<std::size_t>(task.index)].exhausted = true;
-        return;
       }
       run_start(g, task.index);
       return;
@@ -810,13 +809,7 @@ Plan PiecewiseConstantPlanner::plan(const PlanningProblem& full_problem) {
     }
   });
   if (!stopped)
-    for (const Task& task : after) {
-      if (done.reached(0)) {
-        outcomes[static_cast<std::size_t>(task.index)].exhausted = true;
-        continue;
-      }
-      run_start(f, task.index);
-    }
+    for (const Task& task : after) run_start(f, task.index);
   int evaluations = seed_evaluations;
   bool exhausted = outcomes.empty() || stopped;
   for (const Outcome& o : outcomes) {
