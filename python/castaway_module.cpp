@@ -30,7 +30,7 @@ template <typename T>
 py::array_t<T> view(std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides, const T* data,
                     const py::handle& owner) {
   py::array_t<T> a(std::move(shape), std::move(strides), data, owner);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  a.attr("setflags")(py::arg("write") = false);
   return a;
 }
 

@@ -197,12 +197,12 @@ void merge_trials(Evaluation& e, const MissionResult& mission, double dt, double
   summarize(e, mission, dt, confidence);
 }
 
-//! A castaway built without MPI but started by mpirun would run K copies of the whole command, all
-//! writing the same files: the launchers' environment gives it away.
 //! The variables MPI launchers give their processes: the size of the job.
 constexpr const char* kLauncherSizes[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
                                           "MV2_COMM_WORLD_SIZE"};
 
+//! A castaway built without MPI but started by mpirun would run K copies of the whole command, all
+//! writing the same files: the launchers' environment gives it away.
 int refuse_mpi_launch_without_mpi() {
 #ifndef CASTAWAY_WITH_MPI
   for (const char* variable : kLauncherSizes) {
