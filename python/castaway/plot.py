@@ -33,11 +33,18 @@ def _flown(source):
     rows = {}
     pod = {}
     with path.open(newline="") as f:
-        for row in csv.DictReader(f):
-            t = float(row["time_s"])
-            rows.setdefault(row["vehicle"], []).append((t, float(row["x_m"]), float(row["y_m"])))
-            if int(row["step"]) > 0:
-                pod[t] = float(row["P"])
+        reader = csv.DictReader(f)
+        missing = {"step", "time_s", "vehicle", "x_m", "y_m", "P"} - set(reader.fieldnames or [])
+        if missing:
+            raise ValueError(f"{path}: no column {', '.join(sorted(missing))} (not a trajectory castaway wrote)")
+        for row in reader:
+            try:
+                t = float(row["time_s"])
+                rows.setdefault(row["vehicle"], []).append((t, float(row["x_m"]), float(row["y_m"])))
+                if int(row["step"]) > 0:
+                    pod[t] = float(row["P"])
+            except (TypeError, ValueError) as e:
+                raise ValueError(f"{path}:{reader.line_num}: {e}") from None
     tracks = {name: tuple(np.array(c) for c in zip(*points)) for name, points in rows.items()}
     times = np.array(sorted(pod))
     return tracks, (times, np.array([pod[t] for t in times]))

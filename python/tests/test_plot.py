@@ -57,3 +57,12 @@ def test_belief_draws_the_snapshot_on_its_grid_with_the_path_so_far(paper_result
 def test_a_folder_without_a_trajectory_is_named(tmp_path):
     with pytest.raises(FileNotFoundError, match="trajectory.csv"):
         plot.pod(tmp_path)
+
+
+def test_a_trajectory_castaway_did_not_write_is_refused_naming_file_and_line(tmp_path):
+    (tmp_path / "trajectory.csv").write_text("a,b\n1,2\n")
+    with pytest.raises(ValueError, match=r"trajectory.csv: no column P, step, time_s, vehicle, x_m, y_m"):
+        plot.pod(tmp_path)
+    (tmp_path / "trajectory.csv").write_text("step,time_s,vehicle,x_m,y_m,P\n0,0,a,0,0,0\n1,x,a,1,1,0.1\n")
+    with pytest.raises(ValueError, match=r"trajectory.csv:3: could not convert"):
+        plot.paths(tmp_path)
