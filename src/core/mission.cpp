@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -248,6 +249,78 @@ void check_plan(const Plan& p, std::size_t n, const Planner& planner) {
       throw std::logic_error("planner " + planner.name() + " returned an empty plan");
 }
 
+//! A result with one track per searcher, each at its start, and the grid's first origin.
+MissionResult start_result(const SearchProblem& problem, const Belief& belief, int total_steps) {
+  MissionResult result;
+  result.prior_on_land = problem.prior_on_land;
+  result.steps.reserve(total_steps);
+  for (const auto& s : problem.searchers) {
+    Track& track = result.tracks.emplace_back();
+    track.searcher = s.name;
+    track.poses.reserve(total_steps + 1);
+    track.turn_rates.reserve(total_steps);
+    track.scanned.reserve(total_steps);
+    track.detected.reserve(total_steps);
+    track.poses.push_back(s.start);
+  }
+  result.grid_origins.reserve(total_steps + 1);
+  result.grid_origins.push_back({belief.grid().x_min, belief.grid().y_min});
+  return result;
+}
+
+//! The no-fly guard of each searcher (empty ones without zones).
+std::vector<NoFlyGuard> guards_of(const SearchProblem& problem) {
+  std::vector<NoFlyGuard> guards;
+  for (const auto& s : problem.searchers)
+    guards.push_back(problem.no_fly.empty() ? NoFlyGuard{}
+                                            : NoFlyGuard(problem.no_fly, s.vehicle, s.altitude));
+  return guards;
+}
+
+//! `u` [rad/s] as flown from `pose`: the no-fly rule has the last word on every command, whatever
+//! the planner chose (its corrections counted in `result`).
+double clear_of_zones(const NoFlyGuard& guard, const Pose& pose, double u, double dt, MissionResult& result) {
+  if (guard.empty()) return u;
+  const NoFlyGuard::Command c = guard.keep_clear(pose, u, dt);
+  if (c.u != u) ++result.no_fly_corrections;
+  if (c.trapped) ++result.no_fly_trapped;
+  return c.u;
+}
+
+//! Records step k after its scans: the filter's record, each scan's share of p_k, the poses, the
+//! separation, the grid's origin and, at a snapshot time, the belief.
+void record_step(MissionResult& result, const StepRecord& record, std::span<const Scan> scans,
+                 std::span<const double> shares, std::span<const Pose> poses, const std::vector<bool>& flying,
+                 const SearchFilter& filter, std::span<const long long> snapshot_steps, int k, double dt) {
+  result.steps.push_back(record);
+  for (Track& track : result.tracks) track.detected.push_back(0.0);
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    result.tracks[static_cast<std::size_t>(scans[i].searcher)].detected.back() = shares[i];
+  for (std::size_t s = 0; s < poses.size(); ++s) result.tracks[s].poses.push_back(poses[s]);
+  result.least_separation = std::min(result.least_separation, least_separation(poses, flying));
+  result.grid_origins.push_back({filter.belief().grid().x_min, filter.belief().grid().y_min});
+  if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
+    result.snapshots.push_back({k * dt, k, filter.normalized_belief()});
+}
+
+//! The mission's closing figures: each layer's share of the last belief, the MTTD, the wall time.
+void finish_result(MissionResult& result, const SearchFilter& filter, double dt, double wall_seconds) {
+  if (const Belief& last = filter.belief(); last.layer_count() > 1 && last.grid_mass() > 0.0) {
+    for (int l = 0; l < last.layer_count(); ++l) {
+      const std::vector<double> m = last.layer_mass(l);
+      result.final_layer_shares.push_back(std::accumulate(m.begin(), m.end(), 0.0) / last.grid_mass());
+    }
+  }
+  result.mttd = mean_time_to_detection(result.steps, dt);
+  result.wall_seconds = wall_seconds;
+}
+
+std::vector<long long> snapshot_steps_of(const MissionOptions& options) {
+  std::vector<long long> steps;
+  for (double t : options.snapshot_times) steps.push_back(scan_at_or_before(t, options.dt));
+  return steps;
+}
+
 }  // namespace
 
 std::vector<std::array<double, 2>> prior_age_steps(double prior_age, double dt) {
@@ -328,9 +401,34 @@ Belief aged_prior(const SearchProblem& problem) {
   return drifting;
 }
 
+namespace {
+
+//! A centralised search: one belief, on which the planner plans for the whole team.
+MissionResult fly_centralised(const SearchProblem& problem, Planner& planner) {
+  const MissionOptions& options = problem.options;
+  Mission mission(problem);
+  planner.reset();
+  while (!mission.done()) {
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) break;
+    if (mission.needs_plan(planner)) (void)mission.plan(planner);
+    mission.advance();
+    mission.predict();
+    const StepRecord& record = mission.observe();
+    if (options.progress)
+      options.progress(
+          {record.step, mission.total_steps(), record.cumulative_pod, mission.result().wall_seconds});
+  }
+  return mission.finish();
+}
+
+}  // namespace
+
 MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   using clock = std::chrono::steady_clock;
   problem.validate();
+  if (!problem.communication) return fly_centralised(problem, planner);
+  // A decentralised search: each searcher runs its own filter on its own scans and those it
+  // receives, and plans on that belief.
   const MissionOptions& options = problem.options;
   const auto& team = problem.searchers;
   const std::size_t n = team.size();
@@ -340,65 +438,38 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   for (const auto& s : team) sensors.push_back(s.detection);
   const Belief start = aged_prior(problem);
   SearchFilter filter(start, problem.motion, sensors, options.filter);
-  // A decentralised search: each searcher's own belief, from its scans and those it receives.
-  std::optional<detail::TeamBeliefs> own;
-  if (problem.communication)
-    own.emplace(start, problem.motion, sensors, *problem.communication, options.filter);
+  detail::TeamBeliefs own(start, problem.motion, sensors, *problem.communication, options.filter);
   planner.reset();
-  // Each searcher of a decentralised search runs its own planner (or, for one that cannot be
-  // copied, shares this one), and keeps its own last plan for the team.
+  // Each searcher runs its own planner (or, for one that cannot be copied, shares this one), and
+  // keeps its own last plan for the team.
   // With imperfect links the searchers' plans of the team may disagree: each also keeps apart
   // from the others as it sees them fly (each holding its last turn rate), turning as little as it
   // must from its own plan. Perfect links need no such check: every plan is the same.
-  const bool check_apart = own && problem.separation > 0.0 && problem.communication->positions_known &&
+  const bool check_apart = problem.separation > 0.0 && problem.communication->positions_known &&
                            !perfect_links(*problem.communication);
   double slowest_turn_rate = std::numeric_limits<double>::infinity();
   for (const auto& s : team) slowest_turn_rate = std::min(slowest_turn_rate, s.vehicle.max_turn_rate);
   const int apart_horizon = detail::separation_horizon(slowest_turn_rate, options.dt);
   std::vector<detail::Other> seen;  // the others as a searcher sees them fly
-  // Each searcher's no-fly rule: the last word on every command flown, whatever the planner chose.
-  std::vector<NoFlyGuard> guards;
-  for (const auto& s : team)
-    guards.push_back(problem.no_fly.empty() ? NoFlyGuard{}
-                                            : NoFlyGuard(problem.no_fly, s.vehicle, s.altitude));
-  std::vector<std::unique_ptr<Planner>> own_planners(own ? n : 0);
+  const std::vector<NoFlyGuard> guards = guards_of(problem);
+  std::vector<std::unique_ptr<Planner>> own_planners(n);
   for (auto& p : own_planners) p = planner.fresh();
   // NLopt's CRS2 draws from a process-wide generator: its plans must not run concurrently.
   const auto* piecewise = dynamic_cast<const PiecewiseConstantPlanner*>(&planner);
   const bool concurrent = !(piecewise && piecewise->options().global == GlobalOptimizer::crs2);
   const int team_threads =
-      !own || !concurrent ? 1
-                          : static_cast<int>(std::min<std::size_t>(
-                                n, options.threads > 0 ? static_cast<std::size_t>(options.threads)
-                                                       : std::max(1u, std::thread::hardware_concurrency())));
-  std::optional<Workers> workers;
-  if (own) workers.emplace(team_threads);
+      !concurrent ? 1
+                  : static_cast<int>(std::min<std::size_t>(
+                        n, options.threads > 0 ? static_cast<std::size_t>(options.threads)
+                                               : std::max(1u, std::thread::hardware_concurrency())));
+  Workers workers(team_threads);
   const auto planner_of = [&](std::size_t s) -> Planner& {
     return own_planners[s] ? *own_planners[s] : planner;
   };
-  std::vector<std::vector<std::vector<double>>> team_plans(own ? n : 0, std::vector<std::vector<double>>(n));
+  std::vector<std::vector<std::vector<double>>> team_plans(n, std::vector<std::vector<double>>(n));
 
-  MissionResult result;
-  result.prior_on_land = problem.prior_on_land;
-  result.steps.reserve(total_steps);
-  for (const auto& s : team) {
-    Track& track = result.tracks.emplace_back();
-    track.searcher = s.name;
-    track.poses.reserve(total_steps + 1);
-    track.turn_rates.reserve(total_steps);
-    track.scanned.reserve(total_steps);
-    track.detected.reserve(total_steps);
-    track.poses.push_back(s.start);
-  }
-  result.grid_origins.reserve(total_steps + 1);
-  const auto origin = [&] {
-    return std::array<double, 2>{filter.belief().grid().x_min, filter.belief().grid().y_min};
-  };
-  result.grid_origins.push_back(origin());
-
-  std::vector<long long> snapshot_steps;
-  for (double t : options.snapshot_times) snapshot_steps.push_back(scan_at_or_before(t, options.dt));
-
+  MissionResult result = start_result(problem, filter.belief(), total_steps);
+  const std::vector<long long> snapshot_steps = snapshot_steps_of(options);
   std::vector<Pose> poses;
   for (const auto& s : team) poses.push_back(s.start);
   std::vector<Scan> scans;
@@ -430,79 +501,57 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
       break;
     }
     if (next_command >= plan.front().size() || executed_since_plan >= planner.replan_period()) {
-      if (!own) {
-        // One belief for the team: the planner chooses every searcher's commands together.
+      // Each searcher plans its own commands on its own belief, knowing the others' positions
+      // and, as the links allow, their plans.
+      std::vector<std::vector<double>> chosen(n);
+      std::vector<Plan> plans(n);
+      const auto plan_one = [&](std::size_t me) {
         std::vector<SearcherState> states;
         states.reserve(n);
-        for (std::size_t s = 0; s < n; ++s)
-          states.push_back(state_of(s, SearcherRole::planned, remainder(plan[s], next_command)));
-        PlanningProblem planning{filter.belief(), filter.motion(),     states,
-                                 options.dt,      total_steps - k + 1, options.stop};
+        if (!problem.communication->positions_known) {
+          // Knowing nothing of the others: a team of one.
+          states.push_back(state_of(me, SearcherRole::planned, remainder(plan[me], next_command)));
+          PlanningProblem alone{own.belief(me), filter.motion(),     states,
+                                options.dt,     total_steps - k + 1, options.stop};
+          alone.time = filter.time();
+          alone.no_fly = problem.no_fly;
+          plans[me] = planner_of(me).plan(alone);
+          check_plan(plans[me], 1, planner);
+          chosen[me] = plans[me].controls.front();
+          return;
+        }
+        const PlanKnowledge knowledge = problem.communication->plans;
+        for (std::size_t s = 0; s < n; ++s) {
+          if (s == me || knowledge == PlanKnowledge::joint) {
+            // Its own commands, and in a joint plan every other's too, warm-started from its
+            // own last plan for the team.
+            const auto& last = knowledge == PlanKnowledge::joint ? team_plans[me][s] : plan[s];
+            states.push_back(state_of(s, SearcherRole::planned, remainder(last, next_command)));
+            continue;
+          }
+          std::vector<double> known;
+          if (knowledge == PlanKnowledge::last_received) known = own.known_plan(me, s, k - 1);
+          const SearcherRole role = known.empty() ? SearcherRole::apart_only : SearcherRole::known_plan;
+          states.push_back(state_of(s, role, std::move(known)));
+        }
+        PlanningProblem planning{own.belief(me), filter.motion(),     states,
+                                 options.dt,     total_steps - k + 1, options.stop};
         planning.time = filter.time();
         planning.separation = problem.separation;
         planning.no_fly = problem.no_fly;
-        // The filter predicts this step anyway: its prediction, made now, serves the planner too
-        // (and counts as the filter's time, not the planner's).
-        const auto predicting = clock::now();
-        planning.predicted = &filter.prediction(options.dt);
-        result.filter_seconds += std::chrono::duration<double>(clock::now() - predicting).count();
-        Plan p = planner.plan(planning);
-        check_plan(p, n, planner);
-        account(p);
-        plan = std::move(p.controls);
+        plans[me] = planner_of(me).plan(planning);
+        check_plan(plans[me], n, planner);
+        chosen[me] = plans[me].controls[me];
+        team_plans[me] = plans[me].controls;
+      };
+      // Each searcher's plan is its own affair: in parallel where each has a planner of its own.
+      if (own_planners.front()) {
+        workers.for_each(n, plan_one);
       } else {
-        // Each searcher plans its own commands on its own belief, knowing the others' positions
-        // and, as the links allow, their plans.
-        std::vector<std::vector<double>> chosen(n);
-        std::vector<Plan> plans(n);
-        const auto plan_one = [&](std::size_t me) {
-          std::vector<SearcherState> states;
-          states.reserve(n);
-          if (!problem.communication->positions_known) {
-            // Knowing nothing of the others: a team of one.
-            states.push_back(state_of(me, SearcherRole::planned, remainder(plan[me], next_command)));
-            PlanningProblem alone{own->belief(me), filter.motion(),     states,
-                                  options.dt,      total_steps - k + 1, options.stop};
-            alone.time = filter.time();
-            alone.no_fly = problem.no_fly;
-            plans[me] = planner_of(me).plan(alone);
-            check_plan(plans[me], 1, planner);
-            chosen[me] = plans[me].controls.front();
-            return;
-          }
-          const PlanKnowledge knowledge = problem.communication->plans;
-          for (std::size_t s = 0; s < n; ++s) {
-            if (s == me || knowledge == PlanKnowledge::joint) {
-              // Its own commands, and in a joint plan every other's too, warm-started from its
-              // own last plan for the team.
-              const auto& last = knowledge == PlanKnowledge::joint ? team_plans[me][s] : plan[s];
-              states.push_back(state_of(s, SearcherRole::planned, remainder(last, next_command)));
-              continue;
-            }
-            std::vector<double> known;
-            if (knowledge == PlanKnowledge::last_received) known = own->known_plan(me, s, k - 1);
-            const SearcherRole role = known.empty() ? SearcherRole::apart_only : SearcherRole::known_plan;
-            states.push_back(state_of(s, role, std::move(known)));
-          }
-          PlanningProblem planning{own->belief(me), filter.motion(),     states,
-                                   options.dt,      total_steps - k + 1, options.stop};
-          planning.time = filter.time();
-          planning.separation = problem.separation;
-          planning.no_fly = problem.no_fly;
-          plans[me] = planner_of(me).plan(planning);
-          check_plan(plans[me], n, planner);
-          chosen[me] = plans[me].controls[me];
-          team_plans[me] = plans[me].controls;
-        };
-        // Each searcher's plan is its own affair: in parallel where each has a planner of its own.
-        if (own_planners.front()) {
-          workers->for_each(n, plan_one);
-        } else {
-          for (std::size_t me = 0; me < n; ++me) plan_one(me);
-        }
-        for (const Plan& p : plans) account(p);
-        plan = std::move(chosen);
+        for (std::size_t me = 0; me < n; ++me) plan_one(me);
       }
+      for (const Plan& p : plans) account(p);
+      plan = std::move(chosen);
       next_command = 0;
       executed_since_plan = 0;
     }
@@ -526,12 +575,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
           u = detail::keep_apart(poses[s], u, v.speed, v.max_turn_rate, seen, problem.separation,
                                  apart_horizon, options.dt);
         }
-        if (!guards[s].empty()) {
-          const NoFlyGuard::Command c = guards[s].keep_clear(poses[s], u, options.dt);
-          if (c.u != u) ++result.no_fly_corrections;
-          if (c.trapped) ++result.no_fly_trapped;
-          u = c.u;
-        }
+        u = clear_of_zones(guards[s], poses[s], u, options.dt, result);
         poses[s] = advance(poses[s], u, v.speed, options.dt);
         scans.push_back(Scan{k * options.dt, static_cast<int>(s), poses[s]});
       }
@@ -541,40 +585,258 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
     ++next_command;
     ++executed_since_plan;
     filter.predict(options.dt);
-    result.steps.push_back(filter.observe(scans, std::span(shares.data(), scans.size())));
-    for (std::size_t s = 0; s < n; ++s) result.tracks[s].detected.push_back(0.0);
-    for (std::size_t i = 0; i < scans.size(); ++i)
-      result.tracks[static_cast<std::size_t>(scans[i].searcher)].detected.back() = shares[i];
-    if (own) {
-      // What each sends: the commands it holds from the next step on, or (at the end of a plan) the
-      // one it just flew, assumed held.
-      for (std::size_t s = 0; s < n; ++s) {
-        held[s] = remainder(plan[s], next_command);
-        if (held[s].empty()) held[s] = {result.tracks[s].turn_rates.back()};
-      }
-      own->step(
-          k, options.dt, scans, poses, held, filter.belief(),
-          [&](std::size_t count, const std::function<void(std::size_t)>& f) { workers->for_each(count, f); });
+    const StepRecord record = filter.observe(scans, std::span(shares.data(), scans.size()));
+    // What each sends: the commands it holds from the next step on, or (at the end of a plan) the
+    // one it just flew, assumed held.
+    for (std::size_t s = 0; s < n; ++s) {
+      held[s] = remainder(plan[s], next_command);
+      if (held[s].empty()) held[s] = {result.tracks[s].turn_rates.back()};
     }
+    own.step(
+        k, options.dt, scans, poses, held, filter.belief(),
+        [&](std::size_t count, const std::function<void(std::size_t)>& f) { workers.for_each(count, f); });
     result.filter_seconds += std::chrono::duration<double>(clock::now() - filter_started).count();
-    for (std::size_t s = 0; s < n; ++s) result.tracks[s].poses.push_back(poses[s]);
-    result.least_separation = std::min(result.least_separation, least_separation(poses, flying));
-    result.grid_origins.push_back(origin());
-    if (std::find(snapshot_steps.begin(), snapshot_steps.end(), k) != snapshot_steps.end())
-      result.snapshots.push_back({k * options.dt, k, filter.normalized_belief()});
+    record_step(result, record, scans, shares, poses, flying, filter, snapshot_steps, k, options.dt);
     if (options.progress)
       options.progress({k, total_steps, result.steps.back().cumulative_pod,
                         std::chrono::duration<double>(clock::now() - started).count()});
   }
-  if (own) result.communication = own->record();
-  if (const Belief& last = filter.belief(); last.layer_count() > 1 && last.grid_mass() > 0.0) {
-    for (int l = 0; l < last.layer_count(); ++l) {
-      const std::vector<double> m = last.layer_mass(l);
-      result.final_layer_shares.push_back(std::accumulate(m.begin(), m.end(), 0.0) / last.grid_mass());
-    }
+  result.communication = own.record();
+  finish_result(result, filter, options.dt, std::chrono::duration<double>(clock::now() - started).count());
+  return result;
+}
+
+struct Mission::State {
+  using clock = std::chrono::steady_clock;
+  explicit State(SearchProblem p)
+      : problem(std::move(p)),
+        total_steps(problem.options.scans()),
+        filter(aged_prior(problem), problem.motion, sensors_of(problem), problem.options.filter),
+        guards(guards_of(problem)),
+        result(start_result(problem, filter.belief(), total_steps)),
+        snapshot_steps(snapshot_steps_of(problem.options)),
+        flying(problem.searchers.size()),
+        plan(problem.searchers.size()) {
+    step_start = filter.time();
+    for (const auto& s : problem.searchers) poses.push_back(s.start);
+    scans.reserve(poses.size());
+    shares.resize(poses.size());
   }
-  result.mttd = mean_time_to_detection(result.steps, options.dt);
-  result.wall_seconds = std::chrono::duration<double>(clock::now() - started).count();
+  static std::vector<std::shared_ptr<const DetectionTable>> sensors_of(const SearchProblem& problem) {
+    std::vector<std::shared_ptr<const DetectionTable>> sensors;
+    for (const auto& s : problem.searchers) sensors.push_back(s.detection);
+    return sensors;
+  }
+  [[nodiscard]] double seconds_since(clock::time_point t) const {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  }
+  //! Throws std::logic_error naming `call` unless the next step has not begun.
+  void between_steps(const char* call) const {
+    if (advanced || predicted)
+      throw std::logic_error(std::string("Mission::") + call + ": step " +
+                             std::to_string(result.steps.size() + 1) +
+                             " has begun (advance or predict); observe() ends it first");
+  }
+  void not_done(const char* call) const {
+    if (static_cast<int>(result.steps.size()) >= total_steps)
+      throw std::logic_error(std::string("Mission::") + call + ": the mission's " +
+                             std::to_string(total_steps) + " steps are all flown");
+  }
+
+  //! Flies step k = steps + 1 with `turn_rates`, one per searcher: each clamped to its vehicle's
+  //! limit and corrected by the no-fly rule; a searcher that does not fly the step stays.
+  void fly(std::span<const double> turn_rates) {
+    not_done("advance");
+    const std::size_t k = result.steps.size() + 1;
+    if (advanced)
+      throw std::logic_error("Mission::advance: step " + std::to_string(k) +
+                             " already flew; observe() ends it");
+    const auto& team = problem.searchers;
+    if (turn_rates.size() != team.size())
+      throw std::invalid_argument("Mission::advance: " + std::to_string(turn_rates.size()) +
+                                  " turn rates for a team of " + std::to_string(team.size()));
+    const auto began = clock::now();
+    const double dt = problem.options.dt;
+    const double t0 = step_start;
+    scans.clear();
+    for (std::size_t s = 0; s < team.size(); ++s) {
+      const VehicleParameters& v = team[s].vehicle;
+      flying[s] = team[s].flies(t0, dt);
+      double u = 0.0;
+      if (flying[s]) {
+        u = clear_of_zones(guards[s], poses[s], std::clamp(turn_rates[s], -v.max_turn_rate, v.max_turn_rate),
+                           dt, result);
+        poses[s] = castaway::advance(poses[s], u, v.speed, dt);
+        scans.push_back(Scan{static_cast<double>(k) * dt, static_cast<int>(s), poses[s]});
+      }
+      result.tracks[s].turn_rates.push_back(u);
+      result.tracks[s].scanned.push_back(flying[s]);
+    }
+    advanced = true;
+    step_seconds += seconds_since(began);
+  }
+
+  SearchProblem problem;
+  clock::time_point started = clock::now();
+  int total_steps;
+  SearchFilter filter;
+  std::vector<NoFlyGuard> guards;
+  MissionResult result;
+  std::vector<long long> snapshot_steps;
+  std::vector<Pose> poses;
+  std::vector<Scan> scans;
+  std::vector<double> shares;
+  std::vector<bool> flying;
+  std::vector<std::vector<double>> plan;  // the commands of the current plan, per searcher
+  Plan last_plan;                         // as the planner returned it
+  std::size_t next_command = 0;
+  int executed_since_plan = 0;
+  bool advanced = false, predicted = false;
+  bool finished = false;  // finish() handed the result over
+  //! When the next step starts [s]: the filter's time before its prediction.
+  double step_start = 0.0;
+  // The time spent in this step's advance, prediction and scans so far, for filter_seconds.
+  double step_seconds = 0.0;
+};
+
+Mission::Mission(SearchProblem problem) {
+  problem.validate();
+  if (problem.communication)
+    throw std::invalid_argument(
+        "Mission: a decentralised search (SearchProblem.communication set) is flown by run_mission");
+  state_ = std::make_unique<State>(std::move(problem));
+}
+Mission::~Mission() = default;
+Mission::Mission(Mission&&) noexcept = default;
+Mission& Mission::operator=(Mission&&) noexcept = default;
+
+Mission::State& Mission::live(const char* call) {
+  if (!state_ || state_->finished)
+    throw std::logic_error(std::string("Mission::") + call + ": the mission is finished");
+  return *state_;
+}
+const Mission::State& Mission::live(const char* call) const {
+  if (!state_ || state_->finished)
+    throw std::logic_error(std::string("Mission::") + call + ": the mission is finished");
+  return *state_;
+}
+
+const SearchProblem& Mission::problem() const {
+  if (!state_) throw std::logic_error("Mission::problem: a mission moved from");
+  return state_->problem;
+}
+int Mission::step() const { return static_cast<int>(live("step").result.steps.size()); }
+int Mission::total_steps() const { return live("total_steps").total_steps; }
+double Mission::time() const { return live("time").filter.time(); }
+const SearchFilter& Mission::filter() const { return live("filter").filter; }
+std::span<const Pose> Mission::poses() const { return live("poses").poses; }
+const MissionResult& Mission::result() const { return live("result").result; }
+
+bool Mission::flies(std::size_t s) const {
+  const State& m = live("flies");
+  return m.problem.searchers.at(s).flies(m.step_start, m.problem.options.dt);
+}
+
+bool Mission::needs_plan(const Planner& planner) const {
+  const State& m = live("needs_plan");
+  return m.next_command >= m.plan.front().size() || m.executed_since_plan >= planner.replan_period();
+}
+
+const Plan& Mission::plan(Planner& planner) {
+  State& m = live("plan");
+  m.not_done("plan");
+  m.between_steps("plan");
+  const auto& team = m.problem.searchers;
+  const MissionOptions& options = m.problem.options;
+  std::vector<SearcherState> states;
+  states.reserve(team.size());
+  for (std::size_t s = 0; s < team.size(); ++s)
+    states.push_back(SearcherState{m.filter.detection(static_cast<int>(s)), team[s].vehicle, m.poses[s],
+                                   remainder(m.plan[s], m.next_command), team[s].launch_time,
+                                   team[s].endurance, SearcherRole::planned, team[s].altitude});
+  PlanningProblem planning{m.filter.belief(), m.filter.motion(),      states,
+                           options.dt,        m.total_steps - step(), options.stop};
+  planning.time = m.filter.time();
+  planning.separation = m.problem.separation;
+  planning.no_fly = m.problem.no_fly;
+  // The filter predicts this step anyway: its prediction, made now, serves the planner too (and
+  // counts as the filter's time, not the planner's).
+  const auto predicting = State::clock::now();
+  planning.predicted = &m.filter.prediction(options.dt);
+  m.result.filter_seconds += m.seconds_since(predicting);
+  Plan p = planner.plan(planning);
+  check_plan(p, team.size(), planner);
+  ++m.result.plans;
+  m.result.evaluations += p.evaluations;
+  m.result.planning_seconds += p.compute_seconds;
+  m.plan = p.controls;
+  m.last_plan = std::move(p);
+  m.next_command = 0;
+  m.executed_since_plan = 0;
+  return m.last_plan;
+}
+
+void Mission::advance() {
+  State& m = live("advance");
+  if (m.plan.front().empty())
+    throw std::logic_error("Mission::advance: no plan to fly; call plan() or advance(turn_rates)");
+  std::vector<double> commands;
+  for (const auto& p : m.plan) commands.push_back(p[std::min(m.next_command, p.size() - 1)]);
+  m.fly(commands);
+  // The plan is kept, one command further on.
+  ++m.next_command;
+  ++m.executed_since_plan;
+}
+
+void Mission::advance(std::span<const double> turn_rates) {
+  State& m = live("advance");
+  m.fly(turn_rates);
+  // Commands of the caller's own replace the plan: nothing of it is left to warm-start from.
+  for (auto& p : m.plan) p.clear();
+  m.next_command = 0;
+  m.executed_since_plan = 0;
+}
+
+void Mission::predict() {
+  State& m = live("predict");
+  m.not_done("predict");
+  if (m.predicted)
+    throw std::logic_error("Mission::predict: step " + std::to_string(step() + 1) +
+                           " is already predicted; observe() ends it");
+  const auto started = State::clock::now();
+  m.filter.predict(m.problem.options.dt);
+  m.predicted = true;
+  m.step_seconds += m.seconds_since(started);
+}
+
+const StepRecord& Mission::observe() {
+  State& m = live("observe");
+  m.not_done("observe");
+  if (!m.advanced || !m.predicted)
+    throw std::logic_error("Mission::observe: step " + std::to_string(step() + 1) + " needs " +
+                           (m.advanced    ? "predict()"
+                            : m.predicted ? "advance()"
+                                          : "advance() and predict()") +
+                           " first");
+  const auto started = State::clock::now();
+  const int k = step() + 1;
+  const double dt = m.problem.options.dt;
+  const StepRecord record = m.filter.observe(m.scans, std::span(m.shares.data(), m.scans.size()));
+  m.result.filter_seconds += m.step_seconds + m.seconds_since(started);
+  m.step_seconds = 0.0;
+  record_step(m.result, record, m.scans, m.shares, m.poses, m.flying, m.filter, m.snapshot_steps, k, dt);
+  m.advanced = m.predicted = false;
+  m.step_start = m.filter.time();
+  m.result.wall_seconds = m.seconds_since(m.started);
+  return m.result.steps.back();
+}
+
+MissionResult Mission::finish() {
+  State& m = live("finish");
+  MissionResult result = std::move(m.result);
+  result.interrupted = static_cast<int>(result.steps.size()) < m.total_steps;
+  finish_result(result, m.filter, m.problem.options.dt, m.seconds_since(m.started));
+  m.finished = true;
   return result;
 }
 

@@ -246,8 +246,73 @@ struct SearchProblem {
 //! prior predicted over every step, as without a window.
 [[nodiscard]] Belief aged_prior(const SearchProblem& problem);
 
-//! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot.
+//! Flies `problem` with `planner`: plan → advance → predict → observe → record → snapshot. A
+//! centralised problem (no `communication`) is flown by a Mission, one step after another.
 [[nodiscard]] MissionResult run_mission(const SearchProblem& problem, Planner& planner);
+
+//! A centralised search (one shared belief) flown one step at a time by its caller: the stages of
+//! run_mission, each a call, for research loops and learning environments. A step is advance
+//! (the searchers fly their commands), predict (the belief over the step, Eq. (1)) and observe
+//! (the scans at its end, none detecting, Eq. (2)–(9)); advance and predict in either order,
+//! observe last. plan() may come before any step. A loop that plans whenever needs_plan() says
+//! so, with a planner reset() first, gives run_mission's result to the last bit.
+class Mission {
+ public:
+  //! Throws std::invalid_argument as problem.validate() does, and for a decentralised problem
+  //! (one with `communication`: run_mission flies those).
+  explicit Mission(SearchProblem problem);
+  ~Mission();
+  Mission(Mission&&) noexcept;
+  Mission& operator=(Mission&&) noexcept;
+
+  [[nodiscard]] const SearchProblem& problem() const;
+  [[nodiscard]] int step() const;         //!< scans observed so far, k
+  [[nodiscard]] int total_steps() const;  //!< K = problem().options.scans()
+  [[nodiscard]] bool done() const { return step() >= total_steps(); }
+  //! Of the belief [s]: k · dt between steps, (k + 1) · dt once the next step is predicted.
+  [[nodiscard]] double time() const;
+  //! The filter: its belief (unnormalised, SearchFilter::belief) and detection bookkeeping.
+  [[nodiscard]] const SearchFilter& filter() const;
+  //! Where each searcher is now, in the team's order.
+  [[nodiscard]] std::span<const Pose> poses() const;
+  //! Whether searcher `s` flies the next step (Searcher::flies; throws std::out_of_range).
+  [[nodiscard]] bool flies(std::size_t s) const;
+  //! Whether run_mission would ask `planner` for a plan before the next step: none yet, the
+  //! last one flown to its end, or its replan_period() reached.
+  [[nodiscard]] bool needs_plan(const Planner& planner) const;
+  //! Asks `planner` for the team's plan from the current belief and poses, as run_mission does
+  //! (the previous plan's remainder as warm starts, the filter's prediction over the next step,
+  //! the problem's separation, no-fly zones and stop flag); the next steps fly it. Throws
+  //! std::logic_error within a step (after advance or predict) or for a plan of the wrong shape.
+  const Plan& plan(Planner& planner);
+  //! Flies the next command of the current plan (held past its end); throws std::logic_error
+  //! without one.
+  void advance();
+  //! Flies `turn_rates` [rad/s], one per searcher, in place of the plan (which they replace):
+  //! each clamped to the vehicle's limit and corrected by the no-fly rule as run_mission does;
+  //! a searcher that does not fly this step stays. Throws std::invalid_argument for another count
+  //! and std::logic_error when the step already flew or the mission is over.
+  void advance(std::span<const double> turn_rates);
+  //! The filter's prediction over the step (SearchFilter::predict). Throws std::logic_error when
+  //! the step was already predicted or the mission is over.
+  void predict();
+  //! The scans of the searchers that flew the step, from where they now are, none detecting: the
+  //! step's record, its shares per searcher and any snapshot are kept. Throws std::logic_error
+  //! unless the step was advanced and predicted.
+  const StepRecord& observe();
+  //! What was flown so far (tracks, steps, snapshots, timings); mttd is that of the steps so far.
+  [[nodiscard]] const MissionResult& result() const;
+  //! The result, the mission's record handed over (mttd and wall time set; `interrupted` when it
+  //! ends before its last step). The mission is then spent: any further call but problem() throws
+  //! std::logic_error.
+  [[nodiscard]] MissionResult finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  State& live(const char* call);
+  [[nodiscard]] const State& live(const char* call) const;
+};
 
 //! The filter's record of `problem`'s team flying `tracks` (one per searcher of problem.searchers,
 //! in order, each of K + 1 poses and K scanned flags, K = problem.options.scans()), without
