@@ -32,7 +32,8 @@ endif()
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH castaway_examples_dir)
 set(castaway_example_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 
-set(castaway_api_examples 01_paper_fig4 02_custom_sensor 03_several_aircraft 04_evaluate_and_compare)
+set(castaway_api_examples 01_paper_fig4 02_custom_sensor 03_several_aircraft 04_evaluate_and_compare
+    05_geographic_search)
 foreach(example IN LISTS castaway_api_examples)
   set(target example_cpp_${example})
   add_executable(${target} ${example}.cpp)
