@@ -12,6 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CASTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CASTAWAY_BUILD_EXAMPLES "Build the C++ API examples (examples/api), tests with CASTAWAY_BUILD_TESTS" ON)
 option(CASTAWAY_BUILD_BENCHMARKS "Build the Google Benchmark programs (make turns them on)" OFF)
 option(CASTAWAY_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(CASTAWAY_WITH_MPI "castaway evaluate splits its trials over MPI ranks (OpenMPI)" OFF)
@@ -66,6 +67,13 @@ include(cmake/package.cmake)
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The C++ API examples: five programs that check their own results, the tests example.cpp.<name>
+# (registered when CASTAWAY_BUILD_TESTS enabled testing above). examples/api/CMakeLists.txt also
+# builds them on their own against an installed castaway.
+if(CASTAWAY_BUILD_EXAMPLES)
+  add_subdirectory(examples/api)
 endif()
 
 if(CASTAWAY_BUILD_PYTHON)
