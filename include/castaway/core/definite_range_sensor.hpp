@@ -18,8 +18,8 @@ struct DefiniteRangeParameters {
 
   double probability = 1.0;  //!< p, the detection probability of one scan within range
   double range = 500.0;      //!< R, the definite range [m]
-  //! Throws ParameterError naming DefiniteRangeParameters.<field> unless p is in (0, 1] and R in (0,
-  //! kMaxRange].
+  //! Throws ParameterError naming DefiniteRangeParameters.probability or DefiniteRangeParameters.range
+  //! unless p is in (0, 1] and R in (0, kMaxRange].
   void validate() const;
 };
 

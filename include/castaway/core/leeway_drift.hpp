@@ -49,7 +49,7 @@ struct LeewayDriftParameters {
   //! object's motion, 45 m at 0.3 m/s and the default), and the sub-cell part of the move, which
   //! the grid cannot hold, is paid once per interval instead of once per scan.
   double prediction_interval = 300.0;
-  //! Throws ParameterError naming LeewayParameters.* (see LeewayParameters::validate),
+  //! Throws ParameterError naming a field of LeewayParameters (see LeewayParameters::validate),
   //! LeewayDriftParameters.drift_start (finite), LeewayDriftParameters.error_start (finite, at or
   //! after drift_start) or LeewayDriftParameters.prediction_interval (in
   //! [kMinPredictionInterval, kMaxPredictionInterval]).

@@ -64,7 +64,8 @@ struct PatternOptions {
   //! Waypoints move with the belief's frame (the mean drift), so the pattern is flown relative to
   //! the drifting datum.
   bool follow_drift = true;
-  //! Throws ParameterError naming the field (PatternOptions.<field>) unless every field is within its limits.
+  //! Throws ParameterError naming the field (such as PatternOptions.datum) unless every field is within
+  //! its limits.
   void validate() const;
 };
 

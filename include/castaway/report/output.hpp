@@ -32,8 +32,8 @@ class OutputRefused : public std::runtime_error {
 //! The marker file castaway writes in every folder of results.
 inline constexpr std::string_view kOutputMarker = ".castaway";
 
-//! A label as one plain file name: ASCII letters, digits, '-', '_' and '.' are kept, any other
-//! byte becomes '_', a leading '.' becomes '_' (so no ".", ".." or hidden name), at most
+//! A label as one plain file name: ASCII letters, digits, '-', '_' and dots are kept, any other
+//! byte becomes '_', a leading dot becomes '_' (so no ".", ".." or hidden name), at most
 //! kMaxOutputName bytes; an empty label gives "_". Distinct labels may give the same name:
 //! check_distinct_output_names() refuses that.
 [[nodiscard]] std::string output_name(std::string_view label);
@@ -42,7 +42,7 @@ inline constexpr std::size_t kMaxOutputName = 100;
 //! Throws OutputRefused naming both labels if two of them give the same output_name().
 void check_distinct_output_names(const std::vector<std::string>& labels, std::string_view what);
 
-//! A label safe to print on a terminal: control characters (C0, DEL, C1) written as \xNN.
+//! A label safe to print on a terminal: control characters (C0, DEL, C1) written as `\xNN`.
 [[nodiscard]] std::string printable(std::string_view text);
 
 class OutputFolder {

@@ -27,7 +27,7 @@ constexpr double kOverlayNegligible = 0.01;
 //! edges between are straight in longitude and latitude, where the grid's edges curve slightly.
 [[nodiscard]] std::array<geo::GeoPoint, 4> grid_corners(const Grid& grid, const geo::LocalFrame& frame);
 
-//! The corners as gx:LatLonQuad's <coordinates> text: "lon,lat lon,lat lon,lat lon,lat", in
+//! The corners as gx:LatLonQuad's `<coordinates>` text: "lon,lat lon,lat lon,lat lon,lat", in
 //! degrees to 1e-9 (0.1 mm).
 [[nodiscard]] std::string lat_lon_quad_coordinates(const std::array<geo::GeoPoint, 4>& corners);
 

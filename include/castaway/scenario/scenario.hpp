@@ -324,8 +324,8 @@ struct Scenario {
 
 [[nodiscard]] std::unique_ptr<SensorModel> make_sensor(const Scenario& scenario);
 //! StationaryTarget, KernelMotion for a drifting target, or LeewayDrift for a leeway target
-//! (drifting from the prior's time, −prior_age); throws std::invalid_argument (naming the target.*
-//! field) for invalid motion parameters set in code.
+//! (drifting from the prior's time, −prior_age); throws std::invalid_argument (naming the field of
+//! `target`) for invalid motion parameters set in code.
 [[nodiscard]] std::unique_ptr<MotionModel> make_motion(const Scenario& scenario);
 [[nodiscard]] std::unique_ptr<Planner> make_planner(const Scenario& scenario);
 
