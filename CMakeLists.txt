@@ -91,3 +91,6 @@ if(CASTAWAY_BUILD_FUZZERS)
   target_link_libraries(fuzz_cli PRIVATE castaway_commands)
   target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
 endif()
+
+# The API reference (Doxygen) and the Python module's (pydoc): `make docs` (cmake/docs.cmake).
+include(cmake/docs.cmake)

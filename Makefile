@@ -3,6 +3,7 @@
 #   make test    install what is missing, build, run the whole test suite (also under ASan/UBSan)
 #   make bench   install what is missing, build, run the Google Benchmark programs
 #   make deb     install what is missing, build, package it as build/castaway_<version>_<arch>.deb
+#   make docs    install what is missing, write the API reference into build/docs/api/html/
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
 # castaway evaluate over MPI ranks (OpenMPI); `make MPI=OFF test` builds without it
@@ -16,10 +17,10 @@ PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev 
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
             libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libgeographiclib-dev libnetcdf-dev netcdf-bin \
             gdal-bin python3-gdal python3-netcdf4 python3-xarray python3-shapely pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib \
-            dpkg-dev file
+            dpkg-dev file doxygen
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench deb clean
+.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench deb docs clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -42,6 +43,12 @@ demo: build
 # with `apt-get install ./build/castaway_*.deb`.
 deb: build
 	cd $(BUILD) && cpack -G DEB
+
+# The reference of the public headers (Doxygen, docs/Doxyfile.in; it compiles nothing), with the page
+# that maps the paper's equations to the code, in $(BUILD)/docs/api/html/index.html, and the Python
+# module's (pydoc, which needs the module built) in $(BUILD)/docs/api/html/python/castaway.html.
+docs: configure
+	cmake --build $(BUILD) -j $(JOBS) --target docs docs_python
 
 # The whole suite: the Release build, again under AddressSanitizer and UndefinedBehaviorSanitizer,
 # and a bounded libFuzzer run of the scenario parser.
