@@ -5,6 +5,7 @@
 # - `docs_python`: the Python module's reference, html/python/castaway.html and one page per
 #   submodule, written by pydoc from the module as built (tools/python-reference.py says why pydoc).
 #   It builds the module first.
+# - the test docs.equation_map: Doxygen into a scratch folder, then tools/check-equation-map.py.
 set(CASTAWAY_DOCS_OUTPUT ${PROJECT_BINARY_DIR}/docs/api)
 
 if(CASTAWAY_BUILD_PYTHON)
@@ -19,7 +20,7 @@ endif()
 
 find_package(Doxygen)
 if(NOT DOXYGEN_FOUND)
-  message(STATUS "Doxygen not found: no docs target (apt-get install doxygen)")
+  message(STATUS "Doxygen not found: no docs target, no docs.equation_map test (apt-get install doxygen)")
   return()
 endif()
 
@@ -31,3 +32,17 @@ add_custom_target(docs
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/docs
   COMMENT "API reference: ${CASTAWAY_DOCS_OUTPUT}/html/index.html"
   VERBATIM)
+
+# Not in the sanitizer builds: Doxygen and the checker read the same sources there, and `make test`
+# would run them twice.
+if(CASTAWAY_BUILD_TESTS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(CASTAWAY_PAPER_NOTES ${PROJECT_SOURCE_DIR}/../shared/paper/NOTES.md CACHE FILEPATH
+      "The paper notes whose equations docs/equations.md must map (test docs.equation_map)")
+  add_test(NAME docs.equation_map
+           COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE}
+                   -DDOXYFILE=${PROJECT_BINARY_DIR}/docs/Doxyfile -DPYTHON=/usr/bin/python3
+                   -DSRC=${PROJECT_SOURCE_DIR} -DNOTES=${CASTAWAY_PAPER_NOTES}
+                   -DWORK=${PROJECT_BINARY_DIR}/docs/check
+                   -P ${PROJECT_SOURCE_DIR}/tests/docs_equation_map.cmake)
+  set_tests_properties(docs.equation_map PROPERTIES TIMEOUT 120)
+endif()
