@@ -117,7 +117,7 @@ unmount_all() {
   [[ -z $(mounts_under_root) ]] || echo "fresh-debian-install: still mounted under $root: $(mounts_under_root | tr '\n' ' ')" >&2
 }
 trap unmount_all EXIT
-trap 'exit 130' INT TERM
+trap 'echo "fresh-debian-install: interrupted" >&2; exit 130' INT TERM
 
 remove_tree() { # a folder of ROOT, once nothing is mounted in it; never another file system
   unmount_all
