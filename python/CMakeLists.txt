@@ -22,5 +22,5 @@ if(CASTAWAY_BUILD_TESTS)
   add_test(NAME python.pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES
-                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CASTAWAY_CLI=$<TARGET_FILE:castaway_cli>;CASTAWAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CASTAWAY_CLI=$<TARGET_FILE:castaway_cli>;CASTAWAY_SOURCE_DIR=${PROJECT_SOURCE_DIR};$<$<BOOL:${CASTAWAY_BUILD_EXAMPLES}>:CASTAWAY_CPP_EXAMPLES=${PROJECT_BINARY_DIR}/examples/api>")
 endif()

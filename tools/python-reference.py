@@ -3,7 +3,7 @@
 (castaway.html, castaway._castaway.html, castaway.plot.html, ...), with pydoc from the package as
 built: PYTHONPATH must hold it (build/python). `make docs` runs it (the docs_python target).
 
-pydoc reads the docstrings the module holds, which for its C++ part are those castaway_module.cpp
+pydoc reads the docstrings the module holds, which for its C++ part are those python/src/*.cpp
 gives pybind11, with the signatures pybind11 writes; the type stub _castaway.pyi has the signatures
 but few of the docstrings, and Doxygen reads neither the C++ docstrings nor the stubs' types well.
 """

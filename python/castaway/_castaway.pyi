@@ -69,6 +69,13 @@ class MissionResult:
     def belief_grid(self, index: int) -> dict[str, float | int]:
         """x_min, y_min, cell_size [m], columns, rows of snapshot `index`'s grid."""
     def cumulative_pod_at(self, time: float) -> float: ...
+    def detected(self, searcher: int = 0) -> npt.NDArray[np.float64]:
+        """Its K shares of p_k."""
+    @property
+    def least_separation(self) -> float: ...
+    @property
+    def mean_time_to_detection(self) -> dict[str, float]:
+        """Eq. (10): within_search, lower_bound, estimate [s], tail_hazard, undetected."""
 
 class Stop:
     """A request to stop a mission, to set from any thread."""

@@ -229,6 +229,31 @@ void bind_missions(py::module_& m) {
             return t;
           },
           "The times of the kept beliefs [s].")
+      .def(
+          "detected",
+          [](const py::object& self, std::size_t searcher) {
+            const auto& t = self.cast<const MissionResult&>().track(searcher);
+            return view<double>({static_cast<py::ssize_t>(t.detected.size())}, {sizeof(double)},
+                                t.detected.data(), self);
+          },
+          py::arg("searcher") = 0,
+          "K shares of p_k for one searcher: p_k split over the searchers that scanned, in proportion to\n"
+          "the mass each would have detected alone. Summed over the team they are p_k.")
+      .def_readonly("least_separation", &MissionResult::least_separation,
+                    "The least distance between two flying searchers at any scan [m] (inf for one).")
+      .def_property_readonly(
+          "mean_time_to_detection",
+          [](const MissionResult& r) {
+            py::dict d;
+            d["within_search"] = r.mttd.within_search;
+            d["lower_bound"] = r.mttd.lower_bound;
+            d["estimate"] = r.mttd.estimate;
+            d["tail_hazard"] = r.mttd.tail_hazard;
+            d["undetected"] = r.mttd.undetected;
+            return d;
+          },
+          "Eq. (10) from the finite search [s]: within_search (Σ t_k p_k), lower_bound (plus Q_K t_{K+1}),\n"
+          "estimate (plus a geometric tail), tail_hazard, undetected (Q_K).")
       .def("cumulative_pod_at", &MissionResult::cumulative_pod_at, py::arg("time"),
            "P at the scan at or before `time` [s].");
 
