@@ -1,6 +1,6 @@
 # The Python module: the castaway package (python/castaway/) and its C++ part _castaway (pybind11
 # from Debian), built for Debian's /usr/bin/python3, which has NumPy.
-pybind11_add_module(_castaway MODULE src/module.cpp src/core.cpp src/planners.cpp src/missions.cpp)
+pybind11_add_module(_castaway MODULE src/module.cpp src/core.cpp src/fields.cpp src/planners.cpp src/missions.cpp)
 target_link_libraries(_castaway PRIVATE castaway::castaway $<BUILD_INTERFACE:castaway_warnings>)
 # The package is put together in the build tree (PYTHONPATH=build/python), the module beside its
 # __init__.py.

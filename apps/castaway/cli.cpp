@@ -119,16 +119,14 @@ struct Ranks {
   [[nodiscard]] bool leader() const { return index == 0; }
 };
 
+#ifdef CASTAWAY_WITH_MPI
 //! Whether this process takes part in MPI (main() initialised it: started by a launcher).
 bool under_mpi() {
-#ifdef CASTAWAY_WITH_MPI
   int initialised = 0;
   MPI_Initialized(&initialised);
   return initialised != 0;
-#else
-  return false;
-#endif
 }
+#endif
 
 Ranks mpi_ranks() {
   Ranks r;

@@ -9,7 +9,9 @@ from east), probabilities.
   (:class:`GaussianPrior`, ..., :func:`prior_belief`), :class:`Vehicle` and :func:`advance`,
   sensors (:class:`RadarSensor`, :class:`DiscSensor`, or a :class:`SensorModel` subclass written
   in Python) tabulated as a :class:`DetectionTable`, motion models (:class:`StationaryTarget`,
-  :class:`KernelMotion` with a :class:`WindDrift`), the filter (:class:`SearchFilter`) and
+  :class:`KernelMotion` with a :class:`WindDrift`, :class:`LeewayDrift` through wind and current
+  fields: :class:`ConstantField`, :class:`TimeSeriesField`, :func:`read_netcdf_field` in a
+  :class:`LocalFrame`), the filter (:class:`SearchFilter`) and
   :class:`Searcher`;
 - planners: :class:`GreedyPlanner`, :class:`PiecewiseConstantPlanner`, :class:`PatternPlanner`,
   :class:`RandomWalkPlanner`, or a :class:`Planner` subclass written in Python;
@@ -30,6 +32,7 @@ import json as _json
 from ._castaway import (  # noqa: F401
     Belief,
     ComparisonRow,
+    ConstantField,
     DetectionTable,
     DiscParameters,
     DiscSensor,
@@ -39,6 +42,8 @@ from ._castaway import (  # noqa: F401
     GreedyPlanner,
     Grid,
     KernelMotion,
+    LeewayDrift,
+    LocalFrame,
     Mission,
     MissionResult,
     MotionModel,
@@ -65,13 +70,16 @@ from ._castaway import (  # noqa: F401
     StationaryTarget,
     StepRecord,
     Stop,
+    TimeSeriesField,
     Vehicle,
+    VectorField,
     WindDrift,
     advance,
     compare_planners,
     comparison_csv,
     comparison_markdown,
     evaluate,
+    leeway_classes,
     load_scenario,
     paper_scenario,
     parse_scenario,
@@ -79,6 +87,7 @@ from ._castaway import (  # noqa: F401
     prepare,
     prior_belief,
     randomized_scenarios,
+    read_netcdf_field,
     run,
     run_mission,
     search_geojson,

@@ -482,3 +482,46 @@ class OutputRefused(OSError):
 
 def write_outputs(scenario: Scenario, result: MissionResult, folder: str, replace: bool = False) -> list[str]: ...
 def search_geojson(scenario: Scenario, result: MissionResult) -> str: ...
+
+# Fields, leeway and the local frame.
+
+class LocalFrame:
+    def __init__(self, latitude: float, longitude: float) -> None: ...
+    def to_local(self, latitude: float, longitude: float) -> tuple[float, float]: ...
+    def to_geographic(self, x: float, y: float) -> tuple[float, float]: ...
+
+class VectorField:
+    """A 2-vector field [m/s] in frame axes over the frame [m] and the mission clock [s]."""
+
+    def value(self, x: float, y: float, t: float) -> list[float]: ...
+    def covers(self, x: float, y: float, t: float) -> bool: ...
+    time_coverage: list[float]
+    description: str
+
+class ConstantField(VectorField):
+    def __init__(self, vector: tuple[float, float], description: str = "constant field") -> None: ...
+
+class TimeSeriesField(VectorField):
+    def __init__(
+        self,
+        times: list[float],
+        vectors: list[tuple[float, float]],
+        description: str = "time series",
+        fallback: Optional[tuple[float, float]] = None,
+    ) -> None: ...
+
+def read_netcdf_field(
+    path: str, quantity: str, frame: LocalFrame, clock_zero: str, fallback: Optional[tuple[float, float]] = None
+) -> VectorField: ...
+def leeway_classes() -> list[tuple[str, str]]: ...
+
+class LeewayDrift(MotionModel):
+    def __init__(
+        self,
+        object_class: str,
+        wind: VectorField,
+        current: Optional[VectorField] = None,
+        jibing_rate: float = ...,
+        drift_start: float = 0.0,
+        prediction_interval: float = 300.0,
+    ) -> None: ...

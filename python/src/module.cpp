@@ -1,5 +1,5 @@
 // castaway's Python module (_castaway, imported by the castaway package): the library's layers as
-// Python objects (core.cpp, planners.cpp, missions.cpp), and C++ errors as Python exceptions with
+// Python objects (core.cpp, fields.cpp, planners.cpp, missions.cpp), and C++ errors as Python exceptions with
 // the command line's messages.
 #include "module.hpp"
 
@@ -7,7 +7,9 @@
 
 #include <exception>
 
+#include "castaway/core/field.hpp"
 #include "castaway/core/parameter_error.hpp"
+#include "castaway/geo/netcdf_field.hpp"
 #include "castaway/scenario/scenario.hpp"
 
 PYBIND11_MODULE(_castaway, m) {
@@ -29,6 +31,10 @@ PYBIND11_MODULE(_castaway, m) {
       PyErr_SetObject(scenario_error.ptr(), error.ptr());
     } catch (const ParameterError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const FieldCoverageError& e) {  // a point or time outside a field's data
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const geo::FieldFileError& e) {  // a field file that cannot be used
+      PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
   m.attr("ScenarioError").attr("__doc__") =
@@ -36,6 +42,7 @@ PYBIND11_MODULE(_castaway, m) {
       "`constraint` say where and why; str() is the message castaway's command line prints.";
 
   bind_core(m);
+  bind_fields(m);
   bind_planners(m);
   bind_missions(m);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The parts of castaway's Python module (_castaway), each binding one layer of the library:
-// core.cpp (grids, beliefs, sensors, motion, the filter, searchers), planners.cpp (the planners,
+// core.cpp (grids, beliefs, sensors, motion, the filter, searchers), fields.cpp (wind and current
+// fields, leeway, the local frame), planners.cpp (the planners,
 // and planners written in Python), missions.cpp (scenarios, problems, missions flown whole or step
 // by step, their results, evaluation and comparison, the output files).
 #include <pybind11/numpy.h>
@@ -28,6 +29,7 @@ py::array_t<T> view(std::vector<py::ssize_t> shape, std::vector<py::ssize_t> str
 py::array_t<double> mass_view(const Belief& belief, const py::handle& owner);
 
 void bind_core(py::module_& m);
+void bind_fields(py::module_& m);
 void bind_planners(py::module_& m);
 void bind_missions(py::module_& m);
 

@@ -331,3 +331,63 @@ def test_help_says_what_each_call_does_and_in_what_units():
         item = getattr(castaway, name)
         if callable(item):
             assert item.__doc__, f"castaway.{name} has no docstring"
+
+
+AROME = (EXAMPLES / ".." / ".." / "shared" / "data" / "met" / "arome-metcoop-20160114-subset.nc").resolve()
+
+
+def test_fields_give_their_vectors_and_refuse_times_outside_their_data():
+    steady = castaway.ConstantField((0.3, -0.1), "steady current")
+    assert tuple(steady.value(1e5, -3e4, 7200.0)) == (0.3, -0.1) and steady.covers(0.0, 0.0, 1e9)
+    series = castaway.TimeSeriesField([0.0, 3600.0], [(0.0, 0.0), (2.0, 4.0)], "two hours of wind")
+    assert series.value(0.0, 0.0, 900.0) == pytest.approx((0.5, 1.0))
+    with pytest.raises(ValueError, match="two hours of wind"):
+        series.value(0.0, 0.0, 4000.0)
+    held = castaway.TimeSeriesField([0.0], [(1.0, 1.0)], "one report", fallback=(0.0, 0.0))
+    assert tuple(held.value(0.0, 0.0, -50.0)) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="strictly increasing|TimeSeriesField"):
+        castaway.TimeSeriesField([10.0, 0.0], [(0.0, 0.0), (1.0, 1.0)])
+
+
+def test_a_local_frame_maps_the_earth_to_metres_and_back():
+    frame = castaway.LocalFrame(61.0, 4.0)
+    x, y = frame.to_local(61.0, 4.1)
+    assert x == pytest.approx(5405.0, rel=2e-3) and abs(y) < 30.0  # 0.1 deg of longitude at 61 N
+    assert frame.to_geographic(x, y) == pytest.approx((61.0, 4.1), abs=1e-9)
+    with pytest.raises(ValueError, match="latitude"):
+        castaway.LocalFrame(95.0, 0.0)
+
+
+@pytest.mark.skipif(not AROME.exists(), reason="the AROME forecast of ../shared/data is not beside the repository")
+def test_a_leeway_target_built_from_objects_drifts_as_the_scenario_files():
+    scenario = castaway.load_scenario(str(EXAMPLES / "raft-arome-leeway.yaml"))
+    prepared = castaway.prepare(scenario).problem
+    frame = castaway.LocalFrame(61.0, 4.0)
+    wind = castaway.read_netcdf_field(str(AROME), "wind", frame, "2016-01-14T00:30:00Z")
+    east, north = wind.value(0.0, 0.0, -1800.0)  # at the datum, 00:00 UTC: 8-9 m/s from the south
+    assert 7.0 < math.hypot(east, north) < 10.0 and north > 7.0
+    towards = math.radians(45.0)
+    current = castaway.ConstantField((0.2 * math.sin(towards), 0.2 * math.cos(towards)))
+    raft = castaway.LeewayDrift("life-raft-db-11", wind, current, drift_start=-scenario_prior_age(scenario))
+    assert "LIFE-RAFT-DB-11" in [key for key, _ in castaway.leeway_classes()]
+    flights = []
+    for motion in (prepared.motion, raft):
+        problem = castaway.SearchProblem(prepared.prior, motion, prepared.searchers, duration=900.0,
+                                         prior_age=prepared.prior_age)
+        mission = castaway.Mission(problem)
+        while not mission.done:
+            mission.advance([0.02])
+            mission.predict()
+            mission.observe()
+        flights.append(mission.finish())
+    np.testing.assert_allclose(flights[1].cumulative_pod, flights[0].cumulative_pod, rtol=1e-12, atol=0)
+    assert flights[0].cumulative_pod[-1] > 5e-4  # a straight pass south-west of the drifting raft
+    with pytest.raises(ValueError, match="object_class"):
+        castaway.LeewayDrift("NO-SUCH-RAFT", wind)
+    with pytest.raises(ValueError, match="nowhere.nc"):
+        castaway.read_netcdf_field("nowhere.nc", "wind", frame, "2016-01-14T00:30:00Z")
+
+
+def scenario_prior_age(scenario):
+    """The datum's age at the search's start [s]: 00:30 - 00:00 UTC in raft-arome-leeway.yaml."""
+    return castaway.prepare(scenario).problem.prior_age
