@@ -62,7 +62,6 @@ if(CASTAWAY_WITH_MPI)
 endif()
 
 include(cmake/install.cmake)
-include(cmake/package.cmake)
 
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()
@@ -84,6 +83,8 @@ if(CASTAWAY_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   add_subdirectory(python)
 endif()
+# After the Python module: the package's Depends name the CPython it was built for.
+include(cmake/package.cmake)
 
 if(CASTAWAY_BUILD_BENCHMARKS)
   add_subdirectory(bench)

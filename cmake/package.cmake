@@ -26,8 +26,21 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "castaway developers <castaway@example.inval
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "nlohmann-json3-dev, libyaml-cpp-dev, libnlopt-dev, libnlopt-cxx-dev, libfftw3-dev, libcairo2-dev, "
-    "libgeographiclib-dev, libnetcdf-dev, pkg-config, fonts-dejavu-core, python3, python3-numpy")
+    "libgeographiclib-dev, libnetcdf-dev, pkg-config, fonts-dejavu-core, python3-numpy")
 string(REPLACE ";" "" CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}")
-# castaway.plot and castaway.to_dataset import these when called.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-xarray")
+# The Python module is built for one minor version of CPython (its ABI): the python3 of that
+# version, as dh_python3 would say it.
+if(Python3_VERSION_MAJOR AND Python3_VERSION_MINOR)
+  math(EXPR castaway_next_python_minor "${Python3_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+         ", python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}~),"
+         " python3 (<< ${Python3_VERSION_MAJOR}.${castaway_next_python_minor})")
+else()
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3")
+endif()
+# castaway.plot imports matplotlib when it draws; castaway.to_dataset imports xarray when called.
+# xarray is only suggested: its own recommendations (dask, numba, GDAL, ...) add about 220 packages
+# and 1 GB to a default install (docs/packaging.md), for one conversion.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-xarray")
 include(CPack)

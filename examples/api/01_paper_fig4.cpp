@@ -40,20 +40,12 @@
 #include "castaway/report/output.hpp"
 #include "castaway/report/report.hpp"
 #include "castaway/scenario/scenario.hpp"
+#include "example_checks.hpp"
 
 namespace {
 
-//! A key number, as the Python twin parses it: `name = value`, 17 significant digits.
-void print_value(const std::string& name, double value) {
-  std::cout << name << " = " << std::setprecision(17) << value << "\n";
-}
-
-int failures = 0;
-//! A check of the example's result: printed, and counted when it fails.
-void check(bool ok, const std::string& what) {
-  std::cout << (ok ? "check passed: " : "CHECK FAILED: ") << what << "\n";
-  if (!ok) ++failures;
-}
+using example::check;
+using example::print_value;
 
 }  // namespace
 
@@ -183,5 +175,5 @@ int main(int argc, char** argv) {
     std::cerr << "01_paper_fig4: " << e.what() << "\n";
     return 1;
   }
-  return failures == 0 ? 0 : 1;
+  return example::exit_status();
 }

@@ -39,18 +39,12 @@
 #include "castaway/core/vehicle.hpp"
 #include "castaway/report/output.hpp"
 #include "castaway/report/report.hpp"
+#include "example_checks.hpp"
 
 namespace {
 
-void print_value(const std::string& name, double value) {
-  std::cout << name << " = " << std::setprecision(17) << value << "\n";
-}
-
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::cout << (ok ? "check passed: " : "CHECK FAILED: ") << what << "\n";
-  if (!ok) ++failures;
-}
+using example::check;
+using example::print_value;
 
 //! A name as a key of the `name = value` lines: letters, digits and '_' ("radar-1" gives "radar_1").
 std::string key(std::string name) {
@@ -148,5 +142,5 @@ int main(int argc, char** argv) {
     std::cerr << "03_several_aircraft: " << e.what() << "\n";
     return 1;
   }
-  return failures == 0 ? 0 : 1;
+  return example::exit_status();
 }

@@ -38,6 +38,7 @@
 #include "castaway/report/report.hpp"
 #include "castaway/scenario/compare.hpp"
 #include "castaway/scenario/scenario.hpp"
+#include "example_checks.hpp"
 
 #ifndef CASTAWAY_EXAMPLE_OUT
 #define CASTAWAY_EXAMPLE_OUT "out/04_evaluate_and_compare"
@@ -45,15 +46,8 @@
 
 namespace {
 
-void print_value(const std::string& name, double value) {
-  std::cout << name << " = " << std::setprecision(17) << value << "\n";
-}
-
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::cout << (ok ? "check passed: " : "CHECK FAILED: ") << what << "\n";
-  if (!ok) ++failures;
-}
+using example::check;
+using example::print_value;
 
 //! The binomial standard error of `trials` trials of probability p.
 double standard_error(double p, int trials) { return std::sqrt(p * (1.0 - p) / trials); }
@@ -168,5 +162,5 @@ int main(int argc, char** argv) {
     std::cerr << "04_evaluate_and_compare: " << e.what() << "\n";
     return 1;
   }
-  return failures == 0 ? 0 : 1;
+  return example::exit_status();
 }

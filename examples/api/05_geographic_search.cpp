@@ -42,6 +42,7 @@
 #include "castaway/report/output.hpp"
 #include "castaway/report/report.hpp"
 #include "castaway/scenario/scenario.hpp"
+#include "example_checks.hpp"
 
 #ifndef CASTAWAY_EXAMPLES_DIR
 #define CASTAWAY_EXAMPLES_DIR "../../examples"
@@ -52,15 +53,8 @@
 
 namespace {
 
-void print_value(const std::string& name, double value) {
-  std::cout << name << " = " << std::setprecision(17) << value << "\n";
-}
-
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::cout << (ok ? "check passed: " : "CHECK FAILED: ") << what << "\n";
-  if (!ok) ++failures;
-}
+using example::check;
+using example::print_value;
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -193,5 +187,5 @@ int main(int argc, char** argv) {
     std::cerr << "05_geographic_search: " << e.what() << "\n";
     return 1;
   }
-  return failures == 0 ? 0 : 1;
+  return example::exit_status();
 }

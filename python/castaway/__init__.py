@@ -19,7 +19,8 @@ from east), probabilities.
   :class:`SearchProblem` with any planner), :class:`Mission` (one step at a time), each giving a
   :class:`MissionResult` whose arrays view the C++ data;
 - evaluation and comparison: :func:`evaluate`, :func:`compare_planners`;
-- the files the team loads: :func:`write_outputs`, :func:`search_geojson`;
+- the files the team loads: :func:`write_outputs`, or each on its own: :func:`search_geojson`,
+  :func:`search_kml`, :func:`route` with :func:`qgc_plan` and :func:`waypoint_list`, :func:`route_pod`;
 - helpers: :mod:`castaway.plot` (matplotlib) and :func:`to_dataset` (xarray).
 
 >>> import castaway
@@ -60,6 +61,7 @@ from ._castaway import (  # noqa: F401
     RadarSensor,
     RandomWalkPlanner,
     RectanglePrior,
+    Route,
     Scan,
     Scenario,
     ScenarioError,
@@ -86,13 +88,18 @@ from ._castaway import (  # noqa: F401
     planner_names,
     prepare,
     prior_belief,
+    qgc_plan,
     randomized_scenarios,
     read_netcdf_field,
+    route,
+    route_pod,
     run,
     run_mission,
     search_geojson,
+    search_kml,
     summary,
     with_named_planner,
+    waypoint_list,
     write_outputs,
 )
 from . import plot  # noqa: F401  (matplotlib is imported when a picture is drawn)

@@ -35,6 +35,9 @@ class Scenario:
     def report_times(self) -> list[float]: ...
     @property
     def snapshot_times(self) -> list[float]: ...
+    @property
+    def origin(self) -> Optional[tuple[float, float]]:
+        """(latitude, longitude) [deg] of the local frame's origin, or None."""
 
 class MissionResult:
     """What a mission flew and found; its arrays are read-only views of its own data."""
@@ -525,3 +528,16 @@ class LeewayDrift(MotionModel):
         drift_start: float = 0.0,
         prediction_interval: float = 300.0,
     ) -> None: ...
+
+class Route:
+    searcher: str
+    waypoints: Array
+    tolerance: float
+    deviation: float
+    timed_deviation: float
+
+def route(problem: SearchProblem, result: MissionResult, searcher: int = 0, tolerance: float = 25.0) -> Route: ...
+def route_pod(problem: SearchProblem, result: MissionResult, routes: list[Route]) -> tuple[float, float]: ...
+def qgc_plan(route: Route, aircraft: Searcher, frame: LocalFrame) -> str: ...
+def waypoint_list(route: Route, aircraft: Searcher, frame: LocalFrame) -> str: ...
+def search_kml(scenario: Scenario, result: MissionResult) -> str: ...

@@ -18,7 +18,12 @@ def to_dataset(result, scenario=None):
     The arrays are copies (an xarray.Dataset owns its data). With ``scenario``, its name and
     source become attributes.
     """
-    import xarray as xr
+    try:
+        import xarray as xr
+    except ImportError:
+        raise ImportError(
+            "castaway.to_dataset needs xarray: apt-get install python3-xarray (the package suggests it)"
+        ) from None
 
     dt = float(result.times[0]) if len(result.times) else 0.0
     track_time = np.concatenate([[0.0], np.asarray(result.times)]) if dt else np.zeros(1)

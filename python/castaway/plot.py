@@ -11,7 +11,10 @@ import numpy as np
 
 
 def _figure():
-    from matplotlib.figure import Figure
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise ImportError("castaway.plot needs matplotlib: apt-get install python3-matplotlib") from None
 
     figure = Figure(figsize=(7.0, 5.5), layout="constrained")
     return figure, figure.add_subplot()

@@ -14,6 +14,7 @@
 #include "castaway/report/geo_outputs.hpp"
 #include "castaway/report/output.hpp"
 #include "castaway/report/report.hpp"
+#include "castaway/report/routes.hpp"
 #include "castaway/scenario/compare.hpp"
 #include "castaway/scenario/scenario.hpp"
 #include "module.hpp"
@@ -140,6 +141,14 @@ void bind_missions(py::module_& m) {
       .def_readonly("dt", &Scenario::dt, "Scan period [s].")
       .def_readonly("report_times", &Scenario::report_times, "Times P is reported at [s].")
       .def_readonly("snapshot_times", &Scenario::snapshot_times, "Times the belief is kept at [s].")
+      .def_property_readonly(
+          "origin",
+          [](const Scenario& s) -> py::object {
+            if (!s.origin) return py::none();
+            return py::make_tuple(s.origin->latitude, s.origin->longitude);
+          },
+          "(latitude, longitude) [deg] of the local frame's origin, or None for a search without positions\n"
+          "on the Earth: castaway.LocalFrame(*scenario.origin) maps the search's metres to the Earth.")
       .def("__repr__", [](const Scenario& s) {
         return "<castaway.Scenario '" + s.name + "': " + std::to_string(s.duration) + " s>";
       });
@@ -548,6 +557,67 @@ void bind_missions(py::module_& m) {
       "aircraft's route (.plan for QGroundControl, .waypoints). Staged, then moved into place: a\n"
       "failure leaves earlier results as they were. Raises OutputRefused for a folder holding results\n"
       "(unless `replace`) or files castaway did not write. Returns the names written.");
+  py::class_<Route>(m, "Route",
+                    "An aircraft's planned track thinned to waypoints, as its autopilot flies it.")
+      .def_readonly("searcher", &Route::searcher)
+      .def_property_readonly(
+          "waypoints",
+          [](const Route& r) {
+            py::array_t<double> a({static_cast<py::ssize_t>(r.waypoints.size()), py::ssize_t{3}});
+            auto w = a.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < r.waypoints.size(); ++i) {
+              const auto k = static_cast<py::ssize_t>(i);
+              w(k, 0) = r.waypoints[i].time;
+              w(k, 1) = r.waypoints[i].x;
+              w(k, 2) = r.waypoints[i].y;
+            }
+            return a;
+          },
+          "Rows of (time [s] on the mission clock, x east [m], y north [m]), the launch first.")
+      .def_readonly("tolerance", &Route::tolerance, "[m]")
+      .def_readonly("deviation", &Route::deviation, "The most a planned scan lies from its leg [m].")
+      .def_readonly("timed_deviation", &Route::timed_deviation,
+                    "The most a planned scan lies from the route's position at its time [m].");
+  m.def(
+      "route",
+      [](const SearchProblem& problem, const MissionResult& result, std::size_t searcher, double tolerance) {
+        RouteOptions options;
+        options.tolerance = tolerance;
+        options.validate();
+        const Searcher& s = problem.searchers.at(searcher);
+        return thin_track(result.track(searcher), problem.options.dt, options, problem.no_fly, s.altitude);
+      },
+      py::arg("problem"), py::arg("result"), py::arg("searcher") = 0,
+      py::arg("tolerance") = RouteOptions{}.tolerance,
+      "The searcher's flown track thinned to waypoints (Douglas-Peucker on the distance at the same\n"
+      "time): every planned scan within `tolerance` [m] of where the route puts it then, no leg across\n"
+      "a no-fly zone.");
+  m.def(
+      "route_pod",
+      [](const SearchProblem& problem, const MissionResult& result, const std::vector<Route>& routes) {
+        const RouteCheck c = check_routes(problem, result, routes);
+        return py::make_tuple(c.planned_pod, c.route_pod);
+      },
+      py::arg("problem"), py::arg("result"), py::arg("routes"),
+      "(P_K as planned, P_K flying `routes`, one per searcher, through the filter).");
+  m.def(
+      "qgc_plan",
+      [](const Route& route, const Searcher& aircraft, const geo::LocalFrame& frame) {
+        return qgc_plan(route, aircraft, frame);
+      },
+      py::arg("route"), py::arg("aircraft"), py::arg("frame"),
+      "The route as a QGroundControl plan file (JSON text): a waypoint per route point at the\n"
+      "aircraft's altitude, positions from `frame`.");
+  m.def("waypoint_list", &waypoint_list, py::arg("route"), py::arg("aircraft"), py::arg("frame"),
+        "The route as a MAVLink waypoint list (QGC WPL 110 text).");
+  m.def(
+      "search_kml",
+      [](const Scenario& scenario, const MissionResult& result) {
+        return search_kml(scenario, result, std::span<const RouteLine>{}, std::span<const MapOverlay>{});
+      },
+      py::arg("scenario"), py::arg("result"),
+      "The search as KML text for Google Earth (the features of search_geojson, with time spans);\n"
+      "write_outputs adds the routes and the probability map as ground overlays.");
   m.def(
       "search_geojson",
       [](const Scenario& scenario, const MissionResult& result) {

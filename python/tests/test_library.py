@@ -391,3 +391,39 @@ def test_a_leeway_target_built_from_objects_drifts_as_the_scenario_files():
 def scenario_prior_age(scenario):
     """The datum's age at the search's start [s]: 00:30 - 00:00 UTC in raft-arome-leeway.yaml."""
     return castaway.prepare(scenario).problem.prior_age
+
+
+def test_a_route_on_its_own_is_the_plan_file_write_outputs_writes(tmp_path):
+    scenario = castaway.load_scenario(str(EXAMPLES / "raft-geo-point.yaml"))
+    problem = castaway.prepare(scenario).problem
+    result = castaway.run(scenario)
+    written = castaway.write_outputs(scenario, result, str(tmp_path))
+    frame = castaway.LocalFrame(*scenario.origin)
+    routes = [castaway.route(problem, result, s) for s in range(len(problem.searchers))]
+    for aircraft, route in zip(problem.searchers, routes):
+        assert route.timed_deviation <= route.tolerance == 25.0
+        assert route.waypoints[0, 0] == 0.0 and np.all(np.diff(route.waypoints[:, 0]) > 0)
+        plan = castaway.qgc_plan(route, aircraft, frame)
+        assert f"route_{aircraft.name}.plan" in written
+        assert plan == (tmp_path / f"route_{aircraft.name}.plan").read_text()
+        assert castaway.waypoint_list(route, aircraft, frame) == (tmp_path / f"route_{aircraft.name}.waypoints").read_text()
+    planned, flown = castaway.route_pod(problem, result, routes)
+    assert planned == result.cumulative_pod[-1] and 0.0 <= planned - flown < 0.005
+    kml = castaway.search_kml(scenario, result)
+    assert kml.startswith("<?xml") and "<kml" in kml
+    assert castaway.paper_scenario().origin is None
+
+
+def test_a_mission_with_a_python_planner_stops_on_request_with_its_partial_result():
+    stop = castaway.Stop()
+    seen = []
+
+    def progress(step, steps, pod):
+        seen.append(step)
+        if step == 10:
+            stop.set()  # as another thread would
+
+    result = castaway.run_mission(paper_problem(duration=60.0), SteadyTurn(0.1), progress=progress, stop=stop)
+    assert result.interrupted and len(result.cumulative_pod) == 10 and seen == list(range(1, 11))
+    flown = castaway.run_mission(paper_problem(duration=10.0), SteadyTurn(0.1))
+    np.testing.assert_array_equal(result.cumulative_pod, flown.cumulative_pod)
