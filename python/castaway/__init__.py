@@ -31,6 +31,7 @@ from east), probabilities.
 import json as _json
 
 from ._castaway import (  # noqa: F401
+    Area,
     Belief,
     ComparisonRow,
     ConstantField,
@@ -48,6 +49,7 @@ from ._castaway import (  # noqa: F401
     Mission,
     MissionResult,
     MotionModel,
+    NoFlyZone,
     OutputRefused,
     PatternPlanner,
     PiecewiseConstantPlanner,

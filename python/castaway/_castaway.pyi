@@ -388,8 +388,12 @@ class SearchProblem:
         separation: float = 150.0,
         prior_age: float = 0.0,
         threads: int = 0,
+        land: Optional[Area] = None,
+        no_fly: list[NoFlyZone] = ...,
     ) -> None: ...
     prior: Belief
+    prior_on_land: float
+    no_fly: list[NoFlyZone]
     motion: MotionModel
     searchers: list[Searcher]
     duration: float
@@ -527,6 +531,7 @@ class LeewayDrift(MotionModel):
         jibing_rate: float = ...,
         drift_start: float = 0.0,
         prediction_interval: float = 300.0,
+        land: Optional[Area] = None,
     ) -> None: ...
 
 class Route:
@@ -541,3 +546,15 @@ def route_pod(problem: SearchProblem, result: MissionResult, routes: list[Route]
 def qgc_plan(route: Route, aircraft: Searcher, frame: LocalFrame) -> str: ...
 def waypoint_list(route: Route, aircraft: Searcher, frame: LocalFrame) -> str: ...
 def search_kml(scenario: Scenario, result: MissionResult) -> str: ...
+
+class Area:
+    def __init__(self, polygons: list[list[list[tuple[float, float]]]]) -> None: ...
+    def contains(self, x: float, y: float) -> bool: ...
+    def distance(self, x: float, y: float) -> float: ...
+    bounds: tuple[float, float, float, float]
+
+class NoFlyZone:
+    def __init__(self, name: str, area: Area, floor: float = ..., ceiling: float = ...) -> None: ...
+    name: str
+    floor: float
+    ceiling: float

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/filter.hpp"
 #include "castaway/core/predict.hpp"
 #include "castaway/core/prior.hpp"
@@ -231,6 +232,48 @@ void bind_core(py::module_& m) {
       },
       py::arg("grid"), py::arg("prior"),
       "The prior's probability mass on each cell of `grid` (the cell integrals), the rest outside.");
+
+  // Areas: the land of a coast, the footprints of no-fly zones.
+  py::class_<Area, std::shared_ptr<Area>>(
+      m, "Area",
+      "Polygons of the local frame [m] (the land of a coast, a no-fly zone's\n"
+      "footprint): a point is in the area when it is in one of them.")
+      .def(py::init([](const std::vector<std::vector<std::vector<std::array<double, 2>>>>& polygons) {
+             std::vector<Polygon> rings;
+             for (const auto& p : polygons) {
+               if (p.empty()) throw py::value_error("Area: a polygon needs its outer ring");
+               rings.push_back(Polygon{p.front(), {p.begin() + 1, p.end()}});
+             }
+             return std::make_shared<Area>(std::move(rings));
+           }),
+           py::arg("polygons"),
+           "Each polygon a list of rings, the outer first and then its holes, each ring a list of (x, y)\n"
+           "[m] in either orientation, the first vertex not repeated.")
+      .def(
+          "contains",
+          [](const Area& a, double x, double y) {
+            return a.contains({x, y});
+          },
+          py::arg("x"), py::arg("y"))
+      .def(
+          "distance",
+          [](const Area& a, double x, double y) {
+            return a.distance(std::array<double, 2>{x, y});
+          },
+          py::arg("x"), py::arg("y"), "Distance to the area [m]: 0 inside.")
+      .def_property_readonly("bounds", &Area::bounds, "(x_min, y_min, x_max, y_max) [m].");
+  py::class_<NoFlyZone>(m, "NoFlyZone", "An area searchers must not fly into, within an altitude band [m].")
+      .def(py::init([](std::string name, const Area& area, double floor, double ceiling) {
+             NoFlyZone z{std::move(name), area, floor, ceiling};
+             z.validate();
+             return z;
+           }),
+           py::arg("name"), py::arg("area"), py::arg("floor") = -std::numeric_limits<double>::infinity(),
+           py::arg("ceiling") = std::numeric_limits<double>::infinity(),
+           "`name` (a label), its Area, and the band of altitudes [m] it applies in (every one by default).")
+      .def_readonly("name", &NoFlyZone::name)
+      .def_readonly("floor", &NoFlyZone::floor)
+      .def_readonly("ceiling", &NoFlyZone::ceiling);
 
   // Sensors.
   py::class_<SensorModel, PySensorModel, std::shared_ptr<SensorModel>>(

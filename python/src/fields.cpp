@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "castaway/core/area.hpp"
 #include "castaway/core/field.hpp"
 #include "castaway/core/leeway.hpp"
 #include "castaway/core/leeway_drift.hpp"
@@ -113,7 +114,7 @@ void bind_fields(py::module_& m) {
       "(docs/model.md).")
       .def(py::init([](const std::string& object_class, std::shared_ptr<VectorField> wind,
                        std::shared_ptr<VectorField> current, double jibing_rate, double drift_start,
-                       double prediction_interval) {
+                       double prediction_interval, std::shared_ptr<Area> land) {
              if (!wind) throw py::value_error("LeewayDrift: a wind field is needed");
              LeewayDriftParameters p;
              p.leeway.object_class = object_class;
@@ -121,15 +122,16 @@ void bind_fields(py::module_& m) {
              p.drift_start = drift_start;
              p.prediction_interval = prediction_interval;
              p.validate();
-             return std::make_shared<LeewayDrift>(p, std::move(wind), std::move(current));
+             return std::make_shared<LeewayDrift>(p, std::move(wind), std::move(current), std::move(land));
            }),
            py::arg("object_class"), py::arg("wind"), py::arg("current") = nullptr,
            py::arg("jibing_rate") = LeewayParameters::kDefaultJibingRate, py::arg("drift_start") = 0.0,
            py::arg("prediction_interval") = LeewayDriftParameters{}.prediction_interval,
+           py::arg("land") = nullptr,
            "`object_class` a key of leeway_classes() (any case); the 10 m `wind` and the surface `current`\n"
            "(None: none) as VectorFields; the rate of jibing between the branches [1/s]; when it began to\n"
            "drift on the mission clock [s] (-prior_age for a prior that holds at the datum); the mass moved\n"
-           "every prediction_interval [s].");
+           "every prediction_interval [s]; objects driven onto `land` (an Area, None: none) strand there.");
 }
 
 }  // namespace castaway::python

@@ -304,9 +304,16 @@ void bind_missions(py::module_& m) {
       "A whole search: the prior, how the target moves, the team and the mission's timing.")
       .def(py::init([](const Belief& prior, std::shared_ptr<MotionModel> motion,
                        std::vector<Searcher> searchers, double duration, double dt,
-                       std::vector<double> snapshot_times, double separation, double prior_age, int threads) {
+                       std::vector<double> snapshot_times, double separation, double prior_age, int threads,
+                       std::shared_ptr<Area> land, std::vector<NoFlyZone> no_fly) {
              SearchProblem p;
              p.prior = prior;
+             if (land) {
+               // The target is afloat: the prior's mass on land is removed (and reported).
+               p.prior_on_land = remove_land(p.prior, *land);
+               p.land = std::move(land);
+             }
+             p.no_fly = std::move(no_fly);
              p.motion = std::move(motion);
              p.searchers = std::move(searchers);
              p.options.duration = duration;
@@ -321,11 +328,13 @@ void bind_missions(py::module_& m) {
            py::arg("prior"), py::arg("motion"), py::arg("searchers"), py::arg("duration") = 300.0,
            py::arg("dt") = 1.0, py::arg("snapshot_times") = std::vector<double>{},
            py::arg("separation") = SearchProblem::kDefaultSeparation, py::arg("prior_age") = 0.0,
-           py::arg("threads") = 0,
+           py::arg("threads") = 0, py::arg("land") = nullptr, py::arg("no_fly") = std::vector<NoFlyZone>{},
            "The prior Belief, a MotionModel, the Searchers (distinct names), the search time and scan\n"
            "period [s], the times to keep the belief at [s], the least distance between searchers [m]\n"
-           "(0: none), how long before the search the prior holds [s], threads (0: every core). Raises\n"
-           "ValueError naming the field outside its limits.")
+           "(0: none), how long before the search the prior holds [s], threads (0: every core), the land\n"
+           "of a coast (an Area: the prior's mass on it is removed; give the same land to a LeewayDrift\n"
+           "for objects to strand) and the no-fly zones every planner keeps out of. Raises ValueError\n"
+           "naming the field outside its limits.")
       .def_property_readonly(
           "prior", [](const SearchProblem& p) { return p.prior; }, "The prior (a copy).")
       .def_property_readonly(
@@ -340,6 +349,9 @@ void bind_missions(py::module_& m) {
       .def_property_readonly("scans", [](const SearchProblem& p) { return p.options.scans(); })
       .def_readonly("separation", &SearchProblem::separation, "[m]")
       .def_readonly("prior_age", &SearchProblem::prior_age, "[s]")
+      .def_readonly("prior_on_land", &SearchProblem::prior_on_land,
+                    "The share of the prior removed as on land.")
+      .def_readonly("no_fly", &SearchProblem::no_fly)
       .def_property_readonly(
           "decentralised", [](const SearchProblem& p) { return p.communication.has_value(); },
           "Whether each searcher plans on its own belief (a scenario's team.planning).");

@@ -427,3 +427,21 @@ def test_a_mission_with_a_python_planner_stops_on_request_with_its_partial_resul
     assert result.interrupted and len(result.cumulative_pod) == 10 and seen == list(range(1, 11))
     flown = castaway.run_mission(paper_problem(duration=10.0), SteadyTurn(0.1))
     np.testing.assert_array_equal(result.cumulative_pod, flown.cumulative_pod)
+
+
+def test_land_takes_its_share_of_the_prior_and_no_searcher_enters_a_no_fly_zone():
+    prior = castaway.prior_belief(castaway.Grid(), castaway.GaussianPrior())
+    # Land over the south-west quadrant, beyond the grid: a quarter of the Gaussian about its mean.
+    land = castaway.Area([[[(-5000.0, -5000.0), (0.0, -5000.0), (0.0, 0.0), (-5000.0, 0.0)]]])
+    zone = castaway.NoFlyZone("range", castaway.Area([[[(200.0, -300.0), (700.0, -300.0), (700.0, 300.0),
+                                                        (200.0, 300.0)]]]))
+    radar = castaway.DetectionTable(castaway.RadarSensor())
+    uav = castaway.Searcher("uav", castaway.Vehicle(), radar, castaway.Pose(900.0, -900.0, math.pi / 2))
+    problem = castaway.SearchProblem(prior, castaway.StationaryTarget(), [uav], duration=120.0, land=land,
+                                     no_fly=[zone])
+    # The quadrant's mass is a quarter of the grid's mass (the grid is symmetric about the mean).
+    assert problem.prior_on_land == pytest.approx(0.25 * prior.grid_mass / prior.total_mass, rel=1e-9)
+    assert problem.prior.mass[:80, :80].sum() == 0.0 and problem.no_fly[0].name == "range"
+    result = castaway.run_mission(problem, castaway.GreedyPlanner())
+    assert not any(200.0 <= x <= 700.0 and -300.0 <= y <= 300.0 for x, y, _ in result.positions())
+    assert result.cumulative_pod[-1] > 0.3
