@@ -24,3 +24,23 @@ if(CASTAWAY_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CASTAWAY_CLI=$<TARGET_FILE:castaway_cli>;CASTAWAY_SOURCE_DIR=${PROJECT_SOURCE_DIR};$<$<BOOL:${CASTAWAY_BUILD_EXAMPLES}>:CASTAWAY_CPP_EXAMPLES=${PROJECT_BINARY_DIR}/examples/api>")
 endif()
+
+# The tutorial notebook (docs/tutorial/tutorial.ipynb), executed as a test by Debian's
+# jupyter-nbconvert with Debian's ipykernel (whose kernel is /usr/bin/python3): a copy in the build
+# tree, so that what it writes stays there. Its cells assert the numbers they rely on.
+if(CASTAWAY_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import nbconvert, nbformat, ipykernel"
+                  RESULT_VARIABLE castaway_no_nbconvert OUTPUT_QUIET ERROR_QUIET)
+  if(castaway_no_nbconvert)
+    message(STATUS "The tutorial notebook's test needs python3-nbconvert and python3-ipykernel (make deps)")
+  else()
+    set(castaway_tutorial_dir ${PROJECT_BINARY_DIR}/docs/tutorial)
+    configure_file(${PROJECT_SOURCE_DIR}/docs/tutorial/tutorial.ipynb ${castaway_tutorial_dir}/tutorial.ipynb COPYONLY)
+    add_test(NAME python.tutorial_notebook
+             COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute --output executed.ipynb
+                     --ExecutePreprocessor.timeout=300 tutorial.ipynb
+             WORKING_DIRECTORY ${castaway_tutorial_dir})
+    set_tests_properties(python.tutorial_notebook PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1")
+  endif()
+endif()
