@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "castaway/core/prior.hpp"
+#include "castaway/core/parameter_error.hpp"
 #include "castaway/core/sensor.hpp"
 
 using namespace castaway;
@@ -135,6 +136,35 @@ class HugeDisc final : public SensorModel {
   [[nodiscard]] std::string name() const override { return "huge disc"; }
   [[nodiscard]] std::unique_ptr<SensorModel> clone() const override { return std::make_unique<HugeDisc>(); }
 };
+
+//! A sensor model of somebody's own that gives what no probability can be.
+class Broken final : public SensorModel {
+ public:
+  Broken(double p, double range) : p_(p), range_(range) {}
+  [[nodiscard]] double detection_probability(double r) const override { return r < 50.0 ? p_ : 0.0; }
+  [[nodiscard]] double range_below(double) const override { return range_; }
+  [[nodiscard]] std::string name() const override { return "broken"; }
+  [[nodiscard]] std::unique_ptr<SensorModel> clone() const override { return std::make_unique<Broken>(*this); }
+
+ private:
+  double p_, range_;
+};
+
+TEST(DetectionTable, RefusesASensorThatGivesNoProbabilityOrNoRange) {
+  for (const double p : {std::nan(""), 1.5, -0.1, std::numeric_limits<double>::infinity()}) {
+    try {
+      const DetectionTable t{Broken{p, 100.0}};
+      FAIL() << "P(D) = " << p << " was tabulated";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("DetectionTable.sensor: the broken sensor gives P(D | r) = "),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  for (const double range : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(DetectionTable(Broken{0.5, range}), ParameterError) << range;
+  EXPECT_NO_THROW(DetectionTable(Broken{1.0, 100.0}));  // certain detection is a probability
+}
 
 TEST(DetectionTable, AWindowWiderThanTheGridCoversAllOfIt) {
   // A disc of 6e10 m sees every cell: its window's rows and columns used to overflow an int and

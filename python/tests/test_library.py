@@ -445,3 +445,32 @@ def test_land_takes_its_share_of_the_prior_and_no_searcher_enters_a_no_fly_zone(
     result = castaway.run_mission(problem, castaway.GreedyPlanner())
     assert not any(200.0 <= x <= 700.0 and -300.0 <= y <= 300.0 for x, y, _ in result.positions())
     assert result.cumulative_pod[-1] > 0.3
+
+
+def test_a_python_sensor_or_planner_that_gives_no_probability_or_no_turn_rate_is_refused():
+    class Odd(castaway.SensorModel):
+        def __init__(self, p):
+            super().__init__()
+            self.p = p
+
+        def detection_probability(self, r):
+            return self.p if r < 100.0 else 0.0
+
+        def name(self):
+            return "odd"
+
+    for p in (float("nan"), 1.5, -0.2):
+        with pytest.raises(ValueError, match="the odd sensor gives P"):
+            castaway.DetectionTable(Odd(p))
+
+    class Lost(castaway.Planner):
+        def plan(self, problem):
+            return [float("nan")]
+
+    with pytest.raises(RuntimeError, match="not finite"):
+        castaway.run_mission(paper_problem(duration=5.0), Lost())
+    mission = castaway.Mission(paper_problem(duration=5.0))
+    with pytest.raises(ValueError, match="not finite"):
+        mission.advance([float("inf")])
+    mission.advance([0.0])  # nothing flew: the step is still there to fly
+    assert mission.poses[0].x == pytest.approx(-850.0)

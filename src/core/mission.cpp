@@ -244,9 +244,14 @@ void check_plan(const Plan& p, std::size_t n, const Planner& planner) {
   if (p.controls.size() != n)
     throw std::logic_error("planner " + planner.name() + " returned " + std::to_string(p.controls.size()) +
                            " control sequences for " + std::to_string(n) + " searchers");
-  for (const auto& c : p.controls)
+  for (const auto& c : p.controls) {
     if (c.size() != p.controls.front().size() || c.empty())
       throw std::logic_error("planner " + planner.name() + " returned an empty plan");
+    for (const double u : c)
+      if (!std::isfinite(u))
+        throw std::logic_error("planner " + planner.name() + " returned a turn rate that is not finite (" +
+                               std::to_string(u) + ")");
+  }
 }
 
 //! A result with one track per searcher, each at its start, and the grid's first origin.
@@ -655,6 +660,10 @@ struct Mission::State {
     if (turn_rates.size() != team.size())
       throw std::invalid_argument("Mission::advance: " + std::to_string(turn_rates.size()) +
                                   " turn rates for a team of " + std::to_string(team.size()));
+    for (std::size_t s = 0; s < team.size(); ++s)
+      if (!std::isfinite(turn_rates[s]))
+        throw std::invalid_argument("Mission::advance: the turn rate of " + team[s].name + " is not finite (" +
+                                    std::to_string(turn_rates[s]) + ")");
     const auto began = clock::now();
     const double dt = problem.options.dt;
     const double t0 = step_start;

@@ -104,12 +104,25 @@ DetectionTable::DetectionTable(const SensorModel& sensor, double threshold, int 
     throw ParameterError("DetectionTable.threshold", "must be in (0, 1)");
   detail::require_integer_in(samples, "DetectionTable.samples", 16, kMaxSamples);
   radius_ = sensor.range_below(threshold);
+  // A sensor model is code of its users' (a subclass, one written in Python): what it gives is checked.
+  if (!(radius_ >= 0.0) || !std::isfinite(radius_))
+    throw ParameterError("DetectionTable.sensor", "the " + sensor.name() + " sensor's range_below(" +
+                                                      std::to_string(threshold) + ") is " + std::to_string(radius_) +
+                                                      " m; a range must be finite and >= 0");
   radius_sq_ = radius_ * radius_;
   table_.assign(2 * static_cast<std::size_t>(samples), 0.0);
   last_ = static_cast<std::size_t>(samples - 1);
   const double step = radius_sq_ / (samples - 1);
   inv_step_ = step > 0.0 ? 1.0 / step : 0.0;
-  for (int k = 0; k < samples; ++k) table_[2 * k] = sensor.detection_probability(std::sqrt(k * step));
+  for (int k = 0; k < samples; ++k) {
+    const double r = std::sqrt(k * step);
+    const double p = sensor.detection_probability(r);
+    if (!(p >= 0.0 && p <= 1.0))
+      throw ParameterError("DetectionTable.sensor", "the " + sensor.name() + " sensor gives P(D | r) = " +
+                                                        std::to_string(p) + " at r = " + std::to_string(r) +
+                                                        " m; a probability must lie in [0, 1]");
+    table_[2 * k] = p;
+  }
   for (int k = 0; k + 1 < samples; ++k) table_[2 * k + 1] = table_[2 * k + 2] - table_[2 * k];
   sweep_area_ = sweep_integral(sensor, 0.0, radius_);
   const double far = sensor.range_below(threshold * 1e-6);

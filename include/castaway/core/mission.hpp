@@ -291,7 +291,8 @@ class Mission {
   //! Flies `turn_rates` [rad/s], one per searcher, in place of the plan (which they replace):
   //! each clamped to the vehicle's limit and corrected by the no-fly rule as run_mission does;
   //! a searcher that does not fly this step stays. Throws std::invalid_argument for another count
-  //! and std::logic_error when the step already flew or the mission is over.
+  //! or a turn rate that is not finite, and std::logic_error when the step already flew or the
+  //! mission is over.
   void advance(std::span<const double> turn_rates);
   //! The filter's prediction over the step (SearchFilter::predict). Throws std::logic_error when
   //! the step was already predicted or the mission is over.

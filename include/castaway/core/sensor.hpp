@@ -124,7 +124,9 @@ class DetectionTable {
   //! Most table nodes (16 MB): more resolve nothing a 4096-node table does not.
   static constexpr int kMaxSamples = 1 << 20;
 
-  //! Throws std::invalid_argument unless threshold is in (0, 1) and samples in [16, kMaxSamples].
+  //! Throws std::invalid_argument unless threshold is in (0, 1) and samples in [16, kMaxSamples],
+  //! and ParameterError naming DetectionTable.sensor when the sensor's range_below(threshold) is not
+  //! finite and >= 0 or a tabulated P(D | r) lies outside [0, 1].
   DetectionTable(const SensorModel& sensor, double threshold = kDefaultThreshold,
                  int samples = kDefaultSamples);
 
