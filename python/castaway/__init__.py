@@ -34,6 +34,7 @@ from ._castaway import (  # noqa: F401
     Area,
     Belief,
     ComparisonRow,
+    Communication,
     ConstantField,
     DetectionTable,
     DiscParameters,

@@ -390,6 +390,7 @@ class SearchProblem:
         threads: int = 0,
         land: Optional[Area] = None,
         no_fly: list[NoFlyZone] = ...,
+        communication: Optional[Communication] = None,
     ) -> None: ...
     prior: Belief
     prior_on_land: float
@@ -558,3 +559,19 @@ class NoFlyZone:
     name: str
     floor: float
     ceiling: float
+
+class Communication:
+    def __init__(
+        self,
+        range: float = ...,
+        loss: float = 0.0,
+        latency: int = 0,
+        seed: int = 1,
+        plans: str = "joint",
+        positions_known: bool = True,
+    ) -> None: ...
+    range: float
+    loss: float
+    latency: int
+    positions_known: bool
+    plans: str

@@ -6,7 +6,9 @@
 #include <signal.h>
 
 #include <atomic>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -298,6 +300,44 @@ void bind_missions(py::module_& m) {
       py::arg("scenario"), py::arg("result"),
       "The result's summary as a dict: the summary.json `castaway run` writes.");
 
+  py::class_<Communication>(
+      m, "Communication",
+      "The links of a decentralised search: each searcher filters its own scans and those\n"
+      "it receives, and plans on that belief (docs/model.md).")
+      .def(py::init([](double range, double loss, int latency, std::uint64_t seed, const std::string& plans,
+                       bool positions_known) {
+             Communication c;
+             c.range = range;
+             c.loss = loss;
+             c.latency = latency;
+             c.seed = seed;
+             if (plans == "joint") {
+               c.plans = PlanKnowledge::joint;
+             } else if (plans == "last_received") {
+               c.plans = PlanKnowledge::last_received;
+             } else if (plans == "none") {
+               c.plans = PlanKnowledge::none;
+             } else {
+               throw py::value_error("Communication.plans: '" + plans +
+                                     "' is not one of joint, last_received, none");
+             }
+             c.positions_known = positions_known;
+             c.validate();
+             return c;
+           }),
+           py::arg("range") = std::numeric_limits<double>::infinity(), py::arg("loss") = 0.0,
+           py::arg("latency") = 0, py::arg("seed") = 1, py::arg("plans") = "joint",
+           py::arg("positions_known") = true,
+           "A message (a scan and a plan) is lost beyond `range` [m] or at random with probability `loss`\n"
+           "(drawn from `seed`), and arrives `latency` scans late; `plans` is what a searcher knows of the\n"
+           "others' plans ('joint': it plans for the team on its own belief; 'last_received'; 'none');\n"
+           "positions_known: each knows where the others are (as from transponders) and keeps apart.")
+      .def_readonly("range", &Communication::range, "[m]")
+      .def_readonly("loss", &Communication::loss)
+      .def_readonly("latency", &Communication::latency, "[scans]")
+      .def_readonly("positions_known", &Communication::positions_known)
+      .def_property_readonly("plans", [](const Communication& c) { return to_string(c.plans); });
+
   // Search problems built from objects, and flown with any planner (one written in Python too).
   py::class_<SearchProblem>(
       m, "SearchProblem",
@@ -305,8 +345,10 @@ void bind_missions(py::module_& m) {
       .def(py::init([](const Belief& prior, std::shared_ptr<MotionModel> motion,
                        std::vector<Searcher> searchers, double duration, double dt,
                        std::vector<double> snapshot_times, double separation, double prior_age, int threads,
-                       std::shared_ptr<Area> land, std::vector<NoFlyZone> no_fly) {
+                       std::shared_ptr<Area> land, std::vector<NoFlyZone> no_fly,
+                       std::optional<Communication> communication) {
              SearchProblem p;
+             p.communication = std::move(communication);
              p.prior = prior;
              if (land) {
                // The target is afloat: the prior's mass on land is removed (and reported).
@@ -329,12 +371,14 @@ void bind_missions(py::module_& m) {
            py::arg("dt") = 1.0, py::arg("snapshot_times") = std::vector<double>{},
            py::arg("separation") = SearchProblem::kDefaultSeparation, py::arg("prior_age") = 0.0,
            py::arg("threads") = 0, py::arg("land") = nullptr, py::arg("no_fly") = std::vector<NoFlyZone>{},
+           py::arg("communication") = py::none(),
            "The prior Belief, a MotionModel, the Searchers (distinct names), the search time and scan\n"
            "period [s], the times to keep the belief at [s], the least distance between searchers [m]\n"
            "(0: none), how long before the search the prior holds [s], threads (0: every core), the land\n"
            "of a coast (an Area: the prior's mass on it is removed; give the same land to a LeewayDrift\n"
            "for objects to strand) and the no-fly zones every planner keeps out of. Raises ValueError\n"
-           "naming the field outside its limits.")
+           "naming the field outside its limits. With `communication` (a Communication) the search is\n"
+           "decentralised: each searcher plans on its own belief (run_mission flies it, not Mission).")
       .def_property_readonly(
           "prior", [](const SearchProblem& p) { return p.prior; }, "The prior (a copy).")
       .def_property_readonly(

@@ -474,3 +474,24 @@ def test_a_python_sensor_or_planner_that_gives_no_probability_or_no_turn_rate_is
         mission.advance([float("inf")])
     mission.advance([0.0])  # nothing flew: the step is still there to fly
     assert mission.poses[0].x == pytest.approx(-850.0)
+
+
+def test_a_decentralised_team_built_from_objects_is_the_scenario_files():
+    scenario = castaway.load_scenario(str(EXAMPLES / "paper-static-team-behind-lossy.yaml"))
+    prepared = castaway.prepare(scenario)
+    prior = castaway.prior_belief(castaway.Grid(), castaway.GaussianPrior())
+    radar = castaway.DetectionTable(castaway.RadarSensor())
+    team = [
+        castaway.Searcher("radar-1", castaway.Vehicle(), radar, castaway.Pose(-900.0, -900.0, 0.0)),
+        castaway.Searcher("radar-2", castaway.Vehicle(), radar, castaway.Pose(-1100.0, -900.0, 0.0)),
+    ]
+    links = castaway.Communication(loss=0.5, latency=2, seed=1, plans="joint")
+    problem = castaway.SearchProblem(prior, castaway.StationaryTarget(), team, duration=scenario.duration,
+                                     snapshot_times=scenario.snapshot_times, communication=links)
+    assert problem.decentralised and links.plans == "joint" and links.latency == 2
+    mine = castaway.run_mission(problem, prepared.planner)
+    np.testing.assert_array_equal(mine.cumulative_pod, castaway.run(scenario).cumulative_pod)
+    with pytest.raises(ValueError, match="Communication.plans"):
+        castaway.Communication(plans="gossip")
+    with pytest.raises(ValueError, match="loss"):
+        castaway.Communication(loss=1.5)
