@@ -273,6 +273,22 @@ MissionResult start_result(const SearchProblem& problem, const Belief& belief, i
   return result;
 }
 
+//! Each searcher's detection table, in the team's order (the filter's sensors).
+std::vector<std::shared_ptr<const DetectionTable>> sensors_of(const SearchProblem& problem) {
+  std::vector<std::shared_ptr<const DetectionTable>> sensors;
+  for (const auto& s : problem.searchers) sensors.push_back(s.detection);
+  return sensors;
+}
+
+//! What a planner knows of searcher `s` of the team: where it is, the commands it holds (its own
+//! plan's remainder, or those it is assumed to fly) and what the planner may do with it.
+SearcherState searcher_state(const SearchProblem& problem, std::size_t s, const Pose& pose,
+                             std::vector<double> commands, SearcherRole role) {
+  const Searcher& searcher = problem.searchers[s];
+  return SearcherState{*searcher.detection,  searcher.vehicle,   pose, std::move(commands),
+                       searcher.launch_time, searcher.endurance, role, searcher.altitude};
+}
+
 //! The no-fly guard of each searcher (empty ones without zones).
 std::vector<NoFlyGuard> guards_of(const SearchProblem& problem) {
   std::vector<NoFlyGuard> guards;
@@ -430,8 +446,8 @@ MissionResult fly_centralised(const SearchProblem& problem, Planner& planner) {
 
 MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   using clock = std::chrono::steady_clock;
+  if (!problem.communication) return fly_centralised(problem, planner);  // Mission validates it
   problem.validate();
-  if (!problem.communication) return fly_centralised(problem, planner);
   // A decentralised search: each searcher runs its own filter on its own scans and those it
   // receives, and plans on that belief.
   const MissionOptions& options = problem.options;
@@ -439,8 +455,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   const std::size_t n = team.size();
   const auto started = clock::now();
   const int total_steps = options.scans();
-  std::vector<std::shared_ptr<const DetectionTable>> sensors;
-  for (const auto& s : team) sensors.push_back(s.detection);
+  const std::vector<std::shared_ptr<const DetectionTable>> sensors = sensors_of(problem);
   const Belief start = aged_prior(problem);
   SearchFilter filter(start, problem.motion, sensors, options.filter);
   detail::TeamBeliefs own(start, problem.motion, sensors, *problem.communication, options.filter);
@@ -486,14 +501,7 @@ MissionResult run_mission(const SearchProblem& problem, Planner& planner) {
   std::size_t next_command = 0;
   int executed_since_plan = 0;
   const auto state_of = [&](std::size_t s, SearcherRole role, std::vector<double> commands) {
-    return SearcherState{filter.detection(static_cast<int>(s)),
-                         team[s].vehicle,
-                         poses[s],
-                         std::move(commands),
-                         team[s].launch_time,
-                         team[s].endurance,
-                         role,
-                         team[s].altitude};
+    return searcher_state(problem, s, poses[s], std::move(commands), role);
   };
   const auto account = [&](const Plan& p) {
     ++result.plans;
@@ -627,11 +635,6 @@ struct Mission::State {
     scans.reserve(poses.size());
     shares.resize(poses.size());
   }
-  static std::vector<std::shared_ptr<const DetectionTable>> sensors_of(const SearchProblem& problem) {
-    std::vector<std::shared_ptr<const DetectionTable>> sensors;
-    for (const auto& s : problem.searchers) sensors.push_back(s.detection);
-    return sensors;
-  }
   [[nodiscard]] double seconds_since(clock::time_point t) const {
     return std::chrono::duration<double>(clock::now() - t).count();
   }
@@ -662,8 +665,8 @@ struct Mission::State {
                                   " turn rates for a team of " + std::to_string(team.size()));
     for (std::size_t s = 0; s < team.size(); ++s)
       if (!std::isfinite(turn_rates[s]))
-        throw std::invalid_argument("Mission::advance: the turn rate of " + team[s].name + " is not finite (" +
-                                    std::to_string(turn_rates[s]) + ")");
+        throw std::invalid_argument("Mission::advance: the turn rate of " + team[s].name +
+                                    " is not finite (" + std::to_string(turn_rates[s]) + ")");
     const auto began = clock::now();
     const double dt = problem.options.dt;
     const double t0 = step_start;
@@ -697,7 +700,6 @@ struct Mission::State {
   std::vector<double> shares;
   std::vector<bool> flying;
   std::vector<std::vector<double>> plan;  // the commands of the current plan, per searcher
-  Plan last_plan;                         // as the planner returned it
   std::size_t next_command = 0;
   int executed_since_plan = 0;
   bool advanced = false, predicted = false;
@@ -751,7 +753,7 @@ bool Mission::needs_plan(const Planner& planner) const {
   return m.next_command >= m.plan.front().size() || m.executed_since_plan >= planner.replan_period();
 }
 
-const Plan& Mission::plan(Planner& planner) {
+Plan Mission::plan(Planner& planner) {
   State& m = live("plan");
   m.not_done("plan");
   m.between_steps("plan");
@@ -760,9 +762,8 @@ const Plan& Mission::plan(Planner& planner) {
   std::vector<SearcherState> states;
   states.reserve(team.size());
   for (std::size_t s = 0; s < team.size(); ++s)
-    states.push_back(SearcherState{m.filter.detection(static_cast<int>(s)), team[s].vehicle, m.poses[s],
-                                   remainder(m.plan[s], m.next_command), team[s].launch_time,
-                                   team[s].endurance, SearcherRole::planned, team[s].altitude});
+    states.push_back(searcher_state(m.problem, s, m.poses[s], remainder(m.plan[s], m.next_command),
+                                    SearcherRole::planned));
   PlanningProblem planning{m.filter.belief(), m.filter.motion(),      states,
                            options.dt,        m.total_steps - step(), options.stop};
   planning.time = m.filter.time();
@@ -779,10 +780,9 @@ const Plan& Mission::plan(Planner& planner) {
   m.result.evaluations += p.evaluations;
   m.result.planning_seconds += p.compute_seconds;
   m.plan = p.controls;
-  m.last_plan = std::move(p);
   m.next_command = 0;
   m.executed_since_plan = 0;
-  return m.last_plan;
+  return p;
 }
 
 void Mission::advance() {
@@ -864,9 +864,7 @@ std::vector<StepRecord> filter_tracks(const SearchProblem& problem, std::span<co
                                   std::to_string(track.poses.size()) + " poses and " +
                                   std::to_string(track.scanned.size()) + " scanned flags, not " +
                                   std::to_string(total_steps + 1) + " and " + std::to_string(total_steps));
-  std::vector<std::shared_ptr<const DetectionTable>> sensors;
-  for (const auto& s : problem.searchers) sensors.push_back(s.detection);
-  SearchFilter filter(aged_prior(problem), problem.motion, sensors, problem.options.filter);
+  SearchFilter filter(aged_prior(problem), problem.motion, sensors_of(problem), problem.options.filter);
   std::vector<StepRecord> steps;
   steps.reserve(total_steps);
   std::vector<Scan> scans;

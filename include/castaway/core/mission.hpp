@@ -284,7 +284,7 @@ class Mission {
   //! (the previous plan's remainder as warm starts, the filter's prediction over the next step,
   //! the problem's separation, no-fly zones and stop flag); the next steps fly it. Throws
   //! std::logic_error within a step (after advance or predict) or for a plan of the wrong shape.
-  const Plan& plan(Planner& planner);
+  Plan plan(Planner& planner);
   //! Flies the next command of the current plan (held past its end); throws std::logic_error
   //! without one.
   void advance();
