@@ -207,12 +207,7 @@ void bind_missions(py::module_& m) {
       .def(
           "belief",
           [](const py::object& self, std::size_t index) {
-            const auto& r = self.cast<const MissionResult&>();
-            const BeliefSnapshot& s = r.snapshots.at(index);
-            const Grid& g = s.belief.grid();
-            return view<double>({g.ny, g.nx},
-                                {static_cast<py::ssize_t>(g.nx * sizeof(double)), sizeof(double)},
-                                s.belief.cell_mass().data(), self);
+            return mass_view(self.cast<const MissionResult&>().snapshots.at(index).belief, self);
           },
           py::arg("index"),
           "The normalised posterior of snapshot `index` (see snapshot_times), rows south to north, the\n"
@@ -462,7 +457,6 @@ void bind_missions(py::module_& m) {
       .def("needs_plan", &Mission::needs_plan, py::arg("planner"),
            "Whether run_mission would ask `planner` for a plan now.")
       .def("plan", &Mission::plan, py::arg("planner"), py::call_guard<py::gil_scoped_release>(),
-           py::return_value_policy::copy,
            "Asks `planner` for the team's plan from here, as run_mission does; the next steps fly it.")
       .def(
           "advance",

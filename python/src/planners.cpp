@@ -51,20 +51,28 @@ const SearcherState& searcher_of(const PlanningView& v, std::size_t s) {
   return team[s];
 }
 
-//! A plan returned by Python: a castaway.Plan, one sequence of turn rates per searcher, or (for a
-//! team of one) one sequence.
+//! Turn rates given by Python: one sequence per searcher or, for a team of one, one sequence.
+//! ValueError, its message `what` then the count, for another number of sequences.
+std::vector<std::vector<double>> controls_from(const py::handle& value, std::size_t team,
+                                               const std::string& what) {
+  std::vector<std::vector<double>> controls;
+  const auto items = value.cast<py::sequence>();
+  if (items.size() > 0 && !py::isinstance<py::sequence>(items[0])) {
+    controls.push_back(value.cast<std::vector<double>>());
+  } else {
+    controls = value.cast<std::vector<std::vector<double>>>();
+  }
+  if (controls.size() != team)
+    throw py::value_error(what + std::to_string(controls.size()) + " control sequences for a team of " +
+                          std::to_string(team));
+  return controls;
+}
+
+//! A plan returned by Python: a castaway.Plan, or its turn rates (controls_from).
 Plan plan_from(const py::handle& value, std::size_t team) {
   if (py::isinstance<Plan>(value)) return value.cast<Plan>();
   Plan plan;
-  const auto items = value.cast<py::sequence>();
-  if (items.size() > 0 && !py::isinstance<py::sequence>(items[0])) {
-    plan.controls.push_back(value.cast<std::vector<double>>());
-  } else {
-    plan.controls = value.cast<std::vector<std::vector<double>>>();
-  }
-  if (plan.controls.size() != team)
-    throw py::value_error("plan(): returned " + std::to_string(plan.controls.size()) +
-                          " control sequences for a team of " + std::to_string(team));
+  plan.controls = controls_from(value, team, "plan(): returned ");
   return plan;
 }
 
@@ -108,18 +116,6 @@ class PyPlanner final : public Planner {
     return py::type::of(py::cast(this)).attr("__name__").cast<std::string>();
   }
 };
-
-//! A Python planner's names for its rollouts: one sequence per searcher, or one for a team of one.
-std::vector<std::vector<double>> controls_from(const py::handle& value, std::size_t team) {
-  const auto items = value.cast<py::sequence>();
-  if (team == 1 && items.size() > 0 && !py::isinstance<py::sequence>(items[0]))
-    return {value.cast<std::vector<double>>()};
-  auto controls = value.cast<std::vector<std::vector<double>>>();
-  if (controls.size() != team)
-    throw py::value_error("rollout: " + std::to_string(controls.size()) +
-                          " control sequences for a team of " + std::to_string(team));
-  return controls;
-}
 
 }  // namespace
 
@@ -190,7 +186,7 @@ void bind_planners(py::module_& m) {
           "rollout",
           [](PlanningView& v, const py::object& controls) {
             const PlanningProblem& p = v.get();
-            const auto sequences = controls_from(controls, p.team.size());
+            const auto sequences = controls_from(controls, p.team.size(), "rollout: ");
             std::vector<RolloutSearcher> team;
             for (const auto& s : p.team)
               team.push_back({&s.detection, s.vehicle.speed, s.pose, s.launch_time, s.endurance});

@@ -368,7 +368,7 @@ def test_a_leeway_target_built_from_objects_drifts_as_the_scenario_files():
     assert 7.0 < math.hypot(east, north) < 10.0 and north > 7.0
     towards = math.radians(45.0)
     current = castaway.ConstantField((0.2 * math.sin(towards), 0.2 * math.cos(towards)))
-    raft = castaway.LeewayDrift("life-raft-db-11", wind, current, drift_start=-scenario_prior_age(scenario))
+    raft = castaway.LeewayDrift("life-raft-db-11", wind, current, drift_start=-prepared.prior_age)
     assert "LIFE-RAFT-DB-11" in [key for key, _ in castaway.leeway_classes()]
     flights = []
     for motion in (prepared.motion, raft):
@@ -386,11 +386,6 @@ def test_a_leeway_target_built_from_objects_drifts_as_the_scenario_files():
         castaway.LeewayDrift("NO-SUCH-RAFT", wind)
     with pytest.raises(ValueError, match="nowhere.nc"):
         castaway.read_netcdf_field("nowhere.nc", "wind", frame, "2016-01-14T00:30:00Z")
-
-
-def scenario_prior_age(scenario):
-    """The datum's age at the search's start [s]: 00:30 - 00:00 UTC in raft-arome-leeway.yaml."""
-    return castaway.prepare(scenario).problem.prior_age
 
 
 def test_a_route_on_its_own_is_the_plan_file_write_outputs_writes(tmp_path):
