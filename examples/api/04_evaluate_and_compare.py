@@ -42,6 +42,12 @@ if folder is not None:
     axes.set_ylabel("P(found by t)")
     axes.legend()
     folder.mkdir(parents=True, exist_ok=True)
-    figure.savefig(folder / "comparison.png", dpi=100)
-    print("wrote", folder / "comparison.png")
+    picture = folder / "comparison.png"
+    try:
+        with open(picture, "xb") as out:  # a new file: nothing already there is replaced
+            figure.savefig(out, format="png", dpi=100)
+    except FileExistsError:
+        print(f"{picture}: already there; remove it or choose another folder", file=sys.stderr)
+        sys.exit(2)
+    print("wrote", picture)
 finish()
