@@ -51,7 +51,7 @@ target_include_directories(castaway_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/scen
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The core library alone: a search built in code, flown and evaluated, linking castaway::core only.
-add_executable(castaway_core_tests test_core_only.cpp test_rollout_gradient.cpp test_mission_steps.cpp)
+add_executable(castaway_core_tests test_core_only.cpp test_rollout_gradient.cpp test_mission_steps.cpp test_mission_inputs.cpp)
 target_link_libraries(castaway_core_tests PRIVATE castaway::core castaway_warnings GTest::gtest_main)
 gtest_discover_tests(castaway_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME core.links_no_file_format

@@ -139,6 +139,55 @@ void SearchFilter::resume_from(const SearchFilter& other) {
   block_step_ = other.block_step_;
 }
 
+void SearchFilter::mix_in(std::span<const double> cells, double outside, double weight) {
+  const std::size_t n = belief_.grid().cell_count();
+  if (cells.size() != n)
+    throw std::invalid_argument("SearchFilter::mix_in: " + std::to_string(cells.size()) + " masses for " +
+                                std::to_string(n) + " cells");
+  if (!(weight > 0.0 && weight <= 1.0))
+    throw std::invalid_argument("SearchFilter::mix_in: the weight must be in (0, 1] (got " +
+                                std::to_string(weight) + ")");
+  double sum = outside;
+  if (!(std::isfinite(outside) && outside >= 0.0))
+    throw std::invalid_argument("SearchFilter::mix_in: the outside mass must be finite and >= 0");
+  for (double m : cells) {
+    if (!(std::isfinite(m) && m >= 0.0))
+      throw std::invalid_argument("SearchFilter::mix_in: every mass must be finite and >= 0");
+    sum += m;
+  }
+  if (!(sum > 0.0)) throw std::invalid_argument("SearchFilter::mix_in: the distribution has no mass");
+  const double total = belief_.total_mass();
+  const double scale = weight * total / sum;
+  std::vector<double> added(cells.begin(), cells.end());
+  for (double& m : added) m *= scale;
+  const double outside_before = belief_.outside_mass();
+  belief_.scale(1.0 - weight);
+  belief_.add_new_mass(belief_.grid(), added, motion_->new_object_shares());
+  belief_.set_outside_mass((1.0 - weight) * outside_before + scale * outside);
+  has_prediction_ = false;
+}
+
+double SearchFilter::weigh(std::span<const double> likelihood, double outside_likelihood) {
+  const std::size_t n = belief_.grid().cell_count();
+  if (likelihood.size() != n)
+    throw std::invalid_argument("SearchFilter::weigh: " + std::to_string(likelihood.size()) +
+                                " likelihoods for " + std::to_string(n) + " cells");
+  const auto admissible = [](double l) { return std::isfinite(l) && l >= 0.0 && l <= 1.0; };
+  if (!admissible(outside_likelihood) || !std::all_of(likelihood.begin(), likelihood.end(), admissible))
+    throw std::invalid_argument("SearchFilter::weigh: every likelihood must be in [0, 1]");
+  const std::vector<double>& mass = std::as_const(belief_).cell_mass();
+  const double before = belief_.total_mass();
+  double kept = belief_.outside_mass() * outside_likelihood;
+  for (std::size_t i = 0; i < n; ++i) kept += mass[i] * likelihood[i];
+  if (!(kept > 0.0)) throw std::invalid_argument("SearchFilter::weigh: the evidence leaves no mass");
+  std::vector<double>& cells = belief_.cell_mass();
+  for (std::size_t i = 0; i < n; ++i) cells[i] *= likelihood[i];
+  belief_.set_outside_mass(belief_.outside_mass() * outside_likelihood);
+  belief_.scale(before / kept);
+  has_prediction_ = false;
+  return std::clamp(1.0 - kept / before, 0.0, 1.0);
+}
+
 double SearchFilter::cumulative_pod() const { return -std::expm1(log_q_); }
 
 StepRecord SearchFilter::observe_no_detection(double x, double y, double time) {

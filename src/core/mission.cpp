@@ -702,6 +702,7 @@ struct Mission::State {
   std::vector<std::vector<double>> plan;  // the commands of the current plan, per searcher
   std::size_t next_command = 0;
   int executed_since_plan = 0;
+  bool plan_requested = false;  // request_plan(): plan again before the next step
   bool advanced = false, predicted = false;
   bool finished = false;  // finish() handed the result over
   //! When the next step starts [s]: the filter's time before its prediction.
@@ -750,7 +751,8 @@ bool Mission::flies(std::size_t s) const {
 
 bool Mission::needs_plan(const Planner& planner) const {
   const State& m = live("needs_plan");
-  return m.next_command >= m.plan.front().size() || m.executed_since_plan >= planner.replan_period();
+  return m.plan_requested || m.next_command >= m.plan.front().size() ||
+         m.executed_since_plan >= planner.replan_period();
 }
 
 Plan Mission::plan(Planner& planner) {
@@ -782,7 +784,63 @@ Plan Mission::plan(Planner& planner) {
   m.plan = p.controls;
   m.next_command = 0;
   m.executed_since_plan = 0;
+  m.plan_requested = false;
   return p;
+}
+
+void Mission::mix_in(std::span<const double> cells, double outside, double weight) {
+  State& m = live("mix_in");
+  m.between_steps("mix_in");
+  m.filter.mix_in(cells, outside, weight);
+}
+
+double Mission::weigh(std::span<const double> likelihood, double outside_likelihood) {
+  State& m = live("weigh");
+  m.between_steps("weigh");
+  return m.filter.weigh(likelihood, outside_likelihood);
+}
+
+void Mission::request_plan() { live("request_plan").plan_requested = true; }
+
+void Mission::add_searcher(Searcher searcher) {
+  State& m = live("add_searcher");
+  m.between_steps("add_searcher");
+  searcher.launch_time = std::max(searcher.launch_time, m.step_start);
+  SearchProblem grown = m.problem;
+  grown.searchers.push_back(searcher);
+  grown.validate();
+  SearchFilter filter(m.filter.belief(), grown.motion, sensors_of(grown), grown.options.filter);
+  filter.resume_from(m.filter);
+  // Everything that can throw is done: the team grows.
+  const std::size_t k = m.result.steps.size();
+  Track& track = m.result.tracks.emplace_back();
+  track.searcher = searcher.name;
+  track.poses.assign(k + 1, searcher.start);
+  track.turn_rates.assign(k, 0.0);
+  track.scanned.assign(k, false);
+  track.detected.assign(k, 0.0);
+  m.guards.push_back(grown.no_fly.empty() ? NoFlyGuard{}
+                                          : NoFlyGuard(grown.no_fly, searcher.vehicle, searcher.altitude));
+  m.poses.push_back(searcher.start);
+  m.flying.push_back(false);
+  m.shares.push_back(0.0);
+  m.problem = std::move(grown);
+  m.filter = std::move(filter);
+  // The plan was the team's without it: plan again.
+  m.plan.assign(m.problem.searchers.size(), {});
+  m.next_command = 0;
+  m.executed_since_plan = 0;
+}
+
+void Mission::end_search(std::size_t s) {
+  State& m = live("end_search");
+  m.between_steps("end_search");
+  Searcher& searcher = m.problem.searchers.at(s);
+  // It flies no step from now on: flies_during needs the step to end by launch + endurance, and a
+  // searcher not yet launched (or launched now) gets the least endurance there is.
+  const double flown = m.step_start - searcher.launch_time;
+  searcher.endurance = std::min(searcher.endurance, std::max(flown, 1e-12 * m.problem.options.dt));
+  if (!(searcher.endurance > 0.0)) searcher.endurance = 1e-12 * m.problem.options.dt;
 }
 
 void Mission::advance() {

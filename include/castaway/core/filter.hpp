@@ -105,6 +105,24 @@ class SearchFilter {
   //! observe_detection() of searcher 0 from (x, y).
   double observe_detection(double x, double y);
 
+  //! Information from outside the searchers' own scans, between steps (the search console's
+  //! operator inputs). Neither changes the detection bookkeeping (q_k, P_k count the team's scans
+  //! only) nor the normaliser: the belief keeps its total, belief().total_mass().
+  //!
+  //! Mixes a distribution into the belief at `weight` w in (0, 1]: belief ← (1 − w) belief +
+  //! w T c, T its total, c `cells` (masses on the belief's grid) and `outside` scaled to sum to
+  //! one (a sighting is a new prior component; w = 1 replaces the belief, as a moved datum). The
+  //! mass enters as objects that have not moved yet (MotionModel::new_object_shares). Throws
+  //! std::invalid_argument, before changing anything, for a count other than the grid's cells, a
+  //! negative or non-finite mass, a distribution without mass, or w outside (0, 1].
+  void mix_in(std::span<const double> cells, double outside, double weight);
+  //! Multiplies each cell's mass by `likelihood` (one value in [0, 1] per cell) and the outside
+  //! mass by `outside_likelihood`, then rescales to the old total: the update by evidence that is
+  //! not a scan of the team (another unit's search, 1 − POD inside its area; a reported contact).
+  //! Returns the share of the belief the evidence removed before the rescaling, in [0, 1). Throws
+  //! std::invalid_argument, before changing anything, for a wrong count, a likelihood outside
+  //! [0, 1] or not finite, or evidence that leaves no mass.
+  double weigh(std::span<const double> likelihood, double outside_likelihood);
   //! Takes over the belief, time and detection bookkeeping of `other`, a filter of the same motion
   //! and sensors (its workspace and prediction stay its own): filtering on from here is what
   //! `other` would do, to the last bit.

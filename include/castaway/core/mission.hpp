@@ -301,6 +301,24 @@ class Mission {
   //! step's record, its shares per searcher and any snapshot are kept. Throws std::logic_error
   //! unless the step was advanced and predicted.
   const StepRecord& observe();
+  //! Information from outside the team's scans, between steps (the search console's operator
+  //! inputs): SearchFilter::mix_in and SearchFilter::weigh on the mission's belief, whose grid
+  //! (filter().belief().grid(), which moves with a drifting target) the cells must be on. Throw
+  //! std::logic_error within a step (after advance or predict) and as the filter's do.
+  void mix_in(std::span<const double> cells, double outside, double weight);
+  double weigh(std::span<const double> likelihood, double outside_likelihood);
+  //! needs_plan() says yes until the next plan(): the team is planned again before the next step.
+  void request_plan();
+  //! A searcher joins the team between steps. Its launch time is at the next step's start at the
+  //! earliest (an earlier one is moved there); its track holds its start for the steps before.
+  //! The current plan is dropped (needs_plan(); reset() the planner: the team changed). Throws
+  //! std::invalid_argument as SearchProblem::validate() does for the team with it (a name taken,
+  //! a start inside a no-fly zone) and std::logic_error within a step, changing nothing.
+  void add_searcher(Searcher searcher);
+  //! Searcher `s` stops searching from the next step on (its endurance ends now: it neither moves
+  //! nor scans again, and planners know it); its track stays. Throws std::out_of_range for an
+  //! unknown searcher and std::logic_error within a step.
+  void end_search(std::size_t s);
   //! What was flown so far (tracks, steps, snapshots, timings); mttd is that of the steps so far.
   [[nodiscard]] const MissionResult& result() const;
   //! The result, the mission's record handed over (mttd and wall time set; `interrupted` when it
