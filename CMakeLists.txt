@@ -32,6 +32,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(castaway_warnings INTERFACE)
 target_compile_options(castaway_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -48,10 +49,12 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(src)
 
 # The command line as a library (main() and the command-line fuzzer call it), and the tool.
-add_library(castaway_commands STATIC apps/castaway/cli.cpp)
+add_library(castaway_commands STATIC apps/castaway/cli.cpp apps/castaway/serve.cpp)
 target_include_directories(castaway_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/castaway)
 target_link_libraries(castaway_commands PUBLIC castaway::castaway PRIVATE castaway_warnings CLI11::CLI11)
-target_compile_definitions(castaway_commands PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(castaway_commands PRIVATE CASTAWAY_VERSION="${PROJECT_VERSION}"
+                           CASTAWAY_CONSOLE_BUILD_DIR="${PROJECT_BINARY_DIR}/console")
+target_link_libraries(castaway_commands PRIVATE PkgConfig::HTTPLIB)
 add_executable(castaway_cli apps/castaway/main.cpp)
 set_target_properties(castaway_cli PROPERTIES OUTPUT_NAME castaway)
 target_link_libraries(castaway_cli PRIVATE castaway_commands castaway_warnings)

@@ -15,7 +15,7 @@ UNITY    ?= ON
 UNITY_FLAGS := -DCMAKE_UNITY_BUILD=$(UNITY) -DCMAKE_UNITY_BUILD_BATCH_SIZE=8
 PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
-            libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libgeographiclib-dev libnetcdf-dev netcdf-bin \
+            libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libcpp-httplib-dev libgeographiclib-dev libnetcdf-dev netcdf-bin \
             gdal-bin python3-gdal python3-netcdf4 python3-xarray python3-shapely pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-yaml python3-nbconvert python3-nbformat python3-ipykernel \
             dpkg-dev file doxygen
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)

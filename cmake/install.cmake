@@ -4,7 +4,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(castaway_layers castaway_core castaway_geo castaway_scenario castaway_report)
+set(castaway_layers castaway_core castaway_geo castaway_scenario castaway_report castaway_console)
 foreach(layer IN LISTS castaway_layers)
   string(REPLACE "castaway_" "" name ${layer})
   set_target_properties(${layer} PROPERTIES EXPORT_NAME ${name})

@@ -80,9 +80,11 @@ add_library(castaway_scenario
   scenario/scenario_keys.cpp
   scenario/resources.cpp
   scenario/compare.cpp
+  scenario/operator_input.cpp
 )
 add_library(castaway::scenario ALIAS castaway_scenario)
-target_link_libraries(castaway_scenario PUBLIC castaway_core castaway_geo PRIVATE $<BUILD_INTERFACE:castaway_warnings> yaml-cpp)
+target_link_libraries(castaway_scenario PUBLIC castaway_core castaway_geo PRIVATE $<BUILD_INTERFACE:castaway_warnings> yaml-cpp
+                      nlohmann_json::nlohmann_json)
 # The paper's scenario, embedded in the library (paper_scenario_text()).
 file(READ ${PROJECT_SOURCE_DIR}/examples/paper-static-greedy.yaml CASTAWAY_PAPER_SCENARIO)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_scenario.hpp.in
@@ -108,6 +110,14 @@ target_compile_definitions(castaway_report PRIVATE CASTAWAY_VERSION="${PROJECT_V
 target_link_libraries(castaway_report PUBLIC castaway_scenario nlohmann_json::nlohmann_json
                       PRIVATE $<BUILD_INTERFACE:castaway_warnings> PkgConfig::CAIRO PkgConfig::NETCDF)
 
+# The search run live with its coordinator in the loop (castaway serve's search, without the network):
+# the mission stepped with the operator's inputs, their log, and the console's views.
+add_library(castaway_console
+  console/live_search.cpp
+)
+add_library(castaway::console ALIAS castaway_console)
+target_link_libraries(castaway_console PUBLIC castaway_report PRIVATE $<BUILD_INTERFACE:castaway_warnings>)
+
 add_library(castaway INTERFACE)
 add_library(castaway::castaway ALIAS castaway)
-target_link_libraries(castaway INTERFACE castaway_core castaway_geo castaway_scenario castaway_report)
+target_link_libraries(castaway INTERFACE castaway_core castaway_geo castaway_scenario castaway_report castaway_console)

@@ -58,6 +58,12 @@ add_test(NAME core.links_no_file_format
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:castaway_core_tests> -DSRC=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_line.cmake)
 
+# The search console's search without the network: operator inputs, their log and its replay.
+add_executable(castaway_console_tests test_live_search.cpp)
+target_link_libraries(castaway_console_tests PRIVATE castaway::console castaway_warnings GTest::gtest_main)
+target_compile_definitions(castaway_console_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(castaway_console_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # The geography layer: local frame, UTC times, NetCDF wind and current fields (the AROME forecast of
 # ../shared/data/met and small CF files the tests write with the netCDF C library), GeoJSON polygons.
 add_executable(castaway_geo_tests test_geo_frame.cpp test_fields.cpp test_leeway_fields.cpp test_geojson.cpp)

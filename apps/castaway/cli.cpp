@@ -21,6 +21,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "serve.hpp"
 #ifdef CASTAWAY_WITH_MPI
 #include <mpi.h>
 #endif
@@ -506,6 +508,35 @@ int run_commands(int argc, char** argv) {
   auto* show =
       app.add_subcommand("scenario", "Print the embedded paper scenario as YAML (a template to edit)");
 
+  ServeOptions serving;
+  std::string serve_out;
+  auto* serve_command = app.add_subcommand(
+      "serve",
+      "Run one search live with the search console, a web page that shows it and takes the coordinator's "
+      "inputs (docs/console.md). Listens on 127.0.0.1; stop with Ctrl-C (the input log keeps everything)");
+  serve_command->add_option("scenario", serving.scenario, "Scenario YAML file (default: the paper's search)")
+      ->check(CLI::ExistingFile);
+  serve_command->add_option("--port,-p", serving.port, "TCP port (0: any free one, printed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  serve_command
+      ->add_option("--speed", serving.speed, "Mission clock, times real time (0: paused, step on request)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, ServeOptions::kMaxSpeed));
+  serve_command
+      ->add_option("--host", serving.host,
+                   "Interface to listen on (another than loopback needs --allow-remote)")
+      ->capture_default_str();
+  serve_command->add_flag("--allow-remote", serving.allow_remote,
+                          "Listen beyond this machine (anyone who reaches it can change the search)");
+  serve_command->add_option("--out,-o", serve_out,
+                            "Output folder for the input log (default: out/<scenario name>-live)");
+  serve_command->add_flag("--resume", serving.resume,
+                          "Go on with the search whose log the output folder holds");
+  serve_command->add_option("--console", serving.console,
+                            "Folder of the console's page (default: as built or installed)");
+  serve_command->add_flag("--quiet,-q", serving.quiet, "Print only the address and errors");
+
   // Every rank takes the same collective steps (agree, agree_on_work) before any returns.
   int setup = kSuccess;
   bool done = false;  // the command line asked only for help, or could not be read
@@ -516,6 +547,22 @@ int run_commands(int argc, char** argv) {
     done = true;
   }
   if (!done) setup = refuse_mpi_launch_without_mpi();
+  if (!done && setup == kSuccess && serve_command->parsed()) {
+    if (mpi_ranks().count > 1) {
+      print_error("serve runs one search on one process: start it without mpirun");
+      return kRefused;
+    }
+    std::string name = "paper-static-greedy";
+    if (!serving.scenario.empty()) {
+      const int status = reporting_errors([&] {
+        name = load_scenario_file(serving.scenario).name;
+        return kSuccess;
+      });
+      if (status != kSuccess) return status;
+    }
+    serving.out = !serve_out.empty() ? fs::path(serve_out) : fs::path("out") / (output_name(name) + "-live");
+    return serve(serving);
+  }
 
   // Everything is checked before anything flies or is written: the scenarios (parsing validates
   // the prior's mass on the grid too, and check_before_flying the rest), the names they write
