@@ -65,6 +65,7 @@ if(CASTAWAY_WITH_MPI)
 endif()
 
 include(cmake/install.cmake)
+include(cmake/console.cmake)
 
 if(CASTAWAY_BUILD_TESTS)
   enable_testing()

@@ -17,10 +17,10 @@ PACKAGES := cmake ninja-build g++ pkg-config libyaml-cpp-dev nlohmann-json3-dev 
             libnlopt-dev libnlopt-cxx-dev libcairo2-dev libfftw3-dev fonts-dejavu-core libgtest-dev libgmock-dev \
             libbenchmark-dev libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libcpp-httplib-dev libgeographiclib-dev libnetcdf-dev netcdf-bin \
             gdal-bin python3-gdal python3-netcdf4 python3-xarray python3-shapely pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-yaml python3-nbconvert python3-nbformat python3-ipykernel \
-            dpkg-dev file doxygen
+            dpkg-dev file doxygen chromium
 SUDO     := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test unit-test sanitize tsan fuzz bench deb docs clean
+.PHONY: deps console-deps configure build demo test unit-test sanitize tsan fuzz bench deb docs clean
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -29,7 +29,16 @@ deps:
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-configure: deps
+# The search console's page: Node.js and npm (Debian's, unless a node is installed already), then the
+# npm packages of console/package-lock.json, exactly (npm ci), when they are not there or older.
+console-deps: deps
+	@command -v npm >/dev/null 2>&1 || { echo "installing: nodejs npm"; \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends nodejs npm; }
+	@if [ ! -f console/node_modules/.package-lock.json ] || \
+	    [ console/package-lock.json -nt console/node_modules/.package-lock.json ]; then \
+	  cd console && npm ci --no-audit --no-fund --loglevel=error; fi
+
+configure: deps console-deps
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCASTAWAY_WITH_MPI=$(MPI) -DCASTAWAY_BUILD_BENCHMARKS=ON \
 	  $(UNITY_FLAGS)
 

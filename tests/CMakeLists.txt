@@ -145,3 +145,20 @@ if(CASTAWAY_WITH_MPI)
   set_tests_properties(cli.hardening.mpi_failure_on_one_rank_ends_all PROPERTIES
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" RUN_SERIAL TRUE)
 endif()
+
+# The search console (castaway serve) end to end, with Node.js: the page's own unit tests, the page
+# in headless Chromium (Debian's, driven by playwright-core), and the HTTP interface under bad
+# requests, a crash and a restart, and a load of 50 watching pages and 10 senders (serial: it
+# measures latency). The load test is left out of instrumented builds, whose timing it is not.
+if(CASTAWAY_CONSOLE_BUILT)
+  add_test(NAME console.unit COMMAND ${CASTAWAY_NODE} --test ${PROJECT_SOURCE_DIR}/console/tests/unit.test.mjs)
+  find_program(CASTAWAY_CHROMIUM chromium)
+  if(CASTAWAY_CHROMIUM AND EXISTS ${PROJECT_SOURCE_DIR}/console/node_modules/playwright-core/package.json)
+    add_test(NAME console.browser COMMAND ${CASTAWAY_NODE} ${PROJECT_SOURCE_DIR}/console/tests/browser.mjs)
+    set_tests_properties(console.browser PROPERTIES
+      ENVIRONMENT "CASTAWAY=$<TARGET_FILE:castaway_cli>;CHROMIUM=${CASTAWAY_CHROMIUM};SCENARIO=${PROJECT_SOURCE_DIR}/examples/raft-arome-leeway-team.yaml;ARTEFACTS=${PROJECT_BINARY_DIR}/console-artefacts"
+      TIMEOUT 300 RUN_SERIAL TRUE)
+  else()
+    message(STATUS "castaway: console.browser needs chromium and console/node_modules/playwright-core")
+  endif()
+endif()
