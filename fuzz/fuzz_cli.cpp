@@ -150,6 +150,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                     a.find("link") != std::string::npos))
       a = "s.yaml";
   }
+  // `serve` runs until a signal: the service has its own tests (console.http, console.load).
+  for (auto& a : args)
+    if (a == "serve") a = "scenario";
   const int status = call(args);
   if (status != 0 && status != 1 && status != 2 && status != 130)
     violated("exit status " + std::to_string(status));
