@@ -144,9 +144,12 @@ struct KeepingUp {
   double worst_share = 0.0;  // the largest computation time over the step's wall period
   double total_compute = 0.0;
   long long plans = 0;
+  json late_steps = json::array();  // the first kMaxLateSteps late: [step, computation time [s]]
+  static constexpr std::size_t kMaxLateSteps = 20;
   [[nodiscard]] json view() const {
     return {{"steps", steps},
             {"late", late},
+            {"late_steps", late_steps},
             {"worst_share_of_step", worst_share},
             {"mean_compute_s", steps > 0 ? total_compute / static_cast<double>(steps) : 0.0},
             {"plans", plans}};
@@ -166,6 +169,10 @@ class Service {
 
   void run_mission() {
     const double dt = search_.scenario().dt;
+    {
+      std::lock_guard lock(mutex_);
+      clock_.anchor = clock_type::now();  // the clock starts with the service
+    }
     while (!stop_serving) {
       std::unique_lock lock(mutex_);
       // Inputs due now are applied as soon as they are taken, even while the clock waits: the
@@ -205,7 +212,11 @@ class Service {
         keeping_up_.plans += search_.mission().result().plans - plans_before;
         const double period = dt / clock_.speed;
         keeping_up_.worst_share = std::max(keeping_up_.worst_share, compute / period);
-        if (clock_type::now() > clock_.due(search_.step(), dt)) ++keeping_up_.late;
+        if (clock_type::now() > clock_.due(search_.step(), dt)) {
+          ++keeping_up_.late;
+          if (keeping_up_.late_steps.size() < KeepingUp::kMaxLateSteps)
+            keeping_up_.late_steps.push_back(json::array({search_.step(), compute}));
+        }
       }
       if (!applied.empty()) after_inputs(applied);
       if (seconds_since(state_at_) >= kStateInterval || search_.done() || on_request) publish_state();
