@@ -145,3 +145,23 @@ if(CASTAWAY_WITH_MPI)
   set_tests_properties(cli.hardening.mpi_failure_on_one_rank_ends_all PROPERTIES
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" RUN_SERIAL TRUE)
 endif()
+
+# castaway serve's HTTP interface end to end, with Node.js and its own modules only (no npm
+# packages): bad requests, a flood, a crash and a restart, two pages' order (console.http); and
+# 50 watching pages with 10 senders for a minute on the two-aircraft AROME example (console.load:
+# serial, as it measures latency; left out of instrumented builds, whose timing it is not).
+find_program(CASTAWAY_NODE node)
+if(CASTAWAY_NODE)
+  add_test(NAME console.http COMMAND ${CASTAWAY_NODE} ${PROJECT_SOURCE_DIR}/tools/console-http-test.mjs)
+  set_tests_properties(console.http PROPERTIES
+    ENVIRONMENT "CASTAWAY=$<TARGET_FILE:castaway_cli>;SCENARIO=${PROJECT_SOURCE_DIR}/examples/raft-geo-point.yaml"
+    TIMEOUT 180)
+  if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    add_test(NAME console.load COMMAND ${CASTAWAY_NODE} ${PROJECT_SOURCE_DIR}/tools/console-load.mjs)
+    set_tests_properties(console.load PROPERTIES
+      ENVIRONMENT "CASTAWAY=$<TARGET_FILE:castaway_cli>;SCENARIO=${PROJECT_SOURCE_DIR}/examples/raft-arome-leeway-team.yaml;OUT_JSON=${PROJECT_BINARY_DIR}/console-load.json"
+      TIMEOUT 300 RUN_SERIAL TRUE LABELS load)
+  endif()
+else()
+  message(STATUS "castaway: console.http and console.load need node (Node.js 20)")
+endif()
