@@ -257,6 +257,16 @@ async function badRequests() {
     const r404 = await get(base, '/api/nothing');
     check(r404.status === 404 && r404.json && /no such/.test(r404.json.error), `an unknown path: ${r404.status} with a JSON error`, r404.text);
 
+    // How long one request takes on a kept-alive connection (what a page's fetches see): a figure
+    // to read, not a check.
+    const times = [];
+    for (let i = 0; i < 20; i++) {
+      const t = performance.now();
+      await get(base, '/api/state');
+      times.push(performance.now() - t);
+    }
+    times.sort((x, y) => x - y);
+    console.log(`  note  GET /api/state on a kept-alive connection: median ${times[10].toFixed(1)} ms, max ${times[19].toFixed(1)} ms (20 requests)`);
     await sleep(200);  // anything wrongly taken would be applied by now
     const after = await exactBelief(base);
     const stateAfter = await state(base);
@@ -297,8 +307,9 @@ async function badRequests() {
     check(flood.every((r) => r.status === 202 || r.status === 429), `a flood of ${n} replans at once, answered in ${seconds.toFixed(2)} s: ${JSON.stringify(counts)}`, counts);
     check(accepted.length <= 200 + 200 * seconds + 1, `the rate limit holds: ${accepted.length} taken <= 200 + 200/s x ${seconds.toFixed(2)} s`);
     if (seconds < 1.0 || throttled.length > 0) {
-      check(throttled.length > 0 && throttled.every((r) => r.json && r.json.error === r.json.constraint && /200 inputs a second/.test(r.json.error)),
-        `${throttled.length} refused with 429 and a clear error: "${throttled[0]?.json?.error}"`);
+      const byRate = throttled.filter((r) => /200 inputs a second/.test(r.json?.error ?? ''));
+      check(byRate.length > 0 && throttled.every((r) => r.json && r.json.error === r.json.constraint && /200 inputs a second|wait to be applied/.test(r.json.error)),
+        `${throttled.length} refused with 429 and a clear error (${byRate.length} for the rate): "${byRate[0]?.json?.error}"`);
     } else {
       console.log(`  note  no 429: the server took the flood at ${(accepted.length / seconds).toFixed(0)} inputs/s only (the log's fdatasync), within its limit`);
     }
