@@ -311,7 +311,7 @@ async function badRequests() {
       check(byRate.length > 0 && throttled.every((r) => r.json && r.json.error === r.json.constraint && /200 inputs a second|wait to be applied/.test(r.json.error)),
         `${throttled.length} refused with 429 and a clear error (${byRate.length} for the rate): "${byRate[0]?.json?.error}"`);
     } else {
-      console.log(`  note  no 429: the server took the flood at ${(accepted.length / seconds).toFixed(0)} inputs/s only (the log's fdatasync), within its limit`);
+      console.log(`  note  no 429: the server took the flood at ${(accepted.length / seconds).toFixed(0)} inputs/s only, within its limit (each input is synced to the log and, applied, sends a belief)`);
     }
     check(new Set(accepted).size === accepted.length, `the ${accepted.length} accepted ids are distinct`);
     const h = await allApplied(base, accepted);
