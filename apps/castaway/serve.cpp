@@ -47,6 +47,7 @@ constexpr std::size_t kMaxWatchers = 120;   // pages watching at once (threads o
 constexpr double kInputsPerSecond = 200.0;  // the rate of inputs taken, over every sender
 constexpr double kStateInterval = 0.1;      // [s] between state events, at most
 constexpr double kBeliefInterval = 0.5;     // [s] between belief events, at most
+constexpr double kBeliefAfterInput = 0.1;   // [s] after an input applied
 constexpr std::size_t kEventsKept = 256;    // for a watcher that falls behind
 constexpr int kMaxStepsPerRequest = 10000;
 
@@ -84,19 +85,16 @@ class Hub {
     if (latest_belief_) first.push_back(latest_belief_);
     return {first, seq_};
   }
-  //! The events after `seq`, waiting up to `wait` for one; empty on a timeout or when stopping.
-  std::vector<Event> after(std::uint64_t seq, std::chrono::milliseconds wait) {
+  //! The events after `seq`, waiting up to `wait` for one; empty on a timeout or when stopping;
+  //! nothing (nullopt) for a watcher that fell behind what is kept, whose stream then ends: its
+  //! page reconnects and reads the history again, so that no input event is lost unseen.
+  std::optional<std::vector<Event>> after(std::uint64_t seq, std::chrono::milliseconds wait) {
     std::unique_lock lock(mutex_);
     changed_.wait_for(lock, wait, [&] { return stopping_ || seq_ > seq; });
     std::vector<Event> out;
     for (const Event& e : events_)
       if (e.seq > seq) out.push_back(e);
-    if (!out.empty() && out.front().seq > seq + 1) {
-      // Fell behind what is kept: the newest state and belief stand for what was missed.
-      out.clear();
-      if (latest_state_) out.push_back({seq_, latest_state_});
-      if (latest_belief_) out.push_back({seq_, latest_belief_});
-    }
+    if (!out.empty() && out.front().seq > seq + 1) return std::nullopt;
     return out;
   }
   void stop() {
@@ -164,7 +162,8 @@ class Service {
     clock_.anchor_step = search_.step();
     scenario_text_ = search_.scenario_view().dump();
     publish_state();
-    publish_belief();
+    hub_.publish("belief", LiveSearch::belief_view(search_.belief_frame()).dump());
+    belief_at_ = clock_type::now();
   }
 
   void run_mission() {
@@ -179,48 +178,58 @@ class Service {
       // same as applying them at the boundary just before the next step.
       if (search_.pending() > 0) {
         const auto applied = search_.apply_due();
-        if (!applied.empty()) after_inputs(applied);
+        for (const AcceptedInput* input : applied)
+          hub_.publish("input", LiveSearch::input_record(*input).dump());
+        if (!applied.empty()) state_dirty_ = belief_dirty_ = input_applied_ = true;
       }
-      if (search_.done()) {
-        if (!ended_) {
-          ended_ = true;
-          hub_.publish("end", json{{"step", search_.step()}, {"keeping_up", keeping_up_.view()}}.dump());
-        }
-        wake_.wait_for(lock, std::chrono::milliseconds(200));
-        continue;
-      }
-      const bool on_request = clock_.requested_steps > 0;
+      bool flew = false, on_request = false;
       const auto due_start = clock_.due(search_.step(), dt);
-      if (!on_request && (clock_.paused || clock_type::now() < due_start)) {
-        if (clock_.paused)
-          wake_.wait_for(lock, std::chrono::milliseconds(200));
-        else
-          wake_.wait_until(lock, std::min(due_start, clock_type::now() + std::chrono::milliseconds(200)));
-        continue;
+      if (!search_.done() &&
+          (clock_.requested_steps > 0 || (!clock_.paused && clock_type::now() >= due_start))) {
+        on_request = clock_.requested_steps > 0;
+        fly(on_request, dt);
+        flew = true;
       }
-      const auto started = clock_type::now();
-      const int plans_before = search_.mission().result().plans;
-      const auto applied = search_.fly_step();
-      const double compute = seconds_since(started);
-      if (on_request) {
-        --clock_.requested_steps;
-        clock_.anchor = clock_type::now();
-        clock_.anchor_step = search_.step();
-      } else {
-        ++keeping_up_.steps;
-        keeping_up_.total_compute += compute;
-        keeping_up_.plans += search_.mission().result().plans - plans_before;
-        const double period = dt / clock_.speed;
-        keeping_up_.worst_share = std::max(keeping_up_.worst_share, compute / period);
-        if (clock_type::now() > clock_.due(search_.step(), dt)) {
-          ++keeping_up_.late;
-          if (keeping_up_.late_steps.size() < KeepingUp::kMaxLateSteps)
-            keeping_up_.late_steps.push_back(json::array({search_.step(), compute}));
+      if (search_.done() && !ended_) {
+        ended_ = true;
+        publish_state();
+        hub_.publish("end", json{{"step", search_.step()}, {"keeping_up", keeping_up_.view()}}.dump());
+      }
+      // What the pages hear: the state at most every kStateInterval, the map at most every
+      // kBeliefInterval (kBeliefAfterInput after an input), and both at once on request or at the
+      // end. The map's view (34 ms on a 400 x 400 grid) is made outside the lock, from a copy.
+      const bool now_all = on_request || search_.done();
+      if (state_dirty_ && (now_all || seconds_since(state_at_) >= kStateInterval)) publish_state();
+      std::optional<LiveSearch::BeliefFrame> frame;
+      const double belief_wait = input_applied_ ? kBeliefAfterInput : kBeliefInterval;
+      if (belief_dirty_ && (now_all || seconds_since(belief_at_) >= belief_wait)) {
+        frame = search_.belief_frame();
+        belief_dirty_ = input_applied_ = false;
+        belief_at_ = clock_type::now();
+      }
+      const bool keep = search_.keep_due();
+      if (keep && !frame) frame = search_.belief_frame();
+      // When to look again: the next scan's due time, or a publication that waits.
+      auto wake = clock_type::now() + std::chrono::milliseconds(200);
+      if (!clock_.paused && !search_.done()) wake = std::min(wake, clock_.due(search_.step(), dt));
+      if (state_dirty_) wake = std::min(wake, state_at_ + seconds(kStateInterval));
+      if (belief_dirty_)
+        wake = std::min(wake, belief_at_ + seconds(input_applied_ ? kBeliefAfterInput : kBeliefInterval));
+      lock.unlock();
+      if (frame) {
+        auto view = std::make_shared<const json>(LiveSearch::belief_view(*frame));
+        hub_.publish("belief", view->dump());
+        if (keep) {
+          lock.lock();
+          search_.keep(frame->step, std::move(view));
+          lock.unlock();
         }
       }
-      if (!applied.empty()) after_inputs(applied);
-      if (seconds_since(state_at_) >= kStateInterval || search_.done() || on_request) publish_state();
-      if (seconds_since(belief_at_) >= kBeliefInterval || search_.done() || on_request) publish_belief();
+      if (!flew) {
+        lock.lock();
+        if (search_.pending() == 0 && clock_.requested_steps == 0 && !stop_serving)
+          wake_.wait_until(lock, wake);
+      }
     }
   }
 
@@ -261,8 +270,15 @@ class Service {
       const std::string encoding = req.has_param("encoding") ? req.get_param_value("encoding") : "u16";
       if (encoding != "u16" && encoding != "f64")
         return fail(res, 400, "encoding", "must be u16 or f64 (got \"" + encoding + "\")");
-      std::lock_guard lock(mutex_);
-      res.set_content(search_.belief_view(step, encoding == "f64").dump(), "application/json");
+      std::unique_lock lock(mutex_);
+      if (step)
+        if (const auto kept = search_.kept_view(*step)) {
+          lock.unlock();
+          return res.set_content(kept->dump(), "application/json");
+        }
+      const LiveSearch::BeliefFrame frame = search_.belief_frame();
+      lock.unlock();
+      res.set_content(LiveSearch::belief_view(frame, encoding == "f64").dump(), "application/json");
     });
     server.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
       if (hub_.watchers >= static_cast<int>(kMaxWatchers) - 10)
@@ -285,15 +301,15 @@ class Service {
               return true;
             }
             const auto events = hub_.after(joined->second, std::chrono::milliseconds(15000));
-            if (hub_.stopping()) {
+            if (hub_.stopping() || !events) {
               sink.done();
               return true;
             }
-            if (events.empty()) {
+            if (events->empty()) {
               const std::string ping = ": alive\n\n";
               return sink.write(ping.data(), ping.size());
             }
-            for (const auto& e : events) {
+            for (const auto& e : *events) {
               if (!sink.write(e.text->data(), e.text->size())) return false;
               joined->second = std::max(joined->second, e.seq);
             }
@@ -350,18 +366,38 @@ class Service {
     view["paused"] = clock_.paused;
     return view;
   }
+  static clock_type::duration seconds(double s) {
+    return std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(s));
+  }
   void publish_state() {
     hub_.publish("state", state_locked().dump());
     state_at_ = clock_type::now();
+    state_dirty_ = false;
   }
-  void publish_belief() {
-    hub_.publish("belief", search_.belief_view().dump());
-    belief_at_ = clock_type::now();
-  }
-  void after_inputs(const std::vector<const AcceptedInput*>& applied) {
+  //! Flies the next step (the lock held), on the clock or on request, and notes how it kept up.
+  void fly(bool on_request, double dt) {
+    const auto started = clock_type::now();
+    const int plans_before = search_.mission().result().plans;
+    const auto applied = search_.fly_step();
+    const double compute = seconds_since(started);
     for (const AcceptedInput* input : applied) hub_.publish("input", LiveSearch::input_record(*input).dump());
-    publish_state();
-    publish_belief();
+    if (!applied.empty()) input_applied_ = true;
+    state_dirty_ = belief_dirty_ = true;
+    if (on_request) {
+      --clock_.requested_steps;
+      clock_.anchor = clock_type::now();
+      clock_.anchor_step = search_.step();
+      return;
+    }
+    ++keeping_up_.steps;
+    keeping_up_.total_compute += compute;
+    keeping_up_.plans += search_.mission().result().plans - plans_before;
+    keeping_up_.worst_share = std::max(keeping_up_.worst_share, compute / (dt / clock_.speed));
+    if (clock_type::now() > clock_.due(search_.step(), dt)) {
+      ++keeping_up_.late;
+      if (keeping_up_.late_steps.size() < KeepingUp::kMaxLateSteps)
+        keeping_up_.late_steps.push_back(json::array({search_.step(), compute}));
+    }
   }
 
   //! A token bucket over every sender: kInputsPerSecond, in bursts of as many.
@@ -473,6 +509,7 @@ class Service {
   KeepingUp keeping_up_;
   Hub hub_;
   bool ended_ = false;
+  bool state_dirty_ = false, belief_dirty_ = false, input_applied_ = false;
   double tokens_ = kInputsPerSecond;
   clock_type::time_point filled_ = clock_type::now();
   clock_type::time_point state_at_{}, belief_at_{};
@@ -523,16 +560,18 @@ int serve(const ServeOptions& options) {
       return refuse(log_path.string() +
                     " holds a search already: pass --resume to go on with it, or give another --out");
     if (!exists && options.resume) return refuse(log_path.string() + ": no log to resume from");
+    LiveOptions live_options;
+    live_options.keep_inline = false;  // the service makes the maps it keeps outside its lock
     if (options.resume) {
       const InputLog::Contents contents = InputLog::read(log_path);
       if (!options.quiet)
         std::cout << "castaway serve: replaying " << contents.inputs.size() << " inputs and "
                   << contents.clock << " steps from " << log_path.string() << std::endl;
-      search.emplace(
-          LiveSearch::replay(scenario, contents, {}, std::make_unique<InputLog>(log_path, scenario, true)));
+      search.emplace(LiveSearch::replay(scenario, contents, live_options,
+                                        std::make_unique<InputLog>(log_path, scenario, true)));
     } else {
       auto log = std::make_unique<InputLog>(log_path, scenario, false);
-      search.emplace(std::move(scenario), LiveOptions{}, std::move(log));
+      search.emplace(std::move(scenario), live_options, std::move(log));
     }
   } catch (const ScenarioError& e) {
     return refuse(e.what());
@@ -547,6 +586,8 @@ int serve(const ServeOptions& options) {
   server.new_task_queue = [] { return new httplib::ThreadPool(kMaxWatchers + 8); };
   server.set_payload_max_length(OperatorInput::kMaxBytes);
   server.set_keep_alive_max_count(1000);
+  // Small answers go at once, not after the client's delayed acknowledgement (about 40 ms).
+  server.set_tcp_nodelay(true);
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
     const std::string what = res.status == 413
@@ -554,6 +595,39 @@ int serve(const ServeOptions& options) {
                              : res.status == 404 ? "no such page or resource: " + req.path
                                                  : "the request cannot be served";
     Service::fail(res, res.status, "", what);
+  });
+  // Another site's page must not drive the search through the browser of whoever runs it: a
+  // request for another host is refused (DNS rebinding) unless the service listens beyond the
+  // loopback interface, and a POST must be JSON (which a cross-site form cannot send without the
+  // browser asking first) from this origin, when the browser names one.
+  const bool check_host = loopback(options.host);
+  int bound_port = 0;
+  server.set_pre_routing_handler([&, check_host](const httplib::Request& req, httplib::Response& res) {
+    const std::string host = req.get_header_value("Host");
+    const std::string port = ":" + std::to_string(bound_port);
+    if (check_host) {
+      bool ours = false;
+      for (const char* name : {"127.0.0.1", "localhost", "[::1]"})
+        ours = ours || host == name || host == std::string(name) + port;
+      if (!ours) {
+        Service::fail(res, 403, "Host",
+                      "\"" + host + "\" is not this service (it answers to 127.0.0.1" + port + ")");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    if (req.method == "POST") {
+      const std::string type = req.get_header_value("Content-Type");
+      if (!type.starts_with("application/json")) {
+        Service::fail(res, 415, "Content-Type", "must be application/json (got \"" + type + "\")");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      const std::string origin = req.get_header_value("Origin");
+      if (!origin.empty() && origin != "http://" + host) {
+        Service::fail(res, 403, "Origin", "\"" + origin + "\" may not send inputs to this search");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
   });
   service.routes(server);
   const fs::path console = console_folder(options);
@@ -570,6 +644,7 @@ int serve(const ServeOptions& options) {
                                      : (server.bind_to_port(options.host, options.port) ? options.port : -1);
   if (port < 0)
     return refuse("cannot listen on " + options.host + ":" + std::to_string(options.port) + " (in use?)");
+  bound_port = port;
   if (!loopback(options.host))
     std::cerr << "castaway serve: warning: listening on " << options.host
               << ", beyond this machine: anyone who reaches it can change the search\n";

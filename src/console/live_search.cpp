@@ -220,7 +220,9 @@ LiveSearch LiveSearch::replay(Scenario scenario, const InputLog::Contents& conte
     search.next_id_ = input.id + 1;
     search.inputs_.push_back(std::move(input));
   }
+  search.options_.keep_inline = true;  // the maps of the steps replayed are kept as they fly
   while (search.step() < contents.clock && !search.done()) (void)search.fly_step();
+  search.options_.keep_inline = options.keep_inline;
   search.log_ = std::move(log);
   return search;
 }
@@ -446,7 +448,7 @@ std::vector<const AcceptedInput*> LiveSearch::fly_step() {
   m.predict();
   (void)m.observe();
   if (log_) log_->clock(m.step());
-  if (m.step() % keep_every_ == 0 || m.done()) keep_belief();
+  if (options_.keep_inline && keep_due()) keep_belief();
   return applied;
 }
 
@@ -473,7 +475,14 @@ std::vector<std::vector<std::array<double, 2>>> LiveSearch::planned_paths() cons
   return paths;
 }
 
-void LiveSearch::keep_belief() { kept_[step()] = std::make_shared<const json>(belief_view()); }
+void LiveSearch::keep_belief() { kept_[step()] = std::make_shared<const json>(belief_view(belief_frame())); }
+
+std::shared_ptr<const json> LiveSearch::kept_view(int at) const {
+  if (at >= step()) return nullptr;
+  auto it = kept_.upper_bound(at);
+  if (it == kept_.begin()) return nullptr;
+  return std::prev(it)->second;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Views
@@ -559,11 +568,13 @@ json LiveSearch::state_view() const {
 }
 
 json LiveSearch::belief_view(std::optional<int> at, bool exact) const {
-  if (at && *at < step()) {
-    auto it = kept_.upper_bound(*at);
-    if (it != kept_.begin()) return *std::prev(it)->second;
-  }
-  const Belief b = belief();
+  if (at)
+    if (const auto kept = kept_view(*at)) return *kept;
+  return belief_view(belief_frame(), exact);
+}
+
+json LiveSearch::belief_view(const BeliefFrame& frame, bool exact) {
+  const Belief& b = frame.belief;
   const Grid& grid = b.grid();
   const std::vector<double>& cells = b.cell_mass();
   const double peak = cells.empty() ? 0.0 : *std::max_element(cells.begin(), cells.end());
@@ -587,8 +598,8 @@ json LiveSearch::belief_view(std::optional<int> at, bool exact) const {
     for (const Polygon& p : found[l].polygons) polygons.push_back(rings(p));
     regions[std::to_string(static_cast<int>(std::lround(100 * levels[l])))] = polygons;
   }
-  return {{"step", step()},
-          {"time", time()},
+  return {{"step", frame.step},
+          {"time", frame.time},
           {"grid",
            {{"x_min", grid.x_min},
             {"y_min", grid.y_min},

@@ -72,6 +72,9 @@ class InputLog {
 struct LiveOptions {
   //! The most belief maps kept for looking back (one every total_steps / kept_beliefs steps).
   int kept_beliefs = 200;
+  //! Whether fly_step() makes the maps it keeps itself; false: its caller does, with keep_due(),
+  //! belief_frame() and keep() (a service that builds views outside its lock).
+  bool keep_inline = true;
   //! The most inputs taken and not yet applied.
   std::size_t max_pending = 100;
 };
@@ -117,6 +120,25 @@ class LiveSearch {
   //! Where each searcher's current plan takes it from now [m], one point a step (the start first);
   //! a searcher sent home heads straight for its start.
   [[nodiscard]] std::vector<std::vector<std::array<double, 2>>> planned_paths() const;
+
+  //! The belief after a step, normalised: what a map view is made of.
+  struct BeliefFrame {
+    int step = 0;
+    double time = 0.0;
+    Belief belief;
+  };
+  [[nodiscard]] BeliefFrame belief_frame() const { return {step(), time(), belief()}; }
+  //! Whether the map now is one to keep and is not kept yet (without keep_inline).
+  [[nodiscard]] bool keep_due() const {
+    return kept_.empty() || (kept_.rbegin()->first != step() && (step() % keep_every_ == 0 || done()));
+  }
+  //! Keeps `view` (belief_view of the frame of `step`) for looking back.
+  void keep(int step, std::shared_ptr<const nlohmann::json> view) { kept_[step] = std::move(view); }
+  //! A frame's map as the console reads it; `exact`: cells as base64 float64 (for comparisons)
+  //! instead of uint16.
+  [[nodiscard]] static nlohmann::json belief_view(const BeliefFrame& frame, bool exact = false);
+  //! The kept map at or before `step` (null when none is, or the step is now or later).
+  [[nodiscard]] std::shared_ptr<const nlohmann::json> kept_view(int step) const;
 
   // Views for the console (docs/console-api.md).
   [[nodiscard]] nlohmann::json scenario_view() const;
