@@ -51,7 +51,9 @@ export class PkChart {
     const d = this.data ?? { times: [], pod: [], shares: [], cursorTime: null };
     const w = cssW - PAD.left - PAD.right;
     const h = cssH - PAD.top - PAD.bottom;
-    const tMax = Math.max(1, this.opts.duration);
+    // The time axis grows with the search (the first minutes would be a sliver of the mission).
+    const tLast = d.times.length ? d.times[d.times.length - 1] : 0;
+    const tMax = Math.max(1, Math.min(this.opts.duration, Math.max(600, tLast * 1.25, d.cursorTime ?? 0)));
     const pMax = Math.min(1, niceCeil(Math.max(0.01, ...d.pod) * 1.1));
     const X = (t) => PAD.left + (t / tMax) * w;
     const Y = (p) => PAD.top + h - (p / pMax) * h;

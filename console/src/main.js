@@ -8,7 +8,7 @@ import { readBelief, cellAt, cellProbability } from './belief.js';
 import { PkChart } from './chart.js';
 import { InputForms } from './forms.js';
 import { makeFrame, formatLatLon } from './geo.js';
-import { SearchMap, escapeHtml } from './map.js';
+import { SearchMap, escapeHtml, inputFields } from './map.js';
 import { viridisGradient } from './colormap.js';
 
 const $ = (id) => document.getElementById(id);
@@ -62,6 +62,7 @@ async function start() {
   });
   setupControls();
   setupTimeline();
+  if (s.speed !== undefined) $('speed-input').value = String(s.speed);
   forms.setAircraft(s.searchers ?? []);
   renderDownloads(s.searchers ?? []);
 
@@ -114,7 +115,7 @@ async function loadHistory() {
   record.times = [0, ...steps.map((e) => e.time)];
   record.stepsAt = [0, ...steps.map((e) => e.step)];
   record.pod = [0, ...steps.map((e) => e.cumulative_pod)];
-  record.shares = new Map((hist.shares ?? []).map((sh) => [sh.name, [0, ...sh.detected]]));
+  record.shares = sharesOf(hist);
   record.tracks = new Map((hist.tracks ?? []).map((t) => [t.name, t.points.map(([x, y], k) => [k, x, y])]));
   for (const rec of hist.inputs ?? []) mergeInput(rec);
   if (record.state) {
@@ -124,6 +125,25 @@ async function loadHistory() {
   }
   renderInputs();
   renderAll();
+}
+
+/**
+ * Each aircraft's share of P_k at each recorded step, from the history's `shares`. The interface
+ * says "detected: per step"; castaway's tracks hold each step's share of p_k (they sum to the
+ * aircraft's share of P_k), so they are summed here, unless they already are the running totals
+ * (their last values then add up to the team's last P_k).
+ */
+function sharesOf(hist) {
+  const shares = hist.shares ?? [];
+  const pod = hist.steps?.length ? hist.steps[hist.steps.length - 1].cumulative_pod : 0;
+  const sumOfLast = shares.reduce((a, sh) => a + (sh.detected.at(-1) ?? 0), 0);
+  const sumOfAll = shares.reduce((a, sh) => a + sh.detected.reduce((b, v) => b + v, 0), 0);
+  const running = Math.abs(sumOfLast - pod) < Math.abs(sumOfAll - pod);
+  return new Map(shares.map((sh) => {
+    let total = 0;
+    const cumulative = running ? sh.detected : sh.detected.map((v) => (total += v));
+    return [sh.name, [0, ...cumulative]];
+  }));
 }
 
 function onState(st) {
@@ -284,7 +304,7 @@ function renderClock() {
   const st = record.state;
   if (!st) return;
   const utc = st.utc ? ` · ${st.utc.slice(11, 19)} UTC` : '';
-  const status = st.done ? ' · over' : st.paused ? ' · paused' : ` · ×${st.speed}`;
+  const status = st.done ? ' · over' : st.paused ? ' · paused' : (st.speed !== undefined ? ` · ×${st.speed}` : '');
   $('clock').textContent = `t ${hms(st.time)} · step ${st.step}/${st.total_steps}${utc}${status}`;
   const pause = $('pause-button');
   pause.textContent = st.paused ? 'Resume' : 'Pause';
@@ -292,7 +312,7 @@ function renderClock() {
   pause.disabled = !!st.done;
   $('step-button').disabled = !st.paused || !!st.done;
   const speed = $('speed-input');
-  if (document.activeElement !== speed) speed.value = String(st.speed);
+  if (document.activeElement !== speed && st.speed !== undefined) speed.value = String(st.speed);
 }
 
 // ---- looking back ----
@@ -394,12 +414,15 @@ function renderInputs() {
   const recs = [...record.inputs.values()].sort((a, b) => a.id - b.id);
   list.replaceChildren(...recs.map((rec) => {
     const li = document.createElement('li');
-    const applied = rec.status === 'applied' || (rec.status === undefined && rec.apply_at_step <= now);
+    const f = inputFields(rec);
+    // "waiting", "applied" or "refused" (the search had changed: a vehicle already removed).
+    const status = rec.status ?? (rec.apply_at_step <= now ? 'applied' : 'waiting');
     li.dataset.id = String(rec.id);
     li.dataset.kind = rec.kind;
-    li.dataset.status = applied ? 'applied' : 'waiting';
-    li.textContent = `#${rec.id} ${rec.kind.replace('_', ' ')}${rec.name ? ` ${rec.name}` : ''}`
-      + `${rec.vehicle?.name ? ` ${rec.vehicle.name}` : ''} · step ${rec.apply_at_step} · ${applied ? 'applied' : 'waiting'}`;
+    li.dataset.status = status;
+    const who = f.name ?? f.vehicle?.name;
+    li.textContent = `#${rec.id} ${rec.kind.replaceAll('_', ' ')}${who ? ` ${who}` : ''}`
+      + ` · step ${rec.apply_at_step} · ${status}${rec.outcome ? `: ${rec.outcome}` : ''}`;
     return li;
   }));
   // Looking back, the map shows only the inputs applied by then.

@@ -6,6 +6,8 @@ import { gridBounds, paintBelief } from './belief.js';
 
 const ll = (x, y) => L.latLng(y, x);
 const ring = (points) => points.map(([x, y]) => ll(x, y));
+/** Any nesting of [x, y] points (a ring, a polygon's rings, a list of polygons) as LatLngs. */
+const nested = (v) => (typeof v[0] === 'number' ? ll(v[0], v[1]) : v.map(nested));
 
 /** One colour per aircraft, chosen to stand out on viridis and on the pale sea. */
 export const AIRCRAFT_COLOURS = ['#e6194b', '#ff8c00', '#f032e6', '#111111', '#00bcd4', '#8b4513', '#ffffff'];
@@ -104,14 +106,19 @@ export class SearchMap {
 
   #drawScenario() {
     const s = this.scenario;
+    // Each entry a ring, or a polygon's rings (outer boundary, then lakes): L.polygon takes both.
     for (const r of s.land ?? []) {
-      L.polygon(ring(r), {
+      if (!r?.length) continue;
+      L.polygon(nested(r), {
         color: '#8a7a55', weight: 1, fillColor: '#d9c9a3', fillOpacity: 0.9, interactive: false,
       }).addTo(this.layers.land);
     }
     for (const zone of s.no_fly ?? []) {
       const band = zoneBand(zone);
-      const poly = L.polygon(zone.rings.map(ring), {
+      // The zone's area: `rings` (one polygon) or `polygons` (several, each its rings).
+      const area = zone.polygons ?? zone.rings ?? [];
+      if (!area.length) continue;
+      const poly = L.polygon(nested(area), {
         color: '#d7191c', weight: 2, fillColor: 'url(#no-fly-hatch)', fillOpacity: 0.55, className: 'no-fly',
       }).addTo(this.layers.noFly);
       poly.bindTooltip(`${escapeHtml(zone.name)}${band ? ` (${band})` : ''}`, {
@@ -168,7 +175,7 @@ export class SearchMap {
       const polygons = belief.regions?.[level];
       if (!polygons?.length) continue;
       const style = REGION_STYLE[level] ?? REGION_STYLE[90];
-      L.polygon(polygons.map((poly) => poly.map(ring)), {
+      L.polygon(nested(polygons), {
         ...style, fill: false, className: `region region-${level}`, interactive: false,
       }).addTo(this.layers.regions);
     }
@@ -240,15 +247,24 @@ export class SearchMap {
 
   #inputLayers(rec) {
     const pos = (p) => this.opts.positionOf(p);
+    const fields = inputFields(rec);
     const style = INPUT_STYLE[rec.kind] ?? INPUT_STYLE.default;
-    const tip = inputTooltip(rec);
-    const cls = `input input-${rec.kind}`;
+    const tip = inputTooltip(rec, fields);
+    const cls = `input input-${rec.kind} input-${rec.status ?? 'taken'}`;
     const out = [];
-    const shape = rec.prior ?? rec.contact ?? rec.area;
-    if (shape) {
+    const shape = fields.prior ?? fields.contact ?? fields.area;
+    if (Array.isArray(rec.outline) && rec.outline.length >= 3) {
+      // The server's own outline of an area (in metres, whatever the input was written in).
+      out.push(L.polygon(nested(rec.outline), { ...style, fillOpacity: Math.min(style.fillOpacity ?? 0.2, 0.15), className: cls }));
+    } else if (typeof rec.x === 'number' && typeof rec.y === 'number') {
+      // The server's position of it (the mean of its distribution), with its spread when known.
+      out.push(L.circleMarker(ll(rec.x, rec.y), { radius: 7, ...style, className: cls }));
+      const r = shape ? spreadOf(shape) : 0;
+      if (r > 0) out.push(L.circle(ll(rec.x, rec.y), { ...style, radius: r, fillOpacity: 0.08, className: cls }));
+    } else if (shape) {
       for (const layer of shapeLayers(shape, pos, { ...style, className: cls })) out.push(layer);
-    } else if (rec.kind === 'add_vehicle' && rec.vehicle?.start) {
-      const st = rec.vehicle.start;
+    } else if (rec.kind === 'add_vehicle' && fields.vehicle?.start) {
+      const st = fields.vehicle.start;
       const p = st.latitude !== undefined ? pos(st) : [st.x ?? -900, st.y ?? -900];
       if (p) out.push(L.circleMarker(ll(p[0], p[1]), { ...style, radius: 6, className: cls }));
     }
@@ -362,8 +378,27 @@ const INPUT_STYLE = {
 };
 
 /** The layers of a prior/contact/area written in the scenario's prior grammar. */
+/** The input's own fields: nested under `input` in the server's records, or beside `kind`. */
+export function inputFields(rec) {
+  return rec.input && typeof rec.input === 'object' ? rec.input : rec;
+}
+
+/** The radius drawn about a point prior or contact [m]: σ of a Gaussian, E of a datum point. */
+function spreadOf(shape) {
+  switch (shape.type ?? 'gaussian') {
+    case 'gaussian':
+      return shape.sigma ?? (shape.covariance ? Math.sqrt(shape.covariance[0][0]) : 500);
+    case 'datum_point':
+      return shape.error ?? (shape.error_nm ? shape.error_nm * 1852 : 0);
+    default:
+      return 0;
+  }
+}
+
 function shapeLayers(shape, pos, style) {
   const layers = [];
+  // Areas (a rectangle, a polygon) are washed, not painted, so the map shows through.
+  const area = { ...style, fillOpacity: Math.min(style.fillOpacity ?? 0.2, 0.15) };
   const point = (p) => {
     const xy = pos(p);
     if (xy) layers.push(L.circleMarker(ll(xy[0], xy[1]), { radius: 7, ...style }));
@@ -390,12 +425,12 @@ function shapeLayers(shape, pos, style) {
     case 'rectangle': {
       const [x0, y0] = shape.min ?? [-500, -500];
       const [x1, y1] = shape.max ?? [500, 500];
-      layers.push(L.rectangle(L.latLngBounds(ll(x0, y0), ll(x1, y1)), style));
+      layers.push(L.rectangle(L.latLngBounds(ll(x0, y0), ll(x1, y1)), area));
       break;
     }
     case 'polygon': {
       const pts = (shape.vertices ?? []).map(pos).filter(Boolean);
-      if (pts.length >= 3) layers.push(L.polygon(ring(pts), style));
+      if (pts.length >= 3) layers.push(L.polygon(ring(pts), area));
       break;
     }
     case 'datum_line': {
@@ -414,13 +449,14 @@ const KIND_NAMES = {
   false_alarm: 'False alarm', add_vehicle: 'Aircraft added',
 };
 
-function inputTooltip(rec) {
+function inputTooltip(rec, f) {
   const lines = [`<strong>${escapeHtml(KIND_NAMES[rec.kind] ?? rec.kind)}</strong> #${rec.id ?? '?'}`];
-  if (rec.apply_at_step !== undefined) lines.push(`applies at step ${rec.apply_at_step}`);
-  if (rec.weight !== undefined) lines.push(`weight ${rec.weight}`);
-  if (rec.pod !== undefined) lines.push(`POD ${rec.pod}`);
-  if (rec.unit) lines.push(`unit ${escapeHtml(rec.unit)}`);
-  if (rec.vehicle?.name) lines.push(escapeHtml(rec.vehicle.name));
+  if (rec.apply_at_step !== undefined) lines.push(`${rec.status === 'applied' ? 'applied' : 'applies'} at step ${rec.apply_at_step}`);
+  if (f.weight !== undefined) lines.push(`weight ${f.weight}`);
+  if (f.pod !== undefined) lines.push(`POD ${f.pod}`);
+  if (f.unit) lines.push(`unit ${escapeHtml(f.unit)}`);
+  if (f.vehicle?.name) lines.push(escapeHtml(f.vehicle.name));
+  if (rec.outcome) lines.push(escapeHtml(rec.outcome));
   return lines.join('<br>');
 }
 
