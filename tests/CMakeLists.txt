@@ -51,12 +51,18 @@ target_include_directories(castaway_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/scen
 gtest_discover_tests(castaway_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The core library alone: a search built in code, flown and evaluated, linking castaway::core only.
-add_executable(castaway_core_tests test_core_only.cpp test_rollout_gradient.cpp test_mission_steps.cpp)
+add_executable(castaway_core_tests test_core_only.cpp test_rollout_gradient.cpp test_mission_steps.cpp test_mission_inputs.cpp)
 target_link_libraries(castaway_core_tests PRIVATE castaway::core castaway_warnings GTest::gtest_main)
 gtest_discover_tests(castaway_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME core.links_no_file_format
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:castaway_core_tests> -DSRC=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/core_link_line.cmake)
+
+# The search console's search without the network: operator inputs, their log and its replay.
+add_executable(castaway_console_tests test_live_search.cpp)
+target_link_libraries(castaway_console_tests PRIVATE castaway::console castaway_warnings GTest::gtest_main)
+target_compile_definitions(castaway_console_tests PRIVATE CASTAWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(castaway_console_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The geography layer: local frame, UTC times, NetCDF wind and current fields (the AROME forecast of
 # ../shared/data/met and small CF files the tests write with the netCDF C library), GeoJSON polygons.
