@@ -77,7 +77,10 @@ export class PkChart {
     ctx.textBaseline = 'top';
     const tick = niceStep(tMax / 5);
     for (let t = 0; t <= tMax + 1e-9; t += tick) {
-      ctx.fillText(this.#timeLabel(t), X(t), PAD.top + h + 5);
+      // The last label keeps inside the canvas.
+      const label = this.#timeLabel(t);
+      const half = ctx.measureText(label).width / 2;
+      ctx.fillText(label, Math.min(X(t), cssW - half - 1), PAD.top + h + 5);
       ctx.beginPath();
       ctx.moveTo(X(t), PAD.top + h);
       ctx.lineTo(X(t), PAD.top + h + 3);

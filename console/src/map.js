@@ -132,10 +132,13 @@ export class SearchMap {
         L.polyline(ring(line.points), {
           color: '#4d6475', weight: 0.8, opacity: 0.6, interactive: false,
         }).addTo(this.layers.graticule);
-        // Parallels are labelled at their west end, meridians at their south end.
+        // Parallels are labelled at their west end, meridians at their south end, both inside
+        // the grid (the lines run on past it, out of sight).
+        const inside = line.points.filter((p) => this.#onGrid(p[0], p[1]));
+        const pts = inside.length ? inside : line.points;
         const end = where === 'parallel'
-          ? line.points.reduce((a, b) => (b[0] < a[0] ? b : a))
-          : line.points.reduce((a, b) => (b[1] < a[1] ? b : a));
+          ? pts.reduce((a, b) => (b[0] < a[0] ? b : a))
+          : pts.reduce((a, b) => (b[1] < a[1] ? b : a));
         L.marker(ll(end[0], end[1]), {
           interactive: false,
           keyboard: false,
@@ -149,6 +152,11 @@ export class SearchMap {
       }).bindTooltip(`Datum: ${escapeHtml(d.label ?? '')}<br>x ${fmtM(d.x)}, y ${fmtM(d.y)}`)
         .addTo(this.layers.inputs);
     }
+  }
+
+  #onGrid(x, y) {
+    const g = this.grid;
+    return x >= g.x_min && y >= g.y_min && x <= g.x_min + g.nx * g.cell_size && y <= g.y_min + g.ny * g.cell_size;
   }
 
   // ---- the probability map ----
@@ -196,6 +204,8 @@ export class SearchMap {
     el.setAttribute('data-testid', `aircraft-${name}`);
     el.dataset.name = name;
     el.style.setProperty('--c', colour);
+    // Labels stack by aircraft, so that two flying close together stay readable.
+    el.style.setProperty('--label-row', String(this.aircraft.size % 4));
     el.innerHTML = '<svg class="aircraft-arrow" viewBox="-12 -12 24 24" aria-hidden="true">'
       + '<path d="M11 0 L-8 -7 L-4 0 L-8 7 Z"/></svg><span class="aircraft-label"></span>';
     const marker = L.marker(ll(0, 0), {
@@ -468,7 +478,7 @@ function zoneBand(zone) {
 }
 
 export function fmtM(v) {
-  return `${Math.round(v).toLocaleString('en-GB')} m`;
+  return `${(Math.round(v) || 0).toLocaleString('en-GB')} m`; // no "-0 m"
 }
 
 export function escapeHtml(s) {
