@@ -85,17 +85,31 @@ async function start() {
       onBelief(data);
     },
     input: onInput,
-    end: () => {
-      record.done = true;
-      setConnection('ended', 'mission over');
-      events.close(); // nothing more will come; the page keeps the record for looking back
-      loadHistory();
-    },
+    end: finish,
   });
   await loadHistory();
   try {
     onState(await api.state());
     if (!record.belief) onBelief(await api.belief());
+  } catch (err) {
+    setConnection('error', err.message);
+  }
+}
+
+/**
+ * The mission is over (the `end` event, or a state that says so for a page that joined late):
+ * nothing more will come, so the events are closed and the last belief and history read once;
+ * the page keeps the record for looking back.
+ */
+async function finish() {
+  if (record.finished) return;
+  record.finished = true;
+  record.done = true;
+  events?.close();
+  await loadHistory();
+  try {
+    onBelief(await api.belief());
+    setConnection('ended', 'mission over');
   } catch (err) {
     setConnection('error', err.message);
   }
@@ -150,7 +164,10 @@ function onState(st) {
   const prev = record.state;
   if (prev && st.step < prev.step) return; // an older answer overtaken by an event
   record.state = st;
-  if (st.done) record.done = true;
+  if (st.done) {
+    record.done = true;
+    setTimeout(finish, 0); // after this state is drawn
+  }
   const last = record.stepsAt[record.stepsAt.length - 1];
   if (st.step > last) {
     record.stepsAt.push(st.step);
