@@ -234,6 +234,7 @@ function showBelief(belief) {
   record.beliefsRendered += 1;
   document.body.dataset.beliefsRendered = String(record.beliefsRendered);
   document.body.dataset.beliefStep = String(belief.step);
+  document.body.dataset.beliefMax = String(belief.max);
   $('legend-max').textContent = `${formatP(belief.max)} per cell`;
   $('legend-outside').textContent = belief.outside ? `off the grid: ${formatPercent(belief.outside)}` : '';
   if (lastHover) hover(lastHover.x, lastHover.y);
@@ -447,11 +448,20 @@ function renderInputs() {
   map.setInputs(recs.filter((rec) => rec.apply_at_step === undefined || rec.apply_at_step <= cut));
 }
 
-let downloadNames = '';
+let downloadNames = null;
 function renderDownloads(names) {
   const key = names.join('\n');
   if (key === downloadNames) return;
   downloadNames = key;
+  if (!record.scenario.origin) {
+    // Routes and maps are written on the Earth: a search in a metric frame alone has none.
+    const li = document.createElement('li');
+    li.className = 'none';
+    li.dataset.testid = 'downloads-none';
+    li.textContent = 'None: routes and maps need a scenario with positions on the Earth (geography:).';
+    $('downloads').replaceChildren(li);
+    return;
+  }
   const items = [];
   for (const name of names) {
     items.push(link(downloads.plan(name), `${name}.plan`, `download-plan-${name}`, 'QGroundControl plan'));

@@ -57,9 +57,9 @@ export class SearchMap {
     };
     for (const layer of Object.values(this.layers)) layer.addTo(this.map);
 
-    // The grid's outline: where the belief lives.
-    L.rectangle(gridBounds(this.grid), {
-      color: '#5a6b7a', weight: 1, fill: false, dashArray: '4 4', interactive: false,
+    // The grid's outline: where the belief lives (a grid that follows the drift moves with it).
+    this.outline = L.rectangle(gridBounds(this.grid), {
+      color: '#5a6b7a', weight: 1, fill: false, dashArray: '4 4', interactive: false, className: 'grid-outline',
     }).addTo(this.map);
 
     this.#drawScenario();
@@ -176,6 +176,7 @@ export class SearchMap {
       this.overlay.setUrl(url);
       this.overlay.setBounds(L.latLngBounds(bounds));
     }
+    this.outline.setBounds(L.latLngBounds(bounds));
     this.overlay.getElement()?.setAttribute('data-step', String(belief.step));
 
     this.layers.regions.clearLayers();

@@ -137,11 +137,14 @@ async function main() {
   };
   const scenario = await get('/api/scenario');
   const { grid } = scenario;
-  // A place well away from the datum and inside the grid for the sighting and the area searched.
-  const spot = {
-    x: grid.x_min + grid.nx * grid.cell_size * 0.22,
-    y: grid.y_min + grid.ny * grid.cell_size * 0.72,
+  // A place well away from the datum and inside the grid for the sighting and the area searched:
+  // chosen on the belief's grid at the sighting, as a grid may follow the drift.
+  const spot = {};
+  const chooseSpot = (g) => {
+    spot.x = g.x_min + g.nx * g.cell_size * 0.3;
+    spot.y = g.y_min + g.ny * g.cell_size * 0.7;
   };
+  chooseSpot(grid);
 
   browser = await chromium.launch({
     executablePath: CHROMIUM,
@@ -180,8 +183,18 @@ async function main() {
     const res = await answer;
     return { status: res.status(), body: await res.json() };
   };
-  const waitBeliefAtLeast = (step) => waitBody(
-    (s) => document.body.dataset.view === 'live' && Number(document.body.dataset.beliefStep) >= s, step);
+  /**
+   * Waits until input `id` is applied and the page shows the belief that followed it; resolves
+   * to that belief as /api/belief gives it. (The clock is paused meanwhile, so that the map holds
+   * still: an input due now is applied at once.)
+   */
+  const appliedBelief = async (id) => {
+    await page.locator(`#input-log li[data-id="${id}"][data-status="applied"]`).waitFor({ timeout: 20000 });
+    const belief = await get('/api/belief');
+    await waitBody((max) => document.body.dataset.view === 'live' && document.body.dataset.beliefMax === max,
+      String(belief.max));
+    return belief;
+  };
 
   await check('the page loads and draws a belief', async () => {
     await page.goto(`${base}/`);
@@ -225,9 +238,15 @@ async function main() {
   });
   await shot(page, 'refused-input');
 
+  await check('the clock pauses from the page', async () => {
+    await page.click('#pause-button');
+    await waitBody(() => document.body.dataset.paused === 'true');
+  });
+
   let afterSighting;
   await check('a sighting placed by clicking the map raises the probability there', async () => {
     const before = await get('/api/belief');
+    chooseSpot(before.grid);
     const pBefore = probabilityAt(before, spot.x, spot.y);
     const rendered = await bodyNumber('data-beliefs-rendered');
     await page.click('#sighting-pick');
@@ -243,15 +262,18 @@ async function main() {
     const res = await submit('sighting');
     assert.equal(res.status, 202, JSON.stringify(res.body));
     await page.locator('#sighting-status').filter({ hasText: 'Accepted' }).waitFor();
-    await waitBeliefAtLeast(res.body.apply_at_step);
+    afterSighting = await appliedBelief(res.body.id);
     assert.ok(await bodyNumber('data-beliefs-rendered') > rendered, 'no new belief rendered');
-    afterSighting = await get('/api/belief');
     const pAfter = probabilityAt(afterSighting, x, y);
-    assert.ok(pAfter > 10 * pBefore && pAfter > 1e-5, `p at the sighting ${pBefore} -> ${pAfter}`);
+    // (1 − w) · belief + w · prior: the prior's peak cell holds c² / (2π σ²); 80 % of what the
+    // sighting adds there is asked for (a sighting near the grid's edge loses some off it).
+    const c = afterSighting.grid.cell_size;
+    const expected = 0.5 * pBefore + 0.4 * (c * c) / (2 * Math.PI * 800 * 800);
+    assert.ok(pAfter > expected, `p at the sighting ${pBefore} -> ${pAfter} (expected > ${expected})`);
     // The page says the same under the pointer.
     await page.mouse.move(at.x, at.y);
     const shown = Number(await page.locator('#readout').getAttribute('data-p'));
-    assert.ok(shown > 10 * pBefore, `hover readout p ${shown} (before: ${pBefore})`);
+    assert.ok(shown > expected, `hover readout p ${shown} (before: ${pBefore}, expected > ${expected})`);
     await page.locator('.leaflet-interactive.input-sighting').first().waitFor({ state: 'attached' });
   });
   await shot(page, 'sighting');
@@ -272,8 +294,7 @@ async function main() {
     await page.fill('#area_searched-unit', 'lifeboat');
     const res = await submit('area_searched');
     assert.equal(res.status, 202, JSON.stringify(res.body));
-    await waitBeliefAtLeast(res.body.apply_at_step);
-    const mAfter = massNear(await get('/api/belief'), spot.x, spot.y, half / 2);
+    const mAfter = massNear(await appliedBelief(res.body.id), spot.x, spot.y, half / 2);
     assert.ok(mAfter < 0.5 * mBefore, `mass in the area searched ${mBefore} -> ${mAfter}`);
     const at = await mapPoint(spot.x, spot.y);
     await page.mouse.move(at.x, at.y);
@@ -282,7 +303,20 @@ async function main() {
   });
   await shot(page, 'area-searched');
 
+  await check('the clock resumes', async () => {
+    await page.click('#pause-button');
+    await waitBody(() => document.body.dataset.paused === 'false');
+    const s0 = await bodyNumber('data-step');
+    await waitBody((s) => Number(document.body.dataset.step) > s + 20, s0);
+  });
+
   await check('an aircraft\'s .plan downloads from the page as a QGroundControl plan', async () => {
+    if (!scenario.origin) {
+      // Routes are written on the Earth: without geography the page offers none.
+      await page.locator('[data-testid="downloads-none"]').waitFor();
+      console.log('     (no geography: no downloads offered, none tried)');
+      return;
+    }
     const name = scenario.searchers[0];
     const download = page.waitForEvent('download');
     await page.click(`[data-testid="download-plan-${name}"]`);
