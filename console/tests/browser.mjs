@@ -12,7 +12,7 @@
 // arguments for `castaway serve`, split on spaces), TIMEOUT_S (the whole test's limit, default 240).
 // Exit status 0 when every check passed, 1 when one failed, 2 when the test could not run.
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -33,6 +33,8 @@ if (!CASTAWAY) {
   process.exit(2);
 }
 mkdirSync(ARTEFACTS, { recursive: true });
+// The screenshots of an earlier run go (only those this test writes), so that the folder holds one walk-through.
+for (const f of readdirSync(ARTEFACTS)) if (/^walkthrough-\d\d-[a-z-]+\.png$/.test(f)) rmSync(path.join(ARTEFACTS, f));
 
 let server;
 let browser;
@@ -303,6 +305,14 @@ async function main() {
   });
   await shot(page, 'area-searched');
 
+  await check('a replan asked for from the page is applied', async () => {
+    await page.selectOption('#input-kind', 'replan');
+    const res = await submit('replan');
+    assert.equal(res.status, 202, JSON.stringify(res.body));
+    await page.locator(`#input-log li[data-id="${res.body.id}"][data-status="applied"]`).waitFor({ timeout: 20000 });
+  });
+  await shot(page, 'replan');
+
   await check('the clock resumes', async () => {
     await page.click('#pause-button');
     await waitBody(() => document.body.dataset.paused === 'false');
@@ -324,6 +334,15 @@ async function main() {
     const plan = JSON.parse(readFileSync(file, 'utf8'));
     assert.equal(plan.fileType, 'Plan');
     assert.ok(Array.isArray(plan.mission?.items) && plan.mission.items.length > 0, 'mission.items is empty');
+    // The waypoint list of the other aircraft: QGC WPL 110, home and one waypoint a line.
+    const other = scenario.searchers[scenario.searchers.length - 1];
+    const wpl = page.waitForEvent('download');
+    await page.click(`[data-testid="download-waypoints-${other}"]`);
+    const lines = readFileSync(await (await wpl).path(), 'utf8').trim().split('\n');
+    assert.equal(lines[0], 'QGC WPL 110');
+    assert.ok(lines.length >= 3 && lines.slice(1).every((l) => l.split('\t').length === 12), 'waypoint lines');
+    await page.locator('#downloads').scrollIntoViewIfNeeded().catch(() => {});
+    await shot(page, 'routes-downloaded');
   });
 
   await check('the time slider looks back at an earlier step, and Live returns', async () => {
