@@ -66,6 +66,15 @@ json rings(const Polygon& polygon) {
   return r;
 }
 
+//! A grid as the console reads it: its south-west corner, cell size and cells a side.
+json grid_view(const Grid& grid) {
+  return {{"x_min", grid.x_min},
+          {"y_min", grid.y_min},
+          {"cell_size", grid.cell_size},
+          {"nx", grid.nx},
+          {"ny", grid.ny}};
+}
+
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 ScenarioError refused(const std::string& field, const std::string& constraint) {
@@ -500,12 +509,7 @@ json LiveSearch::scenario_view() const {
                {"dt", scenario_.dt},
                {"duration", scenario_.duration},
                {"total_steps", mission_->total_steps()},
-               {"grid",
-                {{"x_min", grid.x_min},
-                 {"y_min", grid.y_min},
-                 {"cell_size", grid.cell_size},
-                 {"nx", grid.nx},
-                 {"ny", grid.ny}}},
+               {"grid", grid_view(grid)},
                {"planner", prepared_.planner->name()},
                {"belief_every", keep_every_}};
   json land = json::array();
@@ -600,12 +604,7 @@ json LiveSearch::belief_view(const BeliefFrame& frame, bool exact) {
   }
   return {{"step", frame.step},
           {"time", frame.time},
-          {"grid",
-           {{"x_min", grid.x_min},
-            {"y_min", grid.y_min},
-            {"cell_size", grid.cell_size},
-            {"nx", grid.nx},
-            {"ny", grid.ny}}},
+          {"grid", grid_view(grid)},
           {"max", peak},
           {"encoding", exact ? "f64" : "u16"},
           {"cells", encoded},
