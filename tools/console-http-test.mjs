@@ -8,12 +8,12 @@
 //   CASTAWAY=build/castaway node tools/console-http-test.mjs
 // Environment: CASTAWAY (the binary; default build/castaway beside this folder), SCENARIO (default
 // examples/raft-geo-point.yaml), KEEP=1 keeps the output folders. Exit status 0 when all passed.
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { request as jsonRequest, startServer as serve, stopServer as stop } from './console-serve.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const CASTAWAY = process.env.CASTAWAY || path.join(here, '..', 'build', 'castaway');
@@ -37,76 +37,11 @@ const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 // ---------------------------------------------------------------------------------------------
 // The server and HTTP
 
-const servers = new Set();
-function startServer(out, args = []) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(CASTAWAY, ['serve', SCENARIO, '--port', '0', '--out', out, ...args], {
-      stdio: ['ignore', 'pipe', 'pipe'],
-    });
-    servers.add(child);
-    let stdout = '';
-    let stderr = '';
-    let settled = false;
-    const timer = setTimeout(() => {
-      if (!settled) {
-        settled = true;
-        reject(new Error(`castaway serve did not say where it listens within 60 s: ${stdout}${stderr}`));
-      }
-    }, 60000);
-    child.stdout.on('data', (d) => {
-      stdout += d;
-      const m = /listening on (http:\/\/[^/\s]+)\//.exec(stdout);
-      if (m && !settled) {
-        settled = true;
-        clearTimeout(timer);
-        resolve({ child, base: m[1], output: () => stdout, errors: () => stderr });
-      }
-    });
-    child.stderr.on('data', (d) => { stderr += d; });
-    child.on('exit', (code, signal) => {
-      servers.delete(child);
-      child.exitCode_ = code;
-      child.exitSignal_ = signal;
-      if (!settled) {
-        settled = true;
-        clearTimeout(timer);
-        reject(new Error(`castaway serve exited (${code ?? signal}) before listening: ${stdout}${stderr}`));
-      }
-    });
-  });
-}
-function stopServer(server, signal = 'SIGINT') {
-  return new Promise((resolve) => {
-    if (server.child.exitCode !== null || server.child.signalCode !== null) return resolve(server.child.exitCode);
-    server.child.once('exit', (code, sig) => resolve(code ?? sig));
-    server.child.kill(signal);
-  });
-}
-process.on('exit', () => { for (const c of servers) c.kill('SIGKILL'); });
+const startServer = (out, args = []) => serve({ castaway: CASTAWAY, scenario: SCENARIO, out, args });
+const stopServer = async (server, signal = 'SIGINT') => (await stop(server, { signal })).status;
 
 const agent = new http.Agent({ keepAlive: true, maxSockets: 16 });
-function request(base, method, route, body, { raw = false } = {}) {
-  return new Promise((resolve, reject) => {
-    const data = body === undefined ? undefined : (typeof body === 'string' || Buffer.isBuffer(body) ? body : JSON.stringify(body));
-    const req = http.request(`${base}${route}`, {
-      method,
-      agent,
-      headers: data === undefined ? {} : { 'Content-Type': 'application/json', 'Content-Length': Buffer.byteLength(data) },
-    }, (res) => {
-      const chunks = [];
-      res.on('data', (c) => chunks.push(c));
-      res.on('end', () => {
-        const text = Buffer.concat(chunks).toString('utf8');
-        let json;
-        try { json = JSON.parse(text); } catch { json = undefined; }
-        resolve({ status: res.statusCode, text, json, headers: res.headers });
-      });
-      res.on('error', reject);
-    });
-    req.on('error', reject);
-    if (data !== undefined) req.end(data); else req.end();
-  });
-}
+const request = (base, method, route, body) => jsonRequest(base, method, route, body, { agent });
 const get = (base, route) => request(base, 'GET', route);
 const post = (base, route, body) => request(base, 'POST', route, body);
 
@@ -286,16 +221,8 @@ async function badRequests() {
     // bursts of 200 (a token bucket), so of n answered within t seconds at most 200 + 200 t are taken.
     const n = 400;
     const floodAgent = new http.Agent({ keepAlive: true, maxSockets: 64 });
-    const postFlood = (body) => new Promise((resolve) => {
-      const req = http.request(`${base}/api/inputs`, { method: 'POST', agent: floodAgent, headers: { 'Content-Type': 'application/json' } }, (res) => {
-        let text = '';
-        res.setEncoding('utf8');
-        res.on('data', (c) => { text += c; });
-        res.on('end', () => { let json; try { json = JSON.parse(text); } catch { json = undefined; } resolve({ status: res.statusCode, text, json }); });
-      });
-      req.on('error', (e) => resolve({ status: 0, text: e.message }));
-      req.end(JSON.stringify(body));
-    });
+    const postFlood = (body) => jsonRequest(base, 'POST', '/api/inputs', body, { agent: floodAgent })
+      .catch((e) => ({ status: 0, text: e.message }));
     const t0 = performance.now();
     const flood = await Promise.all(Array.from({ length: n }, () => postFlood({ kind: 'replan' })));
     const seconds = (performance.now() - t0) / 1000;
@@ -390,7 +317,7 @@ async function crashAndResume() {
     server = await startServer(out, ['--speed', '0', '--resume']);
     base = server.base;
     const after = await state(base);
-    check(after.step === before.step, `after --resume the step is the same (${after.step}; replayed in ${Date.now() - t0} ms: ${server.output().split('\n')[0]})`);
+    check(after.step === before.step, `after --resume the step is the same (${after.step}; replayed in ${Date.now() - t0} ms: ${server.stdout().split('\n')[0]})`);
     const beliefAfter = await exactBelief(base);
     let maxDiff = 0;
     for (let i = 0; i < beliefAfter.cells.length; i++) maxDiff = Math.max(maxDiff, Math.abs(beliefAfter.cells[i] - beliefBefore.cells[i]));
