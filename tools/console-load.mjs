@@ -14,12 +14,12 @@
 // `applied` event for that id, over all (input, watcher) pairs, and the state events' spacing at
 // the watchers; (3) the server's own figures, the `castaway serve: stopped; {...}` line at SIGINT.
 // It passes with no input lost, a p95 latency within P95_MS and no watcher disconnected.
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { request as jsonRequest, startServer as serve, stopServer } from './console-serve.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const env = (name, fallback) => (process.env[name] === undefined || process.env[name] === '' ? fallback : process.env[name]);
@@ -59,37 +59,8 @@ const ms = (v) => (v === null || v === undefined ? 'n/a' : `${v.toFixed(1)} ms`)
 // ---------------------------------------------------------------------------------------------
 // The server
 
-function startServer(out) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(CASTAWAY, ['serve', SCENARIO, '--port', '0', '--out', out, '--speed', String(SPEED)], {
-      stdio: ['ignore', 'pipe', 'pipe'],
-    });
-    let stdout = '';
-    let stderr = '';
-    let listening = false;
-    child.stdout.on('data', (d) => {
-      stdout += d;
-      const m = /listening on (http:\/\/[^/\s]+)\//.exec(stdout);
-      if (m && !listening) {
-        listening = true;
-        resolve({ child, base: m[1], stdout: () => stdout, stderr: () => stderr });
-      }
-    });
-    child.stderr.on('data', (d) => { stderr += d; });
-    child.on('exit', (code, signal) => {
-      if (!listening) reject(new Error(`castaway serve exited (${code ?? signal}) before listening:\n${stdout}${stderr}`));
-    });
-    setTimeout(() => { if (!listening) { child.kill('SIGKILL'); reject(new Error('castaway serve did not listen within 60 s')); } }, 60000);
-  });
-}
-function stopServer(server) {
-  return new Promise((resolve) => {
-    if (server.child.exitCode !== null || server.child.signalCode !== null) return resolve(server.child.exitCode ?? server.child.signalCode);
-    const timer = setTimeout(() => server.child.kill('SIGKILL'), 20000);
-    server.child.once('exit', (code, signal) => { clearTimeout(timer); resolve(code ?? signal); });
-    server.child.kill('SIGINT');
-  });
-}
+const startServer = (out) => serve({ castaway: CASTAWAY, scenario: SCENARIO, out, args: ['--speed', String(SPEED)] });
+
 function cpuSeconds(pid) {
   try {
     const fields = fs.readFileSync(`/proc/${pid}/stat`, 'utf8').split(') ')[1].split(' ');
@@ -100,25 +71,7 @@ function cpuSeconds(pid) {
 }
 
 const control = new http.Agent({ keepAlive: true, maxSockets: 2 });
-function request(base, method, route, body, agent = control) {
-  return new Promise((resolve, reject) => {
-    const req = http.request(`${base}${route}`, {
-      method, agent, headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
-    }, (res) => {
-      const chunks = [];
-      res.on('data', (c) => chunks.push(c));
-      res.on('end', () => {
-        const text = Buffer.concat(chunks).toString('utf8');
-        let json;
-        try { json = JSON.parse(text); } catch { json = undefined; }
-        resolve({ status: res.statusCode, text, json, at: now() });
-      });
-      res.on('error', reject);
-    });
-    req.on('error', reject);
-    req.end(body === undefined ? undefined : JSON.stringify(body));
-  });
-}
+const request = (base, method, route, body, agent = control) => jsonRequest(base, method, route, body, { agent });
 
 // ---------------------------------------------------------------------------------------------
 // A watching page: server-sent events parsed as they come. Belief events (a few hundred KiB each)
@@ -275,7 +228,7 @@ async function main() {
   console.log(`  ${joined} of ${WATCHERS} watchers connected and received a state`);
 
   const stateBefore = (await request(base, 'GET', '/api/state')).json;
-  const cpu0 = cpuSeconds(server.child.pid);
+  const cpu0 = cpuSeconds(server.pid);
   const client0 = process.cpuUsage();
   const t0 = now();
   const log = { accepted: [], refused: [], errors: [], answer: [] };
@@ -288,7 +241,7 @@ async function main() {
   await Promise.all(Array.from({ length: SENDERS }, (_, i) => sender(base, grid, i, until, log)));
   clearInterval(progress);
   const sendSeconds = (now() - t0) / 1000;
-  const cpu1 = cpuSeconds(server.child.pid);
+  const cpu1 = cpuSeconds(server.pid);
   const client1 = process.cpuUsage(client0);
   const stateAfter = (await request(base, 'GET', '/api/state')).json;
 
@@ -300,10 +253,8 @@ async function main() {
   const history = (await request(base, 'GET', '/api/history')).json;
   const inHistory = new Map(history.inputs.map((i) => [i.id, i]));
   for (const w of watchers) w.close();
-  const stopCode = await stopServer(server);
+  const { status: stopCode, stopped, figures: serverFigures } = await stopServer(server, { killAfterMs: 20000 });
   control.destroy();
-  const stopped = /castaway serve: stopped; (\{.*\})/.exec(server.stdout());
-  const serverFigures = stopped ? JSON.parse(stopped[1]) : null;
 
   // (1) Lost inputs.
   const notInHistory = ids.filter((id) => !inHistory.has(id) || inHistory.get(id).status !== 'applied');
@@ -365,7 +316,7 @@ async function main() {
   console.log(`  mission:     ${stepsFlown} steps in ${sendSeconds.toFixed(1)} s (${(stepsFlown / sendSeconds).toFixed(2)}/s at --speed ${SPEED}); ` +
     `server CPU ${cpu0 !== null && cpu1 !== null ? `${((cpu1 - cpu0) / sendSeconds * 100).toFixed(0)} %` : 'n/a'}, ` +
     `this client's CPU ${(((client1.user + client1.system) / 1e6) / sendSeconds * 100).toFixed(0)} % (of one core)`);
-  console.log(`  server:      ${stopped ? stopped[0] : `no figures line (stdout: ${server.stdout().slice(-300)})`}`);
+  console.log(`  server:      ${stopped ?? `no figures line (stdout: ${server.stdout().slice(-300)})`}`);
   if (disconnects.length > 0) console.log(`  disconnects: ${JSON.stringify(disconnects.slice(0, 5))}`);
   if (lostIds.length > 0) console.log(`  lost ids (first 20): ${lostIds.slice(0, 20).join(', ')}`);
   if (log.refused.length > 0) console.log(`  refused (first 3): ${JSON.stringify(log.refused.slice(0, 3))}`);
