@@ -11,13 +11,14 @@
 // the screenshots walkthrough-NN-*.png; default a new temporary folder), SERVE_ARGS (extra
 // arguments for `castaway serve`, split on spaces), TIMEOUT_S (the whole test's limit, default 240).
 // Exit status 0 when every check passed, 1 when one failed, 2 when the test could not run.
-import { spawn } from 'node:child_process';
 import { mkdtempSync, mkdirSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
+
+const { startServer: serve, stopServer } = await import(new URL('../../tools/console-serve.mjs', import.meta.url));
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '..', '..');
@@ -50,30 +51,13 @@ const watchdog = setTimeout(() => {
 }, TIMEOUT_S * 1000);
 
 /** Starts `castaway serve` and resolves to its base URL, read off its "listening on" line. */
-function startServer() {
+async function startServer() {
   outDir = mkdtempSync(path.join(os.tmpdir(), 'castaway-console-out-'));
-  const args = ['serve', SCENARIO, '--port', '0', '--out', outDir, '--speed', '20', ...EXTRA];
-  console.log(`$ ${CASTAWAY} ${args.join(' ')}`);
-  server = spawn(CASTAWAY, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-  return new Promise((resolve, reject) => {
-    let seen = '';
-    const timer = setTimeout(() => reject(new Error(`no "listening on" line in 60 s; stdout: ${seen}`)), 60000);
-    server.stdout.setEncoding('utf8');
-    server.stdout.on('data', (chunk) => {
-      seen += chunk;
-      const m = seen.match(/castaway serve: listening on (http:\/\/[^\s/]+:(\d+))\//);
-      if (m) {
-        clearTimeout(timer);
-        resolve(m[1]);
-      }
-    });
-    server.stderr.setEncoding('utf8');
-    server.stderr.on('data', (chunk) => process.stderr.write(`[server] ${chunk}`));
-    server.on('exit', (code, signal) => {
-      clearTimeout(timer);
-      reject(new Error(`castaway serve exited (${code ?? signal}) before listening; stdout: ${seen}`));
-    });
+  server = await serve({
+    castaway: CASTAWAY, scenario: SCENARIO, out: outDir, args: ['--speed', '20', ...EXTRA], echo: true,
+    onStderr: (chunk) => process.stderr.write(`[server] ${chunk}`),
   });
+  return server.base;
 }
 
 async function cleanup() {
@@ -81,13 +65,7 @@ async function cleanup() {
   try {
     await browser?.close();
   } catch { /* already gone */ }
-  if (server && server.exitCode === null && server.signalCode === null) {
-    const exited = new Promise((r) => server.once('exit', r));
-    server.kill('SIGTERM');
-    const t = setTimeout(() => server.kill('SIGKILL'), 5000);
-    await exited;
-    clearTimeout(t);
-  }
+  if (server) await stopServer(server, { signal: 'SIGTERM', killAfterMs: 5000 });
   if (outDir) rmSync(outDir, { recursive: true, force: true });
 }
 
