@@ -41,7 +41,7 @@ struct AcceptedInput {
 };
 
 //! The log of a live search: JSON lines, a header first (the scenario's name and text), then one
-//! record per accepted input ({"id", "apply_at_step", "input": <the JSON sent>}) and clock records
+//! record per accepted input (`{"id", "apply_at_step", "input": the JSON sent}`) and clock records
 //! ({"clock": k}: k scans flown). Inputs are flushed and synced to disk as they are taken.
 class InputLog {
  public:
