@@ -360,6 +360,52 @@ async function main() {
     await waitBody(() => document.body.dataset.paused === 'false');
   });
 
+  await check('every other input is sent from its form and applied', async () => {
+    await page.click('#pause-button');
+    await waitBody(() => document.body.dataset.paused === 'true');
+    const g = (await get('/api/belief')).grid;
+    const at = (fx, fy) => [g.x_min + g.nx * g.cell_size * fx, g.y_min + g.ny * g.cell_size * fy].map(Math.round);
+    const send = async (kind, fill) => {
+      await page.selectOption('#input-kind', kind);
+      await fill();
+      const res = await submit(kind);
+      assert.equal(res.status, 202, `${kind}: ${JSON.stringify(res.body)}`);
+      await page.locator(`#input-log li[data-id="${res.body.id}"][data-status="applied"]`).waitFor({ timeout: 20000 });
+    };
+    const gaussian = async (kind, [x, y], sigma) => {
+      await page.selectOption(`#${kind}-type`, 'gaussian');
+      await page.fill(`#${kind}-x`, String(x));
+      await page.fill(`#${kind}-y`, String(y));
+      await page.fill(`#${kind}-sigma`, String(sigma));
+    };
+    const [cx, cy] = at(0.55, 0.45);
+    await send('detection', () => gaussian('detection', [cx, cy], 400));
+    // A reported detection puts most of the belief within a few σ of the contact.
+    assert.ok(massNear(await get('/api/belief'), cx, cy, 1200) > 0.8, 'the belief did not gather at the contact');
+    await send('false_alarm', async () => {
+      await gaussian('false_alarm', [cx, cy], 300);
+      await page.fill('#false_alarm-pod', '0.9');
+    });
+    const [dx, dy] = at(0.5, 0.5);
+    await send('datum', () => gaussian('datum', [dx, dy], 1500));
+    const [vx, vy] = at(0.2, 0.2);
+    await send('add_vehicle', async () => {
+      await page.fill('#add_vehicle-name', 'radar-3');
+      await page.fill('#add_vehicle-x', String(vx));
+      await page.fill('#add_vehicle-y', String(vy));
+    });
+    await page.locator('[data-testid="aircraft-radar-3"]').waitFor({ state: 'visible', timeout: 10000 });
+    await page.locator('#send_home-name option[value="radar-3"]').waitFor({ state: 'attached', timeout: 10000 });
+    await send('send_home', () => page.selectOption('#send_home-name', 'radar-3'));
+    const last = scenario.searchers[scenario.searchers.length - 1];
+    await send('remove_vehicle', () => page.selectOption('#remove_vehicle-name', last));
+    const state = await get('/api/state');
+    const status = Object.fromEntries(state.searchers.map((s) => [s.name, s.status]));
+    assert.equal(status['radar-3'], 'home');
+    assert.equal(status[last], 'removed');
+  });
+  await shot(page, 'every-input');
+
   await check('no console errors or warnings', async () => {
     assert.deepEqual(problems, []);
   });

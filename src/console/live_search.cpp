@@ -390,7 +390,7 @@ std::string LiveSearch::apply(const OperatorInput& input) {
       }
       const double removed = m.weigh(likelihood, found ? 0.0 : 1.0);
       return (found ? "the belief is concentrated at the contact (" : "removed ") + percent(removed) +
-             (found ? " of it elsewhere)" : " of the belief");
+             (found ? " of it lay elsewhere)" : " of the belief");
     }
     case InputKind::add_vehicle: {
       const VehicleSpec& v = input.vehicle;
