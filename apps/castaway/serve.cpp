@@ -17,11 +17,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <deque>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -143,6 +145,10 @@ struct KeepingUp {
   double total_compute = 0.0;
   long long plans = 0;
   json late_steps = json::array();  // the first kMaxLateSteps late: [step, computation time [s]]
+  //! Per plan after the first: how long before the aircraft reach the end of their previous plan
+  //! (the wall time its last step's scan is due) the new plan was ready [s]; negative: after.
+  long long replans = 0, replans_after_end = 0;
+  double least_margin = std::numeric_limits<double>::infinity();
   static constexpr std::size_t kMaxLateSteps = 20;
   [[nodiscard]] json view() const {
     return {{"steps", steps},
@@ -150,7 +156,10 @@ struct KeepingUp {
             {"late_steps", late_steps},
             {"worst_share_of_step", worst_share},
             {"mean_compute_s", steps > 0 ? total_compute / static_cast<double>(steps) : 0.0},
-            {"plans", plans}};
+            {"plans", plans},
+            {"replans", replans},
+            {"replans_after_previous_plan_end", replans_after_end},
+            {"least_replan_margin_s", std::isfinite(least_margin) ? json(least_margin) : json(nullptr)}};
   }
 };
 
@@ -383,6 +392,9 @@ class Service {
     for (const AcceptedInput* input : applied) hub_.publish("input", LiveSearch::input_record(*input).dump());
     if (!applied.empty()) input_applied_ = true;
     state_dirty_ = belief_dirty_ = true;
+    const int plans = search_.mission().result().plans - plans_before;
+    const int previous_end = previous_plan_end_;
+    if (plans > 0) previous_plan_end_ = search_.plan_step() + search_.plan_steps();
     if (on_request) {
       --clock_.requested_steps;
       clock_.anchor = clock_type::now();
@@ -391,7 +403,14 @@ class Service {
     }
     ++keeping_up_.steps;
     keeping_up_.total_compute += compute;
-    keeping_up_.plans += search_.mission().result().plans - plans_before;
+    keeping_up_.plans += plans;
+    if (plans > 0 && previous_end >= 0) {
+      const double margin =
+          std::chrono::duration<double>(clock_.due(previous_end, dt) - clock_type::now()).count();
+      ++keeping_up_.replans;
+      if (margin < 0.0) ++keeping_up_.replans_after_end;
+      keeping_up_.least_margin = std::min(keeping_up_.least_margin, margin);
+    }
     keeping_up_.worst_share = std::max(keeping_up_.worst_share, compute / (dt / clock_.speed));
     if (clock_type::now() > clock_.due(search_.step(), dt)) {
       ++keeping_up_.late;
@@ -509,6 +528,7 @@ class Service {
   KeepingUp keeping_up_;
   Hub hub_;
   bool ended_ = false;
+  int previous_plan_end_ = -1;  // the last step the current plan commands (-1: none yet)
   bool state_dirty_ = false, belief_dirty_ = false, input_applied_ = false;
   double tokens_ = kInputsPerSecond;
   clock_type::time_point filled_ = clock_type::now();

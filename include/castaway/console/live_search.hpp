@@ -113,6 +113,12 @@ class LiveSearch {
   std::vector<const AcceptedInput*> apply_due();
 
   [[nodiscard]] SearcherStatus status(std::size_t searcher) const;
+  //! The current plan: the step boundary it was made at and the steps it commands (0 before the
+  //! first; held past its end).
+  [[nodiscard]] int plan_step() const { return plan_step_; }
+  [[nodiscard]] int plan_steps() const {
+    return plan_.controls.empty() ? 0 : static_cast<int>(plan_.controls.front().size());
+  }
   [[nodiscard]] const std::deque<AcceptedInput>& inputs() const { return inputs_; }
   [[nodiscard]] std::size_t pending() const;
   //! The belief now, normalised.
