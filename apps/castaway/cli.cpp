@@ -552,15 +552,7 @@ int run_commands(int argc, char** argv) {
       print_error("serve runs one search on one process: start it without mpirun");
       return kRefused;
     }
-    std::string name = "paper-static-greedy";
-    if (!serving.scenario.empty()) {
-      const int status = reporting_errors([&] {
-        name = load_scenario_file(serving.scenario).name;
-        return kSuccess;
-      });
-      if (status != kSuccess) return status;
-    }
-    serving.out = !serve_out.empty() ? fs::path(serve_out) : fs::path("out") / (output_name(name) + "-live");
+    serving.out = serve_out;
     return serve(serving);
   }
 

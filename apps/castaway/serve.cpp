@@ -165,7 +165,7 @@ struct KeepingUp {
 
 class Service {
  public:
-  Service(LiveSearch search, const ServeOptions& options) : search_(std::move(search)), options_(options) {
+  Service(LiveSearch search, const ServeOptions& options) : search_(std::move(search)) {
     clock_.speed = options.speed > 0.0 ? options.speed : 1.0;
     clock_.paused = options.speed == 0.0;
     clock_.anchor_step = search_.step();
@@ -520,7 +520,6 @@ class Service {
   }
 
   LiveSearch search_;
-  ServeOptions options_;
   std::string scenario_text_;
   std::mutex mutex_;  // the search, the clock, the rate and the figures
   std::condition_variable wake_;
@@ -568,13 +567,12 @@ int serve(const ServeOptions& options) {
   if (!(options.speed >= 0.0 && options.speed <= ServeOptions::kMaxSpeed))
     return refuse("--speed: must be in [0, 1000] times real time (0: step on request)");
   std::optional<LiveSearch> search;
-  const fs::path log_path = options.out / "inputs.jsonl";
+  fs::path log_path;
   try {
     Scenario scenario = options.scenario.empty() ? paper_scenario() : load_scenario_file(options.scenario);
-    (void)prepare(scenario);  // refused before the folder or the log is touched
-    std::error_code ec;
-    fs::create_directories(options.out, ec);
-    if (ec) return refuse(options.out.string() + ": cannot make the output folder: " + ec.message());
+    const fs::path out =
+        !options.out.empty() ? options.out : fs::path("out") / (output_name(scenario.name) + "-live");
+    log_path = out / "inputs.jsonl";
     const bool exists = fs::exists(log_path);
     if (exists && !options.resume)
       return refuse(log_path.string() +
@@ -590,8 +588,12 @@ int serve(const ServeOptions& options) {
       search.emplace(LiveSearch::replay(scenario, contents, live_options,
                                         std::make_unique<InputLog>(log_path, scenario, true)));
     } else {
-      auto log = std::make_unique<InputLog>(log_path, scenario, false);
-      search.emplace(std::move(scenario), live_options, std::move(log));
+      // The scenario is prepared (and refused) before the folder or the log is touched.
+      search.emplace(std::move(scenario), live_options);
+      std::error_code ec;
+      fs::create_directories(out, ec);
+      if (ec) return refuse(out.string() + ": cannot make the output folder: " + ec.message());
+      search->log_to(std::make_unique<InputLog>(log_path, search->scenario(), false));
     }
   } catch (const ScenarioError& e) {
     return refuse(e.what());

@@ -15,7 +15,7 @@ struct ServeOptions {
   bool allow_remote = false;                   //!< --allow-remote: listen on another interface
   int port = 8080;                             //!< 0: any free port (printed)
   double speed = 1.0;                          //!< the mission clock, times real time (0: step on request)
-  std::filesystem::path out;                   //!< the output folder: the input log
+  std::filesystem::path out;                   //!< the output folder: the input log (empty: out/<name>-live)
   bool resume = false;                         //!< go on with the search the log in `out` holds
   std::filesystem::path console;               //!< the page's folder; empty: where it was built or installed
   bool quiet = false;

@@ -232,7 +232,7 @@ LiveSearch LiveSearch::replay(Scenario scenario, const InputLog::Contents& conte
   search.options_.keep_inline = true;  // the maps of the steps replayed are kept as they fly
   while (search.step() < contents.clock && !search.done()) (void)search.fly_step();
   search.options_.keep_inline = options.keep_inline;
-  search.log_ = std::move(log);
+  search.log_to(std::move(log));
   return search;
 }
 

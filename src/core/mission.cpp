@@ -840,7 +840,6 @@ void Mission::end_search(std::size_t s) {
   // searcher not yet launched (or launched now) gets the least endurance there is.
   const double flown = m.step_start - searcher.launch_time;
   searcher.endurance = std::min(searcher.endurance, std::max(flown, 1e-12 * m.problem.options.dt));
-  if (!(searcher.endurance > 0.0)) searcher.endurance = 1e-12 * m.problem.options.dt;
 }
 
 void Mission::advance() {

@@ -94,6 +94,8 @@ class LiveSearch {
   LiveSearch(LiveSearch&&) noexcept;
   LiveSearch& operator=(LiveSearch&&) noexcept;
 
+  //! From now on, every input taken and the clock are written to `log`.
+  void log_to(std::unique_ptr<InputLog> log) { log_ = std::move(log); }
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const Mission& mission() const { return *mission_; }
   [[nodiscard]] int step() const { return mission_->step(); }
