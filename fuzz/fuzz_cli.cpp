@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // Keep each command small and inside the sandbox: few trials and variants, no path that leaves
   // the sandbox, no special file read as a scenario (a FIFO would wait for a writer forever).
+  // An argument ends at its first NUL, as argv holds it: the checks below see what the CLI sees.
+  for (auto& a : args) a.resize(std::strlen(a.c_str()));
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string previous = k > 0 ? args[k - 1] : "";
     std::string& a = args[k];
